@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.20)
+# C is enabled because Debian's PCL config pulls VTK, whose CMake needs it (MPI::MPI_C).
+project(trailscope VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TRAILSCOPE_BUILD_TESTS "Build the tests" ON)
+option(TRAILSCOPE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+set(TRAILSCOPE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "The shared/ folder with design docs and third-party data (tests skip when absent)")
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio video features2d calib3d)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+
+if(TRAILSCOPE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_library(trailscope_test_common INTERFACE)
+  target_include_directories(trailscope_test_common INTERFACE "${PROJECT_SOURCE_DIR}/tests/common")
+  target_compile_definitions(trailscope_test_common INTERFACE
+      TRAILSCOPE_SHARED_DIR="${TRAILSCOPE_SHARED_DIR}"
+      TRAILSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      TRAILSCOPE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  target_link_libraries(trailscope_test_common INTERFACE GTest::gtest GTest::gtest_main)
+endif()
+if(TRAILSCOPE_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(NOT benchmark_FOUND)
+    message(STATUS "Google Benchmark not found: benchmarks are not built")
+    set(TRAILSCOPE_BUILD_BENCHMARKS OFF)
+  endif()
+endif()
+
+# Each component is a folder with its own CMakeLists.txt; a folder that is not there yet is skipped.
+foreach(component framework tools/trailsim)
+  if(EXISTS "${PROJECT_SOURCE_DIR}/${component}/CMakeLists.txt")
+    add_subdirectory(${component})
+  endif()
+endforeach()
+file(GLOB plugin_dirs LIST_DIRECTORIES true "${PROJECT_SOURCE_DIR}/plugins/*")
+list(SORT plugin_dirs)
+foreach(dir ${plugin_dirs})
+  if(EXISTS "${dir}/CMakeLists.txt")
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+if(TRAILSCOPE_BUILD_TESTS AND EXISTS "${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt")
+  add_subdirectory(tests)
+endif()
