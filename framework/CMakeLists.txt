@@ -1,0 +1,56 @@
+# libtrailscope_core.so: packet types, node contract, plugin loader, graph, schedulers, built-in nodes.
+set(TRAILSCOPE_PLUGIN_BUILD_DIR "${PROJECT_BINARY_DIR}/plugins" CACHE INTERNAL "")
+file(MAKE_DIRECTORY "${TRAILSCOPE_PLUGIN_BUILD_DIR}")
+
+add_library(trailscope_core SHARED
+  src/camera.cpp
+  src/graph.cpp
+  src/json_writer.cpp
+  src/log.cpp
+  src/packets.cpp
+  src/params.cpp
+  src/registry.cpp
+  src/runner.cpp
+  src/builtin/frame_sequence.cpp
+  src/builtin/sink_run.cpp
+  src/builtin/source_video.cpp)
+add_library(trailscope::core ALIAS trailscope_core)
+set_target_properties(trailscope_core PROPERTIES OUTPUT_NAME trailscope_core VERSION ${PROJECT_VERSION}
+                      SOVERSION ${PROJECT_VERSION_MAJOR})
+target_include_directories(trailscope_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(trailscope_core PUBLIC cxx_std_17)
+target_link_libraries(trailscope_core
+  PUBLIC Eigen3::Eigen opencv_core opencv_imgproc
+  PRIVATE opencv_imgcodecs opencv_videoio opencv_calib3d yaml-cpp ${CMAKE_DL_LIBS} Threads::Threads)
+target_compile_definitions(trailscope_core PRIVATE
+  TRAILSCOPE_BUILD_PLUGIN_DIR="${TRAILSCOPE_PLUGIN_BUILD_DIR}"
+  TRAILSCOPE_INSTALL_PLUGIN_SUBDIR="${CMAKE_INSTALL_LIBDIR}/trailscope/plugins")
+
+add_custom_target(trailscope_plugins)
+include(TrailscopePlugin)
+
+add_executable(trailscope apps/trailscope_main.cpp)
+target_link_libraries(trailscope PRIVATE trailscope_core)
+add_dependencies(trailscope trailscope_plugins)
+set_target_properties(trailscope PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin"
+                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+# The installed SDK: headers, library, the command line, and a CMake package for out-of-tree plugins.
+include(CMakePackageConfigHelpers)
+install(TARGETS trailscope_core EXPORT trailscopeTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS trailscope RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/trailscope DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT trailscopeTargets NAMESPACE trailscope:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trailscope)
+configure_package_config_file("${PROJECT_SOURCE_DIR}/cmake/trailscopeConfig.cmake.in"
+  "${CMAKE_CURRENT_BINARY_DIR}/trailscopeConfig.cmake"
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trailscope)
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/trailscopeConfigVersion.cmake"
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/trailscopeConfig.cmake"
+              "${CMAKE_CURRENT_BINARY_DIR}/trailscopeConfigVersion.cmake"
+              "${PROJECT_SOURCE_DIR}/cmake/TrailscopePlugin.cmake"
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trailscope)

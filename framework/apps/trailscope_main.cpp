@@ -1,0 +1,275 @@
+// The trailscope command line: run, validate, plugins, inspect (conventions.md, "Graph files").
+#include <trailscope/host/graph.h>
+#include <trailscope/host/log.h>
+#include <trailscope/host/registry.h>
+#include <trailscope/host/runner.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using namespace trailscope;
+using namespace trailscope::host;
+
+namespace {
+
+constexpr int kExitOk = 0, kExitFailure = 1, kExitUsage = 2;
+
+const char* kMainHelp = R"(trailscope: find and track a forest trail in monocular drone video, aided by 3-D from SLAM.
+
+usage: trailscope <command> [options]
+
+commands:
+  run CONFIG        run a graph file on an input sequence and write the run outputs
+  validate CONFIG   check a graph file (every problem at once, with file:line:column) without running it
+  plugins           list the plugins found in the search paths
+  inspect PLUGIN    print a plugin's node classes: ports, sync policies and parameters
+  eval EVAL.yaml    evaluation over sequences, configs and seeds (not yet available)
+
+Run 'trailscope <command> --help' for a command's options.
+)";
+
+const char* kRunHelp = R"(usage: trailscope run CONFIG [options]
+
+Runs the graph in CONFIG (YAML, schema 1) and writes its outputs into the output folder:
+frames.jsonl, trajectory.txt, keyframes.jsonl, overlay.mp4, summary.json (and masks/, keyframes/).
+
+options:
+  --input P          input video or sequence folder; sets ${input} and the source node's path
+  --camera F         camera file (OpenCV or ROS camera_info YAML); wins over the graph's camera:
+  --output D         output folder; sets ${output} (default: out/<config name>)
+  --seed N           graph seed (overrides the file's seed:)
+  --set NODE.PARAM=VALUE   override a node parameter (repeatable), for ablations
+  --plugin-path D    search D for plugins first (repeatable)
+  --save-masks       write masks/<seq>_trail.png and masks/<seq>_obstacles.png for every frame
+  --save-keyframes   write keyframes/<id>_<rev>_idepth.tiff, _var.tiff and _cloud.ply
+  --realtime         pace the input like a camera; slow nodes on their own threads; drops counted
+  --quiet            no progress line, warnings and errors only
+  --verbose          debug messages (plugin search paths tried, ...)
+  -h, --help         this help
+
+exit status: 0 on success, 1 when the run failed, 2 for bad usage or an invalid graph.
+)";
+
+const char* kValidateHelp = R"(usage: trailscope validate CONFIG [--input P] [--camera F] [--output D] [--set NODE.PARAM=VALUE]... [--plugin-path D]...
+
+Reads the whole graph file and reports every problem at once, each as file:line:column: unknown keys, wrong
+types, values out of range, unknown plugins or ports, type mismatches, cycles, required inputs left open.
+Nothing is run. Exit status 0 when the graph is valid, 2 otherwise.
+)";
+
+const char* kPluginsHelp = R"(usage: trailscope plugins [--plugin-path D]... [--verbose]
+
+Lists the built-in node classes and every plugin found in the search paths, in order: --plugin-path,
+$TRAILSCOPE_PLUGIN_PATH, the build tree, <prefix>/lib/trailscope/plugins. Refused plugins are listed with why.
+)";
+
+const char* kInspectHelp = R"(usage: trailscope inspect PLUGIN [--plugin-path D]...
+
+Prints what PLUGIN offers: version, file, fingerprint, and for each node class its input ports (type, sync
+policy, required), output ports and parameters (type, default, range, documentation).
+)";
+
+struct Args {
+  std::string command, target;
+  GraphOverrides ov;
+  bool realtime = false, quiet = false, verbose = false, help = false;
+  std::string error;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  if (argc < 2) return a;
+  a.command = argv[1];
+  for (int i = 2; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto value = [&](const char* flag) -> std::string {
+      if (i + 1 >= argc) {
+        a.error = std::string(flag) + " needs a value";
+        return {};
+      }
+      return argv[++i];
+    };
+    if (s == "-h" || s == "--help") a.help = true;
+    else if (s == "--input") a.ov.input = value("--input");
+    else if (s == "--camera") a.ov.camera = value("--camera");
+    else if (s == "--output") a.ov.output = value("--output");
+    else if (s == "--seed") {
+      const std::string v = value("--seed");
+      char* end = nullptr;
+      const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
+      if (v.empty() || *end || v[0] == '-') a.error = "--seed needs a non-negative integer, got '" + v + "'";
+      else a.ov.seed = n;
+    } else if (s == "--set") a.ov.sets.push_back(value("--set"));
+    else if (s == "--plugin-path") a.ov.plugin_paths.push_back(value("--plugin-path"));
+    else if (s == "--save-masks") a.ov.sink_flags["save_masks"] = "true";
+    else if (s == "--save-keyframes") a.ov.sink_flags["save_keyframes"] = "true";
+    else if (s == "--realtime") a.realtime = true;
+    else if (s == "--quiet") a.quiet = true;
+    else if (s == "--verbose") a.verbose = true;
+    else if (!s.empty() && s[0] == '-') a.error = "unknown option '" + s + "'";
+    else if (a.target.empty()) a.target = s;
+    else a.error = "unexpected argument '" + s + "'";
+    if (!a.error.empty()) break;
+  }
+  return a;
+}
+
+void print_diagnostics(const std::vector<Diagnostic>& d) {
+  for (const auto& x : d) std::cerr << x.str() << "\n";
+  std::cerr << d.size() << (d.size() == 1 ? " problem" : " problems") << " found\n";
+}
+
+int cmd_plugins(const Args& a) {
+  PluginRegistry reg(standard_search_paths(a.ov.plugin_paths, {}));
+  register_builtins(&reg);
+  std::vector<std::string> errors;
+  auto plugins = reg.discover(&errors);
+  std::cout << "search paths:\n";
+  for (const auto& p : reg.search_paths()) std::cout << "  " << p << "\n";
+  std::cout << "plugins:\n";
+  for (const auto* p : plugins) {
+    std::cout << "  " << p->name << " " << p->version << "  (" << p->path << ")\n";
+    for (const auto& c : p->classes) std::cout << "      " << c.contract.name << ": " << c.contract.doc << "\n";
+  }
+  for (const auto& e : errors) std::cout << "  refused: " << e << "\n";
+  return kExitOk;
+}
+
+int cmd_inspect(const Args& a) {
+  PluginRegistry reg(standard_search_paths(a.ov.plugin_paths, {}));
+  register_builtins(&reg);
+  std::string err;
+  const PluginInfo* p = reg.find(a.target, &err);
+  if (!p) {
+    std::cerr << "trailscope inspect: " << err << "\n";
+    return kExitFailure;
+  }
+  std::cout << "plugin " << p->name << " " << p->version << "\n  file: " << p->path
+            << "\n  ABI: " << p->abi_major << "." << p->abi_minor << "\n  fingerprint: " << p->fingerprint << "\n";
+  for (const auto& c : p->classes) {
+    const NodeContract& k = c.contract;
+    std::cout << "\nnode class " << k.name << (k.slow ? "  [slow: own thread in realtime mode]" : "") << "\n  " << k.doc << "\n";
+    std::cout << "  inputs:\n";
+    if (k.inputs.empty()) std::cout << "    (none: a source)\n";
+    for (const auto& i : k.inputs) {
+      std::cout << "    " << i.name << "  " << i.type_key << "  sync=" << to_string(i.sync);
+      if (i.sync == SyncPolicy::kLatestBefore && i.max_age_ms > 0) std::cout << " max_age_ms=" << i.max_age_ms;
+      if (i.sync == SyncPolicy::kQueue) std::cout << " queue_size=" << i.queue_size;
+      std::cout << (i.required ? "  required" : "  optional") << "\n      " << i.doc << "\n";
+    }
+    std::cout << "  outputs:\n";
+    for (const auto& o : k.outputs) std::cout << "    " << o.name << "  " << o.type_key << "\n      " << o.doc << "\n";
+    std::cout << "  parameters:\n";
+    for (const auto& s : k.params) {
+      std::cout << "    " << s.name << "  " << to_string(s.type) << "  default=" << format_param(s.default_value);
+      if (s.min || s.max)
+        std::cout << "  range=[" << (s.min ? format_param(*s.min) : "-inf") << ", " << (s.max ? format_param(*s.max) : "inf") << "]";
+      if (!s.choices.empty()) {
+        std::cout << "  choices={";
+        for (size_t j = 0; j < s.choices.size(); ++j) std::cout << (j ? ", " : "") << s.choices[j];
+        std::cout << "}";
+      }
+      std::cout << "\n      " << s.doc << "\n";
+    }
+  }
+  return kExitOk;
+}
+
+int cmd_validate_or_run(Args a, bool run) {
+  if (a.target.empty()) {
+    std::cerr << "trailscope " << a.command << ": missing CONFIG\n" << (run ? kRunHelp : kValidateHelp);
+    return kExitUsage;
+  }
+  if (run && !a.ov.output) a.ov.output = (fs::path("out") / fs::path(a.target).stem()).string();
+  PluginRegistry reg({});
+  register_builtins(&reg);
+  ValidatedGraph graph;
+  std::vector<Diagnostic> diags;
+  if (!load_graph(a.target, a.ov, &reg, &graph, &diags)) {
+    print_diagnostics(diags);
+    return kExitUsage;
+  }
+  if (!run) {
+    std::cout << a.target << ": valid (" << graph.nodes.size() << " nodes)\n";
+    return kExitOk;
+  }
+  RunOptions opt;
+  opt.realtime = a.realtime;
+  opt.progress = !a.quiet;
+  const std::string out_dir = graph.variables["output"];
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) {
+    std::cerr << "trailscope run: cannot create output folder '" << out_dir << "': " << ec.message() << "\n";
+    return kExitFailure;
+  }
+  opt.summary_path = (fs::path(out_dir) / "summary.json").string();
+  Runner runner(std::move(graph), opt);
+  std::string err;
+  if (!runner.configure(&err)) {
+    log_error(err);
+    return kExitFailure;
+  }
+  RunResult r = runner.run();
+  if (!r.ok) {
+    log_error(r.error);
+    log_error("run failed after " + std::to_string(r.frames) + " frames; outputs written so far are in " + out_dir);
+    return kExitFailure;
+  }
+  if (!a.quiet) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%lld frames, %lld keyframes, %lld dropped in %.1f s (%.1f fps)",
+                  static_cast<long long>(r.frames), static_cast<long long>(r.keyframes),
+                  static_cast<long long>(r.dropped), r.wall_s, r.wall_s > 0 ? r.frames / r.wall_s : 0.0);
+    log_info(buf);
+    log_info("outputs in " + out_dir + " (frames.jsonl, trajectory.txt, keyframes.jsonl, overlay.mp4, summary.json)");
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a = parse(argc, argv);
+  if (a.command.empty() || a.command == "-h" || a.command == "--help" || a.command == "help") {
+    std::cout << kMainHelp;
+    return a.command.empty() ? kExitUsage : kExitOk;
+  }
+  const char* help = a.command == "run" ? kRunHelp : a.command == "validate" ? kValidateHelp
+                   : a.command == "plugins" ? kPluginsHelp : a.command == "inspect" ? kInspectHelp : nullptr;
+  if (a.command == "eval") {
+    std::cerr << "trailscope eval: not yet available (it lands with the evaluation issue)\n";
+    return kExitUsage;
+  }
+  if (!help) {
+    std::cerr << "trailscope: unknown command '" << a.command << "'\n" << kMainHelp;
+    return kExitUsage;
+  }
+  if (a.help) {
+    std::cout << help;
+    return kExitOk;
+  }
+  if (!a.error.empty()) {
+    std::cerr << "trailscope " << a.command << ": " << a.error << "\n" << help;
+    return kExitUsage;
+  }
+  set_log_level(a.verbose ? LogLevel::kDebug : a.quiet ? LogLevel::kWarning : LogLevel::kInfo);
+  // Replay pins library threads before any plugin's OpenMP runtime starts (conventions.md, determinism).
+  if (!a.realtime) setenv("OMP_NUM_THREADS", "1", 1);
+  if (a.command == "plugins") return cmd_plugins(a);
+  if (a.command == "inspect") {
+    if (a.target.empty()) {
+      std::cerr << "trailscope inspect: missing PLUGIN\n" << kInspectHelp;
+      return kExitUsage;
+    }
+    return cmd_inspect(a);
+  }
+  return cmd_validate_or_run(a, a.command == "run");
+}

@@ -1,0 +1,49 @@
+// Pinhole camera with radial-tangential (plumb_bob) distortion, read from OpenCV FileStorage YAML or ROS
+// camera_info YAML, and undistortion / rectification to a target size.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <memory>
+#include <string>
+
+namespace trailscope {
+
+struct CameraModel {
+  int width = 0, height = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  std::array<double, 5> dist{0, 0, 0, 0, 0};  // k1 k2 p1 p2 k3 (OpenCV order)
+  std::string source;                          // file it came from, for messages
+
+  bool has_distortion() const;
+  cv::Matx33d K() const;
+  // Empty when the values make sense; otherwise a message naming what is wrong.
+  std::string check() const;
+  // The same camera for images resized to (w, h): intrinsics scaled, distortion unchanged.
+  CameraModel scaled(int w, int h) const;
+};
+
+// Loads a camera file; understands OpenCV FileStorage (camera_matrix / distortion_coefficients as !!opencv-matrix,
+// image_width / image_height) and ROS camera_info (camera_matrix: {rows, cols, data}, distortion_model,
+// distortion_coefficients, image_width, image_height). Returns false and a message naming the file and key.
+bool load_camera(const std::string& path, CameraModel* camera, std::string* error);
+
+// Writes a camera as ROS camera_info YAML.
+bool save_camera_ros(const std::string& path, const CameraModel& camera, std::string* error);
+
+// Undistorts (and resizes) images of `in` to an ideal pinhole camera of size (w, h) with the same field of
+// view (new intrinsics from cv::getOptimalNewCameraMatrix with alpha 0: no black borders).
+class Rectifier {
+ public:
+  Rectifier(const CameraModel& in, int out_width, int out_height);
+  const CameraModel& output_camera() const { return out_; }
+  void apply(const cv::Mat& src, cv::Mat* dst) const;
+
+ private:
+  CameraModel in_, out_;
+  cv::Mat map1_, map2_;
+  bool identity_ = false;
+};
+
+}  // namespace trailscope

@@ -1,0 +1,56 @@
+// The schedulers (architecture.md, "Multi-rate streams"). Replay (default): every node inline in frame
+// order; the same input, config and seed give the same results. Realtime: the source is paced to its
+// timestamps, slow nodes run on their own thread behind a latest-only queue, and what cannot be kept up
+// with is dropped and counted.
+#pragma once
+
+#include <trailscope/host/graph.h>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace trailscope::host {
+
+struct RunOptions {
+  bool realtime = false;
+  bool progress = false;        // a progress line (frames, fps, ETA) on stderr
+  std::string summary_path;     // where summary.json goes; empty = none
+};
+
+struct NodeStats {
+  std::string id, node_class;
+  int64_t calls = 0, errors = 0, dropped = 0;
+  double mean_ms = 0, p50_ms = 0, p95_ms = 0, max_ms = 0;
+};
+
+struct RunResult {
+  bool ok = false;
+  std::string error;            // first fatal error, naming node and frame
+  int64_t frames = 0;           // frames the source emitted and the graph processed
+  int64_t dropped = 0;          // frames dropped on the frame path (realtime) + triggers dropped by slow nodes
+  int64_t keyframes = 0;
+  double wall_s = 0;
+  std::vector<NodeStats> nodes;
+};
+
+class Runner {
+ public:
+  Runner(ValidatedGraph graph, RunOptions options);
+  ~Runner();
+  // Loads the camera and creates and configures every node; false with a message naming the node.
+  bool configure(std::string* error);
+  RunResult run();
+
+  struct Impl;  // implementation detail (runner.cpp)
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// summary.json (conventions.md, "Run outputs").
+bool write_summary(const std::string& path, const RunResult& result, std::string* error);
+
+}  // namespace trailscope::host

@@ -1,0 +1,301 @@
+// sink_run: the run outputs of conventions.md ("Run outputs") — frames.jsonl, trajectory.txt,
+// keyframes.jsonl, overlay.mp4, and with the flags the mask PNGs, inverse-depth TIFFs and PLY clouds.
+// Every line is flushed as it is written, so a run that fails later leaves what it wrote intact.
+#include "builtins.h"
+
+#include <trailscope/json_writer.h>
+#include <trailscope/packets.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+namespace fs = std::filesystem;
+
+namespace trailscope::builtin {
+
+namespace {
+
+std::string seq6(int64_t seq) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%06lld", static_cast<long long>(seq));
+  return buf;
+}
+
+void write_pose(JsonWriter& w, const Sim3& p) {
+  w.begin_object();
+  w.key("t").array({p.t.x(), p.t.y(), p.t.z()});
+  w.key("q").array({p.q.x(), p.q.y(), p.q.z(), p.q.w()});
+  w.key("s").value(p.s);
+  w.end_object();
+}
+
+class SinkRun final : public Node {
+ public:
+  Status configure(const Params& p, NodeContext& ctx) override {
+    ctx_ = &ctx;
+    dir_ = p.get_string("output");
+    if (dir_.empty()) dir_ = ctx.variable("output");
+    if (dir_.empty()) return Status::Error("no output folder: pass --output DIR or set the sink's 'output' parameter");
+    save_masks_ = p.get_bool("save_masks");
+    save_keyframes_ = p.get_bool("save_keyframes");
+    overlay_ = p.get_bool("overlay");
+    std::error_code ec;
+    fs::create_directories(dir_, ec);
+    if (ec) return Status::Error("cannot create output folder '" + dir_ + "': " + ec.message());
+    if (save_masks_) fs::create_directories(fs::path(dir_) / "masks", ec);
+    if (save_keyframes_) fs::create_directories(fs::path(dir_) / "keyframes", ec);
+    if (!open(&frames_, "frames.jsonl") || !open(&trajectory_, "trajectory.txt") || !open(&keyframes_, "keyframes.jsonl"))
+      return Status::Error("cannot write into output folder '" + dir_ + "'");
+    trajectory_.precision(9);
+    return Status::Ok();
+  }
+
+  Status process(Inputs& in, Outputs&) override {
+    auto frame = in.get<Frame>("frames");
+    auto trail = in.get<TrailEstimate>("trail");
+    auto validation = in.get<Validation>("validation");
+    auto pose = in.get<CameraPose>("poses");
+    auto ground = in.get<GroundEstimate>("ground");
+    auto obstacles = in.get<ObstacleMask>("obstacles");
+    bool new_keyframe = pose && pose->keyframe;
+    for (const auto& kf : in.queue<Keyframe>("keyframes")) {
+      if (kf->revision == 0 && kf->seq == frame->seq) new_keyframe = true;
+      write_keyframe(*kf);
+    }
+    for (const auto& cloud : in.queue<PointCloud>("clouds"))
+      if (save_keyframes_) write_ply(*cloud);
+
+    JsonWriter w;
+    w.begin_object();
+    w.key("seq").value(frame->seq).key("t_ns").value(frame->t_ns).key("keyframe").value(new_keyframe);
+    w.key("tracking");
+    if (pose) w.value(to_string(pose->tracking));
+    else w.null();
+    w.key("pose");
+    if (pose && pose->tracking == TrackingState::kOk) write_pose(w, pose->T_world_cam);
+    else w.null();
+    w.key("ground");
+    if (ground) {
+      w.begin_object().key("valid").value(ground->valid);
+      w.key("n").array({ground->n.x(), ground->n.y(), ground->n.z()}).key("d").value(ground->d);
+      w.key("pitch_rad").value(ground->pitch_rad).key("roll_rad").value(ground->roll_rad);
+      w.key("horizon_row").value(ground->horizon_row).key("age_frames").value(frame->seq - ground->seq);
+      w.end_object();
+    } else {
+      w.null();
+    }
+    w.key("trail");
+    if (trail) {
+      w.begin_object().key("valid").value(trail->valid);
+      w.key("centroid").array({trail->centroid.x, trail->centroid.y});
+      w.key("bbox").array({trail->bbox.x, trail->bbox.y, trail->bbox.width, trail->bbox.height});
+      w.key("direction_rad").value(trail->direction_rad).key("peak").value(trail->peak);
+      w.key("area_px").value(trail->area_px).end_object();
+    } else {
+      w.null();
+    }
+    w.key("validation");
+    if (validation) {
+      w.begin_object().key("status").value(to_string(validation->status));
+      w.key("confidence").value(validation->confidence);
+      w.key("conflict_fraction").value(validation->conflict_fraction).end_object();
+    } else {
+      w.null();
+    }
+    w.key("timings_ms").begin_object();
+    for (const auto& [id, ms] : ctx_->frame_timings(frame->seq)) w.key(id).value(ms);
+    w.end_object().end_object();
+    frames_ << w.str() << "\n" << std::flush;
+
+    if (pose && pose->tracking == TrackingState::kOk) {
+      const Sim3& T = pose->T_world_cam;
+      trajectory_ << frame->t_ns * 1e-9 << " " << T.t.x() << " " << T.t.y() << " " << T.t.z() << " " << T.q.x()
+                  << " " << T.q.y() << " " << T.q.z() << " " << T.q.w() << "\n" << std::flush;
+    }
+    if (save_masks_) {
+      const std::string base = (fs::path(dir_) / "masks" / seq6(frame->seq)).string();
+      cv::Mat region = trail ? trail->region_at_image_size() : cv::Mat();
+      if (region.empty()) region = cv::Mat::zeros(frame->bgr.size(), CV_8U);
+      cv::Mat obst = cv::Mat::zeros(frame->bgr.size(), CV_8U);
+      if (trail && !trail->used_obstacles.empty())
+        cv::resize(trail->used_obstacles, obst, frame->bgr.size(), 0, 0, cv::INTER_NEAREST);
+      else if (!trail && obstacles && !obstacles->full.empty())
+        obst = obstacles->full;
+      if (!cv::imwrite(base + "_trail.png", region) || !cv::imwrite(base + "_obstacles.png", obst))
+        return Status::Error("cannot write masks under " + dir_ + "/masks");
+    }
+    if (overlay_) draw_overlay(*frame, trail.get(), validation.get(), pose.get(), ground.get(), obstacles.get());
+    return Status::Ok();
+  }
+
+  Status finish(Outputs&) override {
+    if (writer_.isOpened()) writer_.release();
+    frames_.close(), trajectory_.close(), keyframes_.close();
+    return Status::Ok();
+  }
+
+ private:
+  bool open(std::ofstream* f, const char* name) {
+    f->open(fs::path(dir_) / name, std::ios::out | std::ios::trunc);
+    return static_cast<bool>(*f);
+  }
+
+  void write_keyframe(const Keyframe& kf) {
+    JsonWriter w;
+    w.begin_object();
+    w.key("id").value(kf.id).key("revision").value(kf.revision).key("final").value(kf.final);
+    w.key("seq").value(kf.seq).key("t_ns").value(kf.t_ns).key("pose");
+    write_pose(w, kf.T_world_cam);
+    w.key("density").value(to_string(kf.density)).key("points").value(kf.points());
+    w.key("coverage").value(kf.coverage()).end_object();
+    keyframes_ << w.str() << "\n" << std::flush;
+    if (!save_keyframes_ || kf.idepth.empty()) return;
+    const std::string base = (fs::path(dir_) / "keyframes" / (std::to_string(kf.id) + "_" + std::to_string(kf.revision))).string();
+    cv::imwrite(base + "_idepth.tiff", kf.idepth);
+    if (!kf.idepth_var.empty()) cv::imwrite(base + "_var.tiff", kf.idepth_var);
+    // Unlabelled cloud now; ground_ransac's labelled cloud for the same revision replaces it when it comes.
+    if (kf.camera) {
+      PointCloud cloud;
+      cloud.keyframe_id = kf.id, cloud.revision = kf.revision;
+      const CameraModel& c = *kf.camera;
+      for (int v = 0; v < kf.idepth.rows; ++v)
+        for (int u = 0; u < kf.idepth.cols; ++u) {
+          const float id = kf.idepth.at<float>(v, u);
+          if (!std::isfinite(id) || id <= 0) continue;
+          cloud.points.emplace_back((u - c.cx) / c.fx / id, (v - c.cy) / c.fy / id, 1.0f / id);
+          if (!kf.bgr.empty()) cloud.colours.push_back(kf.bgr.at<cv::Vec3b>(v, u));
+        }
+      write_ply(cloud);
+    }
+  }
+
+  void write_ply(const PointCloud& cloud) {
+    const std::string path = (fs::path(dir_) / "keyframes" /
+                              (std::to_string(cloud.keyframe_id) + "_" + std::to_string(cloud.revision) + "_cloud.ply")).string();
+    std::ofstream f(path);
+    const bool colours = cloud.colours.size() == cloud.points.size();
+    const bool labels = cloud.labels.size() == cloud.points.size();
+    f << "ply\nformat ascii 1.0\ncomment trailscope keyframe " << cloud.keyframe_id << " revision " << cloud.revision
+      << " (camera coordinates; label 0 unlabelled, 1 ground, 2 obstacle, 3 filtered)\nelement vertex "
+      << cloud.points.size() << "\nproperty float x\nproperty float y\nproperty float z\n";
+    if (colours) f << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    f << "property uchar label\nend_header\n";
+    for (size_t i = 0; i < cloud.points.size(); ++i) {
+      const auto& p = cloud.points[i];
+      f << p.x() << " " << p.y() << " " << p.z();
+      if (colours) f << " " << int(cloud.colours[i][2]) << " " << int(cloud.colours[i][1]) << " " << int(cloud.colours[i][0]);
+      f << " " << (labels ? int(cloud.labels[i]) : 0) << "\n";
+    }
+  }
+
+  void draw_overlay(const Frame& frame, const TrailEstimate* trail, const Validation* val, const CameraPose* pose,
+                    const GroundEstimate* ground, const ObstacleMask* obstacles) {
+    cv::Mat img = frame.bgr.clone();
+    cv::Mat obst;
+    if (trail && !trail->used_obstacles.empty()) cv::resize(trail->used_obstacles, obst, img.size(), 0, 0, cv::INTER_NEAREST);
+    else if (obstacles && !obstacles->full.empty() && obstacles->full.size() == img.size()) obst = obstacles->full;
+    if (!obst.empty()) {
+      cv::Mat red(img.size(), CV_8UC3, cv::Scalar(0, 0, 255)), blend;
+      cv::addWeighted(img, 0.6, red, 0.4, 0, blend);
+      blend.copyTo(img, obst);
+    }
+    if (ground && ground->valid && std::isfinite(ground->horizon_row)) {
+      const int row = static_cast<int>(std::lround(ground->horizon_row));
+      if (row >= 0 && row < img.rows) cv::line(img, {0, row}, {img.cols - 1, row}, cv::Scalar(255, 160, 0), 2);
+    }
+    if (trail) {
+      cv::Mat region = trail->region_at_image_size();
+      if (!region.empty()) {
+        std::vector<std::vector<cv::Point>> contours;
+        cv::findContours(region, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+        cv::drawContours(img, contours, -1, trail->valid ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 200, 255), 2);
+      }
+      if (trail->valid) {
+        const cv::Point c(static_cast<int>(trail->centroid.x), static_cast<int>(trail->centroid.y));
+        const double len = 0.15 * img.rows;
+        const cv::Point tip(static_cast<int>(c.x + len * std::sin(trail->direction_rad)),
+                            static_cast<int>(c.y - len * std::cos(trail->direction_rad)));
+        cv::arrowedLine(img, c, tip, cv::Scalar(0, 255, 0), 2);
+      }
+    }
+    std::string text = "seq " + std::to_string(frame.seq);
+    if (pose) text += "  tracking " + std::string(to_string(pose->tracking));
+    cv::Scalar colour(255, 255, 255);
+    if (val) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "  %s (%.2f)", to_string(val->status), val->confidence);
+      text += buf;
+      if (val->status == ValidationStatus::kCompromised) colour = cv::Scalar(0, 0, 255);
+      else if (val->status == ValidationStatus::kOk) colour = cv::Scalar(0, 255, 0);
+    }
+    cv::putText(img, text, {8, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 3);
+    cv::putText(img, text, {8, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, colour, 1);
+    if (!writer_.isOpened() && !overlay_failed_) {
+      const std::string path = (fs::path(dir_) / "overlay.mp4").string();
+      double fps = 30;
+      if (last_t_ns_ > 0 && frame.t_ns > last_t_ns_) fps = 1e9 / (frame.t_ns - last_t_ns_);
+      writer_.open(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), std::min(120.0, std::max(1.0, fps)), img.size());
+      if (!writer_.isOpened()) {
+        overlay_failed_ = true;
+        ctx_->log(LogLevel::kWarning, "cannot open " + path + " for writing (no mp4 encoder?); no overlay video");
+        return;
+      }
+    }
+    last_t_ns_ = frame.t_ns;
+    if (writer_.isOpened()) writer_.write(img);
+  }
+
+  NodeContext* ctx_ = nullptr;
+  std::string dir_;
+  bool save_masks_ = false, save_keyframes_ = false, overlay_ = true, overlay_failed_ = false;
+  std::ofstream frames_, trajectory_, keyframes_;
+  cv::VideoWriter writer_;
+  int64_t last_t_ns_ = 0;
+
+ public:
+  static NodeContract contract() {
+    NodeContract c;
+    c.name = "sink_run";
+    c.doc = "Writes the run outputs: frames.jsonl, trajectory.txt, keyframes.jsonl, overlay.mp4, masks, keyframes";
+    c.input<Frame>("frames", "every frame (triggers one line of frames.jsonl)", SyncPolicy::kTrigger);
+    c.input<TrailEstimate>("trail", "the detector's estimate for the frame", SyncPolicy::kExact, false);
+    c.input<Validation>("validation", "the validator's verdict for the frame", SyncPolicy::kExact, false);
+    c.input<CameraPose>("poses", "the depth source's pose for the frame", SyncPolicy::kExact, false);
+    c.input<Keyframe>("keyframes", "keyframe revisions (keyframes.jsonl)", SyncPolicy::kQueue, false).queue_size = 1024;
+    c.input<GroundEstimate>("ground", "the latest ground estimate", SyncPolicy::kLatestBefore, false);
+    c.input<ObstacleMask>("obstacles", "the latest obstacle mask", SyncPolicy::kLatestBefore, false);
+    c.input<PointCloud>("clouds", "labelled keyframe clouds (PLY with --save-keyframes)", SyncPolicy::kQueue, false).queue_size = 1024;
+    c.param_path("output", "", "output folder (default: --output)");
+    c.param_bool("save_masks", false, "write masks/<seq>_trail.png and _obstacles.png (set by --save-masks)");
+    c.param_bool("save_keyframes", false, "write keyframes/<id>_<rev>_idepth.tiff, _var.tiff, _cloud.ply (--save-keyframes)");
+    c.param_bool("overlay", true, "write overlay.mp4: hypothesis, obstacles, horizon and status on each frame");
+    return c;
+  }
+};
+
+}  // namespace
+
+host::NodeClassInfo sink_run_class() { return make_builtin_class<SinkRun>(); }
+
+}  // namespace trailscope::builtin
+
+namespace trailscope::host {
+
+void register_builtins(PluginRegistry* registry) {
+  for (auto cls : {builtin::source_video_class(), builtin::sink_run_class()}) {
+    PluginInfo info;
+    info.name = cls.contract.name, info.version = "built-in", info.path = "built-in";
+    info.fingerprint = host_fingerprint(), info.abi_major = 1, info.abi_minor = 0;
+    info.classes.push_back(std::move(cls));
+    registry->add_builtin(std::move(info));
+  }
+}
+
+}  // namespace trailscope::host

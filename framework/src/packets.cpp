@@ -1,0 +1,68 @@
+// Out-of-line virtual destructors anchor each packet type's vtable and type info in libtrailscope_core.so.
+#include <trailscope/packets.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+namespace trailscope {
+
+Packet::~Packet() = default;
+Frame::~Frame() = default;
+CameraPose::~CameraPose() = default;
+Keyframe::~Keyframe() = default;
+GroundEstimate::~GroundEstimate() = default;
+ObstacleMask::~ObstacleMask() = default;
+PointCloud::~PointCloud() = default;
+TrailEstimate::~TrailEstimate() = default;
+Validation::~Validation() = default;
+
+const char* to_string(TrackingState s) {
+  switch (s) {
+    case TrackingState::kOk: return "ok";
+    case TrackingState::kLost: return "lost";
+    case TrackingState::kInitializing: return "initializing";
+  }
+  return "?";
+}
+
+const char* to_string(DepthDensity d) {
+  switch (d) {
+    case DepthDensity::kDense: return "dense";
+    case DepthDensity::kSemiDense: return "semi_dense";
+    case DepthDensity::kSparse: return "sparse";
+  }
+  return "?";
+}
+
+const char* to_string(ValidationStatus s) {
+  switch (s) {
+    case ValidationStatus::kOk: return "ok";
+    case ValidationStatus::kCompromised: return "compromised";
+    case ValidationStatus::kNo3d: return "no_3d";
+  }
+  return "?";
+}
+
+int Keyframe::points() const {
+  if (idepth.empty()) return 0;
+  int n = 0;
+  for (int y = 0; y < idepth.rows; ++y) {
+    const float* row = idepth.ptr<float>(y);
+    for (int x = 0; x < idepth.cols; ++x) n += std::isfinite(row[x]) ? 1 : 0;
+  }
+  return n;
+}
+
+double Keyframe::coverage() const {
+  return idepth.empty() ? 0.0 : static_cast<double>(points()) / static_cast<double>(idepth.total());
+}
+
+cv::Mat TrailEstimate::region_at_image_size() const {
+  if (region.empty() || image_size.area() == 0) return cv::Mat();
+  cv::Mat out;
+  cv::resize(region, out, image_size, 0, 0, cv::INTER_NEAREST);
+  return out;
+}
+
+}  // namespace trailscope

@@ -1,0 +1,605 @@
+#include <trailscope/host/log.h>
+#include <trailscope/host/runner.h>
+#include <trailscope/json_writer.h>
+#include <trailscope/packets.h>
+
+#include <opencv2/core.hpp>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <fstream>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+namespace trailscope::host {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// splitmix64: node-local seeds from the graph seed and the node id (conventions.md, "Seeds").
+uint64_t mix(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+uint64_t node_seed(uint64_t graph_seed, const std::string& id) {
+  uint64_t h = 1469598103934665603ull;  // FNV-1a of the id
+  for (unsigned char c : id) h = (h ^ c) * 1099511628211ull;
+  return mix(graph_seed ^ mix(h));
+}
+
+struct Buffer {
+  const Connection* conn = nullptr;
+  std::deque<PacketPtr> packets;  // trigger: pending; exact/latest_before: recent history; queue: FIFO
+};
+
+constexpr size_t kHistory = 256;  // packets kept for exact / latest_before lookups
+
+}  // namespace
+
+class Context final : public NodeContext {
+ public:
+  Context(Runner::Impl* impl, int index) : impl_(impl), index_(index) {}
+  const std::string& node_id() const override;
+  uint64_t seed() const override { return seed_; }
+  std::shared_ptr<const CameraModel> camera() const override;
+  bool realtime() const override;
+  std::string variable(const std::string& name) const override;
+  void log(LogLevel level, const std::string& message) override;
+  void emit_async(const std::string& port, std::shared_ptr<Packet> packet) override;
+  void set_expected_frames(int64_t n) override;
+  std::map<std::string, double> frame_timings(int64_t seq) const override;
+  uint64_t seed_ = 0;
+
+ private:
+  Runner::Impl* impl_;
+  int index_;
+};
+
+struct SlowWorker {
+  std::thread thread;
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::unique_ptr<Inputs> pending;  // latest-only slot
+  bool busy = false, stop = false;
+};
+
+struct Runner::Impl {
+  ValidatedGraph graph;
+  RunOptions options;
+  std::shared_ptr<const CameraModel> camera;
+
+  struct NodeState {
+    PlannedNode* plan = nullptr;
+    Node* node = nullptr;
+    std::unique_ptr<Context> context;
+    std::vector<Buffer> buffers;                     // one per connected input
+    int trigger_buffer = -1;
+    std::vector<double> durations;
+    int64_t errors = 0, dropped = 0;
+    bool failed_once = false;
+    std::unique_ptr<SlowWorker> worker;              // realtime slow nodes only
+  };
+  std::vector<NodeState> nodes;
+  // subscribers[(node, port)] -> (consumer node, buffer index)
+  std::map<std::pair<int, std::string>, std::vector<std::pair<int, int>>> subscribers;
+
+  std::mutex outbox_mutex;
+  std::vector<std::tuple<int, std::string, std::shared_ptr<Packet>>> outbox;  // async emissions
+
+  mutable std::mutex timing_mutex;
+  std::map<int64_t, std::map<std::string, double>> timings;  // seq -> node -> ms
+  std::atomic<int64_t> current_seq{-1};
+  std::atomic<int64_t> expected_frames{0};
+  int64_t frames = 0, frame_drops = 0, keyframes = 0;
+  std::string fatal;
+
+  ~Impl() {
+    for (auto& n : nodes) {
+      if (n.worker) {
+        {
+          std::lock_guard<std::mutex> lock(n.worker->mutex);
+          n.worker->stop = true;
+        }
+        n.worker->cv.notify_all();
+        if (n.worker->thread.joinable()) n.worker->thread.join();
+      }
+      if (n.node) n.plan->cls->destroy(n.node);
+    }
+  }
+
+  std::string who(int i) const {
+    return "node '" + nodes[i].plan->id + "' (" + nodes[i].plan->node_class + ")";
+  }
+
+  void record_timing(int i, int64_t seq, double ms) {
+    std::lock_guard<std::mutex> lock(timing_mutex);
+    nodes[i].durations.push_back(ms);
+    timings[seq][nodes[i].plan->id] += ms;
+    while (timings.size() > 512) timings.erase(timings.begin());
+  }
+
+  // Stamps and routes what node i produced.
+  void deliver(int i, std::vector<std::pair<std::string, std::shared_ptr<Packet>>>& emitted, int64_t avail) {
+    for (auto& [port, packet] : emitted) {
+      if (!packet) continue;
+      const OutputSpec* spec = nodes[i].plan->cls->contract.find_output(port);
+      if (!spec || spec->type_key != packet->type_key()) {
+        host::log_error(who(i) + " emitted " + packet->type_key() + " on port '" + port +
+                        "', which its contract does not declare with that type; dropped");
+        continue;
+      }
+      packet->available_seq = avail;
+      if (auto kf = dynamic_cast<const Keyframe*>(packet.get()); kf && kf->revision == 0) ++keyframes;
+      PacketPtr p = packet;
+      auto it = subscribers.find({i, port});
+      if (it == subscribers.end()) continue;
+      for (auto [k, b] : it->second) {
+        Buffer& buf = nodes[k].buffers[b];
+        const InputSpec& s = buf.conn->spec;
+        buf.packets.push_back(p);
+        if (s.sync == SyncPolicy::kQueue) {
+          while (static_cast<int>(buf.packets.size()) > s.queue_size) {
+            if (s.drop == DropPolicy::kOldest) buf.packets.pop_front();
+            else buf.packets.pop_back();  // newest: the one just queued gives way
+            ++nodes[k].dropped;
+          }
+        } else if (s.sync != SyncPolicy::kTrigger && buf.packets.size() > kHistory) {
+          buf.packets.pop_front();
+        }
+      }
+    }
+    emitted.clear();
+  }
+
+  void drain_outbox(int64_t avail) {
+    std::vector<std::tuple<int, std::string, std::shared_ptr<Packet>>> items;
+    {
+      std::lock_guard<std::mutex> lock(outbox_mutex);
+      items.swap(outbox);
+    }
+    for (auto& [i, port, packet] : items) {
+      std::vector<std::pair<std::string, std::shared_ptr<Packet>>> one{{port, packet}};
+      deliver(i, one, avail);
+    }
+  }
+
+  // Fills the non-trigger inputs of node i for a trigger packet.
+  void assemble(int i, const PacketPtr& trig, Inputs* in) {
+    NodeState& n = nodes[i];
+    in->reset(trig ? trig->seq : -1, trig ? trig->t_ns : 0, trig);
+    for (const auto& spec : n.plan->cls->contract.inputs) in->slot_mut(spec.name);
+    for (size_t b = 0; b < n.buffers.size(); ++b) {
+      Buffer& buf = n.buffers[b];
+      const InputSpec& s = buf.conn->spec;
+      Inputs::Slot& slot = in->slot_mut(buf.conn->port);
+      switch (s.sync) {
+        case SyncPolicy::kTrigger:
+          slot.packet = trig;
+          break;
+        case SyncPolicy::kExact:
+          for (auto it = buf.packets.rbegin(); it != buf.packets.rend(); ++it)
+            if ((*it)->seq == in->seq()) {
+              slot.packet = *it;
+              break;
+            }
+          break;
+        case SyncPolicy::kLatestBefore: {
+          PacketPtr best;
+          for (const auto& p : buf.packets)
+            if (p->t_ns <= in->t_ns() && (!best || p->t_ns >= best->t_ns)) best = p;
+          if (best) {
+            slot.age_ms = (in->t_ns() - best->t_ns) / 1e6;
+            if (s.max_age_ms > 0 && slot.age_ms > s.max_age_ms) slot.stale = true;
+            else slot.packet = best;
+          }
+          break;
+        }
+        case SyncPolicy::kQueue:
+          slot.queue.assign(buf.packets.begin(), buf.packets.end());
+          if (!slot.queue.empty()) slot.packet = slot.queue.back();
+          buf.packets.clear();
+          break;
+      }
+    }
+  }
+
+  // Calls process on node i with assembled inputs; false when the run must stop.
+  bool call(int i, Inputs& in, int64_t avail) {
+    NodeState& n = nodes[i];
+    Outputs out;
+    Status st;
+    const auto t0 = Clock::now();
+    try {
+      st = n.node->process(in, out);
+    } catch (const std::exception& e) {
+      st = Status::Error(std::string("exception: ") + e.what());
+    } catch (...) {
+      st = Status::Error("unknown exception");
+    }
+    record_timing(i, in.seq() >= 0 ? in.seq() : avail, ms_since(t0));
+    if (!st.ok() && !st.end_of_stream()) {
+      ++n.errors;
+      const std::string msg = who(i) + " failed at frame " + std::to_string(in.seq() >= 0 ? in.seq() : avail) + ": " + st.message();
+      if (n.plan->on_error == OnError::kFail) {
+        if (fatal.empty()) fatal = msg;
+        return false;
+      }
+      if (n.errors <= 5) host::log_warning(msg + " (on_error: skip)");
+      if (n.errors == 5) host::log_warning(who(i) + ": further errors are counted, not shown");
+      out.emitted().clear();
+    }
+    deliver(i, out.emitted(), avail);
+    return true;
+  }
+
+  bool run_pending(int i, int64_t avail) {
+    NodeState& n = nodes[i];
+    if (n.trigger_buffer < 0) return true;
+    Buffer& tb = n.buffers[n.trigger_buffer];
+    while (!tb.packets.empty()) {
+      PacketPtr trig = tb.packets.front();
+      tb.packets.pop_front();
+      auto in = std::make_unique<Inputs>();
+      assemble(i, trig, in.get());
+      if (n.worker) {
+        std::lock_guard<std::mutex> lock(n.worker->mutex);
+        if (n.worker->pending) ++n.dropped;  // latest-only: the older waiting trigger gives way
+        n.worker->pending = std::move(in);
+        n.worker->cv.notify_one();
+        continue;
+      }
+      if (!call(i, *in, avail)) return false;
+    }
+    return true;
+  }
+
+  void start_worker(int i) {
+    NodeState& n = nodes[i];
+    n.worker = std::make_unique<SlowWorker>();
+    SlowWorker* w = n.worker.get();
+    w->thread = std::thread([this, i, w] {
+      for (;;) {
+        std::unique_ptr<Inputs> in;
+        {
+          std::unique_lock<std::mutex> lock(w->mutex);
+          w->cv.wait(lock, [w] { return w->stop || w->pending; });
+          if (!w->pending) return;
+          in = std::move(w->pending);
+          w->busy = true;
+        }
+        Outputs out;
+        Status st;
+        const auto t0 = Clock::now();
+        try {
+          st = nodes[i].node->process(*in, out);
+        } catch (const std::exception& e) {
+          st = Status::Error(std::string("exception: ") + e.what());
+        } catch (...) {
+          st = Status::Error("unknown exception");
+        }
+        record_timing(i, in->seq(), ms_since(t0));
+        if (!st.ok()) {
+          std::lock_guard<std::mutex> lock(outbox_mutex);
+          ++nodes[i].errors;
+          if (nodes[i].plan->on_error == OnError::kFail && fatal.empty())
+            fatal = who(i) + " failed at frame " + std::to_string(in->seq()) + ": " + st.message();
+        } else {
+          std::lock_guard<std::mutex> lock(outbox_mutex);
+          for (auto& [port, p] : out.emitted()) outbox.emplace_back(i, port, p);
+        }
+        {
+          std::lock_guard<std::mutex> lock(w->mutex);
+          w->busy = false;
+        }
+        w->cv.notify_all();
+      }
+    });
+  }
+
+  bool workers_idle() {
+    for (auto& n : nodes)
+      if (n.worker) {
+        std::lock_guard<std::mutex> lock(n.worker->mutex);
+        if (n.worker->busy || n.worker->pending) return false;
+      }
+    return true;
+  }
+
+  void wait_workers() {
+    for (auto& n : nodes)
+      if (n.worker) {
+        std::unique_lock<std::mutex> lock(n.worker->mutex);
+        n.worker->cv.wait(lock, [&] { return !n.worker->busy && !n.worker->pending; });
+      }
+  }
+
+  bool fatal_set() {
+    std::lock_guard<std::mutex> lock(outbox_mutex);
+    return !fatal.empty();
+  }
+};
+
+const std::string& Context::node_id() const { return impl_->nodes[index_].plan->id; }
+std::shared_ptr<const CameraModel> Context::camera() const { return impl_->camera; }
+bool Context::realtime() const { return impl_->options.realtime; }
+std::string Context::variable(const std::string& name) const {
+  auto it = impl_->graph.variables.find(name);
+  return it == impl_->graph.variables.end() ? std::string() : it->second;
+}
+void Context::log(LogLevel level, const std::string& message) { host::log(level, node_id() + ": " + message); }
+void Context::emit_async(const std::string& port, std::shared_ptr<Packet> packet) {
+  std::lock_guard<std::mutex> lock(impl_->outbox_mutex);
+  impl_->outbox.emplace_back(index_, port, std::move(packet));
+}
+void Context::set_expected_frames(int64_t n) { impl_->expected_frames = n; }
+std::map<std::string, double> Context::frame_timings(int64_t seq) const {
+  std::lock_guard<std::mutex> lock(impl_->timing_mutex);
+  auto it = impl_->timings.find(seq);
+  return it == impl_->timings.end() ? std::map<std::string, double>() : it->second;
+}
+
+Runner::Runner(ValidatedGraph graph, RunOptions options) : impl_(std::make_unique<Impl>()) {
+  impl_->graph = std::move(graph);
+  impl_->options = std::move(options);
+}
+Runner::~Runner() = default;
+
+bool Runner::configure(std::string* error) {
+  Impl& m = *impl_;
+  if (!m.graph.camera_path.empty()) {
+    auto cam = std::make_shared<CameraModel>();
+    std::string err;
+    if (!load_camera(m.graph.camera_path, cam.get(), &err)) {
+      *error = err;
+      return false;
+    }
+    m.camera = cam;
+  }
+  // Replay pins library threads so results do not depend on scheduling (conventions.md).
+  if (!m.options.realtime) cv::setNumThreads(1);
+  m.nodes.resize(m.graph.nodes.size());
+  for (size_t i = 0; i < m.graph.nodes.size(); ++i) {
+    auto& n = m.nodes[i];
+    n.plan = &m.graph.nodes[i];
+    n.context = std::make_unique<Context>(&m, static_cast<int>(i));
+    n.context->seed_ = node_seed(m.graph.seed, n.plan->id);
+    for (size_t b = 0; b < n.plan->inputs.size(); ++b) {
+      const Connection& c = n.plan->inputs[b];
+      n.buffers.push_back({&c, {}});
+      if (c.spec.sync == SyncPolicy::kTrigger) n.trigger_buffer = static_cast<int>(b);
+      m.subscribers[{c.from_node, c.from_port}].emplace_back(static_cast<int>(i), static_cast<int>(b));
+    }
+  }
+  for (size_t i = 0; i < m.nodes.size(); ++i) {
+    auto& n = m.nodes[i];
+    std::string err;
+    n.node = n.plan->cls->create(&err);
+    if (!n.node) {
+      *error = m.who(static_cast<int>(i)) + ": " + err;
+      return false;
+    }
+    Status st;
+    try {
+      st = n.node->configure(n.plan->params, *n.context);
+    } catch (const std::exception& e) {
+      st = Status::Error(std::string("exception: ") + e.what());
+    } catch (...) {
+      st = Status::Error("unknown exception");
+    }
+    if (!st.ok()) {
+      *error = m.who(static_cast<int>(i)) + ": configure failed: " + st.message();
+      return false;
+    }
+    if (m.options.realtime && n.plan->cls->contract.slow && !n.plan->is_source()) m.start_worker(static_cast<int>(i));
+  }
+  return true;
+}
+
+RunResult Runner::run() {
+  Impl& m = *impl_;
+  RunResult result;
+  const auto t_start = Clock::now();
+  std::vector<int> sources;
+  for (size_t i = 0; i < m.nodes.size(); ++i)
+    if (m.nodes[i].plan->is_source()) sources.push_back(static_cast<int>(i));
+  std::vector<bool> ended(m.nodes.size(), false);
+  const bool tty = isatty(2);
+  auto last_progress = Clock::now();
+  std::optional<int64_t> t0_ns;
+  Clock::time_point wall0;
+  double period_ms = 0;
+  int64_t prev_t_ns = 0;
+
+  bool stop = false;
+  int64_t round = 0;
+  while (!stop) {
+    m.drain_outbox(m.current_seq.load() >= 0 ? m.current_seq.load() : 0);
+    // One round: every live source produces its next packet(s), then every node in topological order runs
+    // on what is pending for it.
+    bool any = false, dropped_round = false;
+    for (int s : sources) {
+      if (ended[s]) continue;
+      auto& n = m.nodes[s];
+      Inputs in;
+      in.reset(-1, 0, nullptr);
+      Outputs out;
+      Status st;
+      const auto t0 = Clock::now();
+      try {
+        st = n.node->process(in, out);
+      } catch (const std::exception& e) {
+        st = Status::Error(std::string("exception: ") + e.what());
+      } catch (...) {
+        st = Status::Error("unknown exception");
+      }
+      const double ms = ms_since(t0);
+      if (st.end_of_stream()) {
+        ended[s] = true;
+        continue;
+      }
+      if (!st.ok()) {
+        m.fatal = m.who(s) + ": " + st.message();
+        stop = true;
+        break;
+      }
+      any = true;
+      int64_t seq = round, t_ns = 0;
+      for (auto& e : out.emitted())
+        if (e.second) seq = e.second->seq, t_ns = e.second->t_ns;
+      m.current_seq = seq;
+      m.record_timing(s, seq, ms);
+      if (m.options.realtime) {
+        // Paced like a camera: wait for the frame's time; drop it when the next one is already due.
+        if (!t0_ns) t0_ns = t_ns, wall0 = Clock::now();
+        if (round > 0 && t_ns > prev_t_ns) period_ms = (t_ns - prev_t_ns) / 1e6;
+        prev_t_ns = t_ns;
+        const double due_ms = (t_ns - *t0_ns) / 1e6;
+        const double now_ms = ms_since(wall0);
+        if (now_ms < due_ms) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(due_ms - now_ms));
+        else if (period_ms > 0 && now_ms > due_ms + period_ms) {
+          ++m.frame_drops;
+          dropped_round = true;
+          out.emitted().clear();
+        }
+      }
+      m.deliver(s, out.emitted(), seq);
+    }
+    if (stop || !any) break;
+    ++round;
+    if (dropped_round) continue;
+    ++m.frames;
+    for (size_t i = 0; i < m.nodes.size() && !stop; ++i)
+      if (!m.nodes[i].plan->is_source() && !m.run_pending(static_cast<int>(i), m.current_seq)) stop = true;
+    if (m.fatal_set()) stop = true;
+    if (m.options.progress && tty && ms_since(last_progress) > 250) {
+      last_progress = Clock::now();
+      const double el = std::chrono::duration<double>(Clock::now() - t_start).count();
+      const double fps = el > 0 ? m.frames / el : 0;
+      const int64_t total = m.expected_frames;
+      char buf[160];
+      if (total > 0 && fps > 0)
+        std::snprintf(buf, sizeof buf, "\r\033[K[trailscope] frame %lld/%lld  %.1f fps  ETA %.0f s",
+                      static_cast<long long>(m.frames), static_cast<long long>(total), fps,
+                      std::max(0.0, (total - m.frames) / fps));
+      else
+        std::snprintf(buf, sizeof buf, "\r\033[K[trailscope] frame %lld  %.1f fps", static_cast<long long>(m.frames), fps);
+      std::fputs(buf, stderr);
+      std::fflush(stderr);
+    }
+  }
+  if (m.options.progress && tty) std::fputs("\r\033[K", stderr);
+
+  // End of stream: let slow workers finish, route what they made, then finish every node in order so that
+  // what a node flushes still reaches the nodes after it. After a fatal error finish still runs, so every
+  // output written so far is completed and closed.
+  const int64_t last = m.current_seq.load() >= 0 ? m.current_seq.load() : 0;
+  for (int pass = 0; pass < 1000; ++pass) {
+    m.wait_workers();
+    m.drain_outbox(last);
+    bool pending = false;
+    for (size_t i = 0; i < m.nodes.size(); ++i) {
+      if (m.nodes[i].plan->is_source()) continue;
+      auto& n = m.nodes[i];
+      if (n.trigger_buffer >= 0 && !n.buffers[n.trigger_buffer].packets.empty()) pending = true;
+      if (m.fatal.empty()) m.run_pending(static_cast<int>(i), last);
+      else if (n.trigger_buffer >= 0) n.buffers[n.trigger_buffer].packets.clear();
+    }
+    if (!pending && m.workers_idle()) {
+      std::lock_guard<std::mutex> lock(m.outbox_mutex);
+      if (m.outbox.empty()) break;
+    }
+  }
+  for (auto& n : m.nodes)
+    if (n.worker) {
+      {
+        std::lock_guard<std::mutex> lock(n.worker->mutex);
+        n.worker->stop = true;
+      }
+      n.worker->cv.notify_all();
+      if (n.worker->thread.joinable()) n.worker->thread.join();
+      n.worker.reset();
+    }
+  for (size_t i = 0; i < m.nodes.size(); ++i) {
+    auto& n = m.nodes[i];
+    if (m.fatal.empty()) m.run_pending(static_cast<int>(i), last);
+    Outputs out;
+    Status st;
+    try {
+      st = n.node->finish(out);
+    } catch (const std::exception& e) {
+      st = Status::Error(std::string("exception: ") + e.what());
+    } catch (...) {
+      st = Status::Error("unknown exception");
+    }
+    if (!st.ok() && m.fatal.empty()) m.fatal = m.who(static_cast<int>(i)) + ": finish failed: " + st.message();
+    m.deliver(static_cast<int>(i), out.emitted(), last);
+    m.drain_outbox(last);
+  }
+
+  result.ok = m.fatal.empty();
+  result.error = m.fatal;
+  result.frames = m.frames;
+  result.keyframes = m.keyframes;
+  result.wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  result.dropped = m.frame_drops;
+  for (auto& n : m.nodes) {
+    NodeStats s;
+    s.id = n.plan->id, s.node_class = n.plan->node_class;
+    s.calls = static_cast<int64_t>(n.durations.size()), s.errors = n.errors, s.dropped = n.dropped;
+    result.dropped += n.dropped;
+    if (!n.durations.empty()) {
+      std::vector<double> d = n.durations;
+      std::sort(d.begin(), d.end());
+      double sum = 0;
+      for (double x : d) sum += x;
+      auto pct = [&](double p) { return d[std::min(d.size() - 1, static_cast<size_t>(p * (d.size() - 1) + 0.5))]; };
+      s.mean_ms = sum / d.size(), s.p50_ms = pct(0.5), s.p95_ms = pct(0.95), s.max_ms = d.back();
+    }
+    result.nodes.push_back(s);
+  }
+  if (!m.options.summary_path.empty()) {
+    std::string err;
+    if (!write_summary(m.options.summary_path, result, &err)) host::log_error(err);
+  }
+  return result;
+}
+
+bool write_summary(const std::string& path, const RunResult& r, std::string* error) {
+  JsonWriter w;
+  w.begin_object();
+  w.key("frames").value(r.frames).key("keyframes").value(r.keyframes).key("dropped").value(r.dropped);
+  w.key("wall_s").value(r.wall_s).key("ok").value(r.ok);
+  if (!r.ok) w.key("error").value(r.error);
+  w.key("nodes").begin_object();
+  for (const auto& n : r.nodes) {
+    w.key(n.id).begin_object();
+    w.key("node").value(n.node_class).key("calls").value(n.calls).key("errors").value(n.errors);
+    w.key("dropped").value(n.dropped);
+    w.key("mean_ms").value(n.mean_ms).key("p50_ms").value(n.p50_ms).key("p95_ms").value(n.p95_ms);
+    w.key("max_ms").value(n.max_ms).end_object();
+  }
+  w.end_object().end_object();
+  std::ofstream out(path);
+  out << w.str() << "\n";
+  if (!out) {
+    *error = "cannot write " + path;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace trailscope::host
