@@ -15,7 +15,7 @@ add_library(trailscope_core SHARED
   src/builtin/sink_run.cpp
   src/builtin/source_video.cpp)
 add_library(trailscope::core ALIAS trailscope_core)
-set_target_properties(trailscope_core PROPERTIES OUTPUT_NAME trailscope_core VERSION ${PROJECT_VERSION}
+set_target_properties(trailscope_core PROPERTIES OUTPUT_NAME trailscope_core EXPORT_NAME core VERSION ${PROJECT_VERSION}
                       SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(trailscope_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -386,7 +386,7 @@ bool load_graph(const std::string& file, const GraphOverrides& ov, PluginRegistr
         }
 
     YAML::Node ins = r.node["inputs"];
-    std::set<std::string> connected;
+    std::set<std::string> connected, mentioned;  // a mentioned port that failed has its own error already
     if (ins && !ins.IsMap()) {
       ck.error(ins, "node '" + r.id + "': 'inputs' must be a mapping of port: node/port");
       ins.reset();
@@ -394,6 +394,7 @@ bool load_graph(const std::string& file, const GraphOverrides& ov, PluginRegistr
     if (ins) {
       for (auto it = ins.begin(); it != ins.end(); ++it) {
         const std::string port = it->first.Scalar();
+        mentioned.insert(port);
         const InputSpec* spec = c.find_input(port);
         if (!spec) {
           std::string known;
@@ -474,11 +475,11 @@ bool load_graph(const std::string& file, const GraphOverrides& ov, PluginRegistr
       }
     }
     for (const auto& spec : c.inputs)
-      if (spec.required && !connected.count(spec.name))
+      if (spec.required && !mentioned.count(spec.name))
         ck.error(r.node, "node '" + r.id + "' (" + c.name + "): required input '" + spec.name + "' (" + spec.type_key + ") is not connected");
     int triggers = 0;
     for (const auto& conn : r.planned.inputs) triggers += conn.spec.sync == SyncPolicy::kTrigger;
-    if (!c.inputs.empty() && triggers != 1 && connected.size() == r.planned.inputs.size())
+    if (!r.planned.inputs.empty() && triggers != 1 && connected.size() == mentioned.size())
       ck.error(r.node, "node '" + r.id + "': exactly one connected input must have sync 'trigger', found " + std::to_string(triggers));
   }
 

@@ -235,7 +235,7 @@ struct Runner::Impl {
       ++n.errors;
       const std::string msg = who(i) + " failed at frame " + std::to_string(in.seq() >= 0 ? in.seq() : avail) + ": " + st.message();
       if (n.plan->on_error == OnError::kFail) {
-        if (fatal.empty()) fatal = msg;
+        set_fatal(msg);
         return false;
       }
       if (n.errors <= 5) host::log_warning(msg + " (on_error: skip)");
@@ -327,6 +327,11 @@ struct Runner::Impl {
       }
   }
 
+  // The first fatal error wins; workers and the main thread both report here.
+  void set_fatal(const std::string& msg) {
+    std::lock_guard<std::mutex> lock(outbox_mutex);
+    if (fatal.empty()) fatal = msg;
+  }
   bool fatal_set() {
     std::lock_guard<std::mutex> lock(outbox_mutex);
     return !fatal.empty();
@@ -452,7 +457,7 @@ RunResult Runner::run() {
         continue;
       }
       if (!st.ok()) {
-        m.fatal = m.who(s) + ": " + st.message();
+        m.set_fatal(m.who(s) + ": " + st.message());
         stop = true;
         break;
       }
@@ -515,7 +520,7 @@ RunResult Runner::run() {
       if (m.nodes[i].plan->is_source()) continue;
       auto& n = m.nodes[i];
       if (n.trigger_buffer >= 0 && !n.buffers[n.trigger_buffer].packets.empty()) pending = true;
-      if (m.fatal.empty()) m.run_pending(static_cast<int>(i), last);
+      if (!m.fatal_set()) m.run_pending(static_cast<int>(i), last);
       else if (n.trigger_buffer >= 0) n.buffers[n.trigger_buffer].packets.clear();
     }
     if (!pending && m.workers_idle()) {
@@ -535,7 +540,7 @@ RunResult Runner::run() {
     }
   for (size_t i = 0; i < m.nodes.size(); ++i) {
     auto& n = m.nodes[i];
-    if (m.fatal.empty()) m.run_pending(static_cast<int>(i), last);
+    if (!m.fatal_set()) m.run_pending(static_cast<int>(i), last);
     Outputs out;
     Status st;
     try {
@@ -545,7 +550,7 @@ RunResult Runner::run() {
     } catch (...) {
       st = Status::Error("unknown exception");
     }
-    if (!st.ok() && m.fatal.empty()) m.fatal = m.who(static_cast<int>(i)) + ": finish failed: " + st.message();
+    if (!st.ok()) m.set_fatal(m.who(static_cast<int>(i)) + ": finish failed: " + st.message());
     m.deliver(static_cast<int>(i), out.emitted(), last);
     m.drain_outbox(last);
   }

@@ -1,0 +1,53 @@
+# trailscope — the two commands of the quick start:
+#   make demo   installs what is missing, builds, and runs the paper's pipeline on the bundled sample
+#   make test   installs what is missing, builds, and runs every test
+# Other targets: build, lint, bench, clean. Variables: BUILD (build folder), JOBS (parallel jobs).
+BUILD ?= build
+JOBS ?= 2
+CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+
+# Debian 12 packages the build needs (checked with dpkg, installed with apt-get when root).
+DEBS := cmake make g++ pkg-config libeigen3-dev libopencv-dev libpcl-dev libopengv-dev libceres-dev \
+        libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
+
+DEMO_DIR ?= out/demo
+DEMO_SAMPLE ?= $(BUILD)/sample/trailsim_distractors
+DEMO_CONFIG ?= configs/demo.yaml
+
+.PHONY: deps configure build test demo lint bench clean
+
+deps:
+	@missing=""; for p in $(DEBS); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = "0" ]; then \
+	    echo "installing:$$missing"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
+	  else \
+	    echo "missing Debian packages; run:"; echo "  sudo apt-get update && sudo apt-get install -y$$missing"; exit 1; \
+	  fi; \
+	fi
+
+configure: deps
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+
+build: configure
+	cmake --build $(BUILD) -j$(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+
+demo: build
+	@scripts/demo.sh "$(BUILD)" "$(DEMO_CONFIG)" "$(DEMO_SAMPLE)" "$(DEMO_DIR)"
+
+bench: build
+	@for b in $(BUILD)/benchmarks/*_benchmark; do [ -x "$$b" ] && taskset -c 0 "$$b"; done; true
+
+lint:
+	@files=$$(git ls-files '*.cpp' '*.h'); \
+	clang-format --dry-run --Werror $$files && \
+	clang-tidy -p $(BUILD) --quiet $$(git ls-files 'framework/*.cpp' 'plugins/*.cpp') 2>/dev/null
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,2 @@
+# Framework tests; each component's own tests are added by that component's CMakeLists.txt.
+add_subdirectory(framework)

@@ -1,0 +1,36 @@
+set(TEST_PLUGIN_DIR "${CMAKE_CURRENT_BINARY_DIR}/test_plugins")
+
+# The good test plugin and the deliberately broken ones (one defect each).
+add_library(trailscope_test_nodes MODULE plugins/test_nodes.cpp)
+set_target_properties(trailscope_test_nodes PROPERTIES PREFIX lib OUTPUT_NAME trailscope_test_nodes
+                      LIBRARY_OUTPUT_DIRECTORY "${TEST_PLUGIN_DIR}" CXX_VISIBILITY_PRESET hidden)
+target_link_libraries(trailscope_test_nodes PRIVATE trailscope_core opencv_imgproc)
+set(broken_plugins "")
+foreach(kind_name 1:bad_abi 2:new_minor 3:bad_fingerprint 4:no_symbol 5:throw_create)
+  string(REPLACE ":" ";" parts ${kind_name})
+  list(GET parts 0 kind)
+  list(GET parts 1 name)
+  add_library(trailscope_broken_${name} MODULE plugins/broken_plugin.cpp)
+  set_target_properties(trailscope_broken_${name} PROPERTIES PREFIX lib OUTPUT_NAME trailscope_${name}
+                        LIBRARY_OUTPUT_DIRECTORY "${TEST_PLUGIN_DIR}/broken" CXX_VISIBILITY_PRESET hidden)
+  target_compile_definitions(trailscope_broken_${name} PRIVATE BROKEN_KIND=${kind} PLUGIN_NAME=${name})
+  target_link_libraries(trailscope_broken_${name} PRIVATE trailscope_core)
+  list(APPEND broken_plugins trailscope_broken_${name})
+endforeach()
+
+set(framework_tests camera_test graph_validation_test loader_test replay_test realtime_test bad_input_test cli_test json_writer_test)
+foreach(t ${framework_tests})
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE trailscope_core trailscope_test_common opencv_imgcodecs opencv_videoio opencv_imgproc opencv_calib3d)
+  target_compile_definitions(${t} PRIVATE TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}"
+                             TRAILSCOPE_EXE="$<TARGET_FILE:trailscope>")
+  add_dependencies(${t} trailscope_test_nodes ${broken_plugins} trailscope)
+  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS framework)
+endforeach()
+
+# The SDK as a third-party author sees it: install, then build examples/plugin_template out of tree
+# against the installed package, and load it with the installed command line.
+add_test(NAME sdk_install_and_template_plugin
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sdk_test -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk_install_test.cmake)
+set_tests_properties(sdk_install_and_template_plugin PROPERTIES LABELS framework TIMEOUT 600)

@@ -1,0 +1,192 @@
+// Bad input gets a clear error naming the file, key or node, a failed run, and the outputs written so far
+// left intact.
+#include "graph_test_util.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <gtest/gtest.h>
+
+using namespace trailscope;
+using namespace trailscope::testing;
+
+namespace {
+
+const char* kVideoGraph = R"(trailscope: 1
+nodes:
+  - id: video
+    plugin: source_video
+  - id: out
+    plugin: sink_run
+    params: { overlay: false }
+    inputs: { frames: video/frames }
+)";
+
+std::string failure(const GraphRun& r) {
+  if (!r.valid) return r.diagnostics.empty() ? "invalid" : r.diagnostics[0].str();
+  if (!r.configured) return r.configure_error;
+  return r.result.ok ? "" : r.result.error;
+}
+
+size_t lines(const std::filesystem::path& p) {
+  const std::string s = read_file(p);
+  return static_cast<size_t>(std::count(s.begin(), s.end(), '\n'));
+}
+
+void write_images(const TempDir& dir, int n) {
+  for (int i = 0; i < n; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "imgs/%03d.png", i);
+    std::filesystem::create_directories(dir.path() / "imgs");
+    cv::imwrite((dir.path() / name).string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 10, 0, 0)));
+  }
+}
+
+TEST(BadInput, MissingVideoNamesTheFile) {
+  TempDir dir;
+  host::GraphOverrides ov;
+  ov.input = (dir.path() / "nope.mp4").string(), ov.output = (dir.path() / "out").string();
+  GraphRun r = run_graph(dir.file("g.yaml", kVideoGraph), ov);
+  EXPECT_NE(failure(r).find("nope.mp4' does not exist"), std::string::npos) << failure(r);
+}
+
+TEST(BadInput, TruncatedVideoIsAnErrorNamingTheFile) {
+  TempDir dir;
+  const std::string video = (dir.path() / "clip.mp4").string();
+  {
+    cv::VideoWriter w(video, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 25, cv::Size(64, 48));
+    ASSERT_TRUE(w.isOpened());
+    for (int i = 0; i < 60; ++i) w.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 4, 255 - i * 4, 0)));
+  }
+  const auto size = std::filesystem::file_size(video);
+  std::filesystem::resize_file(video, size / 3);
+  host::GraphOverrides ov;
+  ov.input = video, ov.output = (dir.path() / "out").string();
+  GraphRun r = run_graph(dir.file("g.yaml", kVideoGraph), ov);
+  const std::string f = failure(r);
+  EXPECT_FALSE(f.empty()) << "a truncated video must not pass as a good one";
+  EXPECT_NE(f.find(video), std::string::npos) << f;
+}
+
+TEST(BadInput, UnreadableImageInFolderStopsTheRunAndKeepsOutputs) {
+  TempDir dir;
+  write_images(dir, 4);
+  std::ofstream(dir.path() / "imgs" / "002.png") << "this is not a png";
+  host::GraphOverrides ov;
+  ov.input = (dir.path() / "imgs").string(), ov.output = (dir.path() / "out").string();
+  GraphRun r = run_graph(dir.file("g.yaml", kVideoGraph), ov);
+  ASSERT_TRUE(r.configured) << r.configure_error;
+  EXPECT_FALSE(r.result.ok);
+  EXPECT_NE(r.result.error.find("002.png' cannot be read"), std::string::npos) << r.result.error;
+  EXPECT_EQ(lines(dir.path() / "out" / "frames.jsonl"), 2u);  // frames 0 and 1 were written and kept
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "out" / "summary.json"));
+  EXPECT_NE(read_file(dir.path() / "out" / "summary.json").find("\"ok\":false"), std::string::npos);
+}
+
+TEST(BadInput, CameraFileProblemsNameTheFile) {
+  TempDir dir;
+  write_images(dir, 2);
+  host::GraphOverrides ov;
+  ov.input = (dir.path() / "imgs").string(), ov.output = (dir.path() / "out").string();
+  const std::string graph = dir.file("g.yaml", kVideoGraph);
+
+  ov.camera = (dir.path() / "missing.yaml").string();
+  EXPECT_NE(failure(run_graph(graph, ov)).find("missing.yaml' cannot be opened"), std::string::npos);
+
+  ov.camera = dir.file("fx.yaml", "image_width: 64\nimage_height: 48\ncamera_matrix: {rows: 3, cols: 3, data: [0, 0, 32, 0, 50, 24, 0, 0, 1]}\n");
+  std::string f = failure(run_graph(graph, ov));
+  EXPECT_NE(f.find("fx.yaml"), std::string::npos) << f;
+  EXPECT_NE(f.find("focal lengths must be positive"), std::string::npos) << f;
+
+  ov.camera = dir.file("size.yaml", "image_width: 640\nimage_height: 480\ncamera_matrix: {rows: 3, cols: 3, data: [500, 0, 320, 0, 500, 240, 0, 0, 1]}\n");
+  f = failure(run_graph(graph, ov));
+  EXPECT_NE(f.find("size.yaml' is for 640x480 images but the frames"), std::string::npos) << f;
+  EXPECT_NE(f.find("are 64x48"), std::string::npos) << f;
+
+  ov.camera = dir.file("nokey.yaml", "image_width: 64\nimage_height: 48\n");
+  f = failure(run_graph(graph, ov));
+  EXPECT_NE(f.find("nokey.yaml: missing key 'camera_matrix'"), std::string::npos) << f;
+}
+
+const char* kThrowGraph = R"(trailscope: 1
+nodes:
+  - id: src
+    plugin: test_nodes
+    node: synthetic_source
+    params: { frames: 10 }
+  - id: bad
+    plugin: test_nodes
+    node: thrower
+    on_error: ON_ERROR
+    params: { when: WHEN }
+    inputs: { frames: src/frames }
+  - id: out
+    plugin: sink_run
+    params: { overlay: false }
+    inputs: { frames: src/frames }
+)";
+
+std::string throw_graph(const std::string& on_error, const std::string& when) {
+  std::string g = kThrowGraph;
+  g.replace(g.find("ON_ERROR"), 8, on_error);
+  g.replace(g.find("WHEN"), 4, when);
+  return g;
+}
+
+TEST(BadInput, PluginThrowingInConfigureNamesTheNode) {
+  TempDir dir;
+  host::GraphOverrides ov;
+  ov.output = (dir.path() / "out").string();
+  GraphRun r = run_graph(dir.file("g.yaml", throw_graph("fail", "configure")), ov);
+  ASSERT_TRUE(r.valid);
+  EXPECT_FALSE(r.configured);
+  EXPECT_NE(r.configure_error.find("node 'bad' (thrower): configure failed"), std::string::npos) << r.configure_error;
+  EXPECT_NE(r.configure_error.find("deliberate configure failure"), std::string::npos) << r.configure_error;
+}
+
+TEST(BadInput, PluginThrowingInProcessFailsTheRunWithOnErrorFail) {
+  for (const char* when : {"process", "process_status"}) {
+    TempDir dir;
+    host::GraphOverrides ov;
+    ov.output = (dir.path() / "out").string();
+    GraphRun r = run_graph(dir.file("g.yaml", throw_graph("fail", when)), ov);
+    ASSERT_TRUE(r.configured) << r.configure_error;
+    EXPECT_FALSE(r.result.ok);
+    EXPECT_NE(r.result.error.find("node 'bad' (thrower) failed at frame 1"), std::string::npos) << r.result.error;
+    // Frame 0 went through the whole graph before the failure and its line is kept.
+    EXPECT_EQ(lines(dir.path() / "out" / "frames.jsonl"), 1u) << when;
+  }
+}
+
+TEST(BadInput, PluginThrowingInProcessIsCountedWithOnErrorSkip) {
+  TempDir dir;
+  host::GraphOverrides ov;
+  ov.output = (dir.path() / "out").string();
+  GraphRun r = run_graph(dir.file("g.yaml", throw_graph("skip", "process")), ov);
+  ASSERT_TRUE(r.configured) << r.configure_error;
+  EXPECT_TRUE(r.result.ok) << r.result.error;
+  EXPECT_EQ(stats(r.result, "bad")->errors, 5);  // seq 1, 3, 5, 7, 9
+  EXPECT_EQ(stats(r.result, "bad")->calls, 10);
+  EXPECT_EQ(lines(dir.path() / "out" / "frames.jsonl"), 10u);
+}
+
+TEST(BadInput, SourceFailureMidRunKeepsOutputs) {
+  TempDir dir;
+  host::GraphOverrides ov;
+  ov.output = (dir.path() / "out").string();
+  ov.sets = {"src.fail_at=4"};
+  GraphRun r = run_graph(dir.file("g.yaml", throw_graph("fail", "never")), ov);
+  ASSERT_TRUE(r.configured) << r.configure_error;
+  EXPECT_FALSE(r.result.ok);
+  EXPECT_NE(r.result.error.find("synthetic failure at frame 4"), std::string::npos) << r.result.error;
+  EXPECT_EQ(lines(dir.path() / "out" / "frames.jsonl"), 4u);
+}
+
+TEST(BadInput, MissingInputAndOutput) {
+  TempDir dir;
+  GraphRun r = run_graph(dir.file("g.yaml", kVideoGraph), {});
+  const std::string f = failure(r);
+  EXPECT_TRUE(f.find("no input given") != std::string::npos || f.find("no output folder") != std::string::npos) << f;
+}
+
+}  // namespace

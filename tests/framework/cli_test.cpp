@@ -1,0 +1,89 @@
+// The command line: help everywhere, exit codes, validate output with positions, run, inspect.
+#include "graph_test_util.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <sys/wait.h>
+
+using namespace trailscope::testing;
+
+namespace {
+
+struct Out {
+  int code;
+  std::string text;
+};
+
+Out sh(const std::string& args) {
+  const std::string cmd = std::string(TRAILSCOPE_EXE) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string text;
+  std::array<char, 4096> buf;
+  while (size_t n = fread(buf.data(), 1, buf.size(), p)) text.append(buf.data(), n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+}
+
+TEST(Cli, HelpEverywhere) {
+  for (const char* c : {"--help", "run --help", "validate --help", "plugins --help", "inspect --help"}) {
+    Out o = sh(c);
+    EXPECT_EQ(o.code, 0) << c;
+    EXPECT_NE(o.text.find("usage: trailscope"), std::string::npos) << c << "\n" << o.text;
+  }
+}
+
+TEST(Cli, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(sh("frobnicate").code, 2);
+  EXPECT_EQ(sh("run").code, 2);
+  EXPECT_EQ(sh("run x.yaml --seed -3").code, 2);
+  EXPECT_EQ(sh("run x.yaml --bogus").code, 2);
+}
+
+TEST(Cli, ValidatePrintsEveryProblemWithPositions) {
+  TempDir dir;
+  const std::string f = dir.file("bad.yaml", "trailscope: 1\nsed: 3\nnodes:\n  - id: v\n    plugin: source_vidoe\n");
+  Out o = sh("validate " + f);
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.text.find(f + ":2:1: error: unknown top-level key 'sed'"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find(f + ":5:13: error: node 'v': unknown plugin 'source_vidoe'"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("2 problems found"), std::string::npos) << o.text;
+}
+
+TEST(Cli, RunWritesOutputsAndSaysWhere) {
+  TempDir dir;
+  const std::string g = dir.file("g.yaml", R"(trailscope: 1
+plugin_paths: [ )" + std::string(TEST_PLUGIN_DIR) + R"( ]
+nodes:
+  - id: src
+    plugin: test_nodes
+    node: synthetic_source
+    params: { frames: 5 }
+  - id: out
+    plugin: sink_run
+    inputs: { frames: src/frames }
+)");
+  const std::string out = (dir.path() / "o").string();
+  Out o = sh("run " + g + " --output " + out);
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("outputs in " + out), std::string::npos) << o.text;
+  for (const char* f : {"frames.jsonl", "trajectory.txt", "keyframes.jsonl", "summary.json", "overlay.mp4"})
+    EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(out) / f)) << f;
+  EXPECT_EQ(sh("validate " + g).code, 0);
+}
+
+TEST(Cli, InspectAndPlugins) {
+  Out o = sh("inspect sink_run");
+  EXPECT_EQ(o.code, 0);
+  EXPECT_NE(o.text.find("save_masks  bool  default=false"), std::string::npos) << o.text;
+  o = sh(std::string("inspect test_nodes --plugin-path ") + TEST_PLUGIN_DIR);
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("node class slow_node  [slow"), std::string::npos) << o.text;
+  EXPECT_EQ(sh("inspect no_such_plugin").code, 1);
+  o = sh(std::string("plugins --plugin-path ") + TEST_PLUGIN_DIR);
+  EXPECT_EQ(o.code, 0);
+  EXPECT_NE(o.text.find("test_nodes 1.2.3"), std::string::npos) << o.text;
+}
+
+}  // namespace

@@ -1,0 +1,112 @@
+// The plugin loader: a good plugin loads; broken ones are refused with a message naming the plugin path
+// and both values (architecture.md, "Plugins").
+#include <trailscope/host/registry.h>
+#include <trailscope/plugin.h>
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+using namespace trailscope;
+using namespace trailscope::host;
+
+namespace {
+
+std::string broken(const std::string& name) { return std::string(TEST_PLUGIN_DIR) + "/broken/libtrailscope_" + name + ".so"; }
+
+std::string refuse_message(const std::string& name) {
+  PluginRegistry reg({});
+  std::string err;
+  EXPECT_EQ(reg.load_file(broken(name), &err), nullptr) << name << " should be refused";
+  return err;
+}
+
+TEST(Loader, GoodPluginLoadsWithItsNodeClasses) {
+  PluginRegistry reg({TEST_PLUGIN_DIR});
+  std::string err;
+  const PluginInfo* p = reg.find("test_nodes", &err);
+  ASSERT_NE(p, nullptr) << err;
+  EXPECT_EQ(p->version, "1.2.3");
+  EXPECT_EQ(p->fingerprint, host_fingerprint());
+  ASSERT_EQ(p->classes.size(), 5u);
+  EXPECT_NE(p->find_class("random_estimator"), nullptr);
+  EXPECT_TRUE(p->find_class("slow_node")->contract.slow);
+  std::string cerr;
+  Node* n = p->find_class("random_estimator")->create(&cerr);
+  ASSERT_NE(n, nullptr) << cerr;
+  p->find_class("random_estimator")->destroy(n);
+  // Found again by name without reloading.
+  EXPECT_EQ(reg.find("test_nodes", &err), p);
+}
+
+TEST(Loader, WrongAbiMajorIsRefusedNamingPathAndBothValues) {
+  const std::string e = refuse_message("bad_abi");
+  EXPECT_NE(e.find(broken("bad_abi")), std::string::npos) << e;
+  EXPECT_NE(e.find("ABI major " + std::to_string(TRAILSCOPE_ABI_MAJOR + 1)), std::string::npos) << e;
+  EXPECT_NE(e.find("host's " + std::to_string(TRAILSCOPE_ABI_MAJOR)), std::string::npos) << e;
+}
+
+TEST(Loader, NewerMinorIsRefused) {
+  const std::string e = refuse_message("new_minor");
+  EXPECT_NE(e.find(broken("new_minor")), std::string::npos) << e;
+  EXPECT_NE(e.find("ABI minor " + std::to_string(TRAILSCOPE_ABI_MINOR + 7)), std::string::npos) << e;
+  EXPECT_NE(e.find("host's " + std::to_string(TRAILSCOPE_ABI_MINOR)), std::string::npos) << e;
+}
+
+TEST(Loader, FingerprintMismatchIsRefusedNamingBoth) {
+  const std::string e = refuse_message("bad_fingerprint");
+  EXPECT_NE(e.find(broken("bad_fingerprint")), std::string::npos) << e;
+  EXPECT_NE(e.find("eigen=2.0.0"), std::string::npos) << e;
+  EXPECT_NE(e.find(host_fingerprint()), std::string::npos) << e;
+}
+
+TEST(Loader, MissingSymbolIsRefused) {
+  const std::string e = refuse_message("no_symbol");
+  EXPECT_NE(e.find(broken("no_symbol")), std::string::npos) << e;
+  EXPECT_NE(e.find("missing symbol 'trailscope_plugin_descriptor'"), std::string::npos) << e;
+}
+
+TEST(Loader, ThrowingCreateIsAnErrorNamingPluginAndMessage) {
+  PluginRegistry reg({});
+  std::string err;
+  const PluginInfo* p = reg.load_file(broken("throw_create"), &err);
+  ASSERT_NE(p, nullptr) << err;  // describe works; create is what throws
+  std::string cerr;
+  EXPECT_EQ(p->classes[0].create(&cerr), nullptr);
+  EXPECT_NE(cerr.find(broken("throw_create")), std::string::npos) << cerr;
+  EXPECT_NE(cerr.find("constructor refuses to run"), std::string::npos) << cerr;
+}
+
+TEST(Loader, UnknownPluginListsEveryPathTried) {
+  PluginRegistry reg({"/nonexistent/a", TEST_PLUGIN_DIR});
+  std::string err;
+  EXPECT_EQ(reg.find("no_such_plugin", &err), nullptr);
+  EXPECT_NE(err.find("/nonexistent/a/libtrailscope_no_such_plugin.so"), std::string::npos) << err;
+  EXPECT_NE(err.find(std::string(TEST_PLUGIN_DIR) + "/libtrailscope_no_such_plugin.so"), std::string::npos) << err;
+}
+
+TEST(Loader, SearchOrderPutsCommandLineFirstThenEnvironmentThenGraph) {
+  setenv("TRAILSCOPE_PLUGIN_PATH", "/env/one:/env/two", 1);
+  const auto paths = standard_search_paths({"/cli"}, {"/graph"});
+  unsetenv("TRAILSCOPE_PLUGIN_PATH");
+  ASSERT_GE(paths.size(), 4u);
+  EXPECT_EQ(paths[0], "/cli");
+  EXPECT_EQ(paths[1], "/env/one");
+  EXPECT_EQ(paths[2], "/env/two");
+  EXPECT_EQ(paths[3], "/graph");
+  EXPECT_NE(paths.back().find("lib/trailscope/plugins"), std::string::npos);
+}
+
+TEST(Loader, DiscoverReportsRefusedFilesWithoutStopping) {
+  PluginRegistry reg({std::string(TEST_PLUGIN_DIR) + "/broken", TEST_PLUGIN_DIR});
+  register_builtins(&reg);
+  std::vector<std::string> errors;
+  auto found = reg.discover(&errors);
+  bool has_test_nodes = false, has_source = false;
+  for (auto* p : found) has_test_nodes |= p->name == "test_nodes", has_source |= p->name == "source_video";
+  EXPECT_TRUE(has_test_nodes);
+  EXPECT_TRUE(has_source);
+  EXPECT_EQ(errors.size(), 4u);  // bad_abi, new_minor, bad_fingerprint, no_symbol
+}
+
+}  // namespace

@@ -1,0 +1,57 @@
+// Deliberately broken plugins for the loader tests; BROKEN_KIND selects the defect at compile time.
+#include <trailscope/plugin.h>
+#include <trailscope/packets.h>
+
+#include <stdexcept>
+
+using namespace trailscope;
+
+namespace {
+
+class Passthrough : public Node {
+ public:
+  static NodeContract contract() {
+    NodeContract c;
+    c.name = "passthrough";
+    c.doc = "frames in, frames out";
+    c.input<Frame>("frames", "frames", SyncPolicy::kTrigger);
+    c.output<Frame>("frames_out", "frames");
+    return c;
+  }
+  Passthrough() {
+#if BROKEN_KIND == 5
+    throw std::runtime_error("constructor refuses to run");
+#endif
+  }
+  Status configure(const Params&, NodeContext&) override { return Status::Ok(); }
+  Status process(Inputs&, Outputs&) override { return Status::Ok(); }
+};
+
+}  // namespace
+
+#define STR2(x) #x
+#define STR(x) STR2(x)
+
+#if BROKEN_KIND == 4
+// Missing symbol: exports something else.
+extern "C" __attribute__((visibility("default"))) int not_the_descriptor(void) { return 42; }
+#else
+extern "C" __attribute__((visibility("default"))) const TrailscopePluginDescriptor* trailscope_plugin_descriptor(void) {
+  static const TrailscopeNodeClass classes[] = {TRAILSCOPE_NODE_CLASS(Passthrough)};
+#if BROKEN_KIND == 1
+  const uint32_t major = TRAILSCOPE_ABI_MAJOR + 1, minor = 0;
+  const char* fp = TRAILSCOPE_BUILD_FINGERPRINT;
+#elif BROKEN_KIND == 2
+  const uint32_t major = TRAILSCOPE_ABI_MAJOR, minor = TRAILSCOPE_ABI_MINOR + 7;
+  const char* fp = TRAILSCOPE_BUILD_FINGERPRINT;
+#elif BROKEN_KIND == 3
+  const uint32_t major = TRAILSCOPE_ABI_MAJOR, minor = TRAILSCOPE_ABI_MINOR;
+  const char* fp = "gcc 1.0;cxx11abi=0;std=199711L;eigen=2.0.0;eigen_align=0;opencv=1.0.0";
+#else
+  const uint32_t major = TRAILSCOPE_ABI_MAJOR, minor = TRAILSCOPE_ABI_MINOR;
+  const char* fp = TRAILSCOPE_BUILD_FINGERPRINT;
+#endif
+  static const TrailscopePluginDescriptor d = {major, minor, STR(PLUGIN_NAME), "0.0.1", fp, classes, 1};
+  return &d;
+}
+#endif

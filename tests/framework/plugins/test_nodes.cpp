@@ -1,0 +1,166 @@
+// A well-formed plugin with node classes that the framework tests drive: a synthetic frame source, a
+// seeded random estimator, a counter, a deliberately slow node, and one that throws on request.
+#include <trailscope/packets.h>
+#include <trailscope/plugin.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+using namespace trailscope;
+
+namespace {
+
+// Emits `frames` grey-gradient frames of size width x height at `fps`, no files needed.
+class SyntheticSource : public Node {
+ public:
+  static NodeContract contract() {
+    NodeContract c;
+    c.name = "synthetic_source";
+    c.doc = "test frames without files";
+    c.output<Frame>("frames", "frames");
+    c.param_int("frames", 20, 0, {}, "how many");
+    c.param_double("fps", 50, 1, 1000, "rate");
+    c.param_int("width", 64, 16, 4096, "width");
+    c.param_int("height", 48, 16, 4096, "height");
+    c.param_int("fail_at", -1, -1, {}, "return an error at this frame (-1 never)");
+    return c;
+  }
+  Status configure(const Params& p, NodeContext& ctx) override {
+    n_ = p.get_int("frames"), fps_ = p.get_double("fps"), fail_at_ = p.get_int("fail_at");
+    w_ = static_cast<int>(p.get_int("width")), h_ = static_cast<int>(p.get_int("height"));
+    ctx.set_expected_frames(n_);
+    return Status::Ok();
+  }
+  Status process(Inputs&, Outputs& out) override {
+    if (i_ >= n_) return Status::EndOfStream();
+    if (i_ == fail_at_) return Status::Error("synthetic failure at frame " + std::to_string(i_));
+    auto f = std::make_shared<Frame>();
+    f->seq = i_, f->t_ns = static_cast<int64_t>(i_ * 1e9 / fps_);
+    f->grey = cv::Mat(h_, w_, CV_8U, cv::Scalar(static_cast<int>(i_ % 256)));
+    cv::cvtColor(f->grey, f->bgr, cv::COLOR_GRAY2BGR);
+    out.emit("frames", f);
+    ++i_;
+    return Status::Ok();
+  }
+
+ private:
+  int64_t n_ = 0, i_ = 0, fail_at_ = -1;
+  double fps_ = 50;
+  int w_ = 64, h_ = 48;
+};
+
+// A TrailEstimate whose numbers come from the node's seed: replay must reproduce them exactly.
+class RandomEstimator : public Node {
+ public:
+  static NodeContract contract() {
+    NodeContract c;
+    c.name = "random_estimator";
+    c.doc = "seeded random trail estimates";
+    c.input<Frame>("frames", "frames", SyncPolicy::kTrigger);
+    c.output<TrailEstimate>("trail", "estimate");
+    c.output<CameraPose>("poses", "a pose per frame");
+    return c;
+  }
+  Status configure(const Params&, NodeContext& ctx) override {
+    rng_.seed(ctx.seed());
+    return Status::Ok();
+  }
+  Status process(Inputs& in, Outputs& out) override {
+    auto f = in.get<Frame>("frames");
+    std::uniform_real_distribution<double> u(0, 1);
+    auto t = std::make_shared<TrailEstimate>();
+    t->seq = f->seq, t->t_ns = f->t_ns;
+    t->image_size = f->bgr.size();
+    t->field = cv::Mat(60, 80, CV_32F);
+    for (int i = 0; i < 80 * 60; ++i) t->field.at<float>(i) = static_cast<float>(u(rng_));
+    t->region = cv::Mat::zeros(60, 80, CV_8U);
+    const int x = static_cast<int>(u(rng_) * 70), y = static_cast<int>(u(rng_) * 50);
+    t->region(cv::Rect(x, y, 10, 10)).setTo(255);
+    t->valid = true;
+    t->centroid = {x * f->bgr.cols / 80.0, y * f->bgr.rows / 60.0};
+    t->bbox = {t->centroid.x, t->centroid.y, 10.0, 10.0};
+    t->peak = u(rng_);
+    out.emit("trail", t);
+    auto p = std::make_shared<CameraPose>();
+    p->seq = f->seq, p->t_ns = f->t_ns, p->tracking = TrackingState::kOk;
+    p->T_world_cam.t = Eigen::Vector3d(u(rng_), u(rng_), u(rng_));
+    out.emit("poses", p);
+    return Status::Ok();
+  }
+
+ private:
+  std::mt19937_64 rng_;
+};
+
+// Counts the frames it sees, and sleeps `sleep_ms` in each call; `slow` marks it for its own thread.
+template <bool kSlow>
+class Sleeper : public Node {
+ public:
+  static NodeContract contract() {
+    NodeContract c;
+    c.name = kSlow ? "slow_node" : "fast_node";
+    c.doc = "sleeps and counts";
+    c.slow = kSlow;
+    c.input<Frame>("frames", "frames", SyncPolicy::kTrigger);
+    c.output<Frame>("seen", "each frame it processed");
+    c.param_double("sleep_ms", kSlow ? 60 : 0, 0, 10000, "sleep per call");
+    return c;
+  }
+  Status configure(const Params& p, NodeContext&) override {
+    sleep_ms_ = p.get_double("sleep_ms");
+    return Status::Ok();
+  }
+  Status process(Inputs& in, Outputs& out) override {
+    if (sleep_ms_ > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(sleep_ms_));
+    auto f = in.get<Frame>("frames");
+    auto copy = std::make_shared<Frame>(*f);
+    out.emit("seen", copy);
+    return Status::Ok();
+  }
+
+ private:
+  double sleep_ms_ = 0;
+};
+
+// Throws (or returns an error) where told to.
+class Thrower : public Node {
+ public:
+  static NodeContract contract() {
+    NodeContract c;
+    c.name = "thrower";
+    c.doc = "fails on request";
+    c.input<Frame>("frames", "frames", SyncPolicy::kTrigger);
+    c.output<Frame>("frames_out", "passes frames on when it does not fail");
+    c.param_enum("when", "never", {"never", "configure", "process", "process_status"}, "where to fail");
+    c.param_int("every", 2, 1, {}, "in process: fail on frames with seq % every == 1");
+    return c;
+  }
+  Status configure(const Params& p, NodeContext&) override {
+    when_ = p.get_string("when"), every_ = p.get_int("every");
+    if (when_ == "configure") throw std::runtime_error("deliberate configure failure");
+    return Status::Ok();
+  }
+  Status process(Inputs& in, Outputs& out) override {
+    auto f = in.get<Frame>("frames");
+    if (f->seq % every_ == 1 % every_) {
+      if (when_ == "process") throw std::runtime_error("deliberate process failure");
+      if (when_ == "process_status") return Status::Error("deliberate process error status");
+    }
+    out.emit("frames_out", std::make_shared<Frame>(*f));
+    return Status::Ok();
+  }
+
+ private:
+  std::string when_;
+  int64_t every_ = 2;
+};
+
+}  // namespace
+
+TRAILSCOPE_PLUGIN("test_nodes", "1.2.3", TRAILSCOPE_NODE_CLASS(SyntheticSource),
+                  TRAILSCOPE_NODE_CLASS(RandomEstimator), TRAILSCOPE_NODE_CLASS(Sleeper<true>),
+                  TRAILSCOPE_NODE_CLASS(Sleeper<false>), TRAILSCOPE_NODE_CLASS(Thrower))
