@@ -1,0 +1,37 @@
+// Small map operations shared by the detector's parts: min-max stretch and the N(·) normalisers.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+namespace trailscope::detector_swarm {
+
+// Which N(·) map normaliser to use (algorithms.md, "Conspicuity").
+enum class Normaliser {
+  // Trail-biased (Santana et al. 2013, authors' code): stretch to 0..255, take the mean m weighted by
+  // sqrt(row/height) (rows near the bottom count more), multiply by ((255 - m)/255)^2.
+  kTrailBiased,
+  // Itti et al. 1998: stretch to 0..255, multiply by ((M - mean of the other local maxima)/M)^2.
+  kItti,
+};
+
+// Min-max stretch of a single-channel map into [lo, hi] as CV_32F. A constant map becomes all `lo`.
+void StretchTo(const cv::Mat& src, float lo, float hi, cv::Mat* dst);
+
+// Min-max stretch into 0..255 and conversion to CV_8U (rounded, saturated).
+void StretchTo8U(const cv::Mat& src, cv::Mat* dst);
+
+// The trail-biased weighted mean of an (already stretched) CV_32F map: sum(w·v)/sum(w) with
+// w = sqrt(row/height), row 0 at the top.
+double BottomWeightedMean(const cv::Mat& map32f);
+
+// The mean of the strict 8-neighbour local maxima other than the global one (Itti's m̄), on a CV_32F
+// map; local maxima below `min_value` are ignored. Returns 0 when there is no other maximum.
+double MeanOfOtherLocalMaxima(const cv::Mat& map32f, float min_value);
+
+// N(·): stretch to 0..255 then scale by the normaliser's factor. Output CV_32F.
+void NormaliseMap(const cv::Mat& src, Normaliser normaliser, cv::Mat* dst);
+
+// The scale factor N(·) applies to an already stretched (0..255) CV_32F map.
+double NormaliserGain(const cv::Mat& stretched32f, Normaliser normaliser);
+
+}  // namespace trailscope::detector_swarm

@@ -1,0 +1,84 @@
+// Motion compensation of the neural field: sparse LK tracks between consecutive frames, a
+// homography, and a warp of F (Santana et al. 2013; algorithms.md "Motion compensation").
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace trailscope::detector_swarm {
+
+struct MotionOptions {
+  // Grey image size the tracks are computed at (algorithms.md: 160x120).
+  int width = 160;
+  int height = 120;
+  // goodFeaturesToTrack: corners, quality level, min distance, block size (algorithms.md: 50,
+  // 0.01, 5, 3).
+  int max_corners = 50;
+  double quality_level = 0.01;
+  double min_distance = 5.0;
+  int block_size = 3;
+  // cornerSubPix refinement (algorithms.md: on); half window and termination are OpenCV's sample
+  // values (not in algorithms.md).
+  bool subpixel = true;
+  int subpixel_half_window = 5;
+  int subpixel_max_iterations = 20;
+  double subpixel_epsilon = 0.03;
+  // Pyramidal LK: window and number of pyramid levels (algorithms.md: 10, 5 → OpenCV maxLevel 4);
+  // termination is OpenCV's default.
+  int lk_window = 10;
+  int lk_levels = 5;
+  int lk_max_iterations = 30;
+  double lk_epsilon = 0.01;
+  // Keep tracks with LK error below this and motion below max_motion pixels at track size
+  // (algorithms.md: 550, 50). OpenCV 4's error is the mean absolute difference per window pixel
+  // (0..255), so 550 accepts every converged track; kept for fidelity.
+  double max_error = 550.0;
+  double max_motion = 50.0;
+  // Fit a homography only with at least this many tracks (algorithms.md: 20).
+  int min_tracks = 20;
+  // Homography fit: least squares on all tracks (default) or RANSAC with this reprojection
+  // threshold in track pixels.
+  bool ransac = false;
+  double ransac_threshold = 3.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct MotionEstimate {
+  bool valid = false;         // a homography was fitted
+  std::string reason;         // why not, when !valid
+  int corners = 0;            // corners found in the previous frame
+  int tracks = 0;             // tracks kept
+  cv::Matx33d H_track = cv::Matx33d::eye();  // previous → current, at track size (160x120)
+};
+
+class MotionCompensator {
+ public:
+  // Throws std::invalid_argument on bad options.
+  explicit MotionCompensator(const MotionOptions& options);
+
+  // Grey image at track size from a BGR image of any size.
+  void TrackImage(const cv::Mat& bgr, cv::Mat* grey) const;
+
+  // Homography previous → current from two grey track-size images.
+  MotionEstimate Estimate(const cv::Mat& prev_grey, const cv::Mat& cur_grey);
+
+  // H (track size) expressed at another map size, pixel centres preserved.
+  cv::Matx33d ToMapSize(const cv::Matx33d& H_track, cv::Size map_size) const;
+
+  // Warps a field (CV_32F) forward with H previous → current given at the field's size; pixels
+  // with no source become 0.
+  static void WarpField(const cv::Mat& field, const cv::Matx33d& H_map, cv::Mat* out);
+
+  const MotionOptions& options() const { return options_; }
+
+ private:
+  MotionOptions options_;
+  std::vector<cv::Point2f> prev_pts_, cur_pts_;
+  std::vector<uchar> status_;
+  std::vector<float> err_;
+};
+
+}  // namespace trailscope::detector_swarm
