@@ -51,26 +51,31 @@ AppearanceModel::AppearanceModel(const AppearanceOptions& options, Normaliser no
   scores_.fill(1.0);
   const int b = options_.histogram_bins;
   histogram_.assign(static_cast<size_t>(b) * b * b, 0.0f);
+  // c_k = atan(num / den) ∈ [0, π/2], den = max of the other two channels; atan2 handles den = 0
+  // (π/2 for num > 0, 0 for 0/0).
+  bin_lut_.resize(256 * 256);
+  const double scale = b / (0.5 * CV_PI);
+  for (int num = 0; num < 256; ++num) {
+    for (int den = 0; den < 256; ++den) {
+      const int k = static_cast<int>(std::atan2(static_cast<double>(num), den) * scale);
+      bin_lut_[num * 256 + den] = static_cast<uint8_t>(std::min(b - 1, std::max(0, k)));
+    }
+  }
 }
 
 void AppearanceModel::BinIndices(const cv::Mat& bgr, cv::Mat* bins) const {
   CV_Assert(bgr.type() == CV_8UC3);
   bins->create(bgr.size(), CV_32S);
   const int nb = options_.histogram_bins;
-  const float scale = static_cast<float>(nb / (0.5 * CV_PI));  // c_k ∈ [0, π/2]
-  auto bin = [nb, scale](float num, float den) {
-    // atan(num/den) with den = 0 handled: atan2 gives π/2 for num > 0 and 0 for 0/0.
-    const int k = static_cast<int>(std::atan2(num, den) * scale);
-    return std::min(nb - 1, std::max(0, k));
-  };
+  const uint8_t* lut = bin_lut_.data();
   for (int r = 0; r < bgr.rows; ++r) {
     const uint8_t* p = bgr.ptr<uint8_t>(r);
     int* out = bins->ptr<int>(r);
     for (int c = 0; c < bgr.cols; ++c, p += 3) {
-      const float bl = p[0], g = p[1], rd = p[2];
-      const int c1 = bin(rd, std::max(g, bl));  // c1 = atan(R / max(G, B))
-      const int c2 = bin(g, std::max(rd, bl));  // c2 = atan(G / max(R, B))
-      const int c3 = bin(bl, std::max(rd, g));  // c3 = atan(B / max(R, G))
+      const int bl = p[0], g = p[1], rd = p[2];
+      const int c1 = lut[rd * 256 + std::max(g, bl)];  // c1 = atan(R / max(G, B))
+      const int c2 = lut[g * 256 + std::max(rd, bl)];  // c2 = atan(G / max(R, B))
+      const int c3 = lut[bl * 256 + std::max(rd, g)];  // c3 = atan(B / max(R, G))
       out[c] = (c1 * nb + c2) * nb + c3;
     }
   }

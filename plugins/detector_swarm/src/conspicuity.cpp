@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace trailscope::detector_swarm {
@@ -46,38 +47,74 @@ void Conspicuity::ComputeChannels(const cv::Mat& bgr, cv::Mat* intensity, cv::Ma
   intensity->create(bgr.size(), CV_32F);
   rg->create(bgr.size(), CV_32F);
   by->create(bgr.size(), CV_32F);
+  const int n = bgr.cols;
   float imax = 0.0f;
   for (int r = 0; r < bgr.rows; ++r) {
     const uint8_t* p = bgr.ptr<uint8_t>(r);
     float* pi = intensity->ptr<float>(r);
-    for (int c = 0; c < bgr.cols; ++c, p += 3) {
-      pi[c] = (static_cast<float>(p[0]) + p[1] + p[2]) * (1.0f / 3.0f);
-      imax = std::max(imax, pi[c]);
+    for (int c = 0; c < n; ++c) {
+      const float v = (static_cast<float>(p[3 * c]) + p[3 * c + 1] + p[3 * c + 2]) * (1.0f / 3.0f);
+      pi[c] = v;
+      imax = imax > v ? imax : v;
     }
   }
   const float gate = static_cast<float>(options_.intensity_gate) * imax;
   const float gain = static_cast<float>(options_.colour_gain);
   const float k = options_.yellow_half_abs_rg ? 0.5f : 1.0f;
-  auto sat = [](float v) { return std::min(255.0f, std::max(0.0f, v)); };
+  // Planar row buffers so the arithmetic loop below vectorises.
+  std::vector<float> buf(3 * static_cast<size_t>(n));
+  float* __restrict bb = buf.data();
+  float* __restrict gg = bb + n;
+  float* __restrict rr = gg + n;
+  auto clamp255 = [](float v) {
+    v = v > 0.0f ? v : 0.0f;
+    return v < 255.0f ? v : 255.0f;
+  };
   for (int r = 0; r < bgr.rows; ++r) {
     const uint8_t* p = bgr.ptr<uint8_t>(r);
-    const float* pi = intensity->ptr<float>(r);
-    float* prg = rg->ptr<float>(r);
-    float* pby = by->ptr<float>(r);
-    for (int c = 0; c < bgr.cols; ++c, p += 3) {
-      const float i = pi[c];
-      if (!(i > gate) || i <= 0.0f) {
-        prg[c] = 0.0f;
-        pby[c] = 0.0f;
-        continue;
+    for (int c = 0; c < n; ++c) {
+      bb[c] = p[3 * c];
+      gg[c] = p[3 * c + 1];
+      rr[c] = p[3 * c + 2];
+    }
+    const float* __restrict pi = intensity->ptr<float>(r);
+    float* __restrict prg = rg->ptr<float>(r);
+    float* __restrict pby = by->ptr<float>(r);
+    int c = 0;
+#if CV_SIMD
+    {
+      const cv::v_float32 vgate = cv::vx_setall_f32(gate), vgain = cv::vx_setall_f32(gain);
+      const cv::v_float32 vzero = cv::vx_setzero_f32(), v255 = cv::vx_setall_f32(255.0f);
+      const cv::v_float32 vhalf = cv::vx_setall_f32(0.5f), vk = cv::vx_setall_f32(k);
+      const cv::v_float32 veps = cv::vx_setall_f32(1e-6f);
+      auto clampv = [&](const cv::v_float32& v) { return cv::v_min(cv::v_max(v, vzero), v255); };
+      const int lanes = cv::v_float32::nlanes;
+      for (; c + lanes <= n; c += lanes) {
+        const cv::v_float32 i = cv::vx_load(pi + c);
+        const cv::v_float32 s =
+            cv::v_select(i > vgate, vgain / cv::v_max(i, veps), vzero);
+        const cv::v_float32 b = cv::vx_load(bb + c), g = cv::vx_load(gg + c),
+                            red = cv::vx_load(rr + c);
+        const cv::v_float32 cr = clampv((red - vhalf * (g + b)) * s);
+        const cv::v_float32 cg = clampv((g - vhalf * (red + b)) * s);
+        const cv::v_float32 cb = clampv((b - vhalf * (red + g)) * s);
+        const cv::v_float32 cy = clampv((vhalf * (red + g) - b - vk * cv::v_abs(red - g)) * s);
+        cv::v_store(prg + c, cr - cg);
+        cv::v_store(pby + c, cb - cy);
       }
-      const float b = p[0], g = p[1], rr = p[2];
-      const float s = gain / i;
-      // algorithms.md: R, G, B, Y broadly tuned colour channels, /I, ×85, saturated.
-      const float cr = sat(std::max(0.0f, rr - 0.5f * (g + b)) * s);
-      const float cg = sat(std::max(0.0f, g - 0.5f * (rr + b)) * s);
-      const float cb = sat(std::max(0.0f, b - 0.5f * (rr + g)) * s);
-      const float cy = sat(std::max(0.0f, 0.5f * (rr + g) - b - k * std::fabs(rr - g)) * s);
+    }
+#endif
+    for (; c < n; ++c) {
+      const float i = pi[c];
+      // Gated pixels (I <= gate·max I) get a zero scale, hence zero channels.
+      const float s = i > gate ? gain / (i > 1e-6f ? i : 1e-6f) : 0.0f;
+      const float b = bb[c], g = gg[c], red = rr[c];
+      // algorithms.md: R, G, B, Y broadly tuned colour channels, /I, ×85, saturated to 0..255.
+      const float cr = clamp255((red - 0.5f * (g + b)) * s);
+      const float cg = clamp255((g - 0.5f * (red + b)) * s);
+      const float cb = clamp255((b - 0.5f * (red + g)) * s);
+      const float d = red - g;
+      const float cy = clamp255((0.5f * (red + g) - b - k * (d > 0.0f ? d : -d)) * s);
       prg[c] = cr - cg;
       pby[c] = cb - cy;
     }
@@ -87,28 +124,37 @@ void Conspicuity::ComputeChannels(const cv::Mat& bgr, cv::Mat* intensity, cv::Ma
 void Conspicuity::CentreSurround(const std::vector<cv::Mat>& pyramid, cv::Mat* positive,
                                  cv::Mat* negative) {
   const cv::Size map_size(options_.map_width, options_.map_height);
-  *positive = cv::Mat::zeros(map_size, CV_32F);
-  *negative = cv::Mat::zeros(map_size, CV_32F);
-  cv::Mat surround, diff, pos, neg, pos_m, neg_m, n;
+  positive->create(map_size, CV_32F);
+  negative->create(map_size, CV_32F);
+  positive->setTo(0);
+  negative->setTo(0);
   for (const auto& [c, s] : options_.centre_surround) {
     const cv::Mat& centre = pyramid[c];
-    cv::resize(pyramid[s], surround, centre.size(), 0, 0, cv::INTER_LINEAR);
-    cv::subtract(centre, surround, diff);
+    cv::resize(pyramid[s], surround_, centre.size(), 0, 0, cv::INTER_LINEAR);
+    pos_.create(centre.size(), CV_32F);
+    neg_.create(centre.size(), CV_32F);
     // Half-wave rectification in both signs: on-off / off-on, RG / GR, BY / YB.
-    cv::max(diff, 0.0, pos);
-    cv::min(diff, 0.0, neg);
-    neg = -neg;
-    if (centre.size() != map_size) {
-      cv::resize(pos, pos_m, map_size, 0, 0, cv::INTER_LINEAR);
-      cv::resize(neg, neg_m, map_size, 0, 0, cv::INTER_LINEAR);
-    } else {
-      pos_m = pos;
-      neg_m = neg;
+    for (int r = 0; r < centre.rows; ++r) {
+      const float* pc = centre.ptr<float>(r);
+      const float* ps = surround_.ptr<float>(r);
+      float* pp = pos_.ptr<float>(r);
+      float* pn = neg_.ptr<float>(r);
+      for (int x = 0; x < centre.cols; ++x) {
+        const float d = pc[x] - ps[x];
+        pp[x] = std::max(d, 0.0f);
+        pn[x] = std::max(-d, 0.0f);
+      }
     }
-    NormaliseMap(pos_m, options_.normaliser, &n);
-    *positive += n;
-    NormaliseMap(neg_m, options_.normaliser, &n);
-    *negative += n;
+    const cv::Mat* pm = &pos_;
+    const cv::Mat* nm = &neg_;
+    if (centre.size() != map_size) {
+      cv::resize(pos_, pos_m_, map_size, 0, 0, cv::INTER_LINEAR);
+      cv::resize(neg_, neg_m_, map_size, 0, 0, cv::INTER_LINEAR);
+      pm = &pos_m_;
+      nm = &neg_m_;
+    }
+    AccumulateNormalised(*pm, options_.normaliser, positive);
+    AccumulateNormalised(*nm, options_.normaliser, negative);
   }
 }
 
@@ -122,14 +168,13 @@ void Conspicuity::Compute(const cv::Mat& bgr, ConspicuityMaps* out) {
     cv::resize(bgr, work_, work_size, 0, 0, cv::INTER_AREA);
     work = &work_;
   }
-  cv::Mat i0, rg0, by0;
-  ComputeChannels(*work, &i0, &rg0, &by0);
+  ComputeChannels(*work, &i0_, &rg0_, &by0_);
   const int max_level = options_.pyramid_levels - 1;
-  cv::buildPyramid(i0, pyr_i_, max_level);
-  cv::buildPyramid(rg0, pyr_rg_, max_level);
-  cv::buildPyramid(by0, pyr_by_, max_level);
+  cv::buildPyramid(i0_, pyr_i_, max_level);
+  cv::buildPyramid(rg0_, pyr_rg_, max_level);
+  cv::buildPyramid(by0_, pyr_by_, max_level);
 
-  std::array<cv::Mat, kNumFeatures> sums;
+  std::array<cv::Mat, kNumFeatures>& sums = sums_;
   CentreSurround(pyr_i_, &sums[kIntensityOn], &sums[kIntensityOff]);
   CentreSurround(pyr_rg_, &sums[kRedGreen], &sums[kGreenRed]);
   CentreSurround(pyr_by_, &sums[kBlueYellow], &sums[kYellowBlue]);

@@ -1,6 +1,8 @@
 #include "trailscope/detector_swarm/map_ops.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace trailscope::detector_swarm {
@@ -50,7 +52,7 @@ double BottomWeightedMean(const cv::Mat& map32f) {
   return wsum > 0.0 ? sum / wsum : 0.0;
 }
 
-double MeanOfOtherLocalMaxima(const cv::Mat& map32f, float min_value) {
+double MeanOfOtherLocalMaxima(const cv::Mat& map32f, float min_value, int* count_out) {
   CV_Assert(map32f.type() == CV_32F);
   double gmax = 0.0;
   cv::minMaxLoc(map32f, nullptr, &gmax);
@@ -75,6 +77,7 @@ double MeanOfOtherLocalMaxima(const cv::Mat& map32f, float min_value) {
       }
     }
   }
+  if (count_out) *count_out = count;
   return count > 0 ? sum / count : 0.0;
 }
 
@@ -90,11 +93,53 @@ double NormaliserGain(const cv::Mat& stretched32f, Normaliser normaliser) {
   return f * f;
 }
 
+AffineNormalisation ComputeNormalisation(const cv::Mat& src, Normaliser normaliser) {
+  CV_Assert(src.type() == CV_32F && !src.empty());
+  constexpr double kMax = 255.0;  // N(·) works on maps stretched to 0..255
+  AffineNormalisation a;
+  float mn = src.ptr<float>(0)[0], mx = mn;
+  double wsum = 0.0, wmean_raw = 0.0;
+  const int h = src.rows;
+  for (int r = 0; r < h; ++r) {
+    const float* row = src.ptr<float>(r);
+    float rs = 0.0f;
+    for (int c = 0; c < src.cols; ++c) {
+      const float v = row[c];
+      mn = std::min(mn, v);
+      mx = std::max(mx, v);
+      rs += v;
+    }
+    const double w = std::sqrt(static_cast<double>(r) / h);  // BottomWeightedMean's weights
+    wmean_raw += w * rs;
+    wsum += w * src.cols;
+  }
+  if (!(mx > mn)) return a;
+  const double scale = kMax / (static_cast<double>(mx) - mn);
+  double mean_stretched = 0.0;
+  if (normaliser == Normaliser::kTrailBiased) {
+    mean_stretched = wsum > 0.0 ? (wmean_raw / wsum - mn) * scale : 0.0;
+  } else {
+    // Local maxima are invariant under the stretch; their mean maps affinely.
+    int count = 0;
+    const double m =
+        MeanOfOtherLocalMaxima(src, -std::numeric_limits<float>::infinity(), &count);
+    mean_stretched = count == 0 ? 0.0 : (m - mn) * scale;
+  }
+  const double f = (kMax - mean_stretched) / kMax;
+  a.alpha = scale * f * f;
+  a.beta = -mn * a.alpha;
+  return a;
+}
+
 void NormaliseMap(const cv::Mat& src, Normaliser normaliser, cv::Mat* dst) {
-  cv::Mat stretched;
-  StretchTo(src, 0.0f, 255.0f, &stretched);
-  const double gain = NormaliserGain(stretched, normaliser);
-  stretched.convertTo(*dst, CV_32F, gain);
+  const AffineNormalisation a = ComputeNormalisation(src, normaliser);
+  src.convertTo(*dst, CV_32F, a.alpha, a.beta);
+}
+
+void AccumulateNormalised(const cv::Mat& src, Normaliser normaliser, cv::Mat* acc) {
+  const AffineNormalisation a = ComputeNormalisation(src, normaliser);
+  if (a.alpha == 0.0) return;
+  cv::addWeighted(*acc, 1.0, src, a.alpha, a.beta, *acc);
 }
 
 }  // namespace trailscope::detector_swarm

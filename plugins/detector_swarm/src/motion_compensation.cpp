@@ -44,38 +44,56 @@ void MotionCompensator::TrackImage(const cv::Mat& bgr, cv::Mat* grey) const {
   cv::cvtColor(small, *grey, cv::COLOR_BGR2GRAY);
 }
 
+void MotionCompensator::Prepare(const cv::Mat& grey, TrackFrame* frame) const {
+  if (grey.empty() || grey.type() != CV_8U) {
+    throw std::invalid_argument("MotionCompensator::Prepare: need a CV_8U image");
+  }
+  const cv::Size win(options_.lk_window, options_.lk_window);
+  cv::buildOpticalFlowPyramid(grey, frame->pyramid, win, options_.lk_levels - 1);
+  cv::goodFeaturesToTrack(grey, frame->corners, options_.max_corners, options_.quality_level,
+                          options_.min_distance, cv::noArray(), options_.block_size);
+  if (options_.subpixel && !frame->corners.empty()) {
+    const int hw = options_.subpixel_half_window;
+    cv::cornerSubPix(grey, frame->corners, cv::Size(hw, hw), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                      options_.subpixel_max_iterations, options_.subpixel_epsilon));
+  }
+}
+
 MotionEstimate MotionCompensator::Estimate(const cv::Mat& prev, const cv::Mat& cur) {
-  MotionEstimate est;
   if (prev.empty() || cur.empty() || prev.size() != cur.size() || prev.type() != CV_8U ||
       cur.type() != CV_8U) {
     throw std::invalid_argument("MotionCompensator::Estimate: two CV_8U images of one size");
   }
-  cv::goodFeaturesToTrack(prev, prev_pts_, options_.max_corners, options_.quality_level,
-                          options_.min_distance, cv::noArray(), options_.block_size);
-  est.corners = static_cast<int>(prev_pts_.size());
+  Prepare(prev, &scratch_prev_);
+  Prepare(cur, &scratch_cur_);
+  return Estimate(scratch_prev_, scratch_cur_);
+}
+
+MotionEstimate MotionCompensator::Estimate(const TrackFrame& prev, const TrackFrame& cur) {
+  MotionEstimate est;
+  if (prev.empty() || cur.empty() || prev.pyramid[0].size() != cur.pyramid[0].size()) {
+    throw std::invalid_argument("MotionCompensator::Estimate: two prepared frames of one size");
+  }
+  const std::vector<cv::Point2f>& prev_pts = prev.corners;
+  est.corners = static_cast<int>(prev_pts.size());
   if (est.corners < options_.min_tracks) {
     est.reason = "too few corners";
     return est;
   }
-  if (options_.subpixel) {
-    const int hw = options_.subpixel_half_window;
-    cv::cornerSubPix(prev, prev_pts_, cv::Size(hw, hw), cv::Size(-1, -1),
-                     cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
-                                      options_.subpixel_max_iterations, options_.subpixel_epsilon));
-  }
   cv::calcOpticalFlowPyrLK(
-      prev, cur, prev_pts_, cur_pts_, status_, err_, cv::Size(options_.lk_window, options_.lk_window),
-      options_.lk_levels - 1,
+      prev.pyramid, cur.pyramid, prev_pts, cur_pts_, status_, err_,
+      cv::Size(options_.lk_window, options_.lk_window), options_.lk_levels - 1,
       cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options_.lk_max_iterations,
                        options_.lk_epsilon));
   std::vector<cv::Point2f> a, b;
-  a.reserve(prev_pts_.size());
-  b.reserve(prev_pts_.size());
-  for (size_t i = 0; i < prev_pts_.size(); ++i) {
+  a.reserve(prev_pts.size());
+  b.reserve(prev_pts.size());
+  for (size_t i = 0; i < prev_pts.size(); ++i) {
     if (!status_[i] || !(err_[i] < options_.max_error)) continue;
-    const cv::Point2f d = cur_pts_[i] - prev_pts_[i];
+    const cv::Point2f d = cur_pts_[i] - prev_pts[i];
     if (!(std::hypot(d.x, d.y) < options_.max_motion)) continue;
-    a.push_back(prev_pts_[i]);
+    a.push_back(prev_pts[i]);
     b.push_back(cur_pts_[i]);
   }
   est.tracks = static_cast<int>(a.size());

@@ -63,7 +63,7 @@ void SwarmDetector::Reset(uint64_t seed) {
   rng_.seed(seed);
   appearance_ = AppearanceModel(options_.appearance, options_.conspicuity.normaliser);
   field_ = cv::Mat::zeros(map_size_, CV_32F);
-  prev_grey_.release();
+  prev_track_ = TrackFrame();
   prev_size_ = cv::Size();
   frame_index_ = 0;
 }
@@ -101,23 +101,33 @@ TrailResult SwarmDetector::Process(const cv::Mat& bgr, const Obstacles3D* aid) {
   res.used_3d = res.used_mask || hmax_from_3d;
   res.h_max = h_max;
 
-  // Motion compensation: warp F from the previous frame into this one.
+  // One 320x240 work image serves saliency and (halved again) the motion tracks.
   auto t0 = Clock::now();
-  motion_.TrackImage(bgr, &grey_);
-  if (options_.motion_compensation && !prev_grey_.empty() && prev_size_ == bgr.size()) {
-    res.motion = motion_.Estimate(prev_grey_, grey_);
-    if (res.motion.valid) {
-      MotionCompensator::WarpField(field_, motion_.ToMapSize(res.motion.H_track, map_size_),
-                                   &warped_);
-      std::swap(field_, warped_);
+  const ConspicuityOptions& co = options_.conspicuity;
+  cv::resize(bgr, work_, cv::Size(co.work_width, co.work_height), 0, 0, cv::INTER_AREA);
+  auto t_resize = Clock::now();
+
+  // Motion compensation: warp F from the previous frame into this one.
+  if (options_.motion_compensation) {
+    motion_.TrackImage(work_, &grey_);
+    motion_.Prepare(grey_, &cur_track_);
+    if (!prev_track_.empty() && prev_size_ == bgr.size()) {
+      res.motion = motion_.Estimate(prev_track_, cur_track_);
+      if (res.motion.valid) {
+        MotionCompensator::WarpField(field_, motion_.ToMapSize(res.motion.H_track, map_size_),
+                                     &warped_);
+        std::swap(field_, warped_);
+      }
+    } else {
+      res.motion.reason = "no previous frame";
     }
+    std::swap(prev_track_, cur_track_);
   } else {
-    res.motion.reason = options_.motion_compensation ? "no previous frame" : "disabled";
+    res.motion.reason = "disabled";
   }
-  std::swap(prev_grey_, grey_);
   prev_size_ = bgr.size();
   auto t1 = Clock::now();
-  res.timings_ms.motion = Ms(t0, t1);
+  res.timings_ms.motion = Ms(t_resize, t1);
 
   // 3-D: F ← γ·F on obstacle pixels before the update (and before it feeds agents and learning).
   if (res.used_mask && options_.obstacles.attenuate_field) {
@@ -126,11 +136,9 @@ TrailResult SwarmDetector::Process(const cv::Mat& bgr, const Obstacles3D* aid) {
   auto t2 = Clock::now();
 
   // Bottom-up conspicuity at 80x60 from the 320x240 work image.
-  const ConspicuityOptions& co = options_.conspicuity;
-  cv::resize(bgr, work_, cv::Size(co.work_width, co.work_height), 0, 0, cv::INTER_AREA);
   conspicuity_.Compute(work_, &maps_);
   auto t3 = Clock::now();
-  res.timings_ms.conspicuity = Ms(t2, t3);
+  res.timings_ms.conspicuity = Ms(t2, t3) + Ms(t0, t_resize);
 
   // Appearance learning (every frame) and the maps the agents walk on.
   cv::resize(work_, bgr_map_, map_size_, 0, 0, cv::INTER_AREA);

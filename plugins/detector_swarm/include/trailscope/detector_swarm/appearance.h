@@ -86,6 +86,8 @@ class AppearanceModel {
   std::vector<float> histogram_;
   bool has_histogram_ = false;
   cv::Mat bins_;
+  // bin_lut_[num·256 + den]: the histogram bin of atan(num / den) for 8-bit num, den.
+  std::vector<uint8_t> bin_lut_;
 };
 
 }  // namespace trailscope::detector_swarm

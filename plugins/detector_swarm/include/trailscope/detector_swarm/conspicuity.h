@@ -70,8 +70,10 @@ class Conspicuity {
   void CentreSurround(const std::vector<cv::Mat>& pyramid, cv::Mat* positive, cv::Mat* negative);
 
   ConspicuityOptions options_;
-  cv::Mat work_;
+  cv::Mat work_, i0_, rg0_, by0_;
   std::vector<cv::Mat> pyr_i_, pyr_rg_, pyr_by_;
+  cv::Mat surround_, pos_, neg_, pos_m_, neg_m_;
+  std::array<cv::Mat, kNumFeatures> sums_;
 };
 
 }  // namespace trailscope::detector_swarm

@@ -25,11 +25,24 @@ void StretchTo8U(const cv::Mat& src, cv::Mat* dst);
 double BottomWeightedMean(const cv::Mat& map32f);
 
 // The mean of the strict 8-neighbour local maxima other than the global one (Itti's m̄), on a CV_32F
-// map; local maxima below `min_value` are ignored. Returns 0 when there is no other maximum.
-double MeanOfOtherLocalMaxima(const cv::Mat& map32f, float min_value);
+// map; local maxima below `min_value` are ignored. Returns 0 when there is no other maximum;
+// `count` (optional) receives the number of other maxima.
+double MeanOfOtherLocalMaxima(const cv::Mat& map32f, float min_value, int* count = nullptr);
 
 // N(·): stretch to 0..255 then scale by the normaliser's factor. Output CV_32F.
 void NormaliseMap(const cv::Mat& src, Normaliser normaliser, cv::Mat* dst);
+
+// N(·) as an affine map of the raw values, N(src) = alpha·src + beta, computed in one pass over
+// `src` (CV_32F): the stretch and both normalisers' means are affine-invariant, so no stretched
+// copy is needed. A constant map gives alpha = beta = 0.
+struct AffineNormalisation {
+  double alpha = 0.0;
+  double beta = 0.0;
+};
+AffineNormalisation ComputeNormalisation(const cv::Mat& src32f, Normaliser normaliser);
+
+// acc += N(src), both CV_32F of one size.
+void AccumulateNormalised(const cv::Mat& src32f, Normaliser normaliser, cv::Mat* acc);
 
 // The scale factor N(·) applies to an already stretched (0..255) CV_32F map.
 double NormaliserGain(const cv::Mat& stretched32f, Normaliser normaliser);

@@ -54,6 +54,14 @@ struct MotionEstimate {
   cv::Matx33d H_track = cv::Matx33d::eye();  // previous → current, at track size (160x120)
 };
 
+// What one frame contributes to tracking: its LK pyramid and its (refined) corners. Computed once
+// per frame; the current frame's becomes the next frame's "previous".
+struct TrackFrame {
+  std::vector<cv::Mat> pyramid;
+  std::vector<cv::Point2f> corners;
+  bool empty() const { return pyramid.empty(); }
+};
+
 class MotionCompensator {
  public:
   // Throws std::invalid_argument on bad options.
@@ -62,7 +70,13 @@ class MotionCompensator {
   // Grey image at track size from a BGR image of any size.
   void TrackImage(const cv::Mat& bgr, cv::Mat* grey) const;
 
-  // Homography previous → current from two grey track-size images.
+  // Pyramid and corners of one grey track-size image.
+  void Prepare(const cv::Mat& grey, TrackFrame* frame) const;
+
+  // Homography previous → current from two prepared frames.
+  MotionEstimate Estimate(const TrackFrame& prev, const TrackFrame& cur);
+
+  // Homography previous → current from two grey track-size images (prepares both).
   MotionEstimate Estimate(const cv::Mat& prev_grey, const cv::Mat& cur_grey);
 
   // H (track size) expressed at another map size, pixel centres preserved.
@@ -76,7 +90,8 @@ class MotionCompensator {
 
  private:
   MotionOptions options_;
-  std::vector<cv::Point2f> prev_pts_, cur_pts_;
+  TrackFrame scratch_prev_, scratch_cur_;
+  std::vector<cv::Point2f> cur_pts_;
   std::vector<uchar> status_;
   std::vector<float> err_;
 };

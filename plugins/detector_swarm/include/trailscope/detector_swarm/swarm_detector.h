@@ -100,7 +100,7 @@ class SwarmDetector {
   NeuralField neural_field_;
   MotionCompensator motion_;
   cv::Mat field_;
-  cv::Mat prev_grey_;
+  TrackFrame prev_track_, cur_track_;
   cv::Size prev_size_;
   int64_t frame_index_ = 0;
   // Scratch.
