@@ -149,6 +149,7 @@ AppearanceUpdate AppearanceModel::Learn(const cv::Mat& bgr_map, const Conspicuit
     const double s_new = in / out;
     scores_[f] = options_.score_smoothing * scores_[f] + (1.0 - options_.score_smoothing) * s_new;
   }
+  update.sampled = true;
   return update;
 }
 

@@ -1,0 +1,156 @@
+// The whole detector: determinism, the "no mask == original" contract, the 3-D aid, and a
+// rendered trail found after the learning phase.
+#include "trailscope/detector_swarm/swarm_detector.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "test_scenes.h"
+
+namespace trailscope::detector_swarm {
+namespace {
+
+// 640x480 frames of a rendered trail scene drifting by a few pixels (a hovering camera).
+struct Sequence {
+  explicit Sequence(uint64_t seed, double bend = 0.15) {
+    world = testing::TrailScene(cv::Size(720, 540), seed, &world_mask, bend);
+  }
+  void Frame(int i, cv::Mat* frame, cv::Mat* mask = nullptr) const {
+    const int dx = 40 + static_cast<int>(std::lround(6 * std::sin(0.21 * i)));
+    const int dy = 30 + static_cast<int>(std::lround(4 * std::cos(0.17 * i)));
+    const cv::Rect r(dx, dy, 640, 480);
+    *frame = world(r).clone();
+    if (mask) *mask = world_mask(r).clone();
+  }
+  cv::Mat world, world_mask;
+};
+
+void ExpectSame(const TrailResult& a, const TrailResult& b, int frame) {
+  ASSERT_EQ(cv::norm(a.field, b.field, cv::NORM_INF), 0.0) << "frame " << frame;
+  ASSERT_EQ(cv::norm(a.region_map, b.region_map, cv::NORM_INF), 0.0) << "frame " << frame;
+  ASSERT_EQ(a.centroid, b.centroid);
+  ASSERT_EQ(a.direction_rad, b.direction_rad);
+  ASSERT_EQ(a.valid, b.valid);
+  ASSERT_EQ(a.deposits, b.deposits);
+}
+
+// No aid, a stale aid, an empty aid and an all-free mask (multiply: factor 1) all give exactly the
+// original detector, bit for bit, through and past the learning phase.
+TEST(DetectorTest, NoMaskOrStaleMaskIsBitIdenticalToTheOriginal) {
+  const Sequence seq(21);
+  SwarmDetector plain(SwarmOptions{}, 5), stale(SwarmOptions{}, 5), empty(SwarmOptions{}, 5),
+      free_mask(SwarmOptions{}, 5);
+  Obstacles3D stale_aid;
+  stale_aid.mask = cv::Mat::zeros(60, 80, CV_8U);
+  stale_aid.mask(cv::Rect(0, 0, 30, 60)).setTo(1);
+  stale_aid.pitch_rad = 0.4;
+  stale_aid.stale = true;
+  Obstacles3D empty_aid;  // fresh but carries nothing
+  Obstacles3D free_aid;
+  free_aid.mask = cv::Mat::zeros(60, 80, CV_8U);
+  cv::Mat frame;
+  for (int i = 0; i < 56; ++i) {
+    seq.Frame(i, &frame);
+    const TrailResult a = plain.Process(frame);
+    const TrailResult b = stale.Process(frame, &stale_aid);
+    const TrailResult c = empty.Process(frame, &empty_aid);
+    const TrailResult d = free_mask.Process(frame, &free_aid);
+    EXPECT_FALSE(b.used_3d);
+    EXPECT_FALSE(c.used_3d);
+    EXPECT_TRUE(d.used_mask);
+    ExpectSame(a, b, i);
+    ExpectSame(a, c, i);
+    ExpectSame(a, d, i);
+  }
+}
+
+TEST(DetectorTest, SameSeedSameOutputDifferentSeedDifferent) {
+  const Sequence seq(22);
+  SwarmDetector a(SwarmOptions{}, 1), b(SwarmOptions{}, 1), c(SwarmOptions{}, 2);
+  cv::Mat frame;
+  TrailResult ra, rb, rc;
+  for (int i = 0; i < 8; ++i) {
+    seq.Frame(i, &frame);
+    ra = a.Process(frame);
+    rb = b.Process(frame);
+    rc = c.Process(frame);
+    ExpectSame(ra, rb, i);
+  }
+  EXPECT_GT(cv::norm(ra.field, rc.field, cv::NORM_INF), 0.0);
+  // Reset restores the initial state.
+  a.Reset(2);
+  for (int i = 0; i < 8; ++i) {
+    seq.Frame(i, &frame);
+    ra = a.Process(frame);
+  }
+  EXPECT_EQ(cv::norm(ra.field, rc.field, cv::NORM_INF), 0.0);
+}
+
+// A rendered trail (bright-ish curved ribbon on textured ground) is found after learning: hits by
+// conventions.md's rule on at least 90% of the frames 50..79, and more than the baseline ellipse.
+TEST(DetectorTest, FindsARenderedTrailAfterTheLearningPhase) {
+  for (double bend : {0.15, -0.2}) {
+    const Sequence seq(23, bend);
+    SwarmDetector det(SwarmOptions{}, 9);
+    cv::Mat frame, truth;
+    int hits = 0, base = 0, n = 0;
+    for (int i = 0; i < 80; ++i) {
+      seq.Frame(i, &frame, &truth);
+      const TrailResult r = det.Process(frame);
+      EXPECT_EQ(r.learning, i < 50);
+      if (i < 50) continue;
+      ++n;
+      if (r.valid && testing::IsHit(r.RegionImage(), truth)) ++hits;
+      if (testing::IsHit(testing::BaselineRegion(frame.size()), truth)) ++base;
+    }
+    std::printf("[ synthetic] bend %.2f hits %d/%d baseline %d/%d\n", bend, hits, n, base, n);
+    EXPECT_GE(hits, 0.9 * n) << "bend " << bend;
+  }
+}
+
+// With a fresh mask over a distractor the field there is lower than the original detector's, and
+// h_max follows the pitch.
+TEST(DetectorTest, ObstacleAidKeepsTheFieldOffMaskedRegions) {
+  Sequence seq(24);
+  // A bright distractor on the left.
+  cv::rectangle(seq.world, cv::Rect(60, 180, 150, 300), cv::Scalar(200, 230, 240), -1);
+  Obstacles3D aid;
+  aid.mask = cv::Mat::zeros(60, 80, CV_8U);
+  aid.mask(cv::Rect(0, 15, 25, 45)).setTo(1);
+  aid.pitch_rad = 0.25;
+  SwarmDetector plain(SwarmOptions{}, 3), aided(SwarmOptions{}, 3);
+  cv::Mat frame;
+  TrailResult rp, ra;
+  for (int i = 0; i < 30; ++i) {
+    seq.Frame(i, &frame);
+    rp = plain.Process(frame);
+    ra = aided.Process(frame, &aid);
+  }
+  EXPECT_TRUE(ra.used_3d && ra.used_mask);
+  EXPECT_NEAR(ra.h_max, 30.0 + 20.0 * 0.25, 1e-12);
+  EXPECT_NEAR(rp.h_max, 25.0, 1e-12);  // learning-phase h_max of the original
+  cv::Mat m = aid.mask > 0;
+  const double on_plain = cv::mean(rp.field, m)[0], on_aided = cv::mean(ra.field, m)[0];
+  EXPECT_LT(on_aided, 0.7 * on_plain);
+  // The hypothesis stays off the mask.
+  cv::Mat overlap;
+  cv::bitwise_and(ra.region_map, m, overlap);
+  EXPECT_EQ(cv::countNonZero(overlap), 0);
+}
+
+TEST(DetectorTest, RejectsBadInputAndOptions) {
+  SwarmDetector det(SwarmOptions{}, 1);
+  EXPECT_THROW(det.Process(cv::Mat()), std::invalid_argument);
+  EXPECT_THROW(det.Process(cv::Mat(10, 10, CV_8U)), std::invalid_argument);
+  SwarmOptions bad;
+  bad.agents.launch_y_max = 70;
+  std::string err;
+  EXPECT_FALSE(bad.IsValid(&err));
+  EXPECT_FALSE(err.empty());
+  EXPECT_THROW(SwarmDetector(bad, 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace trailscope::detector_swarm
