@@ -138,18 +138,30 @@ void BM_Field(benchmark::State& state) {
 }
 BENCHMARK(BM_Field)->Unit(benchmark::kMicrosecond);
 
+// The per-frame motion work of the detector: grey 160x120 from the 320x240 work image, pyramid and
+// corners of the new frame, LK against the previous frame's cached ones, homography, warp of F.
 void BM_MotionCompensation(benchmark::State& state) {
   cv::setNumThreads(1);
   const auto frames = Frames(2);
   MotionCompensator mc{MotionOptions{}};
-  cv::Mat g0, g1, field = cv::Mat::zeros(60, 80, CV_32F), warped;
+  std::vector<cv::Mat> work(2);
+  for (int k = 0; k < 2; ++k) cv::resize(frames[k], work[k], cv::Size(320, 240), 0, 0, cv::INTER_AREA);
+  cv::Mat grey, field = cv::Mat::zeros(60, 80, CV_32F), warped;
+  TrackFrame prev, cur;
+  mc.TrackImage(work[0], &grey);
+  mc.Prepare(grey, &prev);
+  int valid = 0;
   for (auto _ : state) {
-    mc.TrackImage(frames[0], &g0);
-    mc.TrackImage(frames[1], &g1);
-    const MotionEstimate e = mc.Estimate(g0, g1);
-    if (e.valid) MotionCompensator::WarpField(field, mc.ToMapSize(e.H_track, {80, 60}), &warped);
+    mc.TrackImage(work[1], &grey);
+    mc.Prepare(grey, &cur);
+    const MotionEstimate e = mc.Estimate(prev, cur);
+    if (e.valid) {
+      ++valid;
+      MotionCompensator::WarpField(field, mc.ToMapSize(e.H_track, {80, 60}), &warped);
+    }
     benchmark::DoNotOptimize(warped.data);
   }
+  state.counters["valid_fraction"] = valid / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_MotionCompensation)->Unit(benchmark::kMicrosecond);
 

@@ -65,16 +65,24 @@ bool AgentOptions::IsValid(std::string* error) const {
 AgentSwarm::AgentSwarm(const AgentOptions& options) : options_(options) {
   std::string err;
   if (!options_.IsValid(&err)) throw std::invalid_argument(err);
-  // Region r (0 left … 4 right) covers the 45° sector centred on π − r·π/4 (image y points down,
-  // so "up" is −y). Samples lie on rays spread evenly inside the sector.
-  const double sector = CV_PI / 4.0;
-  for (int r = 0; r < kRegions; ++r) {
-    const double centre = CV_PI - r * sector;
-    for (int j = 0; j < options_.rays_per_region; ++j) {
-      const double a = centre - sector / 2 + (j + 0.5) * sector / options_.rays_per_region;
-      for (int d : options_.sample_distances) {
-        region_samples_[r].push_back({static_cast<int>(std::lround(d * std::cos(a))),
-                                      -static_cast<int>(std::lround(d * std::sin(a)))});
+  if (options_.region_sampling == RegionSampling::kTwelveNeighbours) {
+    region_samples_[0] = {{-2, 0}, {-4, 0}, {-6, 0}};
+    region_samples_[1] = {{-2, -2}, {-4, -2}};
+    region_samples_[2] = {{0, -2}, {0, -4}};
+    region_samples_[3] = {{2, -2}, {4, -2}};
+    region_samples_[4] = {{2, 0}, {4, 0}, {6, 0}};
+  } else {
+    // Region r (0 left … 4 right) covers the 45° sector centred on π − r·π/4 (image y points
+    // down, so "up" is −y). Samples lie on rays spread evenly inside the sector.
+    const double sector = CV_PI / 4.0;
+    for (int r = 0; r < kRegions; ++r) {
+      const double centre = CV_PI - r * sector;
+      for (int j = 0; j < options_.rays_per_region; ++j) {
+        const double a = centre - sector / 2 + (j + 0.5) * sector / options_.rays_per_region;
+        for (int d : options_.sample_distances) {
+          region_samples_[r].push_back({static_cast<int>(std::lround(d * std::cos(a))),
+                                        -static_cast<int>(std::lround(d * std::sin(a)))});
+        }
       }
     }
   }

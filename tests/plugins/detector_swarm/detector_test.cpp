@@ -14,8 +14,8 @@ namespace {
 
 // 640x480 frames of a rendered trail scene drifting by a few pixels (a hovering camera).
 struct Sequence {
-  explicit Sequence(uint64_t seed, double bend = 0.15) {
-    world = testing::TrailScene(cv::Size(720, 540), seed, &world_mask, bend);
+  explicit Sequence(uint64_t seed, double bend = 0.15, double centre = 0.5) {
+    world = testing::TrailScene(cv::Size(720, 540), seed, &world_mask, bend, centre);
   }
   void Frame(int i, cv::Mat* frame, cv::Mat* mask = nullptr) const {
     const int dx = 40 + static_cast<int>(std::lround(6 * std::sin(0.21 * i)));
@@ -91,8 +91,10 @@ TEST(DetectorTest, SameSeedSameOutputDifferentSeedDifferent) {
 // A rendered trail (bright-ish curved ribbon on textured ground) is found after learning: hits by
 // conventions.md's rule on at least 90% of the frames 50..79, and more than the baseline ellipse.
 TEST(DetectorTest, FindsARenderedTrailAfterTheLearningPhase) {
-  for (double bend : {0.15, -0.2}) {
-    const Sequence seq(23, bend);
+  // Centred, and off-centre where the fixed baseline ellipse misses.
+  for (const auto& [bend, centre] : {std::pair{0.15, 0.5}, std::pair{-0.2, 0.5},
+                                     std::pair{0.25, 0.3}}) {
+    const Sequence seq(23, bend, centre);
     SwarmDetector det(SwarmOptions{}, 9);
     cv::Mat frame, truth;
     int hits = 0, base = 0, n = 0;
@@ -105,8 +107,9 @@ TEST(DetectorTest, FindsARenderedTrailAfterTheLearningPhase) {
       if (r.valid && testing::IsHit(r.RegionImage(), truth)) ++hits;
       if (testing::IsHit(testing::BaselineRegion(frame.size()), truth)) ++base;
     }
-    std::printf("[ synthetic] bend %.2f hits %d/%d baseline %d/%d\n", bend, hits, n, base, n);
-    EXPECT_GE(hits, 0.9 * n) << "bend " << bend;
+    std::printf("[ synthetic] bend %.2f centre %.2f hits %d/%d baseline %d/%d\n", bend, centre,
+                hits, n, base, n);
+    EXPECT_GE(hits, 0.9 * n) << "bend " << bend << " centre " << centre;
   }
 }
 

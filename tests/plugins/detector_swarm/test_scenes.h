@@ -30,8 +30,10 @@ inline cv::Mat Texture(cv::Size size, uint64_t seed, cv::Scalar base, double amp
 
 // A forest-ish trail scene: textured dark-green background, a bright brown curved ribbon from
 // the bottom centre towards the upper part of the image. `mask` (optional) receives the ribbon.
+// `centre` is the ribbon's bottom centre as a fraction of the width, `bend` its lateral drift
+// towards the top, also as a fraction of the width.
 inline cv::Mat TrailScene(cv::Size size, uint64_t seed, cv::Mat* mask = nullptr,
-                          double bend = 0.15) {
+                          double bend = 0.15, double centre = 0.5) {
   cv::Mat img = Texture(size, seed, cv::Scalar(50, 90, 60), 18.0, 2.0);
   cv::Mat ribbon = cv::Mat::zeros(size, CV_8U);
   const int w = size.width, h = size.height;
@@ -40,7 +42,7 @@ inline cv::Mat TrailScene(cv::Size size, uint64_t seed, cv::Mat* mask = nullptr,
   for (int i = 0; i <= 40; ++i) {
     const double t = i / 40.0;  // 0 bottom, 1 top
     const double v = h - 1 - t * (h - 1 - horizon);
-    const double cu = 0.5 * w + bend * w * t * t;
+    const double cu = centre * w + bend * w * t * t;
     const double half = (0.16 * (1.0 - t) + 0.02 * t) * w;
     left.emplace_back(cvRound(cu - half), cvRound(v));
     right.emplace_back(cvRound(cu + half), cvRound(v));

@@ -20,6 +20,17 @@ enum class HmaxMode {
   kImageRow,            // stop above the row reward_row_origin − h_max (the paper's text)
 };
 
+// Where an agent samples the five regions around it.
+enum class RegionSampling {
+  // The twelve neighbours at 2, 4, 6 px shared out over the five regions (the layout of the
+  // authors' code): left (−2,0) (−4,0) (−6,0); up-left (−2,−2) (−4,−2); up (0,−2) (0,−4);
+  // up-right (2,−2) (4,−2); right (2,0) (4,0) (6,0).
+  kTwelveNeighbours,
+  // rays_per_region rays spread evenly over each region's 45° sector, sampled at each of
+  // sample_distances (4 x 3 = 12 samples per region).
+  kSectorRays,
+};
+
 struct AgentOptions {
   // Agents per map per frame; agents alternate intensity, colour, intensity, ... (algorithms.md: 20).
   int agents_per_map = 20;
@@ -40,8 +51,9 @@ struct AgentOptions {
   int max_launch_rejections = 1000;
   // Length of one move in map pixels, along x and/or y (algorithms.md: 2).
   int step_px = 2;
-  // A region's value is the mean of samples at these distances on rays_per_region rays spread
-  // evenly over the region's 45° sector (algorithms.md: 12 samples at 2, 4, 6 px → 4 rays x 3).
+  // A region's value is the mean of its samples (algorithms.md: "12 samples at 2, 4, 6 px").
+  RegionSampling region_sampling = RegionSampling::kTwelveNeighbours;
+  // For kSectorRays only: distances and rays per region.
   std::vector<int> sample_distances = {2, 4, 6};
   int rays_per_region = 4;
   // At most this many steps per agent (algorithms.md: 50).
