@@ -143,6 +143,32 @@ TEST(DetectorTest, ObstacleAidKeepsTheFieldOffMaskedRegions) {
   EXPECT_EQ(cv::countNonZero(overlap), 0);
 }
 
+// The horizon-row form of the 3-D h_max, and a frame-size change (motion restarts, no crash).
+TEST(DetectorTest, HorizonRowHmaxAndSizeChange) {
+  SwarmOptions o;
+  o.obstacles.h_max_source = HmaxSource::kHorizonRow;
+  SwarmDetector det(o, 4);
+  const Sequence seq(25);
+  cv::Mat frame;
+  seq.Frame(0, &frame);
+  Obstacles3D aid;
+  aid.horizon_row = 159.5;  // map row 19.4375 → 40.5625 rows above the bottom reference 60
+  TrailResult r = det.Process(frame, &aid);
+  EXPECT_TRUE(r.used_3d);
+  EXPECT_FALSE(r.used_mask);
+  EXPECT_NEAR(r.h_max, 60.0 - (160.0 * 60.0 / 480.0 - 0.5), 1e-9);
+  aid.pitch_rad = 0.3;  // ignored with the horizon source
+  r = det.Process(frame, &aid);
+  EXPECT_NEAR(r.h_max, 60.0 - (160.0 * 60.0 / 480.0 - 0.5), 1e-9);
+  cv::Mat small;
+  cv::resize(frame, small, cv::Size(320, 240));
+  r = det.Process(small);
+  EXPECT_FALSE(r.motion.valid);
+  EXPECT_EQ(r.image_size, cv::Size(320, 240));
+  r = det.Process(small);
+  EXPECT_TRUE(r.motion.valid) << r.motion.reason;
+}
+
 TEST(DetectorTest, RejectsBadInputAndOptions) {
   SwarmDetector det(SwarmOptions{}, 1);
   EXPECT_THROW(det.Process(cv::Mat()), std::invalid_argument);

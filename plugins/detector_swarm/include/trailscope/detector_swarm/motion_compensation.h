@@ -19,11 +19,13 @@ struct MotionOptions {
   double quality_level = 0.01;
   double min_distance = 5.0;
   int block_size = 3;
-  // cornerSubPix refinement (algorithms.md: on); half window and termination are OpenCV's sample
-  // values (not in algorithms.md).
+  // cornerSubPix refinement (algorithms.md: on). Half window (7x7 search) and termination are not
+  // in algorithms.md: chosen small for speed — the refinement was 30% of the motion step with
+  // OpenCV's sample values (half window 5, 20 iterations) — and enough for corners found with a
+  // 3x3 block at 160x120.
   bool subpixel = true;
-  int subpixel_half_window = 5;
-  int subpixel_max_iterations = 20;
+  int subpixel_half_window = 3;
+  int subpixel_max_iterations = 10;
   double subpixel_epsilon = 0.03;
   // Pyramidal LK: window and number of pyramid levels (algorithms.md: 10, 5 → OpenCV maxLevel 4);
   // termination is OpenCV's default.
