@@ -29,14 +29,15 @@ TEST(DetectorPhotoTest, PhotosAsHoveringSequences) {
     testing::PhotoSequence seq(photo, mask, 11);
     SwarmDetector det(SwarmOptions{}, 7);
     int hits = 0, base = 0, counted = 0;
-    cv::Mat frame, truth;
+    cv::Mat frame, truth, dilated;
+    const cv::Mat baseline = testing::BaselineRegion(cv::Size(640, 480));
     for (int i = 0; i < 100; ++i) {
-      seq.Next(&frame, &truth);
+      seq.Next(&frame, &truth, &dilated);
       const TrailResult r = det.Process(frame);
       if (i < 50) continue;  // after the learning phase
       ++counted;
-      if (r.valid && testing::IsHit(r.RegionImage(), truth)) ++hits;
-      if (testing::IsHit(testing::BaselineRegion(frame.size()), truth)) ++base;
+      if (r.valid && testing::IsHitDilated(r.RegionImage(), dilated)) ++hits;
+      if (testing::IsHitDilated(baseline, dilated)) ++base;
     }
     std::printf("[ photo    ] %-8s hits %3d/%d   baseline %3d/%d\n", name, hits, counted, base,
                 counted);

@@ -70,8 +70,15 @@ class PhotoSequence {
     }
     win_w_ = 0.92 * w;
     win_h_ = 0.92 * h;
+    // The hit rule's dilation (2% of the 640-px frame width) done once, at photo scale; the
+    // frames are similarity warps of the photo, so warping the dilated mask is the same up to
+    // resampling.
+    const int r = std::max(1, cvRound(0.02 * win_w_));
+    cv::dilate(mask_ > 0, dilated_,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
   }
-  void Next(cv::Mat* frame, cv::Mat* mask) {
+  // `dilated` (optional): the frame's ground truth already dilated for the hit rule.
+  void Next(cv::Mat* frame, cv::Mat* mask, cv::Mat* dilated = nullptr) {
     std::normal_distribution<double> n(0.0, 1.0);
     ox_ = 0.8 * ox_ + 0.004 * win_w_ * n(rng_);
     oy_ = 0.8 * oy_ + 0.004 * win_h_ * n(rng_);
@@ -85,13 +92,26 @@ class PhotoSequence {
     if (mask) {
       cv::warpAffine(mask_, *mask, A, cv::Size(640, 480), cv::INTER_NEAREST, cv::BORDER_CONSTANT);
     }
+    if (dilated) {
+      cv::warpAffine(dilated_, *dilated, A, cv::Size(640, 480), cv::INTER_NEAREST,
+                     cv::BORDER_CONSTANT);
+    }
   }
 
  private:
-  cv::Mat photo_, mask_;
+  cv::Mat photo_, mask_, dilated_;
   std::mt19937_64 rng_;
   double win_w_ = 0, win_h_ = 0, ox_ = 0, oy_ = 0;
 };
+
+// conventions.md hit rule with the truth already dilated: ≥ 70% of H inside it.
+inline bool IsHitDilated(const cv::Mat& region_image, const cv::Mat& dilated) {
+  const int n = cv::countNonZero(region_image);
+  if (n == 0) return false;
+  cv::Mat inside;
+  cv::bitwise_and(region_image > 0, dilated > 0, inside);
+  return cv::countNonZero(inside) >= 0.7 * n;
+}
 
 // conventions.md hit rule: ≥ 70% of H inside the ground-truth mask dilated by 2% of the width.
 inline bool IsHit(const cv::Mat& region_image, const cv::Mat& truth) {
