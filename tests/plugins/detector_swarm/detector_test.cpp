@@ -143,6 +143,34 @@ TEST(DetectorTest, ObstacleAidKeepsTheFieldOffMaskedRegions) {
   EXPECT_EQ(cv::countNonZero(overlap), 0);
 }
 
+// A known image shift moves the hypothesis (the field) by the same shift within one frame; with
+// motion compensation off it stays where it was.
+TEST(DetectorTest, KnownImageShiftMovesTheFieldByTheSameShift) {
+  const Sequence seq(26, 0.1, 0.35);
+  for (bool compensate : {true, false}) {
+    SwarmOptions o;
+    o.motion_compensation = compensate;
+    SwarmDetector det(o, 8);
+    const cv::Rect still(40, 30, 640, 480), shifted(40 - 16, 30 - 8, 640, 480);  // content +16,+8
+    TrailResult before, after;
+    for (int i = 0; i < 25; ++i) before = det.Process(seq.world(still).clone());
+    after = det.Process(seq.world(shifted).clone());
+    ASSERT_TRUE(before.valid && after.valid);
+    const cv::Point2d d = after.centroid - before.centroid;
+    if (compensate) {
+      ASSERT_TRUE(after.motion.valid) << after.motion.reason;
+      EXPECT_NEAR(after.motion.H_track(0, 2), 4.0, 0.3);
+      EXPECT_NEAR(after.motion.H_track(1, 2), 2.0, 0.3);
+      EXPECT_NEAR(d.x, 16.0, 4.0);
+      EXPECT_NEAR(d.y, 8.0, 4.0);
+    } else {
+      EXPECT_FALSE(after.motion.valid);
+      EXPECT_NEAR(d.x, 0.0, 4.0);
+      EXPECT_NEAR(d.y, 0.0, 4.0);
+    }
+  }
+}
+
 // The horizon-row form of the 3-D h_max, and a frame-size change (motion restarts, no crash).
 TEST(DetectorTest, HorizonRowHmaxAndSizeChange) {
   SwarmOptions o;
