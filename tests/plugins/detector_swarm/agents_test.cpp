@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace trailscope::detector_swarm {
 namespace {
@@ -36,6 +37,7 @@ TEST(AgentsTest, PheromoneConcentratesOnABrightVerticalBand) {
     total += cols.at<double>(x);
     if (x >= 44 - 6 && x < 52 + 6) on += cols.at<double>(x);
   }
+  std::printf("[ band     ] pheromone fraction on the band (±6): %.3f\n", on / total);
   EXPECT_GT(on / total, 0.6) << "fraction of pheromone on the band";
   cv::Point peak;
   cv::minMaxLoc(cols, nullptr, nullptr, nullptr, &peak);
