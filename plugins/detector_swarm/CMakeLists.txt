@@ -24,3 +24,6 @@ if(TRAILSCOPE_BUILD_BENCHMARKS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/benchmarks/detector_swarm
                    ${CMAKE_CURRENT_BINARY_DIR}/benchmarks)
 endif()
+
+# The node adapter: libtrailscope_detector_swarm.so.
+trailscope_add_plugin(detector_swarm SOURCES node.cpp LIBRARIES trailscope_detector_swarm_core)
