@@ -1,0 +1,105 @@
+// The reader reads what the writer wrote.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "trailscope/sim/sequence_reader.h"
+#include "trailscope/sim/sequence_writer.h"
+
+namespace sim = trailscope::sim;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("trailsim_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+}  // namespace
+
+TEST(SequenceIo, ReaderReadsWhatTheWriterWrote) {
+  const fs::path dir = temp_dir("io");
+  const sim::World w = sim::make_world(sim::scenario_by_name("dark"), 21, 6);
+  const auto cam = sim::camera_for_size(160, 120);
+  int calls = 0;
+  sim::WriteOptions opt;
+  opt.progress = [&](int done, int total) {
+    ++calls;
+    EXPECT_EQ(total, 6);
+    EXPECT_EQ(done, calls);
+  };
+  const auto sum = sim::write_sequence(w, cam, 6, dir.string(), opt);
+  ASSERT_TRUE(sum.ok()) << sum.reason;
+  EXPECT_EQ(sum.frames, 6);
+  EXPECT_EQ(calls, 6);
+
+  const sim::SequenceReader r(dir.string());
+  ASSERT_EQ(r.size(), 6);
+  EXPECT_EQ(r.scenario_name(), "dark");
+  EXPECT_EQ(r.seed(), 21u);
+  EXPECT_EQ(r.camera().width, 160);
+  EXPECT_DOUBLE_EQ(r.camera().fx, cam.fx);
+  EXPECT_DOUBLE_EQ(r.camera().cx, cam.cx);
+  EXPECT_EQ(r.distortion().total(), 5u);
+  EXPECT_TRUE(r.has_depth() && r.has_trail_mask() && r.has_obstacle_mask() && r.has_poses() &&
+              r.has_ground());
+  const sim::Renderer ren(w, cam);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(r.time_s(i), i / 50.0, 1e-9);
+    EXPECT_EQ(r.t_ns(i), static_cast<int64_t>(i) * 20000000);
+    const auto f = ren.render(i);
+    EXPECT_EQ(cv::norm(r.load_trail_mask(i), f.trail_mask, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(r.load_obstacle_mask(i), f.obstacle_mask, cv::NORM_INF), 0);
+    EXPECT_LE(cv::norm(r.load_depth_m(i), f.depth_m, cv::NORM_INF), 0.0006);  // mm rounding + float
+    EXPECT_EQ(r.load_bgr(i).size(), cv::Size(160, 120));
+    EXPECT_TRUE(r.pose(i).isApprox(f.T_world_cam, 1e-8));
+    EXPECT_NEAR(r.ground(i).d, f.ground.d, 1e-8);
+    EXPECT_TRUE(r.ground(i).n.isApprox(f.ground.n, 1e-8));
+    EXPECT_NEAR(r.ground(i).pitch_rad, f.ground.pitch_rad, 1e-8);
+  }
+  // The scenario's effects (dark: noise, exposure) were applied to rgb/ only.
+  cv::Mat diff;
+  cv::absdiff(r.load_bgr(3), ren.render(3).bgr, diff);
+  EXPECT_GT(cv::mean(diff)[0], 0.5);
+  EXPECT_THROW(r.load_bgr(6), std::out_of_range);
+  // camera.yaml is valid YAML in the ROS camera_info layout.
+  const YAML::Node c = YAML::LoadFile((dir / "camera.yaml").string());
+  EXPECT_EQ(c["distortion_model"].as<std::string>(), "plumb_bob");
+  EXPECT_EQ(c["camera_matrix"]["rows"].as<int>(), 3);
+  EXPECT_EQ(c["camera_matrix"]["data"].size(), 9u);
+  const YAML::Node s = YAML::LoadFile((dir / "scenario.yaml").string());
+  EXPECT_EQ(s["frames"].as<int>(), 6);
+  EXPECT_EQ(s["params"]["name"].as<std::string>(), "dark");
+  // Sky is 0 in the 16-bit depth PNG.
+  const cv::Mat mm = cv::imread((dir / "depth" / "000000.png").string(), cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(mm.type(), CV_16U);
+  fs::remove_all(dir);
+}
+
+TEST(SequenceIo, ReaderNamesWhatIsMissing) {
+  const fs::path dir = temp_dir("missing");
+  fs::create_directories(dir);
+  try {
+    sim::SequenceReader r(dir.string());
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("camera.yaml"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(sim::SequenceReader("/nonexistent/trailsim"), std::runtime_error);
+  fs::remove_all(dir);
+}
+
+TEST(SequenceIo, TumLineAndFileNames) {
+  EXPECT_EQ(sim::frame_file_name(42), "000042.png");
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = Eigen::Vector3d(1, 2, 3);
+  EXPECT_EQ(sim::tum_line(0.5, T), "0.500000 1.000000000 2.000000000 3.000000000 0.000000000 "
+                                   "0.000000000 0.000000000 1.000000000");
+}

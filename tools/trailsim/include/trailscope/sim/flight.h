@@ -1,0 +1,27 @@
+// The drone's flight along the trail and the per-frame ground truth derived from it.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "trailscope/sim/world.h"
+
+namespace trailscope::sim {
+
+// Camera pose T_world_cam (OpenCV camera axes: x right, y down, z forward) at time t seconds.
+// Smooth: wandering (lateral offset, heading offset, altitude) and attitude wobble are sums of
+// sinusoids whose frequencies and phases come from the world's seed.
+Eigen::Isometry3d camera_pose_at(const World& world, double t_s);
+
+// Local ground plane in camera coordinates (conventions.md): n·X + d = 0, n unit pointing up.
+struct GroundPlane {
+  Eigen::Vector3d n = Eigen::Vector3d(0, -1, 0);
+  double d = 0;          // camera height above the plane
+  double pitch_rad = 0;  // asin(-n_z), positive nose down
+  double roll_rad = 0;   // atan2(n_x, -n_y)
+};
+
+// Least-squares plane through the terrain 2-10 m ahead of the camera (horizontal distance along its
+// heading, +-4 m sideways), expressed in the camera frame of T_world_cam.
+GroundPlane ground_plane_at(const World& world, const Eigen::Isometry3d& T_world_cam);
+
+}  // namespace trailscope::sim

@@ -1,0 +1,21 @@
+// Camera effects applied to a rendered frame (never to its ground truth): exposure changes, motion
+// blur, sensor noise, JPEG compression — in that order, as in a camera.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+
+#include "trailscope/sim/renderer.h"
+
+namespace trailscope::sim {
+
+// Applies world.params.effects to `bgr` of frame `frame.index` in place. Deterministic: the noise of
+// frame i comes from a stream seeded with (world seed, i). `renderer` supplies the camera for the
+// motion-blur direction (the image motion of the centre pixel over the exposure time).
+void apply_image_effects(const Renderer& renderer, const RenderedFrame& frame, cv::Mat* bgr);
+
+// True when any effect is switched on.
+bool has_image_effects(const EffectParams& e);
+
+}  // namespace trailscope::sim

@@ -1,0 +1,38 @@
+// Writes a rendered sequence in the trailsim folder layout (README.md): camera.yaml, scenario.yaml,
+// times.txt, groundtruth.txt, ground.txt, rgb/, depth/, trail_mask/, obstacle_mask/.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "trailscope/sim/renderer.h"
+
+namespace trailscope::sim {
+
+struct WriteOptions {
+  bool apply_effects = true;   // apply world.params.effects to rgb/ (ground truth is never affected)
+  int png_compression = 1;     // zlib level of the PNGs (1 = fast; 9 = small)
+  // Called after each frame with (frames done, frames total); may be empty.
+  std::function<void(int, int)> progress;
+};
+
+struct WriteSummary {
+  int frames = 0;
+  double render_s = 0;  // time spent rendering (+ effects)
+  double write_s = 0;   // time spent encoding and writing files
+  std::string reason;   // empty on success, else why writing stopped
+  bool ok() const { return reason.empty(); }
+};
+
+// Renders frames 0..frames-1 of `world`'s flight and writes them to `dir` (created if needed;
+// existing files of the layout are overwritten).
+WriteSummary write_sequence(const World& world, const PinholeCamera& camera, int frames,
+                            const std::string& dir, const WriteOptions& options = {});
+
+// Six-digit frame file name: 42 -> "000042.png".
+std::string frame_file_name(int index);
+
+// Writes one pose as a TUM line `t tx ty tz qx qy qz qw`.
+std::string tum_line(double t_s, const Eigen::Isometry3d& T_world_cam);
+
+}  // namespace trailscope::sim

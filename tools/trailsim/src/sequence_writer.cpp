@@ -1,0 +1,115 @@
+#include "trailscope/sim/sequence_writer.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "trailscope/sim/image_effects.h"
+
+namespace trailscope::sim {
+
+namespace fs = std::filesystem;
+
+std::string frame_file_name(int index) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%06d.png", index);
+  return buf;
+}
+
+std::string tum_line(double t_s, const Eigen::Isometry3d& T) {
+  Eigen::Quaterniond q(T.linear());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1.0;  // one canonical sign
+  const Eigen::Vector3d p = T.translation();
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f", t_s, p.x(), p.y(), p.z(),
+                q.x(), q.y(), q.z(), q.w());
+  return buf;
+}
+
+namespace {
+
+std::string scenario_yaml(const World& w, const PinholeCamera& cam, int frames) {
+  std::string s = "trailsim: 1\ntype: render\n";
+  s += "scenario: " + w.params.name + "\n";
+  s += "seed: " + std::to_string(w.seed) + "\n";
+  s += "frames: " + std::to_string(frames) + "\n";
+  s += "width: " + std::to_string(cam.width) + "\nheight: " + std::to_string(cam.height) + "\n";
+  s += "world_frame: z up, x along the trail's start, metres\n";
+  s += "params:\n" + scenario_to_yaml(w.params, 2);
+  return s;
+}
+
+}  // namespace
+
+WriteSummary write_sequence(const World& world, const PinholeCamera& camera, int frames,
+                            const std::string& dir, const WriteOptions& options) {
+  WriteSummary sum;
+  if (frames < 1) {
+    sum.reason = "frames must be >= 1";
+    return sum;
+  }
+  std::error_code ec;
+  for (const char* sub : {"rgb", "depth", "trail_mask", "obstacle_mask"}) {
+    fs::create_directories(fs::path(dir) / sub, ec);
+    if (ec) {
+      sum.reason = "cannot create " + (fs::path(dir) / sub).string() + ": " + ec.message();
+      return sum;
+    }
+  }
+  const fs::path root(dir);
+  {
+    std::ofstream cam(root / "camera.yaml");
+    cam << camera_info_yaml(camera, "trailsim");
+    std::ofstream sc(root / "scenario.yaml");
+    sc << scenario_yaml(world, camera, frames);
+    if (!cam || !sc) {
+      sum.reason = "cannot write camera.yaml / scenario.yaml in " + dir;
+      return sum;
+    }
+  }
+  std::ofstream times(root / "times.txt"), gt(root / "groundtruth.txt"), ground(root / "ground.txt");
+  gt << "# T_world_cam (camera to world, OpenCV camera axes): t tx ty tz qx qy qz qw\n";
+  ground << "# ground plane in camera coordinates a x + b y + c z + d = 0 (unit normal up): "
+            "t a b c d pitch_rad roll_rad\n";
+  const Renderer renderer(world, camera);
+  const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, options.png_compression};
+  using Clock = std::chrono::steady_clock;
+  cv::Mat depth_mm;
+  for (int i = 0; i < frames; ++i) {
+    const auto t0 = Clock::now();
+    RenderedFrame f = renderer.render(i);
+    if (options.apply_effects) apply_image_effects(renderer, f, &f.bgr);
+    const auto t1 = Clock::now();
+    // Millimetres, rounded; 0 = no surface. max_range_m <= 65 keeps depths within 16 bits.
+    f.depth_m.convertTo(depth_mm, CV_16U, 1000.0, 0.0);
+    const std::string name = frame_file_name(i);
+    bool ok = cv::imwrite((root / "rgb" / name).string(), f.bgr, png);
+    ok = ok && cv::imwrite((root / "depth" / name).string(), depth_mm, png);
+    ok = ok && cv::imwrite((root / "trail_mask" / name).string(), f.trail_mask, png);
+    ok = ok && cv::imwrite((root / "obstacle_mask" / name).string(), f.obstacle_mask, png);
+    char buf[256];
+    std::snprintf(buf, sizeof(buf), "%.6f", f.t_s);
+    times << buf << "\n";
+    gt << tum_line(f.t_s, f.T_world_cam) << "\n";
+    const GroundPlane& g = f.ground;
+    std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f %.9f %.9f %.9f %.9f", f.t_s, g.n.x(), g.n.y(),
+                  g.n.z(), g.d, g.pitch_rad, g.roll_rad);
+    ground << buf << "\n";
+    const auto t2 = Clock::now();
+    sum.render_s += std::chrono::duration<double>(t1 - t0).count();
+    sum.write_s += std::chrono::duration<double>(t2 - t1).count();
+    if (!ok || !times || !gt || !ground) {
+      sum.reason = "cannot write frame " + std::to_string(i) + " into " + dir;
+      return sum;
+    }
+    sum.frames = i + 1;
+    if (options.progress) options.progress(i + 1, frames);
+  }
+  return sum;
+}
+
+}  // namespace trailscope::sim
