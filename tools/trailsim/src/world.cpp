@@ -244,30 +244,6 @@ class Placer {
 
 }  // namespace
 
-float ScalarGrid::at(float x, float y) const {
-  const float fx = (x - x0) * inv_cell, fy = (y - y0) * inv_cell;
-  if (!(fx >= 0 && fy >= 0 && fx < nx - 1 && fy < ny - 1)) return outside;
-  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
-  const float ax = fx - ix, ay = fy - iy;
-  const float* p = &v[static_cast<size_t>(iy) * nx + ix];
-  return (1 - ay) * ((1 - ax) * p[0] + ax * p[1]) + ay * ((1 - ax) * p[nx] + ax * p[nx + 1]);
-}
-
-float ScalarGrid::at_grad(float x, float y, float* gx, float* gy) const {
-  const float fx = (x - x0) * inv_cell, fy = (y - y0) * inv_cell;
-  if (!(fx >= 0 && fy >= 0 && fx < nx - 1 && fy < ny - 1)) {
-    *gx = *gy = 0;
-    return outside;
-  }
-  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
-  const float ax = fx - ix, ay = fy - iy;
-  const float* p = &v[static_cast<size_t>(iy) * nx + ix];
-  const float a = p[0], b = p[1], c = p[nx], d = p[nx + 1];
-  *gx = ((1 - ay) * (b - a) + ay * (d - c)) * inv_cell;
-  *gy = ((1 - ax) * (c - a) + ax * (d - b)) * inv_cell;
-  return (1 - ay) * ((1 - ax) * a + ax * b) + ay * ((1 - ax) * c + ax * d);
-}
-
 void TrailPath::at(double s, Eigen::Vector2d* p, double* h, double* hw) const {
   const double f = std::clamp(s / ds, 0.0, static_cast<double>(points.size() - 1));
   const size_t i = std::min(static_cast<size_t>(f), points.size() - 2);
@@ -282,13 +258,6 @@ double World::signal(Signal c, double t_s) const {
   for (int k = 0; k < 3; ++k)
     v += wave_amp[c][k] * std::sin(2 * kPi * wave_freq[c][k] * t_s + wave_phase[c][k]);
   return v;
-}
-
-float World::trailness(float x, float y) const {
-  const float e = trail_edge.at(x, y) +
-                  static_cast<float>(params.trail.edge_noise_m) * edge_noise.at(x, y);
-  const float soft = static_cast<float>(params.trail.edge_softness_m);
-  return std::clamp(0.5f - e / (2 * soft), 0.f, 1.f);
 }
 
 World make_world(const ScenarioParams& params, uint64_t seed, int frames) {
@@ -356,6 +325,13 @@ World make_world(const ScenarioParams& params, uint64_t seed, int frames) {
   for (const auto& b : w.branches) rasterise_path(b, 4.f, &w.trail_edge);
   w.edge_noise = make_grid(x0, y0, x1, y1, 0.1f, 0.f);
   fill_noise(&w.edge_noise, 1.2, rng_terrain);
+  w.trail_field = w.trail_edge;
+  for (int iy = 0; iy < w.trail_field.ny; ++iy)
+    for (int ix = 0; ix < w.trail_field.nx; ++ix)
+      w.trail_field.v[static_cast<size_t>(iy) * w.trail_field.nx + ix] +=
+          static_cast<float>(tp.edge_noise_m) *
+          w.edge_noise.at(x0 + ix * w.trail_field.cell, y0 + iy * w.trail_field.cell);
+  w.inv_two_softness = static_cast<float>(1.0 / (2.0 * tp.edge_softness_m));
   const auto& lp = params.lighting;
   w.sun = make_grid(x0, y0, x1, y1, 0.15f, 0.f);
   fill_noise(&w.sun, lp.sun_patch_scale_m, rng_terrain);

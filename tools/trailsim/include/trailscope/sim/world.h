@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -21,9 +22,29 @@ struct ScalarGrid {
   std::vector<float> v;  // row-major, v[iy * nx + ix]
   float outside = 0;     // value outside the grid
 
-  float at(float x, float y) const;
+  float at(float x, float y) const {
+    const float fx = (x - x0) * inv_cell, fy = (y - y0) * inv_cell;
+    if (!(fx >= 0 && fy >= 0 && fx < nx - 1 && fy < ny - 1)) return outside;
+    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+    const float ax = fx - ix, ay = fy - iy;
+    const float* p = &v[static_cast<size_t>(iy) * nx + ix];
+    return (1 - ay) * ((1 - ax) * p[0] + ax * p[1]) + ay * ((1 - ax) * p[nx] + ax * p[nx + 1]);
+  }
   // Value and its gradient (piecewise constant within a cell: exact for the bilinear surface).
-  float at_grad(float x, float y, float* gx, float* gy) const;
+  float at_grad(float x, float y, float* gx, float* gy) const {
+    const float fx = (x - x0) * inv_cell, fy = (y - y0) * inv_cell;
+    if (!(fx >= 0 && fy >= 0 && fx < nx - 1 && fy < ny - 1)) {
+      *gx = *gy = 0;
+      return outside;
+    }
+    const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+    const float ax = fx - ix, ay = fy - iy;
+    const float* p = &v[static_cast<size_t>(iy) * nx + ix];
+    const float a = p[0], b = p[1], c = p[nx], d = p[nx + 1];
+    *gx = ((1 - ay) * (b - a) + ay * (d - c)) * inv_cell;
+    *gy = ((1 - ax) * (c - a) + ax * (d - b)) * inv_cell;
+    return (1 - ay) * ((1 - ax) * a + ax * b) + ay * ((1 - ax) * c + ax * d);
+  }
 };
 
 // The trail's centre line, sampled by arc length.
@@ -63,6 +84,7 @@ struct World {
   ScalarGrid undulation;           // bilinear height field of the undulation
   ScalarGrid trail_edge;           // signed distance to the nearest trail edge (< 0 on the trail)
   ScalarGrid edge_noise;           // world-fixed noise that makes the trail edges irregular
+  ScalarGrid trail_field;          // trail_edge + edge_noise_m * edge_noise (< 0: trail mask)
   ScalarGrid sun;                  // direct-light factor in [canopy_sun, 1] (sunlight patches)
   ScalarGrid tint;                 // low-frequency brightness variation of the ground in [0.8, 1.2]
   std::vector<SceneObject> objects;
@@ -86,7 +108,11 @@ struct World {
     return static_cast<float>(slope_gx * x + slope_gy * y) + u;
   }
   // Trail coverage in [0, 1] at a ground point (>= 0.5: inside the trail mask).
-  float trailness(float x, float y) const;
+  float trailness(float x, float y) const {
+    const float e = trail_field.at(x, y);
+    return std::clamp(0.5f - e * inv_two_softness, 0.f, 1.f);
+  }
+  float inv_two_softness = 10.f;  // 1 / (2 edge_softness_m)
 };
 
 // Builds the world for a scenario and seed; `frames` sets how far the trail and forest extend.
