@@ -28,9 +28,9 @@ class Texture {
  private:
   struct Level {
     int size = 0;  // power of two
-    std::vector<float> rgb;
+    std::vector<float> rgb;  // 4 floats a texel: r, g, b, 0
   };
-  void bilinear(const Level& lv, float x, float y, float out[3]) const;
+  void bilinear(const Level& lv, float x, float y, float out[4]) const;
   std::vector<Level> levels_;
   float texel_m_ = 0.01f;
   float inv_texel_m_ = 100.f;
@@ -56,24 +56,25 @@ inline float fast_log2(float x) {
 
 }  // namespace texture_detail
 
-inline void Texture::bilinear(const Level& lv, float x, float y, float out[3]) const {
+inline void Texture::bilinear(const Level& lv, float x, float y, float out[4]) const {
   const int ix = texture_detail::fast_floor(x), iy = texture_detail::fast_floor(y);
   const float ax = x - static_cast<float>(ix), ay = y - static_cast<float>(iy);
   const int m = lv.size - 1;
   const int x0 = ix & m, y0 = iy & m;
   const int x1 = (x0 + 1) & m, y1 = (y0 + 1) & m;
-  const float* p00 = &lv.rgb[(static_cast<size_t>(y0) * lv.size + x0) * 3];
-  const float* p01 = &lv.rgb[(static_cast<size_t>(y0) * lv.size + x1) * 3];
-  const float* p10 = &lv.rgb[(static_cast<size_t>(y1) * lv.size + x0) * 3];
-  const float* p11 = &lv.rgb[(static_cast<size_t>(y1) * lv.size + x1) * 3];
+  const float* p00 = &lv.rgb[(static_cast<size_t>(y0) * lv.size + x0) * 4];
+  const float* p01 = &lv.rgb[(static_cast<size_t>(y0) * lv.size + x1) * 4];
+  const float* p10 = &lv.rgb[(static_cast<size_t>(y1) * lv.size + x0) * 4];
+  const float* p11 = &lv.rgb[(static_cast<size_t>(y1) * lv.size + x1) * 4];
   const float w00 = (1 - ax) * (1 - ay), w01 = ax * (1 - ay), w10 = (1 - ax) * ay, w11 = ax * ay;
-  for (int c = 0; c < 3; ++c) out[c] = w00 * p00[c] + w01 * p01[c] + w10 * p10[c] + w11 * p11[c];
+  // Four lanes (RGB + padding) so that the compiler can use one SIMD register per texel.
+  for (int c = 0; c < 4; ++c) out[c] = w00 * p00[c] + w01 * p01[c] + w10 * p10[c] + w11 * p11[c];
 }
 
 inline void Texture::sample(float s_m, float t_m, float footprint_m, float out[3]) const {
   const int top = static_cast<int>(levels_.size()) - 1;
   const float ratio = footprint_m * inv_texel_m_;
-  float lod = ratio > 1.f ? texture_detail::fast_log2(ratio) : 0.f;
+  const float lod = ratio > 1.f ? texture_detail::fast_log2(ratio) : 0.f;
   if (lod >= static_cast<float>(top)) {
     const float* p = levels_[top].rgb.data();
     out[0] = p[0], out[1] = p[1], out[2] = p[2];
@@ -82,13 +83,15 @@ inline void Texture::sample(float s_m, float t_m, float footprint_m, float out[3
   const int l0 = static_cast<int>(lod);
   const float f = lod - static_cast<float>(l0);
   const float scale0 = inv_texel_m_ / static_cast<float>(1 << l0);
-  bilinear(levels_[l0], s_m * scale0 - 0.5f, t_m * scale0 - 0.5f, out);
+  alignas(16) float o0[4];
+  bilinear(levels_[l0], s_m * scale0 - 0.5f, t_m * scale0 - 0.5f, o0);
   if (f > 0.02f) {
-    float o1[3];
+    alignas(16) float o1[4];
     const float scale1 = scale0 * 0.5f;
     bilinear(levels_[l0 + 1], s_m * scale1 - 0.5f, t_m * scale1 - 0.5f, o1);
-    for (int c = 0; c < 3; ++c) out[c] += f * (o1[c] - out[c]);
+    for (int c = 0; c < 4; ++c) o0[c] += f * (o1[c] - o0[c]);
   }
+  out[0] = o0[0], out[1] = o0[1], out[2] = o0[2];
 }
 
 }  // namespace trailscope::sim
