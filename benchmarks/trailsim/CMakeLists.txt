@@ -1,2 +1,2 @@
 add_executable(trailsim_render_benchmark render_benchmark.cpp)
-target_link_libraries(trailsim_render_benchmark PRIVATE trailscope_sim benchmark::benchmark)
+target_link_libraries(trailsim_render_benchmark PRIVATE trailscope_sim opencv_imgcodecs benchmark::benchmark)

@@ -2,6 +2,8 @@
 // Run on one core: taskset -c 0 build/tools/trailsim/benchmarks/trailsim_render_benchmark
 #include <benchmark/benchmark.h>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <filesystem>
 #include <map>
 #include <string>
@@ -38,6 +40,32 @@ void BM_Render(benchmark::State& state, const std::string& scenario) {
 BENCHMARK_CAPTURE(BM_Render, curved, std::string("curved"))->Arg(640)->Arg(320)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Render, distractors, std::string("distractors"))->Arg(640)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Render, slope, std::string("slope"))->Arg(640)->Unit(benchmark::kMillisecond);
+
+// PNG encoding alone of one frame's four images (rgb, 16-bit depth, two masks): zlib level, strategy.
+void BM_EncodePng(benchmark::State& state) {
+  const sim::World& w = world_for("curved");
+  const auto f = sim::Renderer(w, sim::camera_for_size(640, 480)).render(10);
+  cv::Mat mm;
+  f.depth_m.convertTo(mm, CV_16U, 1000.0);
+  const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, static_cast<int>(state.range(0)),
+                                cv::IMWRITE_PNG_STRATEGY, static_cast<int>(state.range(1))};
+  std::vector<uchar> buf;
+  size_t bytes = 0;
+  for (auto _ : state) {
+    bytes = 0;
+    for (const cv::Mat* m : std::vector<const cv::Mat*>{&f.bgr, &mm, &f.trail_mask, &f.obstacle_mask}) {
+      cv::imencode(".png", *m, buf, png);
+      bytes += buf.size();
+    }
+  }
+  state.counters["kB"] = static_cast<double>(bytes) / 1024.0;
+}
+BENCHMARK(BM_EncodePng)
+    ->Args({1, cv::IMWRITE_PNG_STRATEGY_DEFAULT})
+    ->Args({1, cv::IMWRITE_PNG_STRATEGY_RLE})
+    ->Args({1, cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY})
+    ->Args({1, cv::IMWRITE_PNG_STRATEGY_FILTERED})
+    ->Unit(benchmark::kMillisecond);
 
 // Render + effects + PNG encoding and writing of all four images and the text files.
 void BM_WriteSequence(benchmark::State& state) {

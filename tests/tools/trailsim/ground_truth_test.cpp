@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <vector>
 
@@ -182,6 +183,21 @@ TEST(SlopeScenario, GroundPlaneFollowsTheSlopeNotGravity) {
   const Eigen::Vector3d n_world = f.T_world_cam.linear() * f.ground.n;
   const double tilt = std::acos(n_world.z()) * 180 / M_PI;
   EXPECT_NEAR(tilt, w.params.terrain.slope_deg, 4.0);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(GroundTruthFullSize, WarpAt640x480) {
+  const sim::World w = sim::make_world(sim::scenario_by_name("curved"), 1, 20);
+  const sim::PinholeCamera cam = sim::camera_for_size(640, 480);
+  const sim::Renderer r(w, cam);
+  const WarpStats s = warp_error(cam, r.render(4), r.render(5));
+  std::printf("640x480 curved k->k+1: warp median %.2f mean %.2f, no-motion median %.2f mean %.2f, "
+              "%zu pixels\n", s.warp_median, s.warp_mean, s.still_median, s.still_mean, s.pixels);
+  EXPECT_LT(s.warp_median, 6.0);
+  EXPECT_LT(s.warp_median, 0.5 * s.still_median);
 }
 
 }  // namespace

@@ -83,6 +83,34 @@ TEST(SequenceIo, ReaderReadsWhatTheWriterWrote) {
   fs::remove_all(dir);
 }
 
+TEST(SequenceIo, WriterThreadWritesTheSameFiles) {
+  const fs::path a = temp_dir("inline"), b = temp_dir("thread");
+  const sim::World w = sim::make_world(sim::scenario_by_name("fork"), 2, 5);
+  const auto cam = sim::camera_for_size(96, 72);
+  ASSERT_TRUE(sim::write_sequence(w, cam, 5, a.string()).ok());
+  sim::WriteOptions opt;
+  opt.writer_threads = 1;
+  ASSERT_TRUE(sim::write_sequence(w, cam, 5, b.string(), opt).ok());
+  for (const char* sub : {"rgb", "depth", "trail_mask", "obstacle_mask"})
+    for (int i = 0; i < 5; ++i) {
+      const auto name = sim::frame_file_name(i);
+      const cv::Mat ia = cv::imread((a / sub / name).string(), cv::IMREAD_UNCHANGED);
+      const cv::Mat ib = cv::imread((b / sub / name).string(), cv::IMREAD_UNCHANGED);
+      ASSERT_FALSE(ia.empty());
+      EXPECT_EQ(cv::norm(ia, ib, cv::NORM_INF), 0) << sub << "/" << name;
+    }
+  for (const char* txt : {"times.txt", "groundtruth.txt", "ground.txt"}) {
+    std::ifstream fa(a / txt), fb(b / txt);
+    const std::string sa((std::istreambuf_iterator<char>(fa)), {}), sb((std::istreambuf_iterator<char>(fb)), {});
+    EXPECT_EQ(sa, sb) << txt;
+  }
+  // A folder that cannot be written says so instead of crashing the writer thread.
+  const auto bad = sim::write_sequence(w, cam, 2, "/proc/trailsim_cannot_write", opt);
+  EXPECT_FALSE(bad.ok());
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
 TEST(SequenceIo, ReaderNamesWhatIsMissing) {
   const fs::path dir = temp_dir("missing");
   fs::create_directories(dir);

@@ -35,6 +35,7 @@ const char* kUsage =
     "  --jpeg Q          JPEG round trip at quality Q (1..100, 0 = off)\n"
     "  --no-effects      switch all effects off (noise-free renders)\n"
     "  --png-level L     PNG compression level 0..9 (default 1)\n"
+    "  --writer-thread   encode PNGs on a second thread (same files; faster on 2+ cores)\n"
     "photos as sequences (conventions.md): largest 4:3 window scaled to 92%, random-walk jitter,\n"
     "640x480, fx = fy = 500, cx = 320, cy = 240; writes rgb/, trail_mask/, times.txt, camera.yaml\n"
     "  --photo IMG       the photo\n"
@@ -45,7 +46,7 @@ struct Args {
   std::string scenario, output, photo, mask;
   int frames = -1, width = 640, height = 480, png_level = 1;
   long long seed = -1;
-  bool no_effects = false;
+  bool no_effects = false, writer_thread = false;
   double noise = -1, blur = -1, exposure = -1;
   int jpeg = -1;
 };
@@ -91,6 +92,10 @@ Args parse(int argc, char** argv) {
     }
     if (f == "--no-effects") {
       a.no_effects = true;
+      continue;
+    }
+    if (f == "--writer-thread") {
+      a.writer_thread = true;
       continue;
     }
     if (i + 1 >= argc) usage_error("missing value after " + f);
@@ -162,6 +167,7 @@ int main(int argc, char** argv) {
     const sim::World world = sim::make_world(p, static_cast<uint64_t>(a.seed), a.frames);
     sim::WriteOptions wo;
     wo.png_compression = a.png_level;
+    wo.writer_threads = a.writer_thread ? 1 : 0;
     wo.progress = progress;
     const auto sum = sim::write_sequence(world, cam, a.frames, a.output, wo);
     if (!sum.ok()) {

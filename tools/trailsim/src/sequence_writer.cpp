@@ -3,6 +3,10 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -78,19 +82,82 @@ WriteSummary write_sequence(const World& world, const PinholeCamera& camera, int
   const Renderer renderer(world, camera);
   const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, options.png_compression};
   using Clock = std::chrono::steady_clock;
-  cv::Mat depth_mm;
+
+  // The four images of a frame, encoded and written by write_images (inline or on the writer).
+  struct Images {
+    int index = 0;
+    cv::Mat bgr, depth_mm, trail, obstacle;
+  };
+  auto write_images = [&](const Images& im) {
+    const std::string name = frame_file_name(im.index);
+    bool ok = cv::imwrite((root / "rgb" / name).string(), im.bgr, png);
+    ok = ok && cv::imwrite((root / "depth" / name).string(), im.depth_mm, png);
+    ok = ok && cv::imwrite((root / "trail_mask" / name).string(), im.trail, png);
+    ok = ok && cv::imwrite((root / "obstacle_mask" / name).string(), im.obstacle, png);
+    return ok;
+  };
+  std::mutex mu;
+  std::condition_variable cv_push, cv_pop;
+  std::deque<Images> queue;
+  bool done = false;
+  std::string writer_error;
+  double writer_s = 0;
+  std::thread writer;
+  constexpr size_t kQueue = 4;  // frames in flight: bounds the memory
+  if (options.writer_threads > 0) {
+    writer = std::thread([&] {
+      for (;;) {
+        Images im;
+        {
+          std::unique_lock<std::mutex> lock(mu);
+          cv_pop.wait(lock, [&] { return done || !queue.empty(); });
+          if (queue.empty()) return;
+          im = std::move(queue.front());
+          queue.pop_front();
+        }
+        cv_push.notify_one();
+        const auto t0 = Clock::now();
+        const bool ok = write_images(im);
+        std::lock_guard<std::mutex> lock(mu);
+        writer_s += std::chrono::duration<double>(Clock::now() - t0).count();
+        if (!ok && writer_error.empty())
+          writer_error = "cannot write frame " + std::to_string(im.index) + " into " + dir;
+      }
+    });
+  }
+  auto finish_writer = [&] {
+    if (!writer.joinable()) return;
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      done = true;
+    }
+    cv_pop.notify_all();
+    writer.join();
+    sum.write_s += writer_s;
+    if (sum.reason.empty() && !writer_error.empty()) sum.reason = writer_error;
+  };
+
   for (int i = 0; i < frames; ++i) {
     const auto t0 = Clock::now();
     RenderedFrame f = renderer.render(i);
     if (options.apply_effects) apply_image_effects(renderer, f, &f.bgr);
     const auto t1 = Clock::now();
+    Images im;
+    im.index = i;
     // Millimetres, rounded; 0 = no surface. max_range_m <= 65 keeps depths within 16 bits.
-    f.depth_m.convertTo(depth_mm, CV_16U, 1000.0, 0.0);
-    const std::string name = frame_file_name(i);
-    bool ok = cv::imwrite((root / "rgb" / name).string(), f.bgr, png);
-    ok = ok && cv::imwrite((root / "depth" / name).string(), depth_mm, png);
-    ok = ok && cv::imwrite((root / "trail_mask" / name).string(), f.trail_mask, png);
-    ok = ok && cv::imwrite((root / "obstacle_mask" / name).string(), f.obstacle_mask, png);
+    f.depth_m.convertTo(im.depth_mm, CV_16U, 1000.0, 0.0);
+    im.bgr = f.bgr, im.trail = f.trail_mask, im.obstacle = f.obstacle_mask;
+    bool ok = true;
+    if (writer.joinable()) {
+      std::unique_lock<std::mutex> lock(mu);
+      cv_push.wait(lock, [&] { return queue.size() < kQueue; });
+      queue.push_back(std::move(im));
+      ok = writer_error.empty();
+      lock.unlock();
+      cv_pop.notify_one();
+    } else {
+      ok = write_images(im);
+    }
     char buf[256];
     std::snprintf(buf, sizeof(buf), "%.6f", f.t_s);
     times << buf << "\n";
@@ -101,14 +168,16 @@ WriteSummary write_sequence(const World& world, const PinholeCamera& camera, int
     ground << buf << "\n";
     const auto t2 = Clock::now();
     sum.render_s += std::chrono::duration<double>(t1 - t0).count();
-    sum.write_s += std::chrono::duration<double>(t2 - t1).count();
+    if (!writer.joinable()) sum.write_s += std::chrono::duration<double>(t2 - t1).count();
     if (!ok || !times || !gt || !ground) {
       sum.reason = "cannot write frame " + std::to_string(i) + " into " + dir;
+      finish_writer();
       return sum;
     }
     sum.frames = i + 1;
     if (options.progress) options.progress(i + 1, frames);
   }
+  finish_writer();
   return sum;
 }
 

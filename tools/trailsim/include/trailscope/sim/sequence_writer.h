@@ -12,6 +12,9 @@ namespace trailscope::sim {
 struct WriteOptions {
   bool apply_effects = true;   // apply world.params.effects to rgb/ (ground truth is never affected)
   int png_compression = 1;     // zlib level of the PNGs (1 = fast; 9 = small)
+  // PNG encoding on a separate thread while the next frame renders (0 = all on the calling
+  // thread). The files are the same either way; this only helps on more than one core.
+  int writer_threads = 0;
   // Called after each frame with (frames done, frames total); may be empty.
   std::function<void(int, int)> progress;
 };
@@ -19,7 +22,7 @@ struct WriteOptions {
 struct WriteSummary {
   int frames = 0;
   double render_s = 0;  // time spent rendering (+ effects)
-  double write_s = 0;   // time spent encoding and writing files
+  double write_s = 0;   // time spent encoding and writing files (on the writer thread if any)
   std::string reason;   // empty on success, else why writing stopped
   bool ok() const { return reason.empty(); }
 };
