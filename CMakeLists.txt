@@ -60,3 +60,8 @@ endforeach()
 if(TRAILSCOPE_BUILD_TESTS AND EXISTS "${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt")
   add_subdirectory(tests)
 endif()
+
+# Command-line tools live beside `trailscope` in <build>/bin.
+if(TARGET trailscope-sim)
+  set_target_properties(trailscope-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+endif()

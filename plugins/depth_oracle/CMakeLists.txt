@@ -9,3 +9,6 @@ target_compile_options(trailscope_depth_oracle_core PRIVATE -Wall -Wextra)
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/plugins/depth_oracle ${CMAKE_CURRENT_BINARY_DIR}/tests)
 endif()
+
+# The node adapter: libtrailscope_depth_oracle.so (reads the ground truth with trailsim's reader).
+trailscope_add_plugin(depth_oracle SOURCES node.cpp LIBRARIES trailscope_depth_oracle_core trailscope_sim)
