@@ -1,0 +1,49 @@
+// A keyframe: its image pyramid, semi-dense depth map, Sim(3) pose and bookkeeping (revisions, the
+// final flag), plus the snapshot handed to consumers.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <memory>
+
+#include "depth_lsd/depth_map.h"
+#include "depth_lsd/image_pyramid.h"
+#include "depth_lsd/lie.h"
+#include "depth_lsd/tracking_reference.h"
+
+namespace trailscope::lsd {
+
+struct Keyframe {
+  int id = -1;
+  int seq = -1;
+  int64_t t_ns = 0;
+  cv::Mat grey;            // CV_8U source image
+  ImagePyramid pyramid;    // level 0 released once the keyframe is no longer active
+  DepthMap depth;          // hypotheses released once final (the images below stay)
+  Sim3 T_world_kf;
+  int revision = 0;
+  bool is_final = false;
+  int frames_tracked = 0;  // frames tracked against it while active
+  int depth_updates = 0;
+  double mean_idepth = 1.0;  // of the current depth map (keyframe score)
+  std::shared_ptr<const TrackingReference> ref;
+  cv::Mat final_idepth, final_var;  // kept after the hypotheses are released
+};
+
+// What a consumer receives for one keyframe revision (conventions.md: Keyframe packet).
+struct KeyframeSnapshot {
+  int id = -1;
+  int revision = 0;
+  bool is_final = false;
+  int seq = -1;
+  int64_t t_ns = 0;
+  Sim3 T_world_cam;   // the keyframe camera in the world (monocular scale)
+  cv::Mat idepth;     // CV_32F, keyframe units (divide by T_world_cam.scale() for world units), NaN = none
+  cv::Mat variance;   // CV_32F, of idepth, NaN = none
+  cv::Mat grey;       // CV_8U
+  double coverage = 0;  // fraction of pixels with an estimate
+  int points = 0;
+};
+
+}  // namespace trailscope::lsd

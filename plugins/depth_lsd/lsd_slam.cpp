@@ -1,0 +1,465 @@
+#include "depth_lsd/lsd_slam.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace trailscope::lsd {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+// Translation of T expressed in units scaled by `f` (X' = X·f).
+SE3 ScaleTranslation(const SE3& T, double f) { return SE3(T.quaternion(), T.translation() * f); }
+
+}  // namespace
+
+const char* ToString(TrackingState s) {
+  switch (s) {
+    case TrackingState::kInitializing: return "initializing";
+    case TrackingState::kOk: return "ok";
+    case TrackingState::kLost: return "lost";
+  }
+  return "?";
+}
+
+LsdSlam::LsdSlam(const LsdOptions& options, const Intrinsics& intrinsics, uint64_t seed)
+    : o_(options), K_(intrinsics), rng_(seed), graph_(options.graph) {
+  std::string err;
+  if (!o_.IsValid(&err)) throw std::invalid_argument("lsd::LsdOptions: " + err);
+  K_.Validate();
+  if (o_.initialization == Initialization::kTwoView)
+    two_view_ = std::make_unique<TwoViewInitializer>(o_.two_view, K_, seed);
+}
+
+TrackResult LsdSlam::Process(const cv::Mat& grey, int64_t t_ns, int seq) {
+  const auto t0 = Clock::now();
+  TrackResult r = Track(grey, t_ns, seq);
+  Map(&r);
+  r.timings.total_ms = Ms(t0, Clock::now());
+  return r;
+}
+
+void LsdSlam::PublishReference(Keyframe* k) {
+  k->ref = BuildTrackingReference(k->id, K_, k->pyramid, k->depth,
+                                  std::min(o_.tracker.finest_level, o_.graph.finest_level));
+  if (k->id == active_id_) ref_ = k->ref;
+}
+
+void LsdSlam::MarkChanged(int id, TrackResult* r) {
+  if (std::find(r->changed_keyframes.begin(), r->changed_keyframes.end(), id) != r->changed_keyframes.end())
+    return;
+  ++kf(id).revision;
+  r->changed_keyframes.push_back(id);
+}
+
+void LsdSlam::InitializeFirstFrame(const cv::Mat& grey8, std::shared_ptr<ImagePyramid> pyr,
+                                   int64_t t_ns, int seq, TrackResult* r) {
+  auto k = std::make_unique<Keyframe>();
+  k->id = next_kf_id_++;
+  k->seq = seq, k->t_ns = t_ns;
+  k->grey = grey8;
+  k->pyramid = *pyr;
+  k->depth = DepthMap(K_, o_);
+  k->depth.SetKeyframeImage(k->pyramid);
+  k->depth.InitializeRandom(&rng_);
+  const int id = k->id;
+  keyframes_[id] = std::move(k);
+  active_id_ = id;
+  graph_.AddVertex(id, Sim3(), /*fixed=*/true);  // gauge
+  PublishReference(&kf(id));
+  last_T_frame_kf_ = SE3();
+  have_last_ = true, have_prev_ = false;
+  last_kf_id_ = id;
+  state_ = TrackingState::kInitializing;
+  r->state = TrackingState::kInitializing;
+  r->reason = "first frame: random inverse depth";
+  r->pose_valid = true;
+  r->T_world_cam = Sim3();
+  r->is_new_keyframe = true;
+  r->keyframe_id = id;
+  kf(id).revision = -1;
+  MarkChanged(id, r);
+  last_T_world_cam_ = Sim3();
+  have_last_world_ = true;
+}
+
+bool LsdSlam::TryTwoViewInit(const cv::Mat& grey8, std::shared_ptr<ImagePyramid> pyr, int64_t t_ns,
+                             int seq, TrackResult* r) {
+  r->state = TrackingState::kInitializing;
+  r->pose_valid = false;
+  if (two_view_->first_frame().empty()) {
+    two_view_->SetFirstFrame(grey8);
+    first_pyr_ = pyr;
+    first_seq_ = seq, first_t_ns_ = t_ns;
+    r->reason = "two-view: first frame stored";
+    return false;
+  }
+  const TwoViewResult tv = two_view_->AddFrame(grey8);
+  if (tv.gave_up) {
+    // Fall back to the random initialisation on the current frame.
+    two_view_.reset();
+    InitializeFirstFrame(grey8, pyr, t_ns, seq, r);
+    r->reason = "two-view gave up (" + tv.reason + "): random inverse depth";
+    return true;
+  }
+  if (!tv.success) {
+    r->reason = "two-view: " + tv.reason;
+    return false;
+  }
+  // Keyframe 0 is the first frame; its depth comes from epipolar stereo with the estimated pose.
+  auto k = std::make_unique<Keyframe>();
+  k->id = next_kf_id_++;
+  k->seq = first_seq_, k->t_ns = first_t_ns_;
+  k->grey = two_view_->first_frame().clone();
+  k->pyramid = *first_pyr_;
+  k->depth = DepthMap(K_, o_);
+  k->depth.SetKeyframeImage(k->pyramid);
+  const StereoStats st = k->depth.Update(k->pyramid, *pyr, tv.T_frame_first, o_.stereo.init_max_epl_length);
+  k->depth.Regularize();
+  k->depth.FillHoles(k->pyramid);
+  k->depth.Regularize();
+  int n = 0;
+  const double mean = k->depth.MeanIdepth(&n);
+  if (n < o_.keyframe.min_mean_idepth_pixels || !(mean > 0)) {
+    r->reason = "two-view: stereo gave too few depths (" + std::to_string(st.created) + ")";
+    return false;
+  }
+  k->depth.ScaleIdepth(1.0 / mean);
+  const int id = k->id;
+  keyframes_[id] = std::move(k);
+  active_id_ = id;
+  graph_.AddVertex(id, Sim3(), true);
+  PublishReference(&kf(id));
+  kf(id).revision = -1;
+  MarkChanged(id, r);
+  // Refine the frame's pose against the new depth (units: mean depth 1).
+  SE3 T = ScaleTranslation(tv.T_frame_first, 1.0 / mean);
+  const SE3AlignmentResult a = AlignSE3(*ref_, *pyr, T, o_.tracker, o_.stereo.camera_pixel_noise);
+  if (a.good) T = a.T_frame_ref;
+  last_T_frame_kf_ = T;
+  have_last_ = true, have_prev_ = false;
+  last_kf_id_ = id;
+  state_ = TrackingState::kOk;
+  r->state = TrackingState::kOk;
+  r->reason = "two-view initialised (" + std::to_string(tv.inliers) + " inliers, parallax " +
+              std::to_string(tv.median_parallax_px) + " px)";
+  r->pose_valid = true;
+  r->T_world_cam = Sim3(T.Inverse());
+  r->keyframe_id = id;
+  r->residuals = a.stats;
+  last_T_world_cam_ = r->T_world_cam;
+  have_last_world_ = true;
+  two_view_.reset();
+  first_pyr_.reset();
+  return true;
+}
+
+double LsdSlam::KeyframeScore(const SE3& T_frame_kf, double usage) const {
+  const Keyframe& a = kf(active_id_);
+  const Vec3 dist = T_frame_kf.Inverse().translation() * a.mean_idepth;
+  const double wd = o_.keyframe.kf_dist_weight, wu = o_.keyframe.kf_usage_weight;
+  return dist.squaredNorm() * wd * wd + (1.0 - usage) * (1.0 - usage) * wu * wu;
+}
+
+bool LsdSlam::Relocalize(const ImagePyramid& pyr, bool tried_active, TrackResult* r, SE3* T_frame_kf,
+                         int* kf_id) {
+  // Candidates: the active keyframe with the last pose, then the others, most recent first,
+  // cycling so that every keyframe is tried within a few frames.
+  std::vector<int> ids;
+  for (auto it = keyframes_.rbegin(); it != keyframes_.rend(); ++it)
+    if (it->first != active_id_) ids.push_back(it->first);
+  std::vector<int> order;
+  if (!tried_active) order.push_back(active_id_);
+  const int n_other = static_cast<int>(ids.size());
+  for (int k = 0; k < n_other && static_cast<int>(order.size()) < o_.relocalization.max_candidates_per_frame; ++k)
+    order.push_back(ids[(reloc_cursor_ + k) % n_other]);
+  if (n_other > 0) reloc_cursor_ = (reloc_cursor_ + o_.relocalization.max_candidates_per_frame) % n_other;
+  TrackerOptions to = o_.tracker;
+  to.min_good_ratio = o_.relocalization.min_good_ratio;
+  for (int id : order) {
+    const Keyframe& c = kf(id);
+    std::vector<SE3> guesses;
+    if (id == active_id_ && have_last_) guesses.push_back(last_T_frame_kf_);
+    if (have_last_world_) {
+      const Sim3 S = c.T_world_kf.Inverse() * last_T_world_cam_;  // camera → keyframe
+      guesses.push_back(SE3(S.quaternion(), S.translation()).Inverse());
+    }
+    guesses.push_back(SE3());
+    for (const SE3& g : guesses) {
+      const SE3AlignmentResult a = AlignSE3(*c.ref, pyr, g, to, o_.stereo.camera_pixel_noise);
+      if (a.good) {
+        *T_frame_kf = a.T_frame_ref;
+        *kf_id = id;
+        r->residuals = a.stats;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+TrackResult LsdSlam::Track(const cv::Mat& grey, int64_t t_ns, int seq) {
+  TrackResult r;
+  r.seq = seq, r.t_ns = t_ns;
+  const auto t0 = Clock::now();
+  auto pyr = std::make_shared<ImagePyramid>(BuildPyramid(grey, K_));  // validates the image
+  cv::Mat grey8;
+  if (grey.depth() == CV_8U) grey8 = grey.clone(); else grey.convertTo(grey8, CV_8U);
+  const auto t1 = Clock::now();
+  r.timings.pyramid_ms = Ms(t0, t1);
+
+  if (keyframes_.empty()) {
+    if (two_view_) TryTwoViewInit(grey8, pyr, t_ns, seq, &r);
+    else InitializeFirstFrame(grey8, pyr, t_ns, seq, &r);
+    r.timings.tracking_ms = Ms(t1, Clock::now());
+    return r;
+  }
+
+  const Keyframe& active = kf(active_id_);
+  const bool init_phase = active.id == 0 && o_.initialization == Initialization::kRandom &&
+                          active.depth_updates < o_.initialization_phase_updates;
+  SE3 T;
+  int kf_id = active_id_;
+  bool ok = false;
+  bool tried_active = false;
+  if (state_ != TrackingState::kLost) {
+    tried_active = true;
+    SE3 guess = last_T_frame_kf_;
+    if (o_.use_motion_model && have_prev_) {
+      // Constant velocity: T_k = (T_{k-1}·T_{k-2}⁻¹)·T_{k-1}.
+      guess = (last_T_frame_kf_ * prev_T_frame_kf_.Inverse()) * last_T_frame_kf_;
+    }
+    SE3AlignmentResult a = AlignSE3(*ref_, *pyr, guess, o_.tracker, o_.stereo.camera_pixel_noise);
+    if (!a.good && o_.use_motion_model && have_prev_) {
+      const SE3AlignmentResult b = AlignSE3(*ref_, *pyr, last_T_frame_kf_, o_.tracker, o_.stereo.camera_pixel_noise);
+      if (b.good || b.stats.good_ratio() > a.stats.good_ratio()) a = b;
+    }
+    r.residuals = a.stats;
+    r.reason = a.good ? "tracked" : "tracking failed: " + a.reason;
+    if (a.good || (init_phase && a.stats.used > 0)) {
+      ok = true;
+      T = a.T_frame_ref;
+    }
+  }
+  const auto t2 = Clock::now();
+  r.timings.tracking_ms = Ms(t1, t2);
+  if (!ok) {
+    if (Relocalize(*pyr, tried_active, &r, &T, &kf_id)) {
+      ok = true;
+      r.relocalized = state_ == TrackingState::kLost || kf_id != active_id_;
+      r.reason = "relocalised against keyframe " + std::to_string(kf_id);
+    }
+    r.timings.relocalization_ms = Ms(t2, Clock::now());
+  }
+  if (!ok) {
+    state_ = TrackingState::kLost;
+    r.state = TrackingState::kLost;
+    r.pose_valid = false;
+    r.keyframe_id = active_id_;
+    return r;
+  }
+
+  // Tracked: pose in the world, motion state, keyframe decision, queue for mapping.
+  const Keyframe& base = kf(kf_id);
+  r.state = init_phase ? TrackingState::kInitializing : TrackingState::kOk;
+  state_ = r.state;
+  r.pose_valid = true;
+  r.T_world_cam = base.T_world_kf * Sim3(T.Inverse());
+  r.keyframe_id = kf_id;
+  if (kf_id == last_kf_id_ && have_last_) {
+    prev_T_frame_kf_ = last_T_frame_kf_;
+    have_prev_ = true;
+  } else {
+    have_prev_ = false;
+  }
+  last_T_frame_kf_ = T;
+  have_last_ = true;
+  last_kf_id_ = kf_id;
+  last_T_world_cam_ = r.T_world_cam;
+  have_last_world_ = true;
+
+  MapJob job;
+  job.seq = seq, job.t_ns = t_ns, job.grey = grey8, job.pyramid = pyr;
+  job.T_frame_kf = T;
+  job.kf_id = kf_id;
+  job.force_keyframe = kf_id != active_id_;
+  const int n_kf = static_cast<int>(keyframes_.size());
+  const KeyframeOptions& ko = o_.keyframe;
+  double threshold = std::min(ko.threshold_base + (1.0 - ko.threshold_base) * n_kf / ko.initialization_phase_count, 1.0);
+  if (n_kf < ko.initialization_phase_count) threshold *= ko.initialization_threshold_factor;
+  job.make_keyframe = !init_phase && kf_id == active_id_ &&
+                      base.frames_tracked + 1 >= ko.min_frames_between_keyframes &&
+                      KeyframeScore(T, r.residuals.usage()) > threshold;
+  queue_.push_back(std::move(job));
+  return r;
+}
+
+void LsdSlam::Map(TrackResult* r) {
+  while (!queue_.empty()) {
+    MapJob job = std::move(queue_.front());
+    queue_.pop_front();
+    if (job.make_keyframe || job.force_keyframe || job.kf_id != active_id_) {
+      const auto t0 = Clock::now();
+      CreateKeyframe(job, r);
+      r->timings.keyframe_ms += Ms(t0, Clock::now());
+      continue;
+    }
+    Keyframe& a = kf(active_id_);
+    ++a.frames_tracked;
+    const auto t0 = Clock::now();
+    r->stereo = a.depth.Update(a.pyramid, *job.pyramid, job.T_frame_kf);
+    if (!r->stereo.skipped_baseline) {
+      a.depth.Regularize();
+      ++a.depth_updates;
+      a.mean_idepth = a.depth.MeanIdepth();
+      PublishReference(&a);
+      MarkChanged(a.id, r);
+    }
+    r->timings.depth_update_ms += Ms(t0, Clock::now());
+  }
+}
+
+void LsdSlam::CreateKeyframe(const MapJob& job, TrackResult* r) {
+  Keyframe& src = kf(job.kf_id);
+  auto nk = std::make_unique<Keyframe>();
+  nk->id = next_kf_id_++;
+  nk->seq = job.seq, nk->t_ns = job.t_ns;
+  nk->grey = job.grey;
+  nk->pyramid = *job.pyramid;
+  // Depth of the source keyframe: live hypotheses, or rebuilt from the stored images.
+  cv::Mat src_image;
+  if (!src.pyramid.image[0].empty()) src_image = src.pyramid.image[0];
+  else src.grey.convertTo(src_image, CV_32F);
+  PropagationStats ps;
+  if (!src.is_final && src.depth.width() > 0) {
+    nk->depth = DepthMap::Propagate(src.depth, src_image, nk->pyramid, job.T_frame_kf, &ps);
+  } else {
+    const DepthMap tmp = DepthMap::FromImages(K_, o_, src.final_idepth, src.final_var);
+    nk->depth = DepthMap::Propagate(tmp, src_image, nk->pyramid, job.T_frame_kf, &ps);
+  }
+  nk->depth.FillHoles(nk->pyramid);
+  nk->depth.Regularize();
+  int n = 0;
+  const double mean = nk->depth.MeanIdepth(&n);
+  double f = 1.0;  // idepth ← idepth·f so that the mean inverse depth is 1
+  if (n >= o_.keyframe.min_mean_idepth_pixels && mean > 0) f = 1.0 / mean;
+  nk->depth.ScaleIdepth(f);
+  nk->mean_idepth = nk->depth.MeanIdepth();
+  // New keyframe units: X' = X/f; its pose folds the scale f (ECCV14 §3.4).
+  const SE3 T_src_new = job.T_frame_kf.Inverse();
+  const Sim3 S_src_new(T_src_new.quaternion(), T_src_new.translation(), f);
+  nk->T_world_kf = src.T_world_kf * S_src_new;
+  const int new_id = nk->id;
+  const int old_active = active_id_;
+  keyframes_[new_id] = std::move(nk);
+  Keyframe& k = kf(new_id);
+  if (o_.graph.enabled) {
+    graph_.AddVertex(new_id, k.T_world_kf, false);
+    graph_.AddEdge(src.id, new_id, S_src_new);
+  }
+  active_id_ = new_id;
+  PublishReference(&k);
+  k.revision = -1;
+  MarkChanged(new_id, r);
+  r->is_new_keyframe = true;
+  r->keyframe_id = new_id;
+  // Tracking continues relative to the new keyframe, in its units.
+  const double to_new = 1.0 / f;
+  if (have_prev_ && last_kf_id_ == job.kf_id) {
+    prev_T_frame_kf_ = ScaleTranslation(prev_T_frame_kf_ * T_src_new, to_new);
+    have_prev_ = true;
+  } else {
+    have_prev_ = false;
+  }
+  last_T_frame_kf_ = SE3();
+  have_last_ = true;
+  last_kf_id_ = new_id;
+  if (old_active != new_id && keyframes_.count(old_active)) FinishKeyframe(old_active, r);
+}
+
+void LsdSlam::FinishKeyframe(int id, TrackResult* r) {
+  Keyframe& k = kf(id);
+  const auto t0 = Clock::now();
+  if (o_.graph.enabled && !k.is_final) {
+    // Sim(3) constraints from this (now mature) keyframe to its predecessors.
+    std::vector<int> nbs;
+    for (auto it = keyframes_.find(id); it != keyframes_.begin() && static_cast<int>(nbs.size()) < o_.graph.neighbours;) {
+      --it;
+      nbs.push_back(it->first);
+    }
+    for (int nb : nbs) {
+      const Keyframe& b = kf(nb);
+      const Sim3 init = b.T_world_kf.Inverse() * k.T_world_kf;
+      const Sim3AlignmentResult a =
+          AlignSim3(*k.ref, *b.ref, init, o_.tracker, o_.graph, o_.stereo.camera_pixel_noise);
+      if (a.good) graph_.AddEdge(nb, id, a.S_target_source);
+    }
+    graph_.Optimize();
+    for (auto& [kid, kp] : keyframes_) {
+      if (kp->is_final || !graph_.HasVertex(kid)) continue;
+      const Sim3 before = kp->T_world_kf;
+      const Sim3 after = graph_.Pose(kid);
+      kp->T_world_kf = after;
+      const double moved = (after.translation() - before.translation()).norm() / after.scale() +
+                           (after.quaternion().angularDistance(before.quaternion())) +
+                           std::abs(std::log(after.scale() / before.scale()));
+      if (moved > o_.graph.revision_motion) MarkChanged(kid, r);
+      if (kid != active_id_ && active_id_ - kid >= o_.graph.final_after_keyframes && moved < o_.graph.final_motion) {
+        kp->is_final = true;
+        graph_.SetFixed(kid, true);
+      }
+    }
+  } else {
+    k.is_final = true;
+  }
+  // The keyframe is no longer active: keep only what relocalisation, Sim(3) alignment and
+  // snapshots need.
+  for (auto& [kid, kp] : keyframes_) {
+    if (kid == active_id_) continue;
+    if (!kp->pyramid.image[0].empty()) {
+      kp->final_idepth = kp->ref->idepth[0];
+      kp->final_var = kp->ref->var[0];
+      kp->pyramid.image[0].release();
+      kp->pyramid.igg[0].release();
+      auto ref = std::make_shared<TrackingReference>(*kp->ref);
+      ref->igg[0].release();
+      kp->ref = ref;
+    }
+    if (kp->is_final && kp->depth.width() > 0) {
+      kp->depth = DepthMap();
+      if (std::find(r->finalized_keyframes.begin(), r->finalized_keyframes.end(), kid) == r->finalized_keyframes.end()) {
+        r->finalized_keyframes.push_back(kid);
+        MarkChanged(kid, r);
+      }
+    }
+  }
+  r->timings.graph_ms += Ms(t0, Clock::now());
+}
+
+KeyframeSnapshot LsdSlam::Snapshot(int id) const {
+  const Keyframe& k = kf(id);
+  KeyframeSnapshot s;
+  s.id = k.id, s.revision = k.revision, s.is_final = k.is_final, s.seq = k.seq, s.t_ns = k.t_ns;
+  s.T_world_cam = k.T_world_kf;
+  s.idepth = (k.final_idepth.empty() ? k.ref->idepth[0] : k.final_idepth).clone();
+  s.variance = (k.final_var.empty() ? k.ref->var[0] : k.final_var).clone();
+  s.grey = k.grey;
+  s.points = 0;
+  for (int y = 0; y < s.idepth.rows; ++y)
+    for (int x = 0; x < s.idepth.cols; ++x) s.points += std::isnan(s.idepth.at<float>(y, x)) ? 0 : 1;
+  s.coverage = static_cast<double>(s.points) / (s.idepth.rows * s.idepth.cols);
+  return s;
+}
+
+std::vector<int> LsdSlam::KeyframeIds() const {
+  std::vector<int> ids;
+  for (const auto& [id, k] : keyframes_) ids.push_back(id);
+  return ids;
+}
+
+}  // namespace trailscope::lsd

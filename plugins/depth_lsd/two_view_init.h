@@ -1,0 +1,45 @@
+// Optional two-view initialisation: KLT-track corners from the first frame until the median
+// parallax is large enough, then estimate the relative pose with OpenCV's essential matrix
+// (RANSAC) and recoverPose. The caller turns the pose into semi-dense depth by epipolar stereo.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "depth_lsd/intrinsics.h"
+#include "depth_lsd/lie.h"
+#include "depth_lsd/options.h"
+
+namespace trailscope::lsd {
+
+struct TwoViewResult {
+  bool success = false;
+  bool gave_up = false;  // waited max_wait_frames: fall back to random initialisation
+  std::string reason;
+  SE3 T_frame_first;     // |t| = 1
+  int inliers = 0;
+  double median_parallax_px = 0;
+};
+
+class TwoViewInitializer {
+ public:
+  TwoViewInitializer(const TwoViewOptions& options, const Intrinsics& K, uint64_t seed)
+      : o_(options), K_(K), seed_(seed) {}
+
+  void SetFirstFrame(const cv::Mat& grey8);
+  TwoViewResult AddFrame(const cv::Mat& grey8);
+  const cv::Mat& first_frame() const { return first_; }
+
+ private:
+  TwoViewOptions o_;
+  Intrinsics K_;
+  uint64_t seed_;
+  cv::Mat first_, prev_;
+  std::vector<cv::Point2f> first_pts_, prev_pts_;
+  int waited_ = 0;
+};
+
+}  // namespace trailscope::lsd
