@@ -1,0 +1,11 @@
+# Tests of the depth_lsd core (one executable per unit).
+foreach(unit lie image_pyramid direct_alignment depth_map pose_graph evaluation lsd_slam robustness shared_data)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${unit}_test.cpp)
+    add_executable(depth_lsd_${unit}_test ${unit}_test.cpp)
+    target_link_libraries(depth_lsd_${unit}_test PRIVATE trailscope_depth_lsd_core trailscope_test_common)
+    target_include_directories(depth_lsd_${unit}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    gtest_discover_tests(depth_lsd_${unit}_test DISCOVERY_TIMEOUT 60)
+    list(APPEND depth_lsd_tests depth_lsd_${unit}_test)
+  endif()
+endforeach()
+add_custom_target(depth_lsd_tests DEPENDS ${depth_lsd_tests})

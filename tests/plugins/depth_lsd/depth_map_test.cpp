@@ -1,0 +1,125 @@
+#include "depth_lsd/depth_map.h"
+
+#include <gtest/gtest.h>
+
+#include "synthetic_sequence.h"
+
+namespace trailscope::lsd {
+namespace {
+
+using testing::MakeK;
+using testing::Pose;
+using testing::ToIntrinsics;
+
+double Coverage(const DepthMap& d) {
+  int n = 0;
+  for (int idx : d.candidates()) n += d.hypotheses()[idx].valid ? 1 : 0;
+  return d.candidates().empty() ? 0.0 : static_cast<double>(n) / d.candidates().size();
+}
+
+TEST(DepthMapTest, StereoOnExactViewsConvergesToTrueInverseDepth) {
+  const auto scene = ts::make_corridor_scene(21);
+  const auto k = MakeK(320, 240);
+  const Intrinsics K = ToIntrinsics(k);
+  const LsdOptions o;
+  const auto T0 = Pose({0, 0, 0}, 0);
+  const auto v0 = ts::render_rects(scene, k, T0);
+  const ImagePyramid p0 = BuildPyramid(v0.grey, K);
+  const cv::Mat gt = testing::InverseDepth(v0.depth);
+  DepthMap dm(K, o);
+  dm.SetKeyframeImage(p0);
+  ASSERT_GT(dm.candidates().size(), 1000u);
+  double first_err = 0;
+  for (int i = 1; i <= 5; ++i) {
+    const auto Ti = Pose({0.04 * i, -0.01 * i, 0.03 * i}, 0.004 * i);
+    const auto vi = ts::render_rects(scene, k, Ti);
+    const StereoStats st = dm.Update(p0, BuildPyramid(vi.grey, K), testing::Relative(Ti, T0));
+    EXPECT_FALSE(st.skipped_baseline);
+    dm.Regularize();
+    int n = 0;
+    const double err = testing::MedianRelativeError(dm.IdepthImage(false), gt, 1.0, &n);
+    if (i == 1) {
+      first_err = err;
+      EXPECT_GT(st.created, 1000);
+    }
+    std::printf("update %d: created %d fused %d inconsistent %d failed %d geometry %d, "
+                "median rel err %.4f on %d px, coverage of candidates %.3f\n",
+                i, st.created, st.fused, st.inconsistent, st.failed_match, st.skipped_geometry, err, n,
+                Coverage(dm));
+  }
+  int n = 0;
+  const double err = testing::MedianRelativeError(dm.IdepthImage(false), gt, 1.0, &n);
+  EXPECT_LT(err, 0.10);
+  EXPECT_LE(err, first_err + 0.01);
+  EXPECT_GT(Coverage(dm), 0.3);
+  // Smoothed values are as good.
+  EXPECT_LT(testing::MedianRelativeError(dm.IdepthImage(true), gt, 1.0), 0.10);
+}
+
+TEST(DepthMapTest, TinyBaselineSkipsTheUpdate) {
+  const auto k = MakeK(320, 240);
+  const Intrinsics K = ToIntrinsics(k);
+  const LsdOptions o;
+  const auto v0 = ts::render_rects(ts::make_corridor_scene(21), k, Pose({0, 0, 0}, 0));
+  const ImagePyramid p0 = BuildPyramid(v0.grey, K);
+  DepthMap dm(K, o);
+  dm.SetKeyframeImage(p0);
+  const StereoStats st = dm.Update(p0, p0, SE3::Exp((Vec6() << 0, 0, 0, 0.01, 0, 0).finished()));
+  EXPECT_TRUE(st.skipped_baseline);
+  EXPECT_EQ(dm.CountValid(), 0);
+}
+
+TEST(DepthMapTest, PropagationCarriesExactDepthToTheNextView) {
+  const auto scene = ts::make_corridor_scene(22);
+  const auto k = MakeK(320, 240);
+  const Intrinsics K = ToIntrinsics(k);
+  const LsdOptions o;
+  const auto T0 = Pose({0, 0, 0}, 0), T1 = Pose({0.1, 0, 0.3}, 0.05);
+  const auto v0 = ts::render_rects(scene, k, T0), v1 = ts::render_rects(scene, k, T1);
+  const ImagePyramid p0 = BuildPyramid(v0.grey, K), p1 = BuildPyramid(v1.grey, K);
+  const cv::Mat gt0 = testing::InverseDepth(v0.depth), gt1 = testing::InverseDepth(v1.depth);
+  cv::Mat var(gt0.size(), CV_32F, cv::Scalar(1e-4f));
+  const DepthMap d0 = DepthMap::FromImages(K, o, gt0, var);
+  PropagationStats ps;
+  DepthMap d1 = DepthMap::Propagate(d0, p0.image[0], p1, testing::Relative(T1, T0), &ps);
+  EXPECT_GT(ps.carried, 20000);
+  int n = 0;
+  // Nearest-pixel splatting: a pixel's depth may belong to its neighbour (≤ 1 px of parallax).
+  EXPECT_LT(testing::MedianRelativeError(d1.IdepthImage(false), gt1, 1.0, &n), 0.02);
+  EXPECT_GT(n, 20000);
+  // Variances scale with (d_new/d_old)^4: a point that came nearer has a larger variance.
+  const int filled = d1.FillHoles(p1);
+  EXPECT_GE(filled, 0);
+  d1.Regularize();
+  EXPECT_LT(testing::MedianRelativeError(d1.IdepthImage(true), gt1, 1.0), 0.02);
+}
+
+TEST(DepthMapTest, ScaleIdepthNormalisesTheMean) {
+  const auto k = MakeK(320, 240);
+  const Intrinsics K = ToIntrinsics(k);
+  const LsdOptions o;
+  const auto v0 = ts::render_rects(ts::make_corridor_scene(23), k, Pose({0, 0, 0}, 0));
+  const cv::Mat gt = testing::InverseDepth(v0.depth);
+  DepthMap d = DepthMap::FromImages(K, o, gt, cv::Mat(gt.size(), CV_32F, cv::Scalar(1e-3f)));
+  const double mean = d.MeanIdepth();
+  ASSERT_GT(mean, 0);
+  d.ScaleIdepth(1.0 / mean);
+  EXPECT_NEAR(d.MeanIdepth(), 1.0, 1e-5);
+}
+
+TEST(DepthMapTest, RandomInitIsDeterministicGivenTheSeed) {
+  const auto k = MakeK(320, 240);
+  const Intrinsics K = ToIntrinsics(k);
+  const LsdOptions o;
+  const auto v0 = ts::render_rects(ts::make_corridor_scene(23), k, Pose({0, 0, 0}, 0));
+  const ImagePyramid p0 = BuildPyramid(v0.grey, K);
+  DepthMap a(K, o), b(K, o), c(K, o);
+  for (DepthMap* d : {&a, &b, &c}) d->SetKeyframeImage(p0);
+  std::mt19937_64 r1(5), r2(5), r3(6);
+  a.InitializeRandom(&r1), b.InitializeRandom(&r2), c.InitializeRandom(&r3);
+  EXPECT_EQ(cv::norm(a.IdepthImage(), b.IdepthImage(), cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(a.IdepthImage() - c.IdepthImage(), cv::NORM_L1, a.IdepthImage() == a.IdepthImage()), 0.0);
+}
+
+}  // namespace
+}  // namespace trailscope::lsd
