@@ -61,7 +61,7 @@ std::string RunLm(const TrackerOptions& o, int coarsest, int finest, Pose* pose,
       return "too few residuals on level " + std::to_string(level);
     }
     double lambda = o.lambda_initial;
-    int it = 0;
+    int it = 0, failures = 0;
     while (it < o.max_iterations[level]) {
       Eigen::Matrix<double, N, N> A = eq.H;
       for (int i = 0; i < N; ++i) A(i, i) *= 1.0 + lambda;
@@ -80,10 +80,11 @@ std::string RunLm(const TrackerOptions& o, int coarsest, int finest, Pose* pose,
         *pose = candidate;
         eq = eq_new, st = st_new;
         lambda *= o.lambda_success_factor;
+        failures = 0;
         if (ratio > o.convergence_ratio || delta.norm() < o.min_step_norm) break;
       } else {
         lambda = lambda == 0.0 ? o.lambda_min_after_failure : lambda * o.lambda_failure_factor;
-        if (delta.norm() < o.min_step_norm) break;
+        if (delta.norm() < o.min_step_norm || ++failures >= o.max_consecutive_failures) break;
       }
     }
     (*its)[level] = it;

@@ -138,7 +138,7 @@ bool LsdSlam::TryTwoViewInit(const cv::Mat& grey8, std::shared_ptr<ImagePyramid>
   kf(id).revision = -1;
   MarkChanged(id, r);
   // Refine the frame's pose against the new depth (units: mean depth 1).
-  SE3 T = ScaleTranslation(tv.T_frame_first, 1.0 / mean);
+  SE3 T = ScaleTranslation(tv.T_frame_first, mean);  // coordinates scale by mean (idepth / mean)
   const SE3AlignmentResult a = AlignSE3(*ref_, *pyr, T, o_.tracker, o_.stereo.camera_pixel_noise);
   if (a.good) T = a.T_frame_ref;
   last_T_frame_kf_ = T;
@@ -240,6 +240,7 @@ TrackResult LsdSlam::Track(const cv::Mat& grey, int64_t t_ns, int seq) {
       if (b.good || b.stats.good_ratio() > a.stats.good_ratio()) a = b;
     }
     r.residuals = a.stats;
+    r.iterations = a.iterations;
     r.reason = a.good ? "tracked" : "tracking failed: " + a.reason;
     if (a.good || (init_phase && a.stats.used > 0)) {
       ok = true;

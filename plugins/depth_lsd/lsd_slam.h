@@ -51,6 +51,7 @@ struct TrackResult {
   int keyframe_id = -1;        // the keyframe the frame was tracked against / became
   bool relocalized = false;
   AlignmentStats residuals;    // finest tracking level
+  std::array<int, kPyramidLevels> iterations{};  // LM iterations per level of the accepted alignment
   StereoStats stereo;          // depth update of this frame (if any)
   std::vector<int> changed_keyframes;    // keyframes with a new revision in this call
   std::vector<int> finalized_keyframes;  // keyframes that became final in this call (also changed)

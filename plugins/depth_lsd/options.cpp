@@ -19,6 +19,7 @@ bool LsdOptions::IsValid(std::string* error) const {
   if (!(t.lambda_failure_factor > 1)) return Fail(error, "tracker.lambda_failure_factor must be > 1");
   if (!(t.huber_threshold > 0)) return Fail(error, "tracker.huber_threshold must be > 0");
   if (!(t.min_good_ratio >= 0 && t.min_good_ratio < 1)) return Fail(error, "tracker.min_good_ratio in [0,1)");
+  if (t.max_consecutive_failures < 1) return Fail(error, "tracker.max_consecutive_failures >= 1");
   if (t.border < 1) return Fail(error, "tracker.border must be >= 1");
   const StereoOptions& s = stereo;
   if (!(s.min_use_grad > 0)) return Fail(error, "stereo.min_use_grad must be > 0");

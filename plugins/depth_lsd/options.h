@@ -31,6 +31,9 @@ struct TrackerOptions {
   double lambda_min_after_failure = 0.2;  // λ used after a failure when λ was 0
   // Converged when the error ratio new/old exceeds this (LSD's convergenceEps 0.999 per level).
   double convergence_ratio = 0.999;
+  // Stop a level after this many rejected steps in a row (the minimum is reached within noise;
+  // LSD instead waits for the step to shrink below a size, which costs many evaluations).
+  int max_consecutive_failures = 3;
   // Converged when the step norm falls below this (se(3) units).
   double min_step_norm = 1e-7;
   double huber_threshold = 1.5;  // Huber k on the variance-normalised residual (algorithms.md)
@@ -125,7 +128,7 @@ struct GraphOptions {
   int neighbours = 3;           // Sim(3) constraints from a finished keyframe to this many earlier ones
   // Sim(3) alignment between keyframes (photometric + inverse-depth residuals, ECCV14 §3.3).
   int coarsest_level = 4;
-  int finest_level = 1;
+  int finest_level = 2;  // LSD goes to level 1; level 2 is 4x cheaper and enough for a constraint
   double depth_residual_weight = 1.0;  // weight of inverse-depth residuals relative to photometric
   double min_good_ratio = 0.6;         // accept a constraint only when tracking is this good
   // Prior σ of an edge (the graph is weighted, not the alignment's covariance).
