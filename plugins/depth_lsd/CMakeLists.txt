@@ -16,9 +16,10 @@ add_library(trailscope_depth_lsd_core STATIC
 target_include_directories(trailscope_depth_lsd_core PUBLIC ${PROJECT_SOURCE_DIR}/plugins)
 target_link_libraries(trailscope_depth_lsd_core PUBLIC Eigen3::Eigen ${OpenCV_LIBS} PRIVATE Ceres::ceres)
 target_include_directories(trailscope_depth_lsd_core PUBLIC ${OpenCV_INCLUDE_DIRS})
-# The inner loops (tracking, stereo) are written to vectorise; -O3 in optimised builds.
+# The inner loops (tracking, stereo, regularisation) are written to vectorise: -O3, and
+# -fno-trapping-math so comparisons/selects can be if-converted (results unchanged: no fast-math).
 target_compile_options(trailscope_depth_lsd_core PRIVATE
-  $<$<OR:$<CONFIG:Release>,$<CONFIG:RelWithDebInfo>>:-O3>)
+  $<$<OR:$<CONFIG:Release>,$<CONFIG:RelWithDebInfo>>:-O3 -fno-trapping-math>)
 
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/plugins/depth_lsd ${CMAKE_CURRENT_BINARY_DIR}/tests)

@@ -74,13 +74,14 @@ DepthMap::StereoOutcome DepthMap::LineStereo(const ImagePyramid& keyframe, const
   if (g_along2 < so.min_epl_angle_squared * g2) return StereoOutcome::kGeometry;
 
   // Five keyframe samples along the epipolar direction, and the gradient along the line.
-  const cv::Mat& kimg = keyframe.image[0];
+  const float* kimg = keyframe.image[0].ptr<float>();
+  const int kstride = static_cast<int>(keyframe.image[0].step1());
   if (x - kHalf * std::abs(epx) < kStereoBorder || x + kHalf * std::abs(epx) > W - 1 - kStereoBorder ||
       y - kHalf * std::abs(epy) < kStereoBorder || y + kHalf * std::abs(epy) > H - 1 - kStereoBorder)
     return StereoOutcome::kGeometry;
   float ks[kWindow];
   for (int j = 0; j < kWindow; ++j)
-    ks[j] = SampleBilinear(kimg, x + (j - kHalf) * epx, y + (j - kHalf) * epy);
+    ks[j] = SampleBilinear(kimg, kstride, x + (j - kHalf) * epx, y + (j - kHalf) * epy);
   float grad_along_sum = 0.f;
   for (int j = 0; j + 1 < kWindow; ++j) grad_along_sum += (ks[j + 1] - ks[j]) * (ks[j + 1] - ks[j]);
 
@@ -140,12 +141,13 @@ DepthMap::StereoOutcome DepthMap::LineStereo(const ImagePyramid& keyframe, const
   const int n_pos = std::min(kMaxSamples - 2 * kHalf, static_cast<int>(len / step) + 1);
   float vals[kMaxSamples];
   bool ok[kMaxSamples];
-  const cv::Mat& fimg = frame.image[0];
+  const float* fimg = frame.image[0].ptr<float>();
+  const int fstride = static_cast<int>(frame.image[0].step1());
   for (int i = 0; i < n_pos + 2 * kHalf; ++i) {
     const float s = (i - kHalf) * step;
     const float u = u_far + incx * s, v = v_far + incy * s;
     ok[i] = u >= kStereoBorder && v >= kStereoBorder && u <= W - 1 - kStereoBorder && v <= H - 1 - kStereoBorder;
-    vals[i] = ok[i] ? SampleBilinear(fimg, u, v) : 0.f;
+    vals[i] = ok[i] ? SampleBilinear(fimg, fstride, u, v) : 0.f;
   }
   float ssd[kMaxSamples];
   int best = -1;
@@ -287,40 +289,59 @@ int DepthMap::Regularize() {
   const float reg_dist_var = static_cast<float>(base * base);
   const float out2 = static_cast<float>(ro.outlier_sigmas * ro.outlier_sigmas);
   const int r = ro.radius, W = K_.width, H = K_.height;
+  // Structure-of-arrays copy (contiguous floats) of the raw state; invalid pixels have var = −1.
+  std::vector<float> id(h_.size()), var(h_.size());
+  for (size_t i = 0; i < h_.size(); ++i) {
+    id[i] = h_[i].idepth;
+    var[i] = h_[i].valid ? h_[i].var : -1.f;
+  }
+  // Row-wise accumulation: for each window offset, one contiguous, branch-free pass over the row
+  // (vectorises); then the per-pixel decision.
+  std::vector<float> sw(W), sv(W), cnt(W);
   int n_valid = 0;
-  std::vector<uint8_t> drop(h_.size(), 0);
   for (int y = 0; y < H; ++y) {
-    for (int x = 0; x < W; ++x) {
-      DepthHypothesis& c = h_[y * W + x];
-      if (!c.valid) continue;
-      float sum_w = 0.f, sum = 0.f;
-      int n = 0;
-      const int y0 = std::max(0, y - r), y1 = std::min(H - 1, y + r);
-      const int x0 = std::max(0, x - r), x1 = std::min(W - 1, x + r);
-      for (int yy = y0; yy <= y1; ++yy) {
-        const DepthHypothesis* row = &h_[yy * W];
-        for (int xx = x0; xx <= x1; ++xx) {
-          const DepthHypothesis& nb = row[xx];
-          if (!nb.valid) continue;
-          const float diff = nb.idepth - c.idepth;
-          if (diff * diff > out2 * (nb.var + c.var)) continue;
-          const float dist2 = static_cast<float>((xx - x) * (xx - x) + (yy - y) * (yy - y));
-          const float w = 1.f / (nb.var + reg_dist_var * dist2);
-          sum_w += w, sum += w * nb.idepth;
-          ++n;
+    std::fill(sw.begin(), sw.end(), 0.f);
+    std::fill(sv.begin(), sv.end(), 0.f);
+    std::fill(cnt.begin(), cnt.end(), 0.f);
+    const float* ic = &id[y * W];
+    const float* vc = &var[y * W];
+    for (int dy = -r; dy <= r; ++dy) {
+      const int yy = y + dy;
+      if (yy < 0 || yy >= H) continue;
+      for (int dx = -r; dx <= r; ++dx) {
+        const float dvar = reg_dist_var * static_cast<float>(dx * dx + dy * dy);
+        const float* __restrict in = &id[yy * W + dx];
+        const float* __restrict vn = &var[yy * W + dx];
+        const float* __restrict ci = ic;
+        const float* __restrict cv = vc;
+        float* __restrict a = sw.data();
+        float* __restrict b = sv.data();
+        float* __restrict c = cnt.data();
+        const int x0 = std::max(0, -dx), x1 = std::min(W, W - dx);
+        for (int x = x0; x < x1; ++x) {
+          const float diff = in[x] - ci[x];
+          const float v = vn[x];
+          const float w_all = 1.f / (std::max(v, 0.f) + dvar + 1e-12f);
+          const bool m = (v >= 0.f) & (diff * diff <= out2 * (v + cv[x]));
+          const float w = m ? w_all : 0.f;
+          a[x] += w;
+          b[x] += w * in[x];
+          c[x] += m ? 1.f : 0.f;
         }
       }
-      if (n - 1 < ro.min_valid_neighbours) {
-        drop[y * W + x] = 1;
+    }
+    for (int x = 0; x < W; ++x) {
+      if (vc[x] < 0.f) continue;
+      DepthHypothesis& c = h_[y * W + x];
+      if (cnt[x] - 1.f < static_cast<float>(ro.min_valid_neighbours)) {
+        c.valid = false;  // decided on the pre-update copy, so the order of pixels does not matter
         continue;
       }
-      c.idepth_smoothed = sum / sum_w;
+      c.idepth_smoothed = sv[x] / sw[x];
       c.var_smoothed = c.var;  // LSD keeps the filter variance; smoothing is not new evidence
       ++n_valid;
     }
   }
-  for (size_t i = 0; i < h_.size(); ++i)
-    if (drop[i]) h_[i].valid = false;
   return n_valid;
 }
 

@@ -27,8 +27,15 @@ struct PhotometricSample {
   Eigen::Vector3f Jq, q;
 };
 
+struct LevelImage {
+  const float* data;
+  int stride, cols, rows;
+  explicit LevelImage(const cv::Mat& m)
+      : data(m.ptr<float>()), stride(static_cast<int>(m.step1())), cols(m.cols), rows(m.rows) {}
+};
+
 inline bool SamplePhotometric(const ReferencePoint& p, const Eigen::Matrix3f& sR, const Eigen::Vector3f& t,
-                              const cv::Mat& igg, float fx, float fy, float cx, float cy, float border,
+                              const LevelImage& igg, float fx, float fy, float cx, float cy, float border,
                               float sigma_i2, PhotometricSample* out) {
   const Eigen::Vector3f q = sR * Eigen::Vector3f(p.x, p.y, p.z) + t;
   if (q.z() <= 1e-3f) return false;
@@ -36,7 +43,7 @@ inline bool SamplePhotometric(const ReferencePoint& p, const Eigen::Matrix3f& sR
   const float u = fx * q.x() * iz + cx, v = fy * q.y() * iz + cy;
   if (!(u >= border && v >= border && u < igg.cols - 1 - border && v < igg.rows - 1 - border)) return false;
   float s[4];
-  SampleBilinear4(igg, u, v, s);
+  SampleBilinear4(igg.data, igg.stride, u, v, s);
   const float gxf = s[1] * fx, gyf = s[2] * fy;
   out->Jq = Eigen::Vector3f(gxf * iz, gyf * iz, -(gxf * q.x() + gyf * q.y()) * iz * iz);
   out->q = q;
@@ -107,13 +114,14 @@ SE3AlignmentResult AlignSE3(const TrackingReference& ref, const ImagePyramid& fr
     const float cx = static_cast<float>(Kl.cx), cy = static_cast<float>(Kl.cy);
     const Eigen::Matrix3f R = T.rotation().cast<float>();
     const Eigen::Vector3f t = T.translation().cast<float>();
-    const cv::Mat& igg = frame.igg[level];
+    const LevelImage igg(frame.igg[level]);
     const auto& pts = ref.points[level];
     st->total = static_cast<int>(pts.size());
     double cost = 0;
     // Accumulate in float blocks, flushed to double, so long sums stay accurate.
-    Eigen::Matrix<float, 6, 6> Hf = Eigen::Matrix<float, 6, 6>::Zero();
-    Eigen::Matrix<float, 6, 1> bf = Eigen::Matrix<float, 6, 1>::Zero();
+    // Upper triangle of H (21 entries) and b, in float blocks flushed to double.
+    float Hf[21] = {0}, bf[6] = {0};
+    double Hd[21] = {0}, bd[6] = {0};
     int block = 0;
     PhotometricSample s;
     for (const ReferencePoint& p : pts) {
@@ -123,17 +131,27 @@ SE3AlignmentResult AlignSE3(const TrackingReference& ref, const ImagePyramid& fr
       if (std::abs(rn) <= good_t && std::abs(s.r) <= o.max_abs_residual) ++st->good; else ++st->bad;
       const float hw = static_cast<float>(HuberWeight(rn, k)) * s.w;
       cost += HuberCost(rn, k);
-      Eigen::Matrix<float, 6, 1> J;
-      J.head<3>() = s.Jq;
-      J.tail<3>() = s.q.cross(s.Jq);  // Jq·(−[q]x) = q × Jq
-      Hf.noalias() += (hw * J) * J.transpose();
-      bf.noalias() += (hw * s.r) * J;
+      const Eigen::Vector3f Jr = s.q.cross(s.Jq);  // Jq·(−[q]x) = q × Jq
+      const float J[6] = {s.Jq.x(), s.Jq.y(), s.Jq.z(), Jr.x(), Jr.y(), Jr.z()};
+      int k = 0;
+      for (int i = 0; i < 6; ++i) {
+        const float wi = hw * J[i];
+        bf[i] += wi * s.r;
+        for (int j = i; j < 6; ++j) Hf[k++] += wi * J[j];
+      }
       if (++block == 256) {
-        eq->H += Hf.cast<double>(), eq->b += bf.cast<double>();
-        Hf.setZero(), bf.setZero(), block = 0;
+        for (int i = 0; i < 21; ++i) Hd[i] += Hf[i], Hf[i] = 0;
+        for (int i = 0; i < 6; ++i) bd[i] += bf[i], bf[i] = 0;
+        block = 0;
       }
     }
-    eq->H += Hf.cast<double>(), eq->b += bf.cast<double>();
+    for (int i = 0; i < 21; ++i) Hd[i] += Hf[i];
+    for (int i = 0; i < 6; ++i) bd[i] += bf[i];
+    int kk = 0;
+    for (int i = 0; i < 6; ++i) {
+      eq->b(i) = bd[i];
+      for (int j = i; j < 6; ++j) eq->H(i, j) = eq->H(j, i) = Hd[kk++];
+    }
     st->error = st->used > 0 ? cost / st->used : 0.0;
     return st->used >= 6 * 3;
   };
@@ -172,7 +190,7 @@ Sim3AlignmentResult AlignSim3(const TrackingReference& source, const TrackingRef
     const float sc = static_cast<float>(S.scale());
     const Eigen::Matrix3f sR = (S.scale() * S.rotation()).cast<float>();
     const Eigen::Vector3f t = S.translation().cast<float>();
-    const cv::Mat& igg = target.igg[level];
+    const LevelImage igg(target.igg[level]);
     const cv::Mat& tid = target.idepth[level];
     const cv::Mat& tvar = target.var[level];
     const auto& pts = source.points[level];

@@ -35,6 +35,23 @@ inline void SampleBilinear4(const cv::Mat& m, float x, float y, float out[4]) {
   for (int c = 0; c < 4; ++c) out[c] = w00 * p0[c] + w01 * p0[4 + c] + w10 * p1[c] + w11 * p1[4 + c];
 }
 
+// Raw-pointer versions for inner loops: `data` is row 0, `stride` the row length in floats.
+inline void SampleBilinear4(const float* data, int stride, float x, float y, float out[4]) {
+  const int ix = static_cast<int>(x), iy = static_cast<int>(y);
+  const float dx = x - ix, dy = y - iy;
+  const float w00 = (1 - dx) * (1 - dy), w01 = dx * (1 - dy), w10 = (1 - dx) * dy, w11 = dx * dy;
+  const float* p0 = data + static_cast<ptrdiff_t>(iy) * stride + 4 * ix;
+  const float* p1 = p0 + stride;
+  for (int c = 0; c < 4; ++c) out[c] = w00 * p0[c] + w01 * p0[4 + c] + w10 * p1[c] + w11 * p1[4 + c];
+}
+inline float SampleBilinear(const float* data, int stride, float x, float y) {
+  const int ix = static_cast<int>(x), iy = static_cast<int>(y);
+  const float dx = x - ix, dy = y - iy;
+  const float* p0 = data + static_cast<ptrdiff_t>(iy) * stride + ix;
+  const float* p1 = p0 + stride;
+  return (1 - dy) * ((1 - dx) * p0[0] + dx * p0[1]) + dy * ((1 - dx) * p1[0] + dx * p1[1]);
+}
+
 // Bilinear sample of a CV_32F image; same preconditions.
 inline float SampleBilinear(const cv::Mat& m, float x, float y) {
   const int ix = static_cast<int>(x), iy = static_cast<int>(y);

@@ -1,0 +1,70 @@
+// Depth update of a 640x480 keyframe from one new frame: epipolar stereo + EKF + regularisation,
+// for a converged keyframe (narrow ±2σ searches) and for an empty one (full-range searches).
+#include <benchmark/benchmark.h>
+
+#include "bench_scene.h"
+
+namespace trailscope::lsd::bench {
+namespace {
+
+void BM_DepthUpdateConverged640(benchmark::State& state) {
+  const Scene& s = GetScene();
+  const SE3 T = testing::Relative(s.T1, s.T0);
+  StereoStats st;
+  for (auto _ : state) {
+    state.PauseTiming();
+    DepthMap d = s.exact;
+    state.ResumeTiming();
+    st = d.Update(s.p0, s.p1, T);
+    d.Regularize();
+    benchmark::DoNotOptimize(d);
+  }
+  state.counters["candidates"] = st.candidates;
+  state.counters["fused"] = st.fused;
+}
+BENCHMARK(BM_DepthUpdateConverged640)->Unit(benchmark::kMillisecond);
+
+void BM_DepthUpdateEmpty640(benchmark::State& state) {
+  const Scene& s = GetScene();
+  const SE3 T = testing::Relative(s.T1, s.T0);
+  StereoStats st;
+  for (auto _ : state) {
+    state.PauseTiming();
+    DepthMap d(s.K, s.o);
+    d.SetKeyframeImage(s.p0);
+    state.ResumeTiming();
+    st = d.Update(s.p0, s.p1, T);
+    d.Regularize();
+    benchmark::DoNotOptimize(d);
+  }
+  state.counters["created"] = st.created;
+}
+BENCHMARK(BM_DepthUpdateEmpty640)->Unit(benchmark::kMillisecond);
+
+void BM_StereoOnlyConverged640(benchmark::State& state) {
+  const Scene& s = GetScene();
+  const SE3 T = testing::Relative(s.T1, s.T0);
+  for (auto _ : state) {
+    state.PauseTiming();
+    DepthMap d = s.exact;
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(d.Update(s.p0, s.p1, T));
+  }
+}
+BENCHMARK(BM_StereoOnlyConverged640)->Unit(benchmark::kMillisecond);
+
+void BM_Regularize640(benchmark::State& state) {
+  const Scene& s = GetScene();
+  for (auto _ : state) {
+    state.PauseTiming();
+    DepthMap d = s.exact;
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(d.Regularize());
+  }
+}
+BENCHMARK(BM_Regularize640)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace trailscope::lsd::bench
+
+BENCHMARK_MAIN();
