@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstring>
 
 #include "flight_runner.h"
 
@@ -87,6 +88,86 @@ TEST(LsdSlamTest, CorridorFlightRandomInitTracksAndMaps) {
   EXPECT_LE(f.al.ate_fraction(), 0.05);
   EXPECT_LE(f.depth.median_rel_error_per_kf_scale, 0.10);
   EXPECT_LE(f.depth.median_rel_error_global_scale, 0.15);
+}
+
+
+bool SamePose(const TrackResult& a, const TrackResult& b) {
+  return a.state == b.state && a.pose_valid == b.pose_valid && a.is_new_keyframe == b.is_new_keyframe &&
+         a.keyframe_id == b.keyframe_id && a.T_world_cam.Matrix() == b.T_world_cam.Matrix();
+}
+
+bool SameSnapshot(const KeyframeSnapshot& a, const KeyframeSnapshot& b) {
+  auto same_mat = [](const cv::Mat& x, const cv::Mat& y) {
+    return x.size() == y.size() && std::memcmp(x.data, y.data, x.total() * x.elemSize()) == 0;
+  };
+  return a.id == b.id && a.revision == b.revision && a.is_final == b.is_final &&
+         a.T_world_cam.Matrix() == b.T_world_cam.Matrix() && same_mat(a.idepth, b.idepth) &&
+         same_mat(a.variance, b.variance);
+}
+
+constexpr int kShort = 40;
+
+TEST(LsdSlamTest, SameSeedGivesBitIdenticalOutputDifferentSeedDiffers) {
+  const auto& seq = CorridorSequence(320, 240, kFrames, kLength);
+  const LsdOptions o;  // random initialisation: the seed matters
+  const auto a = RunSequence(seq, o, 7, kShort), b = RunSequence(seq, o, 7, kShort), c = RunSequence(seq, o, 8, kShort);
+  ASSERT_EQ(a.results.size(), b.results.size());
+  bool all_same = true, any_diff = false;
+  for (size_t i = 0; i < a.results.size(); ++i) {
+    all_same &= SamePose(a.results[i], b.results[i]);
+    any_diff |= !SamePose(a.results[i], c.results[i]);
+  }
+  EXPECT_TRUE(all_same);
+  EXPECT_TRUE(any_diff);
+  ASSERT_EQ(a.latest.size(), b.latest.size());
+  for (const auto& [id, s] : a.latest) EXPECT_TRUE(SameSnapshot(s, b.latest.at(id))) << "keyframe " << id;
+}
+
+TEST(LsdSlamTest, TwoInterleavedInstancesMatchSeparateRuns) {
+  const auto& seq = CorridorSequence(320, 240, kFrames, kLength);
+  LsdOptions o1, o2;
+  o2.initialization = Initialization::kTwoView;
+  o2.stereo.min_use_grad = 5;  // a different configuration in the same process
+  const auto alone1 = RunSequence(seq, o1, 11, kShort), alone2 = RunSequence(seq, o2, 12, kShort);
+  LsdSlam s1(o1, testing::ToIntrinsics(seq.k), 11), s2(o2, testing::ToIntrinsics(seq.k), 12);
+  for (int i = 0; i < kShort; ++i) {
+    const TrackResult r1 = s1.Process(seq.views[i].grey, i, i);
+    const TrackResult r2 = s2.Process(seq.views[i].grey, i, i);
+    EXPECT_TRUE(SamePose(r1, alone1.results[i])) << "instance 1, frame " << i;
+    EXPECT_TRUE(SamePose(r2, alone2.results[i])) << "instance 2, frame " << i;
+  }
+  for (int id : s1.KeyframeIds()) EXPECT_TRUE(SameSnapshot(s1.Snapshot(id), alone1.latest.at(id)));
+}
+
+TEST(LsdSlamTest, SeparateTrackAndMapCallsEqualProcess) {
+  const auto& seq = CorridorSequence(320, 240, kFrames, kLength);
+  const LsdOptions o;
+  const auto inline_run = RunSequence(seq, o, 3, kShort);
+  LsdSlam s(o, testing::ToIntrinsics(seq.k), 3);
+  for (int i = 0; i < kShort; ++i) {
+    TrackResult r = s.Track(seq.views[i].grey, static_cast<int64_t>(i) * 33333333, i);
+    s.Map(&r);  // a mapping thread would run this between frames in replay
+    EXPECT_TRUE(SamePose(r, inline_run.results[i])) << "frame " << i;
+    EXPECT_EQ(r.changed_keyframes, inline_run.results[i].changed_keyframes);
+  }
+}
+
+TEST(LsdSlamTest, Flight640x480Tracks) {
+  const auto& seq = CorridorSequence(640, 480, 30, 0.6);
+  LsdOptions o;
+  o.initialization = Initialization::kTwoView;
+  const auto run = RunSequence(seq, o, 1);
+  const TrajectoryAlignment al = testing::Ate(seq, run);
+  const testing::DepthAccuracy da = testing::KeyframeDepthAccuracy(seq, run, al);
+  std::printf("640x480: lost %d, keyframes %d, ATE %.3f%% of %.3f m, depth err %.4f, coverage %.3f\n", run.lost,
+              run.keyframes, 100 * al.ate_fraction(), al.path_length, da.median_rel_error_per_kf_scale,
+              da.mean_coverage);
+  EXPECT_EQ(run.lost, 0);
+  ASSERT_TRUE(al.valid);
+  EXPECT_LT(al.ate_fraction(), 0.02);
+  int valid = 0;
+  for (const auto& r : run.results) valid += r.pose_valid;
+  EXPECT_GE(valid, 15);
 }
 
 }  // namespace
