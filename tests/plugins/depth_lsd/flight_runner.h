@@ -13,10 +13,17 @@
 
 namespace trailscope::lsd::testing {
 
+// Frames are rendered on first use (ctest runs every test case in its own process).
 struct Sequence {
   ts::PinholeK k;
   std::vector<Eigen::Isometry3d> poses;
-  std::vector<ts::RenderedView> views;
+  std::vector<ts::TexturedRect> scene;
+  mutable std::vector<std::unique_ptr<ts::RenderedView>> cache;
+  const ts::RenderedView& view(size_t i) const {
+    if (!cache[i]) cache[i] = std::make_unique<ts::RenderedView>(ts::render_rects(scene, k, poses[i]));
+    return *cache[i];
+  }
+  size_t size() const { return poses.size(); }
 };
 
 inline const Sequence& CorridorSequence(int width, int height, int frames, double length, uint32_t scene_seed = 7) {
@@ -28,8 +35,8 @@ inline const Sequence& CorridorSequence(int width, int height, int frames, doubl
   auto s = std::make_unique<Sequence>();
   s->k = MakeK(width, height);
   s->poses = CorridorFlight(frames, length);
-  const auto scene = ts::make_corridor_scene(scene_seed, 512);
-  for (const auto& T : s->poses) s->views.push_back(ts::render_rects(scene, s->k, T));
+  s->scene = ts::make_corridor_scene(scene_seed, 512);
+  s->cache.resize(s->poses.size());
   return *(cache[key] = std::move(s));
 }
 
@@ -57,9 +64,9 @@ inline RunOutput RunSequence(const Sequence& seq, const LsdOptions& o, uint64_t 
   LsdSlam slam(o, ToIntrinsics(seq.k), seed);
   RunOutput out;
   std::map<int, bool> finals;
-  const int n = max_frames > 0 ? std::min<int>(max_frames, seq.views.size()) : static_cast<int>(seq.views.size());
+  const int n = max_frames > 0 ? std::min<int>(max_frames, seq.size()) : static_cast<int>(seq.size());
   for (int i = 0; i < n; ++i) {
-    const TrackResult r = slam.Process(seq.views[i].grey, static_cast<int64_t>(i) * 33333333, i);
+    const TrackResult r = slam.Process(seq.view(i).grey, static_cast<int64_t>(i) * 33333333, i);
     Collect(slam, r, &out, &finals);
   }
   out.keyframes = slam.num_keyframes();
@@ -90,7 +97,7 @@ inline DepthAccuracy KeyframeDepthAccuracy(const Sequence& seq, const RunOutput&
   double cov = 0;
   for (const auto& [id, s] : run.latest) {
     if (id == 0) continue;  // random initial depth
-    const cv::Mat gt = InverseDepth(seq.views[s.seq].depth);
+    const cv::Mat gt = InverseDepth(seq.view(s.seq).depth);
     const double sc = MedianScale(s.idepth, gt);
     e_kf.push_back(MedianRelativeError(s.idepth, gt, sc));
     // World idepth = idepth / s_kf; ground truth = world / s_align.

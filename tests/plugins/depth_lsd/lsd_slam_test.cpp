@@ -131,8 +131,8 @@ TEST(LsdSlamTest, TwoInterleavedInstancesMatchSeparateRuns) {
   const auto alone1 = RunSequence(seq, o1, 11, kShort), alone2 = RunSequence(seq, o2, 12, kShort);
   LsdSlam s1(o1, testing::ToIntrinsics(seq.k), 11), s2(o2, testing::ToIntrinsics(seq.k), 12);
   for (int i = 0; i < kShort; ++i) {
-    const TrackResult r1 = s1.Process(seq.views[i].grey, i, i);
-    const TrackResult r2 = s2.Process(seq.views[i].grey, i, i);
+    const TrackResult r1 = s1.Process(seq.view(i).grey, i, i);
+    const TrackResult r2 = s2.Process(seq.view(i).grey, i, i);
     EXPECT_TRUE(SamePose(r1, alone1.results[i])) << "instance 1, frame " << i;
     EXPECT_TRUE(SamePose(r2, alone2.results[i])) << "instance 2, frame " << i;
   }
@@ -145,7 +145,7 @@ TEST(LsdSlamTest, SeparateTrackAndMapCallsEqualProcess) {
   const auto inline_run = RunSequence(seq, o, 3, kShort);
   LsdSlam s(o, testing::ToIntrinsics(seq.k), 3);
   for (int i = 0; i < kShort; ++i) {
-    TrackResult r = s.Track(seq.views[i].grey, static_cast<int64_t>(i) * 33333333, i);
+    TrackResult r = s.Track(seq.view(i).grey, static_cast<int64_t>(i) * 33333333, i);
     s.Map(&r);  // a mapping thread would run this between frames in replay
     EXPECT_TRUE(SamePose(r, inline_run.results[i])) << "frame " << i;
     EXPECT_EQ(r.changed_keyframes, inline_run.results[i].changed_keyframes);

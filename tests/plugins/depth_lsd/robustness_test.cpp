@@ -43,7 +43,7 @@ TEST(RobustnessTest, PureRotationKeepsTracking) {
   double max_rot_err = 0;
   Eigen::Quaterniond R_align = Eigen::Quaterniond::Identity();  // world of SLAM = first camera
   for (size_t i = 0; i < poses.size(); ++i) {
-    const cv::Mat img = i < 30 ? f.views[i].grey : ts::render_rects(scene, f.k, poses[i]).grey;
+    const cv::Mat img = i < 30 ? f.view(i).grey : ts::render_rects(scene, f.k, poses[i]).grey;
     const TrackResult r = slam.Process(img, static_cast<int64_t>(i) * 33333333, static_cast<int>(i));
     if (r.state == TrackingState::kLost) ++lost;
     if (r.state == TrackingState::kOk) ++ok;
@@ -70,12 +70,12 @@ TEST(RobustnessTest, BlankAndDarkFramesAreLostThenRecovered) {
   const cv::Mat grey(f.k.height, f.k.width, CV_8U, cv::Scalar(128));
   std::vector<TrackResult> rs;
   int seq = 0;
-  for (int i = 0; i < 50; ++i) rs.push_back(slam.Process(f.views[i].grey, 0, seq++));
+  for (int i = 0; i < 50; ++i) rs.push_back(slam.Process(f.view(i).grey, 0, seq++));
   EXPECT_EQ(rs.back().state, TrackingState::kOk);
   // Blank frames, then dark frames (10% brightness): no photometric match possible.
   for (int k = 0; k < 3; ++k) rs.push_back(slam.Process(black, 0, seq++));
   for (int k = 0; k < 2; ++k) rs.push_back(slam.Process(grey, 0, seq++));
-  for (int k = 0; k < 2; ++k) rs.push_back(slam.Process(f.views[50].grey * 0.1, 0, seq++));
+  for (int k = 0; k < 2; ++k) rs.push_back(slam.Process(f.view(50).grey * 0.1, 0, seq++));
   for (size_t k = 50; k < rs.size(); ++k) {
     EXPECT_EQ(rs[k].state, TrackingState::kLost) << "frame " << k;
     EXPECT_FALSE(rs[k].pose_valid);
@@ -83,7 +83,7 @@ TEST(RobustnessTest, BlankAndDarkFramesAreLostThenRecovered) {
   // The flight resumes where it was (a few frames further): relocalisation, then tracking.
   int first_ok = -1;
   for (int i = 52; i < 70; ++i) {
-    const TrackResult r = slam.Process(f.views[i].grey, 0, seq++);
+    const TrackResult r = slam.Process(f.view(i).grey, 0, seq++);
     if (r.state == TrackingState::kOk && first_ok < 0) first_ok = i;
     if (first_ok >= 0) EXPECT_EQ(r.state, TrackingState::kOk) << "frame " << i;
   }
@@ -105,7 +105,7 @@ TEST(RobustnessTest, DroppedAndRepeatedFramesKeepTracking) {
   int lost = 0;
   for (size_t k = 0; k < order.size(); ++k) {
     const int i = order[k];
-    const TrackResult r = slam.Process(f.views[i].grey, static_cast<int64_t>(i) * 33333333, i);
+    const TrackResult r = slam.Process(f.view(i).grey, static_cast<int64_t>(i) * 33333333, i);
     lost += r.state == TrackingState::kLost;
     if (k > 0 && order[k - 1] == i) {
       // Same image twice: same pose up to the tracker's convergence tolerance.
@@ -126,14 +126,14 @@ TEST(RobustnessTest, FastMotionIsLostOrTrackedAndRecovers) {
   int seq = 0;
   std::vector<Vec3> est, gt;
   for (int i = 0; i < 40; ++i) {
-    const TrackResult r = slam.Process(f.views[i].grey, 0, seq++);
+    const TrackResult r = slam.Process(f.view(i).grey, 0, seq++);
     if (r.pose_valid) est.push_back(r.T_world_cam.translation()), gt.push_back(f.poses[i].translation());
   }
   const TrajectoryAlignment al = AlignTrajectory(est, gt);
   ASSERT_TRUE(al.valid);
   // Jump 25 frames ahead (0.5 m, far beyond the tracker's basin at this depth): must not report
   // `ok` with a wrong pose; either lost, or ok with a pose near the truth.
-  const TrackResult jump = slam.Process(f.views[65].grey, 0, seq++);
+  const TrackResult jump = slam.Process(f.view(65).grey, 0, seq++);
   int lost = jump.state == TrackingState::kLost;
   if (jump.state == TrackingState::kOk) {
     const double err = (al.S_gt_est * jump.T_world_cam.translation() - f.poses[65].translation()).norm();
@@ -143,7 +143,7 @@ TEST(RobustnessTest, FastMotionIsLostOrTrackedAndRecovers) {
   // Then a faster-than-usual but trackable flight (every 3rd frame).
   int ok_after = 0;
   for (int i = 68; i < 110; i += 3) {
-    const TrackResult r = slam.Process(f.views[i].grey, 0, seq++);
+    const TrackResult r = slam.Process(f.view(i).grey, 0, seq++);
     lost += r.state == TrackingState::kLost;
     ok_after += r.state == TrackingState::kOk;
   }
