@@ -1,5 +1,5 @@
 # Google Benchmark binaries of the depth_lsd core (run with `taskset -c 0` for one-core numbers).
-foreach(unit tracking depth_update keyframe)
+foreach(unit tracking depth_update keyframe pipeline)
   add_executable(depth_lsd_${unit}_benchmark ${unit}_benchmark.cpp)
   target_link_libraries(depth_lsd_${unit}_benchmark PRIVATE trailscope_depth_lsd_core benchmark::benchmark)
   target_include_directories(depth_lsd_${unit}_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}

@@ -41,22 +41,20 @@ TEST(RobustnessTest, PureRotationKeepsTracking) {
   LsdSlam slam(TwoView(), ToIntrinsics(f.k), 1);
   int lost = 0, ok = 0;
   double max_rot_err = 0;
-  Eigen::Quaterniond R_align = Eigen::Quaterniond::Identity();  // world of SLAM = first camera
+  Sim3 at30;  // estimated pose when the rotation starts
   for (size_t i = 0; i < poses.size(); ++i) {
     const cv::Mat img = i < 30 ? f.view(i).grey : ts::render_rects(scene, f.k, poses[i]).grey;
     const TrackResult r = slam.Process(img, static_cast<int64_t>(i) * 33333333, static_cast<int>(i));
     if (r.state == TrackingState::kLost) ++lost;
     if (r.state == TrackingState::kOk) ++ok;
     if (i >= 30 && r.pose_valid) {
-      // Relative rotation since frame 29 (monocular world differs from GT only by a similarity).
-      static Sim3 at29;
-      if (i == 30) at29 = r.T_world_cam;
-      const Eigen::Quaterniond est_rel = at29.quaternion().conjugate() * r.T_world_cam.quaternion();
+      // Relative rotation since frame 30 (monocular world differs from GT only by a similarity).
+      if (i == 30) at30 = r.T_world_cam;
+      const Eigen::Quaterniond est_rel = at30.quaternion().conjugate() * r.T_world_cam.quaternion();
       const Eigen::Quaterniond gt_rel(Eigen::Matrix3d(poses[30].linear().transpose() * poses[i].linear()));
       max_rot_err = std::max(max_rot_err, est_rel.angularDistance(gt_rel) * 180.0 / M_PI);
     }
   }
-  (void)R_align;
   std::printf("pure rotation: ok %d lost %d of %zu, max relative rotation error %.3f deg\n", ok, lost,
               poses.size(), max_rot_err);
   EXPECT_EQ(lost, 0);
