@@ -8,6 +8,11 @@
 namespace trailscope::lsd {
 namespace {
 
+// A level needs at least this many residuals per degree of freedom to be solved.
+constexpr int kMinResidualsPerDof = 3;
+// Points closer than this to the camera plane (keyframe units) are not projected.
+constexpr float kMinProjectionDepth = 1e-3f;
+
 template <int N>
 struct NormalEquations {
   Eigen::Matrix<double, N, N> H = Eigen::Matrix<double, N, N>::Zero();
@@ -38,7 +43,7 @@ inline bool SamplePhotometric(const ReferencePoint& p, const Eigen::Matrix3f& sR
                               const LevelImage& igg, float fx, float fy, float cx, float cy, float border,
                               float sigma_i2, PhotometricSample* out) {
   const Eigen::Vector3f q = sR * Eigen::Vector3f(p.x, p.y, p.z) + t;
-  if (q.z() <= 1e-3f) return false;
+  if (q.z() <= kMinProjectionDepth) return false;
   const float iz = 1.f / q.z();
   const float u = fx * q.x() * iz + cx, v = fy * q.y() * iz + cy;
   if (!(u >= border && v >= border && u < igg.cols - 1 - border && v < igg.rows - 1 - border)) return false;
@@ -153,7 +158,7 @@ SE3AlignmentResult AlignSE3(const TrackingReference& ref, const ImagePyramid& fr
       for (int j = i; j < 6; ++j) eq->H(i, j) = eq->H(j, i) = Hd[kk++];
     }
     st->error = st->used > 0 ? cost / st->used : 0.0;
-    return st->used >= 6 * 3;
+    return st->used >= 6 * kMinResidualsPerDof;
   };
   auto apply = [](const Eigen::Matrix<double, 6, 1>& d, const SE3& T) { return SE3::Exp(d) * T; };
   res.reason = RunLm<6>(o, o.coarsest_level, o.finest_level, &res.T_frame_ref, eval, apply, &res.stats,
@@ -235,7 +240,7 @@ Sim3AlignmentResult AlignSim3(const TrackingReference& source, const TrackingRef
     }
     st->error = st->used > 0 ? cost / st->used : 0.0;
     res.depth_residuals = n_depth;
-    return st->used >= 7 * 3;
+    return st->used >= 7 * kMinResidualsPerDof;
   };
   auto apply = [](const Eigen::Matrix<double, 7, 1>& d, const Sim3& S) { return Sim3::Exp(d) * S; };
   res.reason = RunLm<7>(o, g.coarsest_level, g.finest_level, &res.S_target_source, eval, apply, &res.stats,

@@ -151,6 +151,9 @@ struct RelocalizationOptions {
 
 struct TwoViewOptions {
   int max_corners = 400;              // goodFeaturesToTrack corners on the first frame
+  double corner_quality = 0.01;       // goodFeaturesToTrack qualityLevel (OpenCV's usual value)
+  double corner_min_distance = 8.0;   // goodFeaturesToTrack minDistance (px)
+  double ransac_confidence = 0.999;   // findEssentialMat RANSAC confidence
   double min_parallax_px = 12.0;      // median KLT displacement before trying the essential matrix
   double ransac_threshold_px = 1.0;
   double min_inlier_ratio = 0.6;

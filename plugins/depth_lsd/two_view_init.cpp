@@ -12,7 +12,7 @@ namespace trailscope::lsd {
 void TwoViewInitializer::SetFirstFrame(const cv::Mat& grey8) {
   first_ = grey8.clone();
   prev_ = first_;
-  cv::goodFeaturesToTrack(first_, first_pts_, o_.max_corners, 0.01, 8.0);
+  cv::goodFeaturesToTrack(first_, first_pts_, o_.max_corners, o_.corner_quality, o_.corner_min_distance);
   prev_pts_ = first_pts_;
   waited_ = 0;
 }
@@ -59,7 +59,7 @@ TwoViewResult TwoViewInitializer::AddFrame(const cv::Mat& grey8) {
   // our seed and the input (the stream is reseeded on every call).
   cv::theRNG().state = seed_ ^ 0x9E3779B97F4A7C15ULL;
   cv::Mat inl;
-  const cv::Mat E = cv::findEssentialMat(f0, f1, K, cv::RANSAC, 0.999, o_.ransac_threshold_px, inl);
+  const cv::Mat E = cv::findEssentialMat(f0, f1, K, cv::RANSAC, o_.ransac_confidence, o_.ransac_threshold_px, inl);
   if (E.empty() || E.rows != 3) {
     r.reason = "essential matrix failed";
     return r;
