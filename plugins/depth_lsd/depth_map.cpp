@@ -97,10 +97,9 @@ DepthMap::StereoOutcome DepthMap::LineStereo(const ImagePyramid& keyframe, const
     *u = fx * q.x() / q.z() + cx;
     *v = fy * q.y() / q.z() + cy;
   };
-  float u_far, v_far, u_near, v_near, u_prior, v_prior;
+  float u_far, v_far, u_near, v_near;
   project(min_id, &u_far, &v_far);
   project(max_id, &u_near, &v_near);
-  project(prior_id, &u_prior, &v_prior);
   float dx = u_near - u_far, dy = v_near - v_far;
   float len = std::sqrt(dx * dx + dy * dy);
   if (!(len > 1e-4f)) {
@@ -112,6 +111,8 @@ DepthMap::StereoOutcome DepthMap::LineStereo(const ImagePyramid& keyframe, const
   // Crop to max_len around the prior (or from the far end when the prior is the far end), extend
   // to min length.
   if (len > max_len) {
+    float u_prior, v_prior;
+    project(prior_id, &u_prior, &v_prior);
     float s_prior = (u_prior - u_far) * incx + (v_prior - v_far) * incy;
     float s0 = std::clamp(s_prior - 0.5f * static_cast<float>(max_len), 0.f, len - static_cast<float>(max_len));
     u_far += incx * s0, v_far += incy * s0;
@@ -125,9 +126,9 @@ DepthMap::StereoOutcome DepthMap::LineStereo(const ImagePyramid& keyframe, const
   // Orientation and scale of the keyframe patch in the frame: project the pixel one step along the
   // keyframe epipolar direction at the prior inverse depth.
   {
-    const Eigen::Vector3f xn2((x + epx - cx) / fx, (y + epy - cy) / fy, 1.f);
+    // R·x_n(p + e) = A + R·(e_x/fx, e_y/fy, 0).
     const Eigen::Vector3f q1 = A + t_ * static_cast<float>(prior_id);
-    const Eigen::Vector3f q2 = R_ * xn2 + t_ * static_cast<float>(prior_id);
+    const Eigen::Vector3f q2 = q1 + R_.col(0) * (epx / fx) + R_.col(1) * (epy / fy);
     const float du = fx * (q2.x() / q2.z() - q1.x() / q1.z()), dv = fy * (q2.y() / q2.z() - q1.y() / q1.z());
     const float proj = du * incx + dv * incy;
     const float rescale = std::sqrt(du * du + dv * dv);
