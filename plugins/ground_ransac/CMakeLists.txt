@@ -1,0 +1,30 @@
+# ground_ransac: algorithm core (framework-free). The node adapter (node.cpp) and the plugin .so come
+# later, against the SDK.
+find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search filters sample_consensus segmentation)
+
+add_library(trailscope_ground_ransac_core STATIC
+    src/geometry.cpp
+    src/keyframe_cloud.cpp
+    src/keyframe_accumulator.cpp
+    src/voxel_grid.cpp
+    src/obstacle_mask.cpp
+    src/ground_segmenter.cpp   # the only PCL translation unit
+    src/ground_ransac.cpp)
+target_include_directories(trailscope_ground_ransac_core PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(trailscope_ground_ransac_core
+    PUBLIC Eigen3::Eigen opencv_core opencv_imgproc
+    PRIVATE pcl_common pcl_kdtree pcl_search pcl_filters pcl_sample_consensus pcl_segmentation
+            FLANN::FLANN)
+# PCL's headers (and flags) stay private to the library: no public header includes PCL.
+target_include_directories(trailscope_ground_ransac_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(trailscope_ground_ransac_core PRIVATE ${PCL_DEFINITIONS})
+target_compile_options(trailscope_ground_ransac_core PRIVATE -Wall -Wextra)
+
+if(TRAILSCOPE_BUILD_TESTS)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/plugins/ground_ransac ${CMAKE_CURRENT_BINARY_DIR}/tests)
+endif()
+if(TRAILSCOPE_BUILD_BENCHMARKS)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/benchmarks/ground_ransac
+                   ${CMAKE_CURRENT_BINARY_DIR}/benchmarks)
+endif()

@@ -1,0 +1,113 @@
+// ground_ransac's algorithm core: keyframes in, ground plane + camera attitude + obstacle masks out,
+// and per-frame re-projection of the latest obstacles (beyond the paper). Framework-free: the node
+// adapter maps the SDK's Keyframe / CameraPose packets onto KeyframeView / Similarity3 and the
+// results onto GroundEstimate / ObstacleMask / PointCloud packets.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "trailscope/ground_ransac/geometry.h"
+#include "trailscope/ground_ransac/ground_segmenter.h"
+#include "trailscope/ground_ransac/keyframe_accumulator.h"
+#include "trailscope/ground_ransac/keyframe_cloud.h"
+#include "trailscope/ground_ransac/keyframe_view.h"
+#include "trailscope/ground_ransac/obstacle_mask.h"
+
+namespace trailscope::ground {
+
+struct GroundRansacOptions {
+  BackProjectionOptions backprojection;
+  AccumulatorOptions accumulator;
+  SegmenterOptions segmenter;
+  MaskOptions mask;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct StageTimings {
+  double backproject_ms = 0;  // keyframe → points (confidence + support tests)
+  double accumulate_ms = 0;   // insert + union moved into the current camera
+  SegmentationTimings segmentation;
+  double mask_ms = 0;
+  double total_ms = 0;
+};
+
+struct GroundResult {
+  bool valid = false;
+  std::string reason;        // why it is (in)valid, with numbers
+  GroundStatus status = GroundStatus::kTooFewPoints;
+  int64_t keyframe_id = -1;  // -1 for ProcessCloud
+  int revision = 0;
+  InsertOutcome insert_outcome = InsertOutcome::kAdded;
+  std::vector<int64_t> keyframes_used;  // ids whose clouds formed the union, oldest first
+  BackProjectionStats backprojection;
+  int accumulated_points = 0;
+
+  Plane plane;              // current keyframe's camera frame (valid only if `valid`)
+  CameraAttitude attitude;  // pitch, roll, horizon row (valid only if `valid`)
+  ObstacleMask mask;        // rendered when valid and a camera is known; empty otherwise
+  SegmentationResult segmentation;  // counts, γ, labelled cloud, obstacle points
+  StageTimings timings;
+};
+
+struct FrameMaskResult {
+  bool valid = false;
+  std::string reason;
+  int64_t source_keyframe_id = -1;  // the keyframe whose obstacles were re-projected
+  Plane plane;                      // the ground plane moved into this frame's camera
+  CameraAttitude attitude;
+  ObstacleMask mask;
+  int points = 0;   // obstacle points carried
+  double ms = 0.0;  // time taken
+};
+
+class GroundRansac {
+ public:
+  // Throws std::invalid_argument on invalid options. `seed` drives RANSAC (conventions.md: derive it
+  // from the graph seed and the node id).
+  GroundRansac(const GroundRansacOptions& options, uint64_t seed);
+
+  // Adds (or revises) a keyframe, segments the union of the last n keyframes in this keyframe's
+  // camera frame and renders its obstacle mask. Algorithm outcomes are in the result; malformed
+  // input throws std::invalid_argument.
+  GroundResult ProcessKeyframe(const KeyframeView& keyframe);
+
+  // A plain cloud from anywhere (camera coordinates, or any frame with options.segmenter.up_axis):
+  // no accumulation; the mask is rendered only when `camera` is given. Does not change the state
+  // used by ReprojectForFrame.
+  GroundResult ProcessCloud(const std::vector<Eigen::Vector3f>& points, DepthDensity density,
+                            const std::optional<PinholeCamera>& camera = std::nullopt);
+
+  // Carries the obstacle points of the latest valid keyframe result into the camera of a tracked
+  // frame (T_world_cam of that frame, same world as the keyframes) and re-projects them.
+  FrameMaskResult ReprojectForFrame(const Similarity3& T_world_cam,
+                                    const PinholeCamera& camera) const;
+
+  const KeyframeAccumulator& accumulator() const { return accumulator_; }
+  const GroundRansacOptions& options() const { return options_; }
+
+ private:
+  GroundResult Finish(GroundResult result, const std::optional<PinholeCamera>& camera);
+
+  GroundRansacOptions options_;
+  KeyframeAccumulator accumulator_;
+  GroundSegmenter segmenter_;
+  std::mt19937_64 rng_;
+
+  // Latest valid keyframe result, in world coordinates, for per-frame re-projection.
+  struct WorldObstacles {
+    int64_t keyframe_id = -1;
+    std::vector<Eigen::Vector3f> points_world;
+    double footprint_world = 0.0;  // voxel leaf in world units
+    Plane plane_world;
+  };
+  std::optional<WorldObstacles> latest_;
+};
+
+}  // namespace trailscope::ground

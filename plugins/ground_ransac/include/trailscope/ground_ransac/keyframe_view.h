@@ -1,0 +1,31 @@
+// The keyframe as ground_ransac sees it: a framework-free view the node adapter fills from the
+// SDK's Keyframe packet (or a test, or trailsim, fills directly).
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+
+#include "trailscope/ground_ransac/geometry.h"
+
+namespace trailscope::ground {
+
+// How dense a depth source's inverse-depth map is (conventions.md); the filters adapt to it.
+enum class DepthDensity { kDense, kSemiDense, kSparse };
+
+const char* ToString(DepthDensity density);
+
+struct KeyframeView {
+  int64_t id = 0;         // keyframe id of the depth source (increasing with time)
+  int revision = 0;       // depth keeps improving; a higher revision replaces a lower one
+  DepthDensity density = DepthDensity::kSemiDense;
+  cv::Mat inverse_depth;  // CV_32F, height x width; NaN (or <= 0, or Inf) = no estimate
+  cv::Mat variance;       // CV_32F variance of the inverse depth; empty = unknown (all accepted)
+  PinholeCamera camera;   // intrinsics of the image the maps belong to
+  Similarity3 T_world_cam;
+
+  // Throws std::invalid_argument naming the problem (types, sizes, intrinsics, pose).
+  void CheckValid() const;
+};
+
+}  // namespace trailscope::ground

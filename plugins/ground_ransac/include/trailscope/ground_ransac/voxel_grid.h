@@ -1,0 +1,28 @@
+// Voxel-grid downsampling: every occupied cubic leaf is replaced by the centroid of its points
+// (the semantics of pcl::VoxelGrid). Own implementation, because pcl::VoxelGrid packs voxel indices
+// into 32 bits and refuses (returning the input unchanged) once extent/leaf exceeds that — which the
+// far, sparse points of a monocular map do at the paper's leaf of 0.02 — and because a radix sort
+// on 64-bit keys keeps the ~10⁶ points of 10 accumulated keyframes inside the time budget.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace trailscope::ground {
+
+struct VoxelGridResult {
+  std::vector<Eigen::Vector3f> centroids;  // ordered by voxel key (deterministic)
+  // For each input point, the index of its centroid (or -1 for a non-finite point). Empty unless
+  // requested.
+  std::vector<int32_t> point_to_voxel;
+  bool ok = true;  // false only when the extent exceeds 2^21 leaves on an axis (see reason)
+  const char* reason = "";
+};
+
+// Throws std::invalid_argument unless leaf > 0 and finite. Non-finite points are skipped.
+VoxelGridResult VoxelGridDownsample(const std::vector<Eigen::Vector3f>& points, double leaf,
+                                    bool want_point_to_voxel = false);
+
+}  // namespace trailscope::ground

@@ -1,0 +1,141 @@
+#include "trailscope/ground_ransac/ground_ransac.h"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace trailscope::ground {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+const GroundRansacOptions& Checked(const GroundRansacOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("GroundRansacOptions: " + error);
+  return options;
+}
+
+}  // namespace
+
+bool GroundRansacOptions::IsValid(std::string* error) const {
+  std::string e;
+  auto fail = [&](const char* what) {
+    if (error) *error = std::string(what) + ": " + e;
+    return false;
+  };
+  if (!backprojection.IsValid(&e)) return fail("backprojection");
+  if (!accumulator.IsValid(&e)) return fail("accumulator");
+  if (!segmenter.IsValid(&e)) return fail("segmenter");
+  if (!mask.IsValid(&e)) return fail("mask");
+  return true;
+}
+
+GroundRansac::GroundRansac(const GroundRansacOptions& options, uint64_t seed)
+    : options_(Checked(options)),
+      accumulator_(options_.accumulator),
+      segmenter_(options_.segmenter),
+      rng_(seed) {}
+
+GroundResult GroundRansac::Finish(GroundResult result, const std::optional<PinholeCamera>& camera) {
+  const SegmentationResult& s = result.segmentation;
+  result.valid = s.valid;
+  result.status = s.status;
+  result.reason = s.reason;
+  if (s.valid) {
+    result.plane = s.plane;
+    if (camera) {
+      result.attitude = AttitudeFromPlane(s.plane, *camera);
+      const auto t0 = Clock::now();
+      result.mask = RenderObstacleMask(s.obstacle_points, s.effective_leaf, *camera, options_.mask);
+      result.timings.mask_ms = MsSince(t0);
+    } else {
+      result.attitude = AttitudeFromPlane(s.plane, PinholeCamera{1.0, 1.0, 0.0, 0.0, 1, 1});
+      result.attitude.horizon_row.reset();  // no intrinsics: no horizon row
+    }
+  }
+  result.timings.segmentation = s.timings;
+  return result;
+}
+
+GroundResult GroundRansac::ProcessKeyframe(const KeyframeView& kf) {
+  const auto t_start = Clock::now();
+  kf.CheckValid();
+  GroundResult result;
+  result.keyframe_id = kf.id;
+  result.revision = kf.revision;
+
+  auto t0 = Clock::now();
+  std::vector<Eigen::Vector3f> points =
+      BackProjectKeyframe(kf, options_.backprojection, &result.backprojection);
+  result.timings.backproject_ms = MsSince(t0);
+
+  t0 = Clock::now();
+  result.insert_outcome = accumulator_.Insert(kf.id, kf.revision, kf.T_world_cam, std::move(points));
+  const std::vector<Eigen::Vector3f> cloud =
+      accumulator_.UnionInCamera(kf.T_world_cam, &result.keyframes_used);
+  result.accumulated_points = static_cast<int>(cloud.size());
+  result.timings.accumulate_ms = MsSince(t0);
+
+  result.segmentation = segmenter_.Segment(cloud, kf.density, &rng_);
+  result = Finish(std::move(result), kf.camera);
+  if (result.valid) {
+    WorldObstacles w;
+    w.keyframe_id = kf.id;
+    w.points_world.reserve(result.segmentation.obstacle_points.size());
+    const Eigen::Matrix3f sR = (kf.T_world_cam.scale * kf.T_world_cam.rotation).cast<float>();
+    const Eigen::Vector3f t = kf.T_world_cam.translation.cast<float>();
+    for (const Eigen::Vector3f& p : result.segmentation.obstacle_points)
+      w.points_world.push_back(sR * p + t);
+    w.footprint_world = result.segmentation.effective_leaf * kf.T_world_cam.scale;
+    w.plane_world = result.plane.Transformed(kf.T_world_cam);
+    latest_ = std::move(w);
+  }
+  result.timings.total_ms = MsSince(t_start);
+  return result;
+}
+
+GroundResult GroundRansac::ProcessCloud(const std::vector<Eigen::Vector3f>& points,
+                                        DepthDensity density,
+                                        const std::optional<PinholeCamera>& camera) {
+  if (camera && !camera->IsValid()) throw std::invalid_argument("ProcessCloud: invalid camera");
+  const auto t_start = Clock::now();
+  GroundResult result;
+  result.accumulated_points = static_cast<int>(points.size());
+  result.segmentation = segmenter_.Segment(points, density, &rng_);
+  result = Finish(std::move(result), camera);
+  result.timings.total_ms = MsSince(t_start);
+  return result;
+}
+
+FrameMaskResult GroundRansac::ReprojectForFrame(const Similarity3& T_world_cam,
+                                                const PinholeCamera& camera) const {
+  const auto t_start = Clock::now();
+  T_world_cam.CheckValid("ReprojectForFrame");
+  if (!camera.IsValid()) throw std::invalid_argument("ReprojectForFrame: invalid camera");
+  FrameMaskResult r;
+  if (!latest_) {
+    r.reason = "no valid ground estimate yet";
+    r.ms = MsSince(t_start);
+    return r;
+  }
+  const Similarity3 T_cam_world = T_world_cam.Inverse();
+  const Eigen::Matrix3f sR = (T_cam_world.scale * T_cam_world.rotation).cast<float>();
+  const Eigen::Vector3f t = T_cam_world.translation.cast<float>();
+  std::vector<Eigen::Vector3f> points_cam;
+  points_cam.reserve(latest_->points_world.size());
+  for (const Eigen::Vector3f& p : latest_->points_world) points_cam.push_back(sR * p + t);
+  r.mask = RenderObstacleMask(points_cam, latest_->footprint_world * T_cam_world.scale, camera,
+                              options_.mask);
+  r.plane = latest_->plane_world.Transformed(T_cam_world);
+  r.attitude = AttitudeFromPlane(r.plane, camera);
+  r.source_keyframe_id = latest_->keyframe_id;
+  r.points = static_cast<int>(points_cam.size());
+  r.valid = true;
+  r.reason = "ok: obstacles of keyframe " + std::to_string(latest_->keyframe_id) + " re-projected";
+  r.ms = MsSince(t_start);
+  return r;
+}
+
+}  // namespace trailscope::ground

@@ -1,0 +1,433 @@
+// The only translation unit of ground_ransac that includes PCL (kd-tree, statistical outlier
+// removal, sample consensus). PCL types never leave this file.
+#include "trailscope/ground_ransac/ground_segmenter.h"
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include "trailscope/ground_ransac/voxel_grid.h"
+
+namespace trailscope::ground {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+constexpr double kDegToRad = M_PI / 180.0;
+
+// Covariance normal of a neighbourhood, oriented towards `up` (so both DoN scales agree on the
+// sign). Returns false when the neighbourhood is too small or degenerate.
+bool FitNormal(const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::Indices& idx, int count,
+               const Eigen::Vector3f& centre, const Eigen::Vector3f& up, int min_points,
+               Eigen::Vector3f* normal) {
+  if (count < min_points) return false;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector3d p = (cloud[idx[i]].getVector3fMap() - centre).cast<double>();
+    sum += p;
+    sum_sq += p * p.transpose();
+  }
+  const Eigen::Vector3d mean = sum / count;
+  const Eigen::Matrix3d cov = sum_sq / count - mean * mean.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  solver.computeDirect(cov);
+  const Eigen::Vector3d ev = solver.eigenvalues();  // increasing
+  if (!(ev[1] > 0.0)) return false;                 // collinear neighbourhood: no normal
+  Eigen::Vector3f n = solver.eigenvectors().col(0).cast<float>().normalized();
+  if (n.dot(up) < 0.0f) n = -n;
+  *normal = n;
+  return true;
+}
+
+}  // namespace
+
+const char* ToString(DistanceUnits units) {
+  return units == DistanceUnits::kAbsolute ? "absolute" : "relative_to_median_depth";
+}
+
+const char* ToString(GroundStatus status) {
+  switch (status) {
+    case GroundStatus::kOk: return "ok";
+    case GroundStatus::kTooFewPoints: return "too few points";
+    case GroundStatus::kDegenerateCloud: return "degenerate cloud";
+    case GroundStatus::kNoGroundCandidates: return "no ground candidates";
+    case GroundStatus::kNoPlane: return "no plane";
+    case GroundStatus::kPlaneTooSteep: return "plane too steep";
+    case GroundStatus::kCameraBelowPlane: return "camera below plane";
+  }
+  return "unknown";
+}
+
+const char* ToString(PointLabel label) {
+  switch (label) {
+    case PointLabel::kFiltered: return "filtered";
+    case PointLabel::kGround: return "ground";
+    case PointLabel::kObstacle: return "obstacle";
+    case PointLabel::kOther: return "other";
+  }
+  return "unknown";
+}
+
+bool SegmenterOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* msg) {
+    if (error) *error = msg;
+    return false;
+  };
+  auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!positive(voxel_leaf)) return fail("voxel_leaf must be > 0");
+  if (max_points_after_voxel < 0) return fail("max_points_after_voxel must be >= 0");
+  if (max_leaf_growth_steps < 0) return fail("max_leaf_growth_steps must be >= 0");
+  if (outlier_neighbours < 1) return fail("outlier_neighbours must be >= 1");
+  if (!positive(outlier_stddev_mult)) return fail("outlier_stddev_mult must be > 0");
+  if (!(max_depth >= 0.0)) return fail("max_depth must be >= 0 (0 = no limit)");
+  if (!positive(don_small_radius) || !positive(don_large_radius) ||
+      don_large_radius <= don_small_radius)
+    return fail("DoN radii must be > 0 with don_large_radius > don_small_radius");
+  if (!(min_radius_in_leaves >= 0.0)) return fail("min_radius_in_leaves must be >= 0");
+  if (min_normal_neighbours < 3) return fail("min_normal_neighbours must be >= 3");
+  if (!(max_don > 0.0 && max_don <= 1.0)) return fail("max_don must be in (0, 1]");
+  if (!(max_normal_angle_deg > 0.0 && max_normal_angle_deg <= 90.0))
+    return fail("max_normal_angle_deg must be in (0, 90]");
+  if (!std::isfinite(mount_pitch_deg) || std::abs(mount_pitch_deg) >= 90.0)
+    return fail("mount_pitch_deg must be in (-90, 90)");
+  if (!up_axis.allFinite()) return fail("up_axis must be finite (zero = camera up)");
+  if (!(plane_eps_angle_deg > 0.0 && plane_eps_angle_deg < 90.0))
+    return fail("plane_eps_angle_deg must be in (0, 90)");
+  if (!(normal_distance_weight >= 0.0 && normal_distance_weight <= 1.0))
+    return fail("normal_distance_weight must be in [0, 1]");
+  if (!positive(distance_threshold)) return fail("distance_threshold must be > 0");
+  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (iteration_growth < 1 || iteration_retries < 0)
+    return fail("iteration_growth must be >= 1 and iteration_retries >= 0");
+  if (!(max_plane_tilt_deg > 0.0 && max_plane_tilt_deg <= 90.0))
+    return fail("max_plane_tilt_deg must be in (0, 90]");
+  if (!(obstacle_margin >= 0.0) || !std::isfinite(obstacle_margin))
+    return fail("obstacle_margin must be >= 0");
+  if (min_points < 3) return fail("min_points must be >= 3");
+  if (min_plane_inliers < 3) return fail("min_plane_inliers must be >= 3");
+  if (!(min_plane_inlier_fraction >= 0.0 && min_plane_inlier_fraction <= 1.0))
+    return fail("min_plane_inlier_fraction must be in [0, 1]");
+  if (!(min_collinearity_ratio >= 0.0)) return fail("min_collinearity_ratio must be >= 0");
+  return true;
+}
+
+PointLabel ClassifyPoint(const Plane& plane, double gamma, double obstacle_threshold,
+                         const Eigen::Vector3f& x) {
+  const double h = plane.SignedHeight(x.cast<double>());
+  if (h > obstacle_threshold) return PointLabel::kObstacle;  // erratum-corrected paper eq.
+  if (std::abs(h) < gamma) return PointLabel::kGround;      // paper: I = {d(p, π) < γ}
+  return PointLabel::kOther;
+}
+
+GroundSegmenter::GroundSegmenter(const SegmenterOptions& options) : options_(options) {
+  std::string error;
+  if (!options_.IsValid(&error)) throw std::invalid_argument("SegmenterOptions: " + error);
+}
+
+SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& points,
+                                            DepthDensity density, std::mt19937_64* rng) const {
+  if (rng == nullptr) throw std::invalid_argument("GroundSegmenter::Segment: rng is null");
+  const SegmenterOptions& o = options_;
+  const auto t_start = Clock::now();
+  SegmentationResult r;
+  r.input_points = static_cast<int>(points.size());
+  auto finish = [&](GroundStatus status, std::string reason) {
+    r.status = status;
+    r.valid = status == GroundStatus::kOk;
+    r.reason = std::move(reason);
+    r.timings.total_ms = MsSince(t_start);
+    return r;
+  };
+
+  // --- Finite points, unit of length ----------------------------------------------------------
+  std::vector<Eigen::Vector3f> pts;
+  pts.reserve(points.size());
+  for (const Eigen::Vector3f& p : points)
+    if (p.allFinite()) pts.push_back(p);
+  r.finite_points = static_cast<int>(pts.size());
+  if (r.finite_points < o.min_points) {
+    std::ostringstream os;
+    os << "too few points: " << r.finite_points << " finite of " << r.input_points << " (need "
+       << o.min_points << ")";
+    return finish(GroundStatus::kTooFewPoints, os.str());
+  }
+  if (o.units == DistanceUnits::kRelativeToMedianDepth) {
+    std::vector<float> z(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) z[i] = pts[i].z();
+    std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+    r.unit = z[z.size() / 2];
+    if (!(r.unit > 0.0))
+      return finish(GroundStatus::kDegenerateCloud,
+                    "degenerate cloud: median depth <= 0, relative units need points in front of "
+                    "the camera (use absolute units for clouds from elsewhere)");
+  }
+  // From here on the cloud is in units of `unit`, so every option is used literally.
+  const float inv_unit = static_cast<float>(1.0 / r.unit);
+  {
+    size_t kept = 0;
+    for (const Eigen::Vector3f& p : pts) {
+      const Eigen::Vector3f q = p * inv_unit;
+      if (o.max_depth > 0.0 && q.z() > o.max_depth) continue;
+      pts[kept++] = q;
+    }
+    pts.resize(kept);
+  }
+  if (static_cast<int>(pts.size()) < o.min_points) {
+    std::ostringstream os;
+    os << "too few points: " << pts.size() << " within max_depth " << o.max_depth;
+    return finish(GroundStatus::kTooFewPoints, os.str());
+  }
+  {
+    // Collinearity: the scatter's second eigenvalue vanishes for points on a line.
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3f& p : pts) mean += p.cast<double>();
+    mean /= static_cast<double>(pts.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const Eigen::Vector3f& p : pts) {
+      const Eigen::Vector3d q = p.cast<double>() - mean;
+      cov += q * q.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+    solver.computeDirect(cov / static_cast<double>(pts.size()));
+    const Eigen::Vector3d ev = solver.eigenvalues();
+    if (!(ev[2] > 0.0) || ev[1] <= o.min_collinearity_ratio * ev[2]) {
+      std::ostringstream os;
+      os << "degenerate cloud: points are collinear (scatter eigenvalues " << ev[0] << ", "
+         << ev[1] << ", " << ev[2] << ")";
+      return finish(GroundStatus::kDegenerateCloud, os.str());
+    }
+  }
+
+  // --- Voxel grid, with the point budget ------------------------------------------------------
+  auto t0 = Clock::now();
+  double leaf = o.voxel_leaf;
+  VoxelGridResult voxels = VoxelGridDownsample(pts, leaf);
+  for (int step = 0; voxels.ok && o.max_points_after_voxel > 0 && step < o.max_leaf_growth_steps &&
+                     static_cast<int>(voxels.centroids.size()) > o.max_points_after_voxel;
+       ++step) {
+    leaf *= std::sqrt(static_cast<double>(voxels.centroids.size()) / o.max_points_after_voxel);
+    voxels = VoxelGridDownsample(pts, leaf);
+  }
+  r.timings.voxel_ms = MsSince(t0);
+  r.effective_leaf = leaf * r.unit;
+  if (!voxels.ok) return finish(GroundStatus::kDegenerateCloud, voxels.reason);
+  r.after_voxel = static_cast<int>(voxels.centroids.size());
+  if (r.after_voxel < o.min_points) {
+    std::ostringstream os;
+    os << "too few points: " << r.after_voxel << " after the voxel grid (leaf " << leaf
+       << " units), need " << o.min_points;
+    return finish(GroundStatus::kTooFewPoints, os.str());
+  }
+
+  // --- Statistical outlier removal over a kd-tree (PCL) ---------------------------------------
+  t0 = Clock::now();
+  auto voxel_cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  voxel_cloud->resize(voxels.centroids.size());
+  for (size_t i = 0; i < voxels.centroids.size(); ++i)
+    (*voxel_cloud)[i].getVector3fMap() = voxels.centroids[i];
+  pcl::Indices kept_idx;
+  {
+    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+    sor.setInputCloud(voxel_cloud);
+    sor.setMeanK(std::min(o.outlier_neighbours, r.after_voxel - 1));
+    sor.setStddevMulThresh(o.outlier_stddev_mult);
+    sor.filter(kept_idx);
+  }
+  r.timings.outliers_ms = MsSince(t0);
+  r.after_outliers = static_cast<int>(kept_idx.size());
+  std::vector<char> is_kept(voxel_cloud->size(), 0);
+  for (int i : kept_idx) is_kept[i] = 1;
+  if (r.after_outliers < o.min_points) {
+    std::ostringstream os;
+    os << "too few points: " << r.after_outliers << " after outlier removal, need "
+       << o.min_points;
+    return finish(GroundStatus::kTooFewPoints, os.str());
+  }
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->resize(kept_idx.size());
+  for (size_t i = 0; i < kept_idx.size(); ++i) (*cloud)[i] = (*voxel_cloud)[kept_idx[i]];
+
+  const Eigen::Vector3f up =
+      (o.up_axis.squaredNorm() > 0.0 ? o.up_axis.normalized() : CameraUpDirection(o.mount_pitch_deg))
+          .cast<float>();
+
+  // --- Ground candidates: Difference of Normals + normal within max_normal_angle of up --------
+  t0 = Clock::now();
+  auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
+  normals->resize(cloud->size());
+  pcl::Indices candidates;
+  const bool use_normals = density != DepthDensity::kSparse;
+  if (use_normals) {
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+    tree.setInputCloud(cloud);
+    const double r_small = std::max(o.don_small_radius, o.min_radius_in_leaves * leaf);
+    // Keep the two scales' ratio when the small radius had to grow.
+    const double r_large = o.don_large_radius * (r_small / o.don_small_radius);
+    const float r_small_sq = static_cast<float>(r_small * r_small);
+    const float cos_max = static_cast<float>(std::cos(o.max_normal_angle_deg * kDegToRad));
+    pcl::Indices idx;
+    std::vector<float> sq;
+    for (size_t i = 0; i < cloud->size(); ++i) {
+      const Eigen::Vector3f c = (*cloud)[i].getVector3fMap();
+      const int found = tree.radiusSearch((*cloud)[i], r_large, idx, sq);
+      // radiusSearch returns neighbours sorted by distance: the small-scale ones come first.
+      int small = 0;
+      while (small < found && sq[small] <= r_small_sq) ++small;
+      Eigen::Vector3f n_large, n_small;
+      (*normals)[i].getNormalVector3fMap().setConstant(std::numeric_limits<float>::quiet_NaN());
+      if (!FitNormal(*cloud, idx, found, c, up, o.min_normal_neighbours, &n_large)) continue;
+      (*normals)[i].getNormalVector3fMap() = n_large;
+      if (!FitNormal(*cloud, idx, small, c, up, o.min_normal_neighbours, &n_small)) continue;
+      const float don = 0.5f * (n_small - n_large).norm();  // Ioannou et al.: Δn = (n_s − n_l)/2
+      if (don < o.max_don && n_large.dot(up) >= cos_max) candidates.push_back(static_cast<int>(i));
+    }
+  } else {
+    candidates.resize(cloud->size());
+    std::iota(candidates.begin(), candidates.end(), 0);
+  }
+  r.timings.normals_ms = MsSince(t0);
+  r.ground_candidates = static_cast<int>(candidates.size());
+  if (r.ground_candidates < o.min_plane_inliers) {
+    std::ostringstream os;
+    os << "no ground candidates: " << r.ground_candidates << " of " << r.after_outliers
+       << " points lie on flat surfaces facing up within " << o.max_normal_angle_deg
+       << " deg (need " << o.min_plane_inliers << ")";
+    return finish(GroundStatus::kNoGroundCandidates, os.str());
+  }
+
+  // --- RANSAC plane ----------------------------------------------------------------------------
+  t0 = Clock::now();
+  // PCL's sampler has a fixed seed; shuffling the candidate order with our seeded generator makes
+  // the samples (and so the result) a deterministic function of the caller's seed.
+  auto shuffled = std::make_shared<pcl::Indices>(candidates);
+  std::shuffle(shuffled->begin(), shuffled->end(), *rng);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  const int min_inliers = std::max(
+      o.min_plane_inliers,
+      static_cast<int>(std::ceil(o.min_plane_inlier_fraction * r.ground_candidates)));
+  int iterations = o.max_iterations;
+  for (int attempt = 0; attempt <= o.iteration_retries; ++attempt) {
+    inliers.indices.clear();
+    coefficients.values.clear();
+    r.ransac_iterations = iterations;
+    if (use_normals) {
+      pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> seg;
+      // Normal-constrained plane: inliers need a small weighted point + normal-angle distance,
+      // and the plane normal must be within ε of the axis (pinned by ground_segmenter_test).
+      seg.setModelType(pcl::SACMODEL_NORMAL_PARALLEL_PLANE);
+      seg.setNormalDistanceWeight(o.normal_distance_weight);
+      seg.setInputNormals(normals);
+      seg.setMethodType(pcl::SAC_RANSAC);
+      seg.setOptimizeCoefficients(true);
+      seg.setAxis(up);
+      seg.setEpsAngle(o.plane_eps_angle_deg * kDegToRad);
+      seg.setDistanceThreshold(o.distance_threshold);
+      seg.setMaxIterations(iterations);
+      seg.setInputCloud(cloud);
+      seg.setIndices(shuffled);
+      seg.segment(inliers, coefficients);
+    } else {
+      pcl::SACSegmentation<pcl::PointXYZ> seg;
+      // PCL's "perpendicular plane" = plane perpendicular to the axis, i.e. normal parallel to it.
+      seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+      seg.setMethodType(pcl::SAC_RANSAC);
+      seg.setOptimizeCoefficients(true);
+      seg.setAxis(up);
+      seg.setEpsAngle(o.plane_eps_angle_deg * kDegToRad);
+      seg.setDistanceThreshold(o.distance_threshold);
+      seg.setMaxIterations(iterations);
+      seg.setInputCloud(cloud);
+      seg.setIndices(shuffled);
+      seg.segment(inliers, coefficients);
+    }
+    if (coefficients.values.size() == 4 &&
+        static_cast<int>(inliers.indices.size()) >= min_inliers)
+      break;
+    iterations *= o.iteration_growth;
+  }
+  r.timings.plane_ms = MsSince(t0);
+  r.ransac_inliers = static_cast<int>(inliers.indices.size());
+  if (coefficients.values.size() != 4 || r.ransac_inliers < min_inliers) {
+    std::ostringstream os;
+    os << "no plane: RANSAC found " << r.ransac_inliers << " inliers within "
+       << o.plane_eps_angle_deg << " deg of up among " << r.ground_candidates
+       << " candidates (need " << min_inliers << ", " << r.ransac_iterations
+       << " iterations)";
+    return finish(GroundStatus::kNoPlane, os.str());
+  }
+  Eigen::Vector3d n(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
+  double d = coefficients.values[3];
+  const double norm = n.norm();
+  if (!(norm > 0.0) || !std::isfinite(d))
+    return finish(GroundStatus::kNoPlane, "no plane: RANSAC returned a degenerate model");
+  n /= norm;
+  d /= norm;
+  if (n.dot(up.cast<double>()) < 0.0) {
+    n = -n;
+    d = -d;
+  }
+  r.plane.normal = n;
+  r.plane.d = d * r.unit;
+  const double tilt_deg = std::acos(std::clamp(n.dot(up.cast<double>()), -1.0, 1.0)) / kDegToRad;
+  if (tilt_deg > o.max_plane_tilt_deg) {
+    std::ostringstream os;
+    os << "plane too steep: " << tilt_deg << " deg from up (max " << o.max_plane_tilt_deg << ")";
+    return finish(GroundStatus::kPlaneTooSteep, os.str());
+  }
+  if (o.require_camera_above_plane && !(d > 0.0)) {
+    std::ostringstream os;
+    os << "camera below plane: d = " << r.plane.d << " (require_camera_above_plane)";
+    return finish(GroundStatus::kCameraBelowPlane, os.str());
+  }
+
+  // --- Inliers (two stages), obstacles, labels ------------------------------------------------
+  t0 = Clock::now();
+  const Plane plane_units{n, d};
+  double gamma = 0.0;  // γ: mean distance of the RANSAC inliers I0 to the plane
+  for (int i : inliers.indices)
+    gamma += std::abs(plane_units.SignedHeight((*cloud)[i].getVector3fMap().cast<double>()));
+  gamma /= r.ransac_inliers;
+  const double threshold = gamma + o.obstacle_margin;
+  r.mean_inlier_distance = gamma * r.unit;
+  r.obstacle_threshold = threshold * r.unit;
+  r.labelled.reserve(voxel_cloud->size());
+  const float unit_f = static_cast<float>(r.unit);
+  for (size_t i = 0; i < voxel_cloud->size(); ++i) {
+    const Eigen::Vector3f p = (*voxel_cloud)[i].getVector3fMap();
+    if (!is_kept[i]) {
+      r.labelled.push_back({p * unit_f, PointLabel::kFiltered});
+      continue;
+    }
+    const PointLabel label = ClassifyPoint(plane_units, gamma, threshold, p);
+    r.labelled.push_back({p * unit_f, label});
+    if (label == PointLabel::kObstacle) r.obstacle_points.push_back(p * unit_f);
+    if (label == PointLabel::kGround) ++r.ground_points;
+  }
+  r.obstacle_points_count = static_cast<int>(r.obstacle_points.size());
+  r.timings.classify_ms = MsSince(t0);
+  std::ostringstream os;
+  os << "ok: plane from " << r.ransac_inliers << " inliers, " << r.ground_points << " ground, "
+     << r.obstacle_points_count << " obstacle points";
+  return finish(GroundStatus::kOk, os.str());
+}
+
+}  // namespace trailscope::ground

@@ -1,0 +1,136 @@
+#include "trailscope/ground_ransac/keyframe_cloud.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace trailscope::ground {
+namespace {
+
+// Inverse-depth fraction used as σ by the support test when the source gives no variance.
+constexpr double kSupportFallbackRelativeSigma = 0.05;
+
+inline bool HasDepth(float rho) { return std::isfinite(rho) && rho > 0.0f; }
+
+}  // namespace
+
+const char* ToString(DepthDensity density) {
+  switch (density) {
+    case DepthDensity::kDense: return "dense";
+    case DepthDensity::kSemiDense: return "semi_dense";
+    case DepthDensity::kSparse: return "sparse";
+  }
+  return "unknown";
+}
+
+void KeyframeView::CheckValid() const {
+  if (inverse_depth.empty() || inverse_depth.type() != CV_32FC1)
+    throw std::invalid_argument("KeyframeView: inverse_depth must be a non-empty CV_32FC1 image");
+  if (!variance.empty() &&
+      (variance.type() != CV_32FC1 || variance.size() != inverse_depth.size()))
+    throw std::invalid_argument("KeyframeView: variance must be empty or CV_32FC1 of the depth size");
+  if (!camera.IsValid())
+    throw std::invalid_argument("KeyframeView: intrinsics need fx, fy > 0 and a positive size");
+  if (camera.width != inverse_depth.cols || camera.height != inverse_depth.rows)
+    throw std::invalid_argument("KeyframeView: camera size differs from the inverse-depth size");
+  T_world_cam.CheckValid("KeyframeView.T_world_cam");
+}
+
+bool BackProjectionOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* msg) {
+    if (error) *error = msg;
+    return false;
+  };
+  if (!std::isfinite(max_relative_depth_variance))
+    return fail("max_relative_depth_variance must be finite");
+  if (support_window < 1 || support_window % 2 == 0) return fail("support_window must be odd >= 1");
+  if (min_neighbour_support < 1 || min_neighbour_support > support_window * support_window)
+    return fail("min_neighbour_support must be in [1, support_window²]");
+  if (!(support_sigmas > 0.0)) return fail("support_sigmas must be > 0");
+  return true;
+}
+
+std::vector<Eigen::Vector3f> BackProjectKeyframe(const KeyframeView& kf,
+                                                 const BackProjectionOptions& options,
+                                                 BackProjectionStats* stats_out) {
+  kf.CheckValid();
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("BackProjectionOptions: " + error);
+
+  const int rows = kf.inverse_depth.rows, cols = kf.inverse_depth.cols;
+  const bool has_variance = !kf.variance.empty();
+  BackProjectionStats stats;
+
+  // D = 1 / mean inverse depth (the keyframe's scale).
+  double sum_rho = 0.0;
+  for (int v = 0; v < rows; ++v) {
+    const float* rho = kf.inverse_depth.ptr<float>(v);
+    for (int u = 0; u < cols; ++u)
+      if (HasDepth(rho[u])) {
+        sum_rho += rho[u];
+        ++stats.pixels_with_depth;
+      }
+  }
+  std::vector<Eigen::Vector3f> points;
+  if (stats.pixels_with_depth == 0) {
+    if (stats_out) *stats_out = stats;
+    return points;
+  }
+  stats.reference_depth = stats.pixels_with_depth / sum_rho;
+  const double max_var_d4 =
+      options.max_relative_depth_variance * stats.reference_depth * stats.reference_depth;
+
+  const bool support_test =
+      options.neighbour_support_for_semi_dense && kf.density == DepthDensity::kSemiDense;
+  const int half = options.support_window / 2;
+  points.reserve(stats.pixels_with_depth);
+  const double inv_fx = 1.0 / kf.camera.fx, inv_fy = 1.0 / kf.camera.fy;
+  for (int v = 0; v < rows; ++v) {
+    const float* rho_row = kf.inverse_depth.ptr<float>(v);
+    const float* var_row = has_variance ? kf.variance.ptr<float>(v) : nullptr;
+    for (int u = 0; u < cols; ++u) {
+      const float rho = rho_row[u];
+      if (!HasDepth(rho)) continue;
+      double sigma = kSupportFallbackRelativeSigma * rho;
+      if (has_variance) {
+        const float var = var_row[u];
+        if (!std::isfinite(var) || var < 0.0f) {
+          ++stats.rejected_variance;
+          continue;
+        }
+        const double d = 1.0 / rho;
+        if (options.max_relative_depth_variance > 0.0 && var * d * d * d * d > max_var_d4) {
+          ++stats.rejected_variance;
+          continue;
+        }
+        sigma = std::sqrt(static_cast<double>(var));
+      }
+      if (support_test) {
+        const double tolerance = options.support_sigmas * sigma;
+        int support = 0;
+        for (int dv = -half; dv <= half; ++dv) {
+          const int vv = v + dv;
+          if (vv < 0 || vv >= rows) continue;
+          const float* nrow = kf.inverse_depth.ptr<float>(vv);
+          for (int du = -half; du <= half; ++du) {
+            const int uu = u + du;
+            if (uu < 0 || uu >= cols) continue;
+            const float rn = nrow[uu];
+            if (HasDepth(rn) && std::abs(rn - rho) <= tolerance) ++support;
+          }
+        }
+        if (support < options.min_neighbour_support) {
+          ++stats.rejected_support;
+          continue;
+        }
+      }
+      const float depth = 1.0f / rho;
+      points.emplace_back(static_cast<float>((u - kf.camera.cx) * inv_fx) * depth,
+                          static_cast<float>((v - kf.camera.cy) * inv_fy) * depth, depth);
+    }
+  }
+  stats.points = static_cast<int>(points.size());
+  if (stats_out) *stats_out = stats;
+  return points;
+}
+
+}  // namespace trailscope::ground

@@ -1,0 +1,80 @@
+#include "trailscope/ground_ransac/obstacle_mask.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace trailscope::ground {
+
+bool MaskOptions::IsValid(std::string* error) const {
+  auto fail = [&](const char* msg) {
+    if (error) *error = msg;
+    return false;
+  };
+  if (detector_width < 1 || detector_height < 1) return fail("detector size must be positive");
+  if (!(detector_min_fraction >= 0.0 && detector_min_fraction < 1.0))
+    return fail("detector_min_fraction must be in [0, 1)");
+  if (max_splat_half_side_px < 0) return fail("max_splat_half_side_px must be >= 0");
+  if (!(min_depth_in_footprints >= 0.0)) return fail("min_depth_in_footprints must be >= 0");
+  return true;
+}
+
+ObstacleMask RenderObstacleMask(const std::vector<Eigen::Vector3f>& points_cam, double footprint,
+                                const PinholeCamera& camera, const MaskOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("MaskOptions: " + error);
+  if (!camera.IsValid()) throw std::invalid_argument("RenderObstacleMask: invalid camera");
+  if (!(footprint >= 0.0) || !std::isfinite(footprint))
+    throw std::invalid_argument("RenderObstacleMask: footprint must be >= 0");
+
+  ObstacleMask m;
+  const int w = camera.width, h = camera.height;
+  m.depth = cv::Mat::zeros(h, w, CV_32F);
+  const double min_z = std::max(options.min_depth_in_footprints * footprint, 1e-12);
+  const double half_fx = 0.5 * footprint * camera.fx, half_fy = 0.5 * footprint * camera.fy;
+  double z_near = std::numeric_limits<double>::max();  // nearest drawn obstacle, for the grading
+  for (const Eigen::Vector3f& p : points_cam) {
+    const double z = p.z();
+    if (!(z > min_z) || !p.allFinite()) continue;
+    const double u = camera.fx * p.x() / z + camera.cx;
+    const double v = camera.fy * p.y() / z + camera.cy;
+    int ru = 0, rv = 0;
+    if (options.splat_footprint) {
+      ru = std::min(options.max_splat_half_side_px, static_cast<int>(std::floor(half_fx / z)));
+      rv = std::min(options.max_splat_half_side_px, static_cast<int>(std::floor(half_fy / z)));
+    }
+    // Pixel (0,0) is centred at (0,0): the pixel containing u is round(u).
+    const int cu = static_cast<int>(std::lround(u)), cv_ = static_cast<int>(std::lround(v));
+    if (cu + ru < 0 || cu - ru >= w || cv_ + rv < 0 || cv_ - rv >= h) continue;
+    if (cu >= 0 && cu < w && cv_ >= 0 && cv_ < h) ++m.points_projected;
+    const float zf = static_cast<float>(z);
+    z_near = std::min(z_near, z);
+    for (int y = std::max(0, cv_ - rv); y <= std::min(h - 1, cv_ + rv); ++y) {
+      float* row = m.depth.ptr<float>(y);
+      for (int x = std::max(0, cu - ru); x <= std::min(w - 1, cu + ru); ++x)
+        if (row[x] == 0.0f || zf < row[x]) row[x] = zf;  // z-buffer: nearest obstacle wins
+    }
+  }
+  m.binary = m.depth > 0.0f;  // 255 / 0
+  m.graded = cv::Mat::zeros(h, w, CV_8U);
+  for (int y = 0; y < h; ++y) {
+    const float* d = m.depth.ptr<float>(y);
+    uint8_t* g = m.graded.ptr<uint8_t>(y);
+    for (int x = 0; x < w; ++x)
+      if (d[x] > 0.0f) g[x] = cv::saturate_cast<uint8_t>(std::max(1.0, 255.0 * z_near / d[x]));
+  }
+  cv::Mat binary_f;
+  m.binary.convertTo(binary_f, CV_32F, 1.0 / 255.0);
+  cv::resize(binary_f, m.detector_fraction, cv::Size(options.detector_width, options.detector_height),
+             0, 0, cv::INTER_AREA);
+  // INTER_AREA leaves float round-off (≈1e-7) in cells with no obstacle pixel at non-integer ratios.
+  constexpr double kAreaRoundOff = 1e-5;
+  m.detector = m.detector_fraction > std::max(options.detector_min_fraction, kAreaRoundOff);
+  m.detector /= 255;
+  return m;
+}
+
+}  // namespace trailscope::ground

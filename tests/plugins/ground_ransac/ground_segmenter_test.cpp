@@ -1,0 +1,242 @@
+#include "trailscope/ground_ransac/ground_segmenter.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "synthetic_scene.h"
+#include "trailscope/ground_ransac/keyframe_cloud.h"
+
+namespace trailscope::ground {
+namespace {
+
+using testing::Scene;
+
+constexpr double kDeg = M_PI / 180.0;
+
+PinholeCamera Camera320() { return PinholeCamera{250.0, 250.0, 159.5, 119.5, 320, 240}; }
+
+// Dense exact keyframe of `scene` from `T`, back-projected, with Gaussian depth noise of
+// σ = noise·depth along each viewing ray (as a depth map's error is).
+std::vector<Eigen::Vector3f> SceneCloud(const Scene& scene, const Similarity3& T, double noise,
+                                        uint32_t seed = 3) {
+  const auto rendered = testing::RenderKeyframe(scene, T, Camera320(), {});
+  auto pts = BackProjectKeyframe(rendered.view, BackProjectionOptions{});
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> gauss(0.0f, 1.0f);
+  for (auto& p : pts) p *= 1.0f + static_cast<float>(noise) * gauss(rng);
+  return pts;
+}
+
+double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) / kDeg;
+}
+
+SegmentationResult Segment(const std::vector<Eigen::Vector3f>& pts, const SegmenterOptions& o = {},
+                       DepthDensity density = DepthDensity::kDense, uint64_t seed = 7) {
+  std::mt19937_64 rng(seed);
+  return GroundSegmenter(o).Segment(pts, density, &rng);
+}
+
+TEST(GroundSegmenterTest, EmptyCloudIsTooFewPoints) {
+  const SegmentationResult r = Segment({});
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.status, GroundStatus::kTooFewPoints);
+  EXPECT_NE(r.reason.find("too few points"), std::string::npos) << r.reason;
+}
+
+TEST(GroundSegmenterTest, NaNsAndInfsAreIgnored) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<Eigen::Vector3f> bad(1000, Eigen::Vector3f(nan, 0.f, 1.f));
+  for (int i = 0; i < 500; ++i) bad.emplace_back(0.f, inf, 2.f);
+  SegmentationResult r = Segment(bad);
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.status, GroundStatus::kTooFewPoints);
+  EXPECT_EQ(r.finite_points, 0);
+
+  // Mixed into a good cloud they change nothing.
+  const Similarity3 T = testing::CameraPose({0, 0, 1.5}, 0.1, 0.0);
+  std::vector<Eigen::Vector3f> good = SceneCloud(testing::ForestScene(), T, 0.0);
+  const SegmentationResult clean = Segment(good);
+  good.insert(good.begin() + 100, bad.begin(), bad.end());
+  r = Segment(good);
+  ASSERT_TRUE(r.valid) << r.reason;
+  EXPECT_EQ(r.finite_points, clean.finite_points);
+  EXPECT_NEAR(r.plane.d, clean.plane.d, 1e-9);
+  EXPECT_EQ(r.obstacle_points_count, clean.obstacle_points_count);
+}
+
+TEST(GroundSegmenterTest, CollinearPointsAreDegenerate) {
+  std::vector<Eigen::Vector3f> line;
+  for (int i = 0; i < 5000; ++i) line.emplace_back(0.001f * i, 1.0f, 2.0f + 0.002f * i);
+  const SegmentationResult r = Segment(line);
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.status, GroundStatus::kDegenerateCloud);
+  EXPECT_NE(r.reason.find("collinear"), std::string::npos) << r.reason;
+}
+
+TEST(GroundSegmenterTest, OnlyAWallHasNoGround) {
+  // A vertical wall 5 m ahead filling the view, noisy.
+  std::mt19937 rng(5);
+  std::normal_distribution<float> g(0.0f, 0.005f);
+  std::vector<Eigen::Vector3f> wall;
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 150; ++j) wall.emplace_back(-4.0f + 0.04f * i, -3.0f + 0.04f * j, 5.0f + g(rng));
+  SegmentationResult r = Segment(wall);
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.status, GroundStatus::kNoGroundCandidates) << r.reason;
+  // Sparse path (no normals): the axis-constrained plane model refuses the wall.
+  r = Segment(wall, {}, DepthDensity::kSparse);
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.status, GroundStatus::kNoPlane) << r.reason;
+}
+
+// PCL's parallel/perpendicular plane models are named confusingly; pin what the segmenter relies
+// on: SACMODEL_NORMAL_PARALLEL_PLANE with the up axis and ε = 30° accepts a ground tilted 20° from
+// the camera's up and rejects one tilted 45°. The normal-direction candidate test is opened to 90°
+// so only the PCL model decides.
+TEST(GroundSegmenterTest, PinPclNormalParallelPlaneSemantics) {
+  Scene flat;  // ground only
+  flat.max_range = 30.0;
+  SegmenterOptions o;
+  o.max_normal_angle_deg = 90.0;
+  o.max_plane_tilt_deg = 90.0;
+  for (DepthDensity density : {DepthDensity::kDense, DepthDensity::kSparse}) {
+    const auto tilted20 = SceneCloud(flat, testing::CameraPose({0, 0, 1.5}, 20 * kDeg, 0.0), 0.001);
+    const SegmentationResult r20 = Segment(tilted20, o, density);
+    ASSERT_TRUE(r20.valid) << ToString(density) << ": " << r20.reason;
+    EXPECT_NEAR(AngleDeg(r20.plane.normal, {0, -1, 0}), 20.0, 0.5);
+
+    const auto tilted45 = SceneCloud(flat, testing::CameraPose({0, 0, 1.5}, 45 * kDeg, 0.0), 0.001);
+    const SegmentationResult r45 = Segment(tilted45, o, density);
+    EXPECT_FALSE(r45.valid) << ToString(density) << ": found a 45 deg plane";
+    EXPECT_EQ(r45.status, GroundStatus::kNoPlane) << r45.reason;
+
+    // The same 45° ground is found once the mount pitch says the camera looks down 45°.
+    SegmenterOptions mounted = o;
+    mounted.mount_pitch_deg = 45.0;
+    const SegmentationResult rm = Segment(tilted45, mounted, density);
+    ASSERT_TRUE(rm.valid) << rm.reason;
+    EXPECT_NEAR(AngleDeg(rm.plane.normal, CameraUpDirection(45.0)), 0.0, 0.5);
+  }
+}
+
+struct SceneCase {
+  double pitch_deg, roll_deg, height, noise;
+};
+
+TEST(GroundSegmenterTest, SyntheticSceneGroundAndObstacles) {
+  const Scene scene = testing::ForestScene();
+  for (const SceneCase& c : {SceneCase{0, 0, 1.5, 0.0}, SceneCase{8, -4, 1.2, 0.002},
+                             SceneCase{15, 6, 2.0, 0.004}, SceneCase{-5, 3, 1.0, 0.003}}) {
+    SCOPED_TRACE(::testing::Message() << "pitch " << c.pitch_deg << " roll " << c.roll_deg
+                                      << " height " << c.height << " noise " << c.noise);
+    const Similarity3 T =
+        testing::CameraPose({0.3, 0.0, c.height}, c.pitch_deg * kDeg, c.roll_deg * kDeg, 0.05);
+    const auto pts = SceneCloud(scene, T, c.noise);
+    const SegmentationResult r = Segment(pts);
+    ASSERT_TRUE(r.valid) << r.reason;
+    const Plane truth = testing::TrueGroundInCamera(T);
+    EXPECT_LT(AngleDeg(r.plane.normal, truth.normal), 0.5);
+    EXPECT_NEAR(r.plane.d, c.height, 0.02 * c.height);
+    const CameraAttitude a = AttitudeFromPlane(r.plane, Camera320());
+    EXPECT_NEAR(a.pitch_rad, c.pitch_deg * kDeg, 0.5 * kDeg);
+    EXPECT_NEAR(a.roll_rad, c.roll_deg * kDeg, 0.5 * kDeg);
+    // Obstacle labels against ray-cast ground truth (the object each point's viewing ray hits).
+    int predicted = 0, true_pos = 0, tall = 0, tall_found = 0;
+    for (const LabelledPoint& lp : r.labelled) {
+      if (lp.label == PointLabel::kFiltered) continue;
+      const Eigen::Vector3d p = lp.position.cast<double>();
+      const testing::Hit hit = scene.Cast(T.translation, T.rotation * (p / p.z()));
+      const bool obstacle = lp.label == PointLabel::kObstacle;
+      predicted += obstacle;
+      true_pos += obstacle && hit.object >= 1;
+      if (hit.object >= 1 && hit.height > 2.0 * r.obstacle_threshold) {
+        ++tall;
+        tall_found += obstacle;
+      }
+    }
+    ASSERT_GT(predicted, 100);
+    ASSERT_GT(tall, 100);
+    const double precision = static_cast<double>(true_pos) / predicted;
+    const double recall = static_cast<double>(tall_found) / tall;
+    EXPECT_GT(precision, 0.97);
+    EXPECT_GT(recall, 0.95);
+    std::printf("[ scene ] pitch %5.1f roll %5.1f h %.1f noise %.3f: normal err %.3f deg, d err "
+                "%.4f, obstacle precision %.3f recall %.3f (%d pts)\n",
+                c.pitch_deg, c.roll_deg, c.height, c.noise, AngleDeg(r.plane.normal, truth.normal),
+                r.plane.d - c.height, precision, recall, r.after_outliers);
+  }
+}
+
+TEST(GroundSegmenterTest, RelativeUnitsAreScaleInvariant) {
+  const Similarity3 T = testing::CameraPose({0, 0, 1.5}, 0.1, 0.03);
+  const auto pts = SceneCloud(testing::ForestScene(), T, 0.002);
+  const SegmentationResult base = Segment(pts);
+  ASSERT_TRUE(base.valid) << base.reason;
+  for (float k : {0.013f, 7.3f, 250.0f}) {
+    std::vector<Eigen::Vector3f> scaled(pts);
+    for (auto& p : scaled) p *= k;
+    const SegmentationResult r = Segment(scaled);
+    ASSERT_TRUE(r.valid) << r.reason;
+    EXPECT_LT(AngleDeg(r.plane.normal, base.plane.normal), 0.01);
+    EXPECT_NEAR(r.plane.d / k, base.plane.d, 1e-4 * base.plane.d);
+    EXPECT_NEAR(r.obstacle_points_count, base.obstacle_points_count,
+                0.005 * base.obstacle_points_count + 2);
+    EXPECT_NEAR(r.after_voxel, base.after_voxel, 0.005 * base.after_voxel + 2);
+  }
+}
+
+TEST(GroundSegmenterTest, AbsoluteUnitsEqualRelativeUnitsTimesMedianDepth) {
+  const Similarity3 T = testing::CameraPose({0, 0, 1.5}, 0.05, 0.0);
+  const auto pts = SceneCloud(testing::ForestScene(), T, 0.002);
+  const SegmentationResult rel = Segment(pts);
+  ASSERT_TRUE(rel.valid) << rel.reason;
+  SegmenterOptions o;
+  o.units = DistanceUnits::kAbsolute;
+  const double u = rel.unit;
+  o.voxel_leaf *= u;
+  o.don_small_radius *= u;
+  o.don_large_radius *= u;
+  o.obstacle_margin *= u;
+  // PCL's normal-plane distance is w·θ + (1 − w)·d, mixing radians with cloud units. Relative
+  // units compare w·θ + (1 − w)·d/u with t; the same test in absolute units needs
+  // w' = w·u / (w·u + 1 − w) and t' = t·u·(1 − w')/(1 − w).
+  const double w = o.normal_distance_weight;
+  o.normal_distance_weight = w * u / (w * u + (1.0 - w));
+  o.distance_threshold *= u * (1.0 - o.normal_distance_weight) / (1.0 - w);
+  const SegmentationResult ab = Segment(pts, o);
+  ASSERT_TRUE(ab.valid) << ab.reason;
+  EXPECT_EQ(ab.unit, 1.0);
+  EXPECT_LT(AngleDeg(ab.plane.normal, rel.plane.normal), 0.05);
+  EXPECT_NEAR(ab.plane.d, rel.plane.d, 2e-3 * rel.plane.d);
+  EXPECT_NEAR(ab.obstacle_points_count, rel.obstacle_points_count,
+              0.02 * rel.obstacle_points_count + 2);
+}
+
+TEST(GroundSegmenterTest, SameSeedSameResultDifferentSeedStillFindsGround) {
+  const auto pts = SceneCloud(testing::ForestScene(), testing::CameraPose({0, 0, 1.5}, 0.1, 0), 0.003);
+  const SegmentationResult a = Segment(pts, {}, DepthDensity::kDense, 11);
+  const SegmentationResult b = Segment(pts, {}, DepthDensity::kDense, 11);
+  const SegmentationResult c = Segment(pts, {}, DepthDensity::kDense, 12);
+  ASSERT_TRUE(a.valid && b.valid && c.valid);
+  EXPECT_EQ(a.plane.normal, b.plane.normal);
+  EXPECT_EQ(a.plane.d, b.plane.d);
+  EXPECT_EQ(a.obstacle_points_count, b.obstacle_points_count);
+  EXPECT_LT(AngleDeg(a.plane.normal, c.plane.normal), 0.5);
+}
+
+TEST(GroundSegmenterTest, OptionsValidation) {
+  SegmenterOptions o;
+  std::string error;
+  EXPECT_TRUE(o.IsValid(&error)) << error;
+  o.don_large_radius = 0.01;  // below the small radius
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_THROW(GroundSegmenter{o}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace trailscope::ground
