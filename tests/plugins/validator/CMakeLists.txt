@@ -1,0 +1,3 @@
+add_executable(validator_test validator_test.cpp)
+target_link_libraries(validator_test PRIVATE trailscope_validator_core trailscope_test_common)
+gtest_discover_tests(validator_test DISCOVERY_TIMEOUT 60)
