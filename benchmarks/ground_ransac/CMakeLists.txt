@@ -1,1 +1,2 @@
-
+add_executable(ground_ransac_benchmark ground_ransac_benchmark.cpp)
+target_link_libraries(ground_ransac_benchmark PRIVATE trailscope_ground_ransac_core benchmark::benchmark)

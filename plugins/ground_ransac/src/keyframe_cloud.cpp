@@ -105,17 +105,25 @@ std::vector<Eigen::Vector3f> BackProjectKeyframe(const KeyframeView& kf,
         sigma = std::sqrt(static_cast<double>(var));
       }
       if (support_test) {
-        const double tolerance = options.support_sigmas * sigma;
+        // Two estimates agree when their difference is within support_sigmas standard deviations
+        // of that difference: |ρ_n − ρ| <= k·sqrt(σ² + σ_n²).
+        const double k2 = options.support_sigmas * options.support_sigmas;
         int support = 0;
         for (int dv = -half; dv <= half; ++dv) {
           const int vv = v + dv;
           if (vv < 0 || vv >= rows) continue;
           const float* nrow = kf.inverse_depth.ptr<float>(vv);
+          const float* nvar = has_variance ? kf.variance.ptr<float>(vv) : nullptr;
           for (int du = -half; du <= half; ++du) {
             const int uu = u + du;
             if (uu < 0 || uu >= cols) continue;
             const float rn = nrow[uu];
-            if (HasDepth(rn) && std::abs(rn - rho) <= tolerance) ++support;
+            if (!HasDepth(rn)) continue;
+            const double var_n = has_variance ? nvar[uu]
+                                              : std::pow(kSupportFallbackRelativeSigma * rn, 2);
+            if (!std::isfinite(var_n)) continue;
+            const double diff = rn - rho;
+            if (diff * diff <= k2 * (sigma * sigma + var_n)) ++support;
           }
         }
         if (support < options.min_neighbour_support) {

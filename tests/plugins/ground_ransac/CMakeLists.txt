@@ -4,7 +4,9 @@ set(ground_ransac_tests
     voxel_grid_test
     keyframe_cloud_test
     keyframe_accumulator_test
-    ground_segmenter_test)
+    ground_segmenter_test
+    obstacle_mask_test
+    ground_ransac_test)
 foreach(t ${ground_ransac_tests})
   add_executable(ground_ransac_${t} ${t}.cpp)
   target_link_libraries(ground_ransac_${t} PRIVATE trailscope_ground_ransac_core trailscope_test_common)

@@ -23,8 +23,9 @@ struct BackProjectionOptions {
 
   // LSD-style neighbour support, applied to semi-dense keyframes only (algorithms.md): a pixel is
   // kept if at least `min_neighbour_support` of the `support_window` x `support_window` pixels
-  // around it (itself included) have an inverse depth within `support_sigmas`·σ of its own (σ = the
-  // pixel's own standard deviation; with no variance map, support_sigmas·5% of its inverse depth).
+  // around it (itself included) have an inverse depth within `support_sigmas` standard deviations
+  // of its own, σ of the difference: |ρ_n − ρ| <= k·sqrt(σ² + σ_n²) (with no variance map, each σ is
+  // 5% of the inverse depth).
   // Isolated semi-dense estimates are mostly wrong matches; sparse keyframes skip this test (it
   // would remove every isolated feature) and dense ones do not need it.
   bool neighbour_support_for_semi_dense = true;
