@@ -12,3 +12,11 @@ foreach(t ${ground_ransac_tests})
   target_link_libraries(ground_ransac_${t} PRIVATE trailscope_ground_ransac_core trailscope_test_common)
   gtest_discover_tests(ground_ransac_${t} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# Real clouds from ../shared (skipped when absent): reading PCD needs pcl_io, in this test only.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+add_executable(ground_ransac_real_clouds_test real_clouds_test.cpp)
+target_include_directories(ground_ransac_real_clouds_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(ground_ransac_real_clouds_test PRIVATE
+    trailscope_ground_ransac_core trailscope_test_common pcl_io pcl_common)
+gtest_discover_tests(ground_ransac_real_clouds_test DISCOVERY_TIMEOUT 60)
