@@ -37,9 +37,14 @@ const std::vector<KeyframeView>& Keyframes() {
 
 // One keyframe processed with 10 keyframes accumulated (the 11th re-sent as a new revision each
 // iteration, so the union always holds 10 keyframes).
+// Args: neighbour search (0 grid = default, 1 PCL kd-tree), point budget after the voxel grid.
 void BM_ProcessKeyframeWith10Accumulated(benchmark::State& state) {
   const auto& kfs = Keyframes();
-  GroundRansac ground(GroundRansacOptions{}, 1);
+  GroundRansacOptions options;
+  options.segmenter.neighbour_search =
+      state.range(0) == 0 ? NeighbourSearch::kGrid : NeighbourSearch::kKdTree;
+  options.segmenter.max_points_after_voxel = static_cast<int>(state.range(1));
+  GroundRansac ground(options, 1);
   for (int k = 0; k < 10; ++k) ground.ProcessKeyframe(kfs[k]);
   KeyframeView current = kfs[10];
   StageTimings sum;
@@ -58,6 +63,7 @@ void BM_ProcessKeyframeWith10Accumulated(benchmark::State& state) {
     sum.segmentation.classify_ms += r.timings.segmentation.classify_ms;
     sum.segmentation.total_ms += r.timings.segmentation.total_ms;
     sum.mask_ms += r.timings.mask_ms;
+    sum.total_ms += r.timings.total_ms;
     accumulated = r.accumulated_points;
     after_voxel = r.segmentation.after_voxel;
     after_outliers = r.segmentation.after_outliers;
@@ -74,12 +80,19 @@ void BM_ProcessKeyframeWith10Accumulated(benchmark::State& state) {
   state.counters["classify_ms"] = sum.segmentation.classify_ms * k;
   state.counters["segment_total_ms"] = sum.segmentation.total_ms * k;
   state.counters["mask_ms"] = sum.mask_ms * k;
+  state.counters["total_cpu_ms"] = sum.total_ms * k;
   state.counters["points_union"] = accumulated;
   state.counters["points_voxel"] = after_voxel;
   state.counters["points_sor"] = after_outliers;
   state.counters["candidates"] = candidates;
 }
-BENCHMARK(BM_ProcessKeyframeWith10Accumulated)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_ProcessKeyframeWith10Accumulated)
+    ->ArgNames({"kdtree", "budget"})
+    ->Args({0, 30000})
+    ->Args({1, 30000})
+    ->Args({0, 15000})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 
 // Per-frame re-projection of the latest obstacles into a tracked frame.
 void BM_ReprojectForFrame(benchmark::State& state) {
@@ -89,12 +102,17 @@ void BM_ReprojectForFrame(benchmark::State& state) {
   for (int k = 0; k < 11; ++k) last = ground.ProcessKeyframe(kfs[k]);
   const Similarity3 T = FlightPose(0.4 * 10 + 0.1);
   int points = 0;
+  double ms_sum = 0.0;
+  int64_t n = 0;
   for (auto _ : state) {
     const FrameMaskResult f = ground.ReprojectForFrame(T, testing::Camera640());
     benchmark::DoNotOptimize(f.mask.detector.data);
     points = f.points;
+    ms_sum += f.ms;
+    ++n;
   }
   state.counters["obstacle_points"] = points;
+  state.counters["cpu_ms"] = ms_sum / std::max<int64_t>(1, n);
 }
 BENCHMARK(BM_ReprojectForFrame)->Unit(benchmark::kMillisecond);
 

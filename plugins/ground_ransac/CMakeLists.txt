@@ -7,6 +7,7 @@ add_library(trailscope_ground_ransac_core STATIC
     src/keyframe_cloud.cpp
     src/keyframe_accumulator.cpp
     src/voxel_grid.cpp
+    src/neighbour_grid.cpp
     src/obstacle_mask.cpp
     src/ground_segmenter.cpp   # the only PCL translation unit
     src/ground_ransac.cpp)

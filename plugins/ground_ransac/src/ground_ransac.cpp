@@ -1,15 +1,13 @@
 #include "trailscope/ground_ransac/ground_ransac.h"
 
-#include <chrono>
+#include "stage_clock.h"
+
 #include <stdexcept>
 
 namespace trailscope::ground {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+double MsSince(const StageClock& clock) { return clock.ElapsedMs(); }
 
 const GroundRansacOptions& Checked(const GroundRansacOptions& options) {
   std::string error;
@@ -47,7 +45,7 @@ GroundResult GroundRansac::Finish(GroundResult result, const std::optional<Pinho
     result.plane = s.plane;
     if (camera) {
       result.attitude = AttitudeFromPlane(s.plane, *camera);
-      const auto t0 = Clock::now();
+      const StageClock t0;
       result.mask = RenderObstacleMask(s.obstacle_points, s.effective_leaf, *camera, options_.mask);
       result.timings.mask_ms = MsSince(t0);
     } else {
@@ -60,18 +58,18 @@ GroundResult GroundRansac::Finish(GroundResult result, const std::optional<Pinho
 }
 
 GroundResult GroundRansac::ProcessKeyframe(const KeyframeView& kf) {
-  const auto t_start = Clock::now();
+  const StageClock t_start;
   kf.CheckValid();
   GroundResult result;
   result.keyframe_id = kf.id;
   result.revision = kf.revision;
 
-  auto t0 = Clock::now();
+  StageClock t0;
   std::vector<Eigen::Vector3f> points =
       BackProjectKeyframe(kf, options_.backprojection, &result.backprojection);
   result.timings.backproject_ms = MsSince(t0);
 
-  t0 = Clock::now();
+  t0.Restart();
   result.insert_outcome = accumulator_.Insert(kf.id, kf.revision, kf.T_world_cam, std::move(points));
   const std::vector<Eigen::Vector3f> cloud =
       accumulator_.UnionInCamera(kf.T_world_cam, &result.keyframes_used);
@@ -100,7 +98,7 @@ GroundResult GroundRansac::ProcessCloud(const std::vector<Eigen::Vector3f>& poin
                                         DepthDensity density,
                                         const std::optional<PinholeCamera>& camera) {
   if (camera && !camera->IsValid()) throw std::invalid_argument("ProcessCloud: invalid camera");
-  const auto t_start = Clock::now();
+  const StageClock t_start;
   GroundResult result;
   result.accumulated_points = static_cast<int>(points.size());
   result.segmentation = segmenter_.Segment(points, density, &rng_);
@@ -111,7 +109,7 @@ GroundResult GroundRansac::ProcessCloud(const std::vector<Eigen::Vector3f>& poin
 
 FrameMaskResult GroundRansac::ReprojectForFrame(const Similarity3& T_world_cam,
                                                 const PinholeCamera& camera) const {
-  const auto t_start = Clock::now();
+  const StageClock t_start;
   T_world_cam.CheckValid("ReprojectForFrame");
   if (!camera.IsValid()) throw std::invalid_argument("ReprojectForFrame: invalid camera");
   FrameMaskResult r;

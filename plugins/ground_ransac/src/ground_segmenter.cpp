@@ -15,33 +15,33 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
 
+#include "stage_clock.h"
+#include "trailscope/ground_ransac/neighbour_grid.h"
 #include "trailscope/ground_ransac/voxel_grid.h"
 
 namespace trailscope::ground {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+double MsSince(const StageClock& clock) { return clock.ElapsedMs(); }
 constexpr double kDegToRad = M_PI / 180.0;
 
 // Covariance normal of a neighbourhood, oriented towards `up` (so both DoN scales agree on the
 // sign). Returns false when the neighbourhood is too small or degenerate.
-bool FitNormal(const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::Indices& idx, int count,
+bool FitNormal(const std::vector<Eigen::Vector3f>& pts, const std::vector<int>& idx,
                const Eigen::Vector3f& centre, const Eigen::Vector3f& up, int min_points,
                Eigen::Vector3f* normal) {
+  const int count = static_cast<int>(idx.size());
   if (count < min_points) return false;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
-  for (int i = 0; i < count; ++i) {
-    const Eigen::Vector3d p = (cloud[idx[i]].getVector3fMap() - centre).cast<double>();
+  for (int i : idx) {
+    const Eigen::Vector3d p = (pts[i] - centre).cast<double>();
     sum += p;
     sum_sq += p * p.transpose();
   }
@@ -57,10 +57,42 @@ bool FitNormal(const pcl::PointCloud<pcl::PointXYZ>& cloud, const pcl::Indices& 
   return true;
 }
 
+pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const std::vector<Eigen::Vector3f>& pts) {
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->resize(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) (*cloud)[i].getVector3fMap() = pts[i];
+  return cloud;
+}
+
+// PCL's statistical outlier rule (Rusu et al. 2008): keep a point when its mean distance to its k
+// nearest neighbours is <= mean + mult·stddev of those means over the cloud (sample stddev).
+std::vector<char> StatisticalInliers(const std::vector<double>& mean_distances, double mult) {
+  double sum = 0.0, sq_sum = 0.0;
+  int valid = 0;
+  for (double d : mean_distances)
+    if (std::isfinite(d)) {
+      sum += d;
+      sq_sum += d * d;
+      ++valid;
+    }
+  std::vector<char> keep(mean_distances.size(), 0);
+  if (valid < 2) return keep;
+  const double mean = sum / valid;
+  const double variance = (sq_sum - sum * sum / valid) / (valid - 1);
+  const double threshold = mean + mult * std::sqrt(std::max(variance, 0.0));
+  for (size_t i = 0; i < mean_distances.size(); ++i)
+    keep[i] = std::isfinite(mean_distances[i]) && mean_distances[i] <= threshold;
+  return keep;
+}
+
 }  // namespace
 
 const char* ToString(DistanceUnits units) {
   return units == DistanceUnits::kAbsolute ? "absolute" : "relative_to_median_depth";
+}
+
+const char* ToString(NeighbourSearch search) {
+  return search == NeighbourSearch::kKdTree ? "kd_tree" : "grid";
 }
 
 const char* ToString(GroundStatus status) {
@@ -146,7 +178,7 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
                                             DepthDensity density, std::mt19937_64* rng) const {
   if (rng == nullptr) throw std::invalid_argument("GroundSegmenter::Segment: rng is null");
   const SegmenterOptions& o = options_;
-  const auto t_start = Clock::now();
+  const StageClock t_start;
   SegmentationResult r;
   r.input_points = static_cast<int>(points.size());
   auto finish = [&](GroundStatus status, std::string reason) {
@@ -217,7 +249,7 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
   }
 
   // --- Voxel grid, with the point budget ------------------------------------------------------
-  auto t0 = Clock::now();
+  StageClock t0;
   double leaf = o.voxel_leaf;
   VoxelGridResult voxels = VoxelGridDownsample(pts, leaf);
   for (int step = 0; voxels.ok && o.max_points_after_voxel > 0 && step < o.max_leaf_growth_steps &&
@@ -237,72 +269,105 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
     return finish(GroundStatus::kTooFewPoints, os.str());
   }
 
-  // --- Statistical outlier removal over a kd-tree (PCL) ---------------------------------------
-  t0 = Clock::now();
-  auto voxel_cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  voxel_cloud->resize(voxels.centroids.size());
-  for (size_t i = 0; i < voxels.centroids.size(); ++i)
-    (*voxel_cloud)[i].getVector3fMap() = voxels.centroids[i];
-  pcl::Indices kept_idx;
-  {
+  // Neighbourhood radii of the Difference of Normals (needed now: the grid's cell is the large one).
+  // A radius below the voxel spacing holds no points to fit a normal to: raise the small one to
+  // min_radius_in_leaves leaves and keep the two scales' ratio.
+  const double r_small = std::max(o.don_small_radius, o.min_radius_in_leaves * leaf);
+  const double r_large = o.don_large_radius * (r_small / o.don_small_radius);
+
+  // --- Statistical outlier removal over a kd-tree or the exact grid ---------------------------
+  t0.Restart();
+  const std::vector<Eigen::Vector3f>& voxel_pts = voxels.centroids;
+  const int k = std::min(o.outlier_neighbours, r.after_voxel - 1);
+  std::vector<char> is_kept;
+  if (o.neighbour_search == NeighbourSearch::kKdTree) {
     pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
-    sor.setInputCloud(voxel_cloud);
-    sor.setMeanK(std::min(o.outlier_neighbours, r.after_voxel - 1));
+    sor.setInputCloud(ToPcl(voxel_pts));
+    sor.setMeanK(k);
     sor.setStddevMulThresh(o.outlier_stddev_mult);
+    pcl::Indices kept_idx;
     sor.filter(kept_idx);
+    is_kept.assign(voxel_pts.size(), 0);
+    for (int i : kept_idx) is_kept[i] = 1;
+  } else {
+    const NeighbourGrid grid(voxel_pts, r_large);
+    std::vector<int> uncertified;
+    std::vector<double> mean_distances = grid.MeanKnnDistances(k, &uncertified);
+    if (!uncertified.empty()) {  // isolated points: ask the kd-tree, as PCL's filter would
+      pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+      const auto cloud = ToPcl(voxel_pts);
+      tree.setInputCloud(cloud);
+      pcl::Indices idx;
+      std::vector<float> sq;
+      for (int i : uncertified) {
+        if (tree.nearestKSearch((*cloud)[i], k + 1, idx, sq) < k + 1) continue;
+        double sum = 0.0;
+        for (int j = 1; j <= k; ++j) sum += std::sqrt(static_cast<double>(sq[j]));
+        mean_distances[i] = sum / k;
+      }
+    }
+    is_kept = StatisticalInliers(mean_distances, o.outlier_stddev_mult);
   }
+  std::vector<Eigen::Vector3f> kept_pts;
+  kept_pts.reserve(voxel_pts.size());
+  for (size_t i = 0; i < voxel_pts.size(); ++i)
+    if (is_kept[i]) kept_pts.push_back(voxel_pts[i]);
   r.timings.outliers_ms = MsSince(t0);
-  r.after_outliers = static_cast<int>(kept_idx.size());
-  std::vector<char> is_kept(voxel_cloud->size(), 0);
-  for (int i : kept_idx) is_kept[i] = 1;
+  r.after_outliers = static_cast<int>(kept_pts.size());
   if (r.after_outliers < o.min_points) {
     std::ostringstream os;
     os << "too few points: " << r.after_outliers << " after outlier removal, need "
        << o.min_points;
     return finish(GroundStatus::kTooFewPoints, os.str());
   }
-  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  cloud->resize(kept_idx.size());
-  for (size_t i = 0; i < kept_idx.size(); ++i) (*cloud)[i] = (*voxel_cloud)[kept_idx[i]];
+  const auto cloud = ToPcl(kept_pts);
 
   const Eigen::Vector3f up =
       (o.up_axis.squaredNorm() > 0.0 ? o.up_axis.normalized() : CameraUpDirection(o.mount_pitch_deg))
           .cast<float>();
 
   // --- Ground candidates: Difference of Normals + normal within max_normal_angle of up --------
-  t0 = Clock::now();
+  t0.Restart();
   auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
   normals->resize(cloud->size());
-  pcl::Indices candidates;
+  for (auto& nrm : *normals)
+    nrm.getNormalVector3fMap().setConstant(std::numeric_limits<float>::quiet_NaN());
+  std::vector<char> is_candidate(cloud->size(), 0);
   const bool use_normals = density != DepthDensity::kSparse;
   if (use_normals) {
-    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-    tree.setInputCloud(cloud);
-    const double r_small = std::max(o.don_small_radius, o.min_radius_in_leaves * leaf);
-    // Keep the two scales' ratio when the small radius had to grow.
-    const double r_large = o.don_large_radius * (r_small / o.don_small_radius);
     const float r_small_sq = static_cast<float>(r_small * r_small);
     const float cos_max = static_cast<float>(std::cos(o.max_normal_angle_deg * kDegToRad));
-    pcl::Indices idx;
-    std::vector<float> sq;
-    for (size_t i = 0; i < cloud->size(); ++i) {
-      const Eigen::Vector3f c = (*cloud)[i].getVector3fMap();
-      const int found = tree.radiusSearch((*cloud)[i], r_large, idx, sq);
-      // radiusSearch returns neighbours sorted by distance: the small-scale ones come first.
-      int small = 0;
-      while (small < found && sq[small] <= r_small_sq) ++small;
+    std::vector<int> small_idx;
+    auto visit = [&](int i, const std::vector<int>& idx, const std::vector<float>& sq) {
+      const Eigen::Vector3f& c = kept_pts[i];
       Eigen::Vector3f n_large, n_small;
-      (*normals)[i].getNormalVector3fMap().setConstant(std::numeric_limits<float>::quiet_NaN());
-      if (!FitNormal(*cloud, idx, found, c, up, o.min_normal_neighbours, &n_large)) continue;
+      if (!FitNormal(kept_pts, idx, c, up, o.min_normal_neighbours, &n_large)) return;
       (*normals)[i].getNormalVector3fMap() = n_large;
-      if (!FitNormal(*cloud, idx, small, c, up, o.min_normal_neighbours, &n_small)) continue;
+      small_idx.clear();
+      for (size_t j = 0; j < idx.size(); ++j)
+        if (sq[j] <= r_small_sq) small_idx.push_back(idx[j]);
+      if (!FitNormal(kept_pts, small_idx, c, up, o.min_normal_neighbours, &n_small)) return;
       const float don = 0.5f * (n_small - n_large).norm();  // Ioannou et al.: Δn = (n_s − n_l)/2
-      if (don < o.max_don && n_large.dot(up) >= cos_max) candidates.push_back(static_cast<int>(i));
+      if (don < o.max_don && n_large.dot(up) >= cos_max) is_candidate[i] = 1;
+    };
+    if (o.neighbour_search == NeighbourSearch::kKdTree) {
+      pcl::KdTreeFLANN<pcl::PointXYZ> tree(/*sorted=*/false);
+      tree.setInputCloud(cloud);
+      pcl::Indices idx;
+      std::vector<float> sq;
+      for (size_t i = 0; i < cloud->size(); ++i) {
+        tree.radiusSearch((*cloud)[i], r_large, idx, sq);
+        visit(static_cast<int>(i), idx, sq);
+      }
+    } else {
+      NeighbourGrid(kept_pts, r_large).ForEachRadiusNeighbourhood(r_large, visit);
     }
   } else {
-    candidates.resize(cloud->size());
-    std::iota(candidates.begin(), candidates.end(), 0);
+    std::fill(is_candidate.begin(), is_candidate.end(), 1);
   }
+  pcl::Indices candidates;
+  for (size_t i = 0; i < is_candidate.size(); ++i)
+    if (is_candidate[i]) candidates.push_back(static_cast<int>(i));
   r.timings.normals_ms = MsSince(t0);
   r.ground_candidates = static_cast<int>(candidates.size());
   if (r.ground_candidates < o.min_plane_inliers) {
@@ -314,7 +379,7 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
   }
 
   // --- RANSAC plane ----------------------------------------------------------------------------
-  t0 = Clock::now();
+  t0.Restart();
   // PCL's sampler has a fixed seed; shuffling the candidate order with our seeded generator makes
   // the samples (and so the result) a deterministic function of the caller's seed.
   auto shuffled = std::make_shared<pcl::Indices>(candidates);
@@ -400,7 +465,7 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
   }
 
   // --- Inliers (two stages), obstacles, labels ------------------------------------------------
-  t0 = Clock::now();
+  t0.Restart();
   const Plane plane_units{n, d};
   double gamma = 0.0;  // γ: mean distance of the RANSAC inliers I0 to the plane
   for (int i : inliers.indices)
@@ -409,10 +474,10 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
   const double threshold = gamma + o.obstacle_margin;
   r.mean_inlier_distance = gamma * r.unit;
   r.obstacle_threshold = threshold * r.unit;
-  r.labelled.reserve(voxel_cloud->size());
+  r.labelled.reserve(voxel_pts.size());
   const float unit_f = static_cast<float>(r.unit);
-  for (size_t i = 0; i < voxel_cloud->size(); ++i) {
-    const Eigen::Vector3f p = (*voxel_cloud)[i].getVector3fMap();
+  for (size_t i = 0; i < voxel_pts.size(); ++i) {
+    const Eigen::Vector3f& p = voxel_pts[i];
     if (!is_kept[i]) {
       r.labelled.push_back({p * unit_f, PointLabel::kFiltered});
       continue;

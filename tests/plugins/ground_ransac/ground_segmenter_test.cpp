@@ -229,6 +229,26 @@ TEST(GroundSegmenterTest, SameSeedSameResultDifferentSeedStillFindsGround) {
   EXPECT_LT(AngleDeg(a.plane.normal, c.plane.normal), 0.5);
 }
 
+// The grid neighbour search is an exact acceleration of PCL's kd-tree path: same outlier decisions,
+// same ground candidates, same plane and labels (up to float summation order).
+TEST(GroundSegmenterTest, GridNeighbourSearchEqualsPclKdTree) {
+  for (double noise : {0.0, 0.01}) {
+    const auto pts =
+        SceneCloud(testing::ForestScene(), testing::CameraPose({0, 0, 1.5}, 0.12, 0.02), noise);
+    SegmenterOptions kd;
+    kd.neighbour_search = NeighbourSearch::kKdTree;
+    const SegmentationResult a = Segment(pts, kd);
+    const SegmentationResult b = Segment(pts);  // default: grid
+    ASSERT_TRUE(a.valid && b.valid) << a.reason << " / " << b.reason;
+    EXPECT_EQ(a.after_voxel, b.after_voxel);
+    EXPECT_NEAR(a.after_outliers, b.after_outliers, 2);
+    EXPECT_NEAR(a.ground_candidates, b.ground_candidates, 0.002 * a.ground_candidates + 2);
+    EXPECT_LT(AngleDeg(a.plane.normal, b.plane.normal), 0.01);
+    EXPECT_NEAR(a.plane.d, b.plane.d, 1e-4 * a.plane.d);
+    EXPECT_NEAR(a.obstacle_points_count, b.obstacle_points_count, 0.002 * a.obstacle_points_count + 2);
+  }
+}
+
 TEST(GroundSegmenterTest, OptionsValidation) {
   SegmenterOptions o;
   std::string error;

@@ -30,6 +30,7 @@ struct GroundRansacOptions {
   bool IsValid(std::string* error) const;
 };
 
+// CPU time of the calling thread per stage, ms (robust to machine load; see src/stage_clock.h).
 struct StageTimings {
   double backproject_ms = 0;  // keyframe → points (confidence + support tests)
   double accumulate_ms = 0;   // insert + union moved into the current camera
@@ -64,7 +65,7 @@ struct FrameMaskResult {
   CameraAttitude attitude;
   ObstacleMask mask;
   int points = 0;   // obstacle points carried
-  double ms = 0.0;  // time taken
+  double ms = 0.0;  // CPU time taken (thread CPU clock)
 };
 
 class GroundRansac {

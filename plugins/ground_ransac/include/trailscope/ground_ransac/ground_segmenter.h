@@ -28,6 +28,14 @@ enum class DistanceUnits {
 };
 const char* ToString(DistanceUnits units);
 
+// How the outlier filter and the normal estimation find neighbours. Both give the same
+// neighbourhoods (pinned by ground_segmenter_test); the grid is 3–4x faster on voxel-grid output.
+enum class NeighbourSearch {
+  kGrid,    // NeighbourGrid (exact; k-nearest answers it cannot certify go to the kd-tree)
+  kKdTree,  // PCL: pcl::StatisticalOutlierRemoval and pcl::KdTreeFLANN radius searches
+};
+const char* ToString(NeighbourSearch search);
+
 struct SegmenterOptions {
   DistanceUnits units = DistanceUnits::kRelativeToMedianDepth;
 
@@ -38,6 +46,7 @@ struct SegmenterOptions {
   // the kd-tree stages stay within the time budget. 0 disables.
   int max_points_after_voxel = 30000;
   int max_leaf_growth_steps = 3;
+  NeighbourSearch neighbour_search = NeighbourSearch::kGrid;
   int outlier_neighbours = 40;        // algorithms.md: statistical outlier removal k = 40
   double outlier_stddev_mult = 1.0;   // algorithms.md: σ multiplier 1.0
   // Points farther than this from the camera (z) are dropped before anything else; 0 keeps all.
@@ -113,6 +122,7 @@ struct LabelledPoint {
   PointLabel label;
 };
 
+// Thread CPU time per stage, ms.
 struct SegmentationTimings {
   double voxel_ms = 0, outliers_ms = 0, normals_ms = 0, plane_ms = 0, classify_ms = 0;
   double total_ms = 0;

@@ -1,0 +1,51 @@
+// Exact neighbour queries on a voxel-downsampled cloud through a uniform grid of cubic cells
+// (no PCL). Points are processed cell by cell against the 3x3x3 block of cells around them, so a
+// radius query with r <= cell is always exact, and a k-nearest query is exact whenever the k-th
+// neighbour is nearer than the block's boundary ("certified"); the caller answers the others with
+// a kd-tree. On voxel-grid output (at most one point per leaf) this does the work of the
+// statistical outlier filter and the two normal estimations 3–4x faster than FLANN queries.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace trailscope::ground {
+
+class NeighbourGrid {
+ public:
+  // Throws std::invalid_argument unless cell > 0. Non-finite points must not be passed.
+  NeighbourGrid(const std::vector<Eigen::Vector3f>& points, double cell);
+
+  // Mean distance from each point to its k nearest other points (as PCL's statistical outlier
+  // removal defines it). Entries of points whose answer is not certified are NaN and their
+  // indices are appended to `uncertified`.
+  std::vector<double> MeanKnnDistances(int k, std::vector<int>* uncertified) const;
+
+  // Calls visit(i, neighbours, squared_distances) for each point with every point (itself
+  // included) within `radius` (<= cell), in no particular order.
+  void ForEachRadiusNeighbourhood(
+      double radius,
+      const std::function<void(int, const std::vector<int>&, const std::vector<float>&)>& visit)
+      const;
+
+  double cell() const { return cell_; }
+
+ private:
+  // Calls f(cell_begin, cell_end, candidates) per occupied cell: the sorted point order
+  // [begin, end) of the cell and the indices of all points in its 3x3x3 block.
+  void ForEachCell(const std::function<void(int, int, const std::vector<int>&)>& f) const;
+  // Distance from p to the boundary of the 3x3x3 block around its cell.
+  float BlockMargin(const Eigen::Vector3f& p) const;
+
+  const std::vector<Eigen::Vector3f>& points_;
+  double cell_;
+  Eigen::Vector3d origin_;
+  std::vector<int> order_;                    // point indices sorted by cell key
+  std::vector<uint64_t> cell_keys_;           // sorted unique keys
+  std::vector<int> cell_begin_;               // cell i = order_[cell_begin_[i], cell_begin_[i+1])
+};
+
+}  // namespace trailscope::ground
