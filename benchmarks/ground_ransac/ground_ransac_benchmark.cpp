@@ -7,6 +7,7 @@
 
 #include "../../tests/plugins/ground_ransac/synthetic_scene.h"
 #include "trailscope/ground_ransac/ground_ransac.h"
+#include "trailscope/ground_ransac/voxel_grid.h"
 
 namespace trailscope::ground {
 namespace {
@@ -93,6 +94,22 @@ BENCHMARK(BM_ProcessKeyframeWith10Accumulated)
     ->Args({0, 15000})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
+
+// The voxel grid alone on the 10-keyframe union (a yardstick of how loaded the machine is: it is
+// one radix sort and one pass).
+void BM_VoxelGridOnUnion(benchmark::State& state) {
+  const auto& kfs = Keyframes();
+  KeyframeAccumulator acc(AccumulatorOptions{});
+  for (int k = 0; k < 10; ++k)
+    acc.Insert(k, 0, kfs[k].T_world_cam, BackProjectKeyframe(kfs[k], BackProjectionOptions{}));
+  const auto cloud = acc.UnionInCamera(kfs[9].T_world_cam);
+  for (auto _ : state) {
+    const VoxelGridResult r = VoxelGridDownsample(cloud, 0.02 * 8.0);
+    benchmark::DoNotOptimize(r.centroids.data());
+  }
+  state.counters["points"] = cloud.size();
+}
+BENCHMARK(BM_VoxelGridOnUnion)->Unit(benchmark::kMillisecond);
 
 // Per-frame re-projection of the latest obstacles into a tracked frame.
 void BM_ReprojectForFrame(benchmark::State& state) {

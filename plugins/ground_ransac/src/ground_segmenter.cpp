@@ -290,7 +290,10 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
     is_kept.assign(voxel_pts.size(), 0);
     for (int i : kept_idx) is_kept[i] = 1;
   } else {
-    const NeighbourGrid grid(voxel_pts, r_large);
+    // On voxel output the 40 nearest lie within ~3.6 leaves on a surface (40 ≈ π r²/leaf²), less
+    // in clutter: a cell of kSorCellLeaves certifies nearly every point with small blocks.
+    constexpr double kSorCellLeaves = 4.0;
+    const NeighbourGrid grid(voxel_pts, std::min(r_large, kSorCellLeaves * leaf));
     std::vector<int> uncertified;
     std::vector<double> mean_distances = grid.MeanKnnDistances(k, &uncertified);
     if (!uncertified.empty()) {  // isolated points: ask the kd-tree, as PCL's filter would

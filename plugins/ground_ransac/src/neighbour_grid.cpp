@@ -100,15 +100,17 @@ std::vector<double> NeighbourGrid::MeanKnnDistances(int k, std::vector<int>* unc
     for (int s = begin; s < end; ++s) {
       const int i = order_[s];
       const Eigen::Vector3f& p = points_[i];
-      sq.clear();
-      for (int j : candidates)
-        if (j != i) sq.push_back(SquaredDistance(p, points_[j]));
+      // Only neighbours within the block margin can certify an answer: keep just those.
       const float margin = BlockMargin(p);
-      bool certified = static_cast<int>(sq.size()) >= k;
-      if (certified) {
-        std::nth_element(sq.begin(), sq.begin() + (k - 1), sq.end());
-        certified = sq[k - 1] <= margin * margin;
+      const float margin_sq = margin * margin;
+      sq.clear();
+      for (int j : candidates) {
+        if (j == i) continue;
+        const float d = SquaredDistance(p, points_[j]);
+        if (d <= margin_sq) sq.push_back(d);
       }
+      const bool certified = static_cast<int>(sq.size()) >= k;
+      if (certified) std::nth_element(sq.begin(), sq.begin() + (k - 1), sq.end());
       if (!certified) {
         if (uncertified) uncertified->push_back(i);
         continue;

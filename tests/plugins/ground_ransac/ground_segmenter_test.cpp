@@ -124,6 +124,31 @@ TEST(GroundSegmenterTest, PinPclNormalParallelPlaneSemantics) {
   }
 }
 
+TEST(GroundSegmenterTest, PlaneTooSteepAndCameraBelowPlane) {
+  Scene flat;
+  flat.max_range = 30.0;
+  SegmenterOptions o;
+  o.max_plane_tilt_deg = 10.0;  // the 20° ground passes RANSAC's ε = 30° but not this limit
+  const auto tilted20 = SceneCloud(flat, testing::CameraPose({0, 0, 1.5}, 20 * kDeg, 0.0), 0.001);
+  SegmentationResult r = Segment(tilted20, o);
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.status, GroundStatus::kPlaneTooSteep) << r.reason;
+  EXPECT_NE(r.reason.find("plane too steep"), std::string::npos);
+
+  // A horizontal plane 1.5 above the camera (a ceiling): up-facing fit, but d < 0.
+  std::vector<Eigen::Vector3f> ceiling;
+  for (int i = 0; i < 150; ++i)
+    for (int j = 0; j < 150; ++j) ceiling.emplace_back(-3.0f + 0.04f * i, -1.5f, 1.0f + 0.06f * j);
+  r = Segment(ceiling);
+  EXPECT_FALSE(r.valid);
+  EXPECT_EQ(r.status, GroundStatus::kCameraBelowPlane) << r.reason;
+  SegmenterOptions anywhere;
+  anywhere.require_camera_above_plane = false;
+  r = Segment(ceiling, anywhere);
+  ASSERT_TRUE(r.valid) << r.reason;
+  EXPECT_NEAR(r.plane.d, -1.5, 1e-3);
+}
+
 struct SceneCase {
   double pitch_deg, roll_deg, height, noise;
 };

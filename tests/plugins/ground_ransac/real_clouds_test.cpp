@@ -58,7 +58,7 @@ TEST(RealCloudsTest, IsprsTerrainGroundPrecisionRecall) {
   o.segmenter.don_large_radius = 9.0;
   o.segmenter.distance_threshold = 1.0;
   o.segmenter.obstacle_margin = 2.0;
-  o.segmenter.max_iterations = 1000;
+  o.segmenter.max_iterations = 300;
   PrecisionRecall total;
   int samples = 0, valid = 0;
   for (const char* name : {"samp11", "samp12", "samp21", "samp22", "samp23", "samp24", "samp31",
@@ -92,9 +92,12 @@ TEST(RealCloudsTest, IsprsTerrainGroundPrecisionRecall) {
         total.Add(l != PointLabel::kObstacle, truth);
       }
     }
-    std::printf("[ isprs %s ] %6zu pts, %5.1f%% ground: %s; ground precision %.3f recall %.3f\n",
+    std::printf("[ isprs %s ] %6zu pts, %5.1f%% ground: %s; ground precision %.3f recall %.3f "
+                "(%.0f ms cpu: sor %.0f, normals %.0f, ransac %.0f)\n",
                 name, all.size(), 100.0 * ground_only.size() / all.size(), r.reason.c_str(),
-                pr.precision(), pr.recall());
+                pr.precision(), pr.recall(), r.timings.total_ms,
+                r.timings.segmentation.outliers_ms, r.timings.segmentation.normals_ms,
+                r.timings.segmentation.plane_ms);
   }
   if (samples == 0) GTEST_SKIP() << "no ISPRS sample could be read";
   std::printf("[ isprs all ] %d/%d valid, ground precision %.3f recall %.3f\n", valid, samples,
@@ -162,9 +165,10 @@ TEST(RealCloudsTest, MosdTableTopPlaneAndObjects) {
       }
     }
     std::printf("[ mosd test%-2d ] %s; table angle err %.2f deg, obstacle threshold %.3f m; "
-                "objects P %.3f R %.3f; table P %.3f R %.3f\n",
+                "objects P %.3f R %.3f; table P %.3f R %.3f (%.0f ms cpu)\n",
                 id, r.reason.c_str(), angle_deg, r.segmentation.obstacle_threshold,
-                objects.precision(), objects.recall(), table.precision(), table.recall());
+                objects.precision(), objects.recall(), table.precision(), table.recall(),
+                r.timings.total_ms);
   }
   if (scenes == 0) GTEST_SKIP() << "no mOSD cloud could be read";
   std::printf("[ mosd all ] table found in %d/%d; objects P %.3f R %.3f; table P %.3f R %.3f\n",
