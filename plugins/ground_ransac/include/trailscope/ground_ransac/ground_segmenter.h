@@ -23,7 +23,10 @@ enum class DistanceUnits {
   // inverse depth 1, so the paper's numbers (given in LSD's units) carry over unchanged to any scale,
   // and a scene scaled by k gives the same labels and the plane with d scaled by k.
   kRelativeToMedianDepth,
-  // Each distance is in the cloud's own units (metres for a metric source).
+  // Each distance is in the cloud's own units (metres for a metric source). Note: PCL's
+  // normal-plane distance is normal_distance_weight·angle(rad) + (1 − weight)·distance, so in
+  // absolute units the paper's weight 0.1 means "0.1 rad counts like 1.1 cm"; relative units keep
+  // the paper's trade-off at any scale (ground_segmenter_test shows the conversion).
   kAbsolute,
 };
 const char* ToString(DistanceUnits units);
@@ -83,7 +86,10 @@ struct SegmenterOptions {
   bool require_camera_above_plane = true;  // d > 0 (camera clouds); off for clouds from anywhere
 
   // --- Obstacles -----------------------------------------------------------------------------
-  double obstacle_margin = 0.07;  // υ (algorithms.md; erratum: height > γ + υ is an obstacle)
+  // υ (algorithms.md; erratum: height > γ + υ is an obstacle). Obstacles are taken from the cloud
+  // after outlier removal (the paper's A'), not from the DoN-filtered ground candidates (A''):
+  // A'' holds only flat up-facing surfaces, which would leave out every trunk and bush.
+  double obstacle_margin = 0.07;
 
   // --- Failure thresholds --------------------------------------------------------------------
   int min_points = 50;           // finite points needed at all
