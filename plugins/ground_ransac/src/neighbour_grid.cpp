@@ -115,9 +115,7 @@ std::vector<double> NeighbourGrid::MeanKnnDistances(int k, std::vector<int>* unc
         if (uncertified) uncertified->push_back(i);
         continue;
       }
-      // Sum in increasing distance order, as a kd-tree's sorted answer would be summed.
-      std::sort(sq.begin(), sq.begin() + k);
-      double sum = 0.0;
+      double sum = 0.0;  // the k nearest, in no particular order
       for (int j = 0; j < k; ++j) sum += std::sqrt(static_cast<double>(sq[j]));
       mean[i] = sum / k;
     }
