@@ -255,7 +255,11 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
   for (int step = 0; voxels.ok && o.max_points_after_voxel > 0 && step < o.max_leaf_growth_steps &&
                      static_cast<int>(voxels.centroids.size()) > o.max_points_after_voxel;
        ++step) {
-    leaf *= std::sqrt(static_cast<double>(voxels.centroids.size()) / o.max_points_after_voxel);
+    // Surfaces: count ∝ leaf⁻². The 5% extra makes one growth step enough in practice (each
+    // step is a full pass over the union).
+    constexpr double kGrowthMargin = 1.05;
+    leaf *= kGrowthMargin *
+            std::sqrt(static_cast<double>(voxels.centroids.size()) / o.max_points_after_voxel);
     voxels = VoxelGridDownsample(pts, leaf);
   }
   r.timings.voxel_ms = MsSince(t0);
