@@ -58,7 +58,6 @@ TEST(RealCloudsTest, IsprsTerrainGroundPrecisionRecall) {
   o.segmenter.don_large_radius = 9.0;
   o.segmenter.distance_threshold = 1.0;
   o.segmenter.obstacle_margin = 2.0;
-  o.segmenter.max_iterations = 300;
   PrecisionRecall total;
   int samples = 0, valid = 0;
   for (const char* name : {"samp11", "samp12", "samp21", "samp22", "samp23", "samp24", "samp31",

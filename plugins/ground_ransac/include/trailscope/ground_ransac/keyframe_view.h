@@ -20,7 +20,8 @@ struct KeyframeView {
   int revision = 0;       // depth keeps improving; a higher revision replaces a lower one
   DepthDensity density = DepthDensity::kSemiDense;
   cv::Mat inverse_depth;  // CV_32F, height x width; NaN (or <= 0, or Inf) = no estimate
-  cv::Mat variance;       // CV_32F variance of the inverse depth; empty = unknown (all accepted)
+  cv::Mat variance;       // CV_32F variance of the inverse depth; empty = unknown (all accepted),
+                          // NaN or negative at a pixel with depth = that pixel is rejected
   PinholeCamera camera;   // intrinsics of the image the maps belong to
   Similarity3 T_world_cam;
 
