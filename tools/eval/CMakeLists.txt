@@ -1,0 +1,24 @@
+# trailscope_eval: the metric functions of `trailscope eval`, computed from a run's outputs.
+# Framework-free: OpenCV + Eigen + yaml-cpp only.
+add_library(trailscope_eval
+  src/statistics.cpp
+  src/principal_axis.cpp
+  src/trail_success.cpp
+  src/baseline_region.cpp
+  src/trail_success_summary.cpp
+)
+target_include_directories(trailscope_eval PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(trailscope_eval PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(trailscope_eval
+  PUBLIC opencv_core opencv_imgproc Eigen3::Eigen
+  PRIVATE opencv_imgcodecs yaml-cpp)
+target_compile_options(trailscope_eval PRIVATE -Wall -Wextra)
+
+if(TRAILSCOPE_BUILD_TESTS)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/tools/eval ${CMAKE_CURRENT_BINARY_DIR}/tests)
+endif()
+if(TRAILSCOPE_BUILD_BENCHMARKS AND EXISTS "${PROJECT_SOURCE_DIR}/benchmarks/eval/CMakeLists.txt")
+  add_subdirectory(${PROJECT_SOURCE_DIR}/benchmarks/eval ${CMAKE_CURRENT_BINARY_DIR}/benchmarks)
+endif()

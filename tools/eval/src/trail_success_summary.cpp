@@ -1,0 +1,37 @@
+#include "trailscope/eval/trail_success_summary.h"
+
+#include <limits>
+
+namespace trailscope::eval {
+namespace {
+
+double Rate(int numerator, int denominator) {
+  return denominator == 0 ? std::numeric_limits<double>::quiet_NaN()
+                          : static_cast<double>(numerator) / denominator;
+}
+
+}  // namespace
+
+TrailSuccessSummary SummarizeTrailSuccess(const std::vector<TrailFrameScore>& scores) {
+  TrailSuccessSummary s;
+  for (const TrailFrameScore& f : scores) {
+    ++s.frames;
+    if (f.negative) {
+      ++s.negative_frames;
+      if (f.false_positive) ++s.false_positives;
+      continue;
+    }
+    ++s.positive_frames;
+    if (f.hit) ++s.hits;
+    if (f.hypothesis_empty) ++s.empty_hypotheses;
+    if (f.elongated) ++s.alignment_judged;
+    if (f.aligned) ++s.aligned;
+    if (f.hit && f.aligned) ++s.hits_aligned;
+  }
+  s.hit_rate = Rate(s.hits, s.positive_frames);
+  s.aligned_rate = Rate(s.aligned, s.alignment_judged);
+  s.false_positive_rate = Rate(s.false_positives, s.negative_frames);
+  return s;
+}
+
+}  // namespace trailscope::eval
