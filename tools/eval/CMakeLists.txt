@@ -6,6 +6,14 @@ add_library(trailscope_eval
   src/trail_success.cpp
   src/baseline_region.cpp
   src/trail_success_summary.cpp
+  src/number_format.cpp
+  src/read_error.cpp
+  src/tum_trajectory.cpp
+  src/pose_association.cpp
+  src/umeyama_alignment.cpp
+  src/absolute_trajectory_error.cpp
+  src/relative_pose_error.cpp
+  src/tracking_loss.cpp
 )
 target_include_directories(trailscope_eval PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -5,6 +5,13 @@ add_executable(trailscope_eval_tests
   trail_success_test.cpp
   baseline_region_test.cpp
   trail_success_summary_test.cpp
+  number_format_test.cpp
+  tum_trajectory_test.cpp
+  pose_association_test.cpp
+  umeyama_alignment_test.cpp
+  absolute_trajectory_error_test.cpp
+  relative_pose_error_test.cpp
+  tracking_loss_test.cpp
 )
 target_link_libraries(trailscope_eval_tests PRIVATE trailscope_eval trailscope_test_common
   opencv_imgcodecs yaml-cpp)

@@ -73,4 +73,15 @@ double RootMeanSquare(const std::vector<double>& values) {
   return n == 0 ? kNaN : std::sqrt(sum / n);
 }
 
+ErrorStats SummarizeErrors(const std::vector<double>& errors) {
+  ErrorStats s;
+  const MeanStd mean_std = ComputeMeanStd(errors);
+  s.count = mean_std.count;
+  s.mean = mean_std.mean;
+  s.rmse = RootMeanSquare(errors);
+  s.median = Median(errors);
+  s.max = s.count == 0 ? kNaN : Percentile(errors, 100.0);
+  return s;
+}
+
 }  // namespace trailscope::eval

@@ -36,4 +36,14 @@ double P95(std::vector<double> values);     // Percentile(values, 95)
 // Root mean square of the finite values; NaN when there are none.
 double RootMeanSquare(const std::vector<double>& values);
 
+// The four numbers every error table reports (finite values only; all NaN when there are none).
+struct ErrorStats {
+  int count = 0;
+  double rmse = 0.0;
+  double mean = 0.0;
+  double median = 0.0;
+  double max = 0.0;
+};
+ErrorStats SummarizeErrors(const std::vector<double>& errors);
+
 }  // namespace trailscope::eval

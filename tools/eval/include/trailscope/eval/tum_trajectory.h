@@ -1,0 +1,34 @@
+// TUM trajectory files (conventions.md): one pose a line, `t tx ty tz qx qy qz qw`, t in seconds,
+// the camera-to-world pose T_world_cam. Lines that are empty or start with '#' are skipped.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace trailscope::eval {
+
+struct StampedPose {
+  double t = 0.0;                                   // seconds
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // camera centre in the world
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // R_world_cam, unit
+};
+
+using Trajectory = std::vector<StampedPose>;
+
+// Reads a TUM file. Quaternions are normalised; a zero or non-finite one, a line without exactly
+// 8 numbers, or a missing file throw ReadError naming the file and line.
+Trajectory ReadTumTrajectory(const std::string& path);
+
+// Parses TUM text; `name` is used in error messages in place of a file name.
+Trajectory ParseTumTrajectory(std::istream& in, const std::string& name);
+
+// Writes a TUM file with round-trip (shortest exact) numbers, so Read(Write(x)) == x.
+// Throws std::runtime_error when the file cannot be written.
+void WriteTumTrajectory(const std::string& path, const Trajectory& trajectory);
+void WriteTumTrajectory(std::ostream& out, const Trajectory& trajectory);
+
+}  // namespace trailscope::eval

@@ -1,0 +1,16 @@
+#include "trailscope/eval/read_error.h"
+
+namespace trailscope::eval {
+namespace {
+
+std::string Compose(const std::string& file, int line, const std::string& message) {
+  return file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + message;
+}
+
+}  // namespace
+
+ReadError::ReadError(const std::string& file, int line, const std::string& message)
+    : std::runtime_error(Compose(file, line, message)), file_(file), line_(line),
+      detail_(message) {}
+
+}  // namespace trailscope::eval
