@@ -14,6 +14,11 @@ add_library(trailscope_eval
   src/absolute_trajectory_error.cpp
   src/relative_pose_error.cpp
   src/tracking_loss.cpp
+  src/mask_resize.cpp
+  src/mask_metrics.cpp
+  src/depth_error.cpp
+  src/ground_error.cpp
+  src/validator_metrics.cpp
 )
 target_include_directories(trailscope_eval PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

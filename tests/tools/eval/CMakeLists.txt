@@ -12,6 +12,11 @@ add_executable(trailscope_eval_tests
   absolute_trajectory_error_test.cpp
   relative_pose_error_test.cpp
   tracking_loss_test.cpp
+  mask_resize_test.cpp
+  mask_metrics_test.cpp
+  depth_error_test.cpp
+  ground_error_test.cpp
+  validator_metrics_test.cpp
 )
 target_link_libraries(trailscope_eval_tests PRIVATE trailscope_eval trailscope_test_common
   opencv_imgcodecs yaml-cpp)
