@@ -19,6 +19,13 @@ add_library(trailscope_eval
   src/depth_error.cpp
   src/ground_error.cpp
   src/validator_metrics.cpp
+  src/json_syntax.cpp
+  src/json_writer.cpp
+  src/json_document.cpp
+  src/frames_jsonl.cpp
+  src/keyframes_jsonl.cpp
+  src/summary_json.cpp
+  src/run_masks.cpp
 )
 target_include_directories(trailscope_eval PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

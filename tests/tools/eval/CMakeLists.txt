@@ -17,7 +17,15 @@ add_executable(trailscope_eval_tests
   depth_error_test.cpp
   ground_error_test.cpp
   validator_metrics_test.cpp
+  json_syntax_test.cpp
+  json_writer_test.cpp
+  frames_jsonl_test.cpp
+  keyframes_jsonl_test.cpp
+  summary_json_test.cpp
+  run_masks_test.cpp
 )
 target_link_libraries(trailscope_eval_tests PRIVATE trailscope_eval trailscope_test_common
   opencv_imgcodecs yaml-cpp)
+# json_writer_test reads back through the library's internal JSON document helper.
+target_include_directories(trailscope_eval_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/eval/src)
 gtest_discover_tests(trailscope_eval_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,98 @@
+// The records of a run's outputs, as conventions.md ("Run outputs") defines them. Numbers that
+// the file holds as null (NaN when written) read back as NaN; objects that are null or missing
+// are std::nullopt.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "trailscope/eval/tracking_loss.h"
+
+namespace trailscope::eval {
+
+// `pose` {t, q [x, y, z, w], s}: T_world_cam as a similarity.
+struct PoseRecord {
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  double s = 1.0;
+};
+
+// `ground` {valid, n [x, y, z], d, pitch_rad, roll_rad, horizon_row, age_frames}.
+struct GroundRecord {
+  bool valid = false;
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  double d = 0.0;
+  double pitch_rad = 0.0;
+  double roll_rad = 0.0;
+  double horizon_row = 0.0;
+  int64_t age_frames = 0;
+};
+
+// `trail` {valid, centroid [u, v], bbox [x, y, w, h], direction_rad, peak, area_px}.
+struct TrailRecord {
+  bool valid = false;
+  std::array<double, 2> centroid{};
+  std::array<double, 4> bbox{};
+  double direction_rad = 0.0;
+  double peak = 0.0;
+  double area_px = 0.0;
+};
+
+// `validation` {status, confidence, conflict_fraction}.
+struct ValidationRecord {
+  std::string status;
+  double confidence = 0.0;
+  double conflict_fraction = 0.0;
+};
+
+// One line of frames.jsonl. `seq`, `t_ns` and `keyframe` are required; the other members may be
+// missing or null.
+struct FrameRecord {
+  int64_t seq = 0;
+  int64_t t_ns = 0;
+  bool keyframe = false;
+  std::optional<TrackingState> tracking;
+  std::optional<PoseRecord> pose;
+  std::optional<GroundRecord> ground;
+  std::optional<TrailRecord> trail;
+  std::optional<ValidationRecord> validation;
+  std::map<std::string, double> timings_ms;  // node id → ms
+};
+
+// One line of keyframes.jsonl (one keyframe revision).
+struct KeyframeRecord {
+  int64_t id = 0;
+  int64_t revision = 0;
+  bool final = false;
+  int64_t seq = 0;
+  int64_t t_ns = 0;
+  std::optional<PoseRecord> pose;
+  std::string density;  // "dense", "semi_dense" or "sparse"
+  int64_t points = 0;
+  double coverage = 0.0;  // fraction of pixels with depth
+};
+
+// summary.json's per-node timing.
+struct NodeTimingRecord {
+  int64_t calls = 0;
+  double mean_ms = 0.0;
+  double p50_ms = 0.0;
+  double p95_ms = 0.0;
+  double max_ms = 0.0;
+};
+
+struct SummaryRecord {
+  int64_t frames = 0;
+  int64_t keyframes = 0;
+  int64_t dropped = 0;
+  double wall_s = 0.0;
+  std::map<std::string, NodeTimingRecord> nodes;
+};
+
+}  // namespace trailscope::eval

@@ -1,0 +1,68 @@
+#include "trailscope/eval/summary_json.h"
+
+#include <fstream>
+#include <ostream>
+#include <sstream>
+
+#include "json_document.h"
+#include "trailscope/eval/json_writer.h"
+#include "trailscope/eval/read_error.h"
+
+namespace trailscope::eval {
+
+SummaryRecord ParseSummaryJson(const std::string& text, const std::string& name) {
+  const internal::JsonSource source{name, 1};
+  const internal::JsonObject o(internal::ParseJson(text, source), source, "");
+  SummaryRecord s;
+  s.frames = o.Int("frames");
+  s.keyframes = o.Int("keyframes");
+  s.dropped = o.Int("dropped");
+  s.wall_s = o.Number("wall_s");
+  const internal::JsonObject nodes = o.Object("nodes");
+  for (const auto& entry : nodes.node()) {
+    const std::string id = entry.first.as<std::string>();
+    const internal::JsonObject n = nodes.Object(id);
+    NodeTimingRecord t;
+    t.calls = n.Int("calls");
+    t.mean_ms = n.Number("mean_ms");
+    t.p50_ms = n.Number("p50_ms");
+    t.p95_ms = n.Number("p95_ms");
+    t.max_ms = n.Number("max_ms");
+    s.nodes[id] = t;
+  }
+  return s;
+}
+
+SummaryRecord ReadSummaryJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ReadError(path, 0, "cannot open summary file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseSummaryJson(text.str(), path);
+}
+
+void WriteSummaryJson(std::ostream& out, const SummaryRecord& s) {
+  JsonWriterOptions options;
+  options.indent = 2;
+  JsonWriter w(out, options);
+  w.BeginObject();
+  w.Key("frames").Int(s.frames);
+  w.Key("keyframes").Int(s.keyframes);
+  w.Key("dropped").Int(s.dropped);
+  w.Key("wall_s").Double(s.wall_s, 3);
+  w.Key("nodes").BeginObject();
+  for (const auto& [id, t] : s.nodes) {
+    w.Key(id).BeginObject();
+    w.Key("calls").Int(t.calls);
+    w.Key("mean_ms").Double(t.mean_ms, 3);
+    w.Key("p50_ms").Double(t.p50_ms, 3);
+    w.Key("p95_ms").Double(t.p95_ms, 3);
+    w.Key("max_ms").Double(t.max_ms, 3);
+    w.EndObject();
+  }
+  w.EndObject();
+  w.EndObject();
+  out << '\n';
+}
+
+}  // namespace trailscope::eval
