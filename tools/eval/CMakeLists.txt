@@ -26,6 +26,10 @@ add_library(trailscope_eval
   src/keyframes_jsonl.cpp
   src/summary_json.cpp
   src/run_masks.cpp
+  src/report_table.cpp
+  src/csv_table_writer.cpp
+  src/json_table_writer.cpp
+  src/markdown_table_writer.cpp
 )
 target_include_directories(trailscope_eval PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -23,6 +23,10 @@ add_executable(trailscope_eval_tests
   keyframes_jsonl_test.cpp
   summary_json_test.cpp
   run_masks_test.cpp
+  report_table_test.cpp
+  csv_table_writer_test.cpp
+  json_table_writer_test.cpp
+  markdown_table_writer_test.cpp
 )
 target_link_libraries(trailscope_eval_tests PRIVATE trailscope_eval trailscope_test_common
   opencv_imgcodecs yaml-cpp)
