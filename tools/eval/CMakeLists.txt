@@ -30,6 +30,10 @@ add_library(trailscope_eval
   src/csv_table_writer.cpp
   src/json_table_writer.cpp
   src/markdown_table_writer.cpp
+  src/plot_canvas.cpp
+  src/bar_chart.cpp
+  src/trajectory_plot.cpp
+  src/timing_plot.cpp
 )
 target_include_directories(trailscope_eval PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

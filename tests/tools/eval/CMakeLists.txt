@@ -27,6 +27,10 @@ add_executable(trailscope_eval_tests
   csv_table_writer_test.cpp
   json_table_writer_test.cpp
   markdown_table_writer_test.cpp
+  plot_canvas_test.cpp
+  bar_chart_test.cpp
+  trajectory_plot_test.cpp
+  timing_plot_test.cpp
 )
 target_link_libraries(trailscope_eval_tests PRIVATE trailscope_eval trailscope_test_common
   opencv_imgcodecs yaml-cpp)
