@@ -6,6 +6,7 @@ add_library(trailscope_eval
   src/trail_success.cpp
   src/baseline_region.cpp
   src/trail_success_summary.cpp
+  src/trail_success_evaluator.cpp
   src/number_format.cpp
   src/read_error.cpp
   src/tum_trajectory.cpp
