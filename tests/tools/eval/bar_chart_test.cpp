@@ -1,11 +1,11 @@
 #include "trailscope/eval/bar_chart.h"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "plots_test_util.h"

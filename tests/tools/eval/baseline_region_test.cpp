@@ -1,11 +1,11 @@
 #include "trailscope/eval/baseline_region.h"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "shared_data.h"
 #include "trailscope/eval/trail_success.h"
@@ -35,7 +35,7 @@ TEST(BaselineRegionTest, EllipseSitsOnTheBottomEdgeInsideTheImage) {
 TEST(BaselineRegionTest, OddSizesAndOptions) {
   const cv::Mat m = BaselineRegion(cv::Size(81, 61));
   const cv::Rect box = cv::boundingRect(m);
-  EXPECT_EQ(box.y + box.height, 61);  // reaches the bottom row
+  EXPECT_EQ(box.y + box.height, 61);     // reaches the bottom row
   EXPECT_EQ(box.x + box.width / 2, 40);  // centre column of an odd width
   EXPECT_THROW(BaselineRegion(cv::Size(0, 10)), std::invalid_argument);
   BaselineRegionOptions o;
@@ -60,8 +60,8 @@ TEST(BaselineRegionTest, RealTrailPhotos) {
   const auto dir = trailscope::testing::shared_data("trail_images");
   int scored = 0;
   for (const char* name : {"trail_0", "trail_1", "trail_8", "rot_c"}) {
-    const cv::Mat gt = cv::imread((dir / (std::string(name) + "_trail.png")).string(),
-                                  cv::IMREAD_GRAYSCALE);
+    const cv::Mat gt =
+        cv::imread((dir / (std::string(name) + "_trail.png")).string(), cv::IMREAD_GRAYSCALE);
     if (gt.empty()) continue;
     const TrailFrameScore s = ScoreTrailFrame(BaselineRegion(gt.size()), gt);
     // trail_8 is the data set's negative example (empty mask).

@@ -29,8 +29,8 @@ TEST(DepthErrorTest, MedianScaleAlignment) {
   EXPECT_EQ(r.compared_pixels, 3);
   EXPECT_DOUBLE_EQ(r.coverage, 4.0 / 6.0);
   EXPECT_DOUBLE_EQ(r.gt_coverage, 5.0 / 6.0);
-  EXPECT_NEAR(r.scale, 2.0, 1e-6);                        // median of d_gt·idepth = {2, 2, 1.82}
-  EXPECT_NEAR(r.median_relative_error, 0.0, 1e-6);        // {0, 0, 0.1}
+  EXPECT_NEAR(r.scale, 2.0, 1e-6);                  // median of d_gt·idepth = {2, 2, 1.82}
+  EXPECT_NEAR(r.median_relative_error, 0.0, 1e-6);  // {0, 0, 0.1}
   EXPECT_NEAR(r.mean_relative_error, 0.1 / 3.0, 1e-6);
   EXPECT_NEAR(r.median_inverse_depth_error, 0.0, 1e-6);
 }

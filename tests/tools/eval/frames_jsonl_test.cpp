@@ -148,11 +148,12 @@ TEST(FramesJsonlTest, WriterRoundTripsEveryMember) {
   const FrameRecord empty = Parse(kNulls)[0];
   std::ostringstream out2;
   WriteFrameRecord(out2, empty);
-  EXPECT_EQ(out2.str(),
-            R"({"seq":43,"t_ns":-5,"keyframe":false,"tracking":null,"pose":null,"ground":null,)"
-            R"("trail":{"valid":false,"centroid":[null,null],"bbox":[0,0,0,0],"direction_rad":null,)"
-            R"("peak":0,"area_px":0},"validation":null,"timings_ms":{}})"
-            "\n");
+  EXPECT_EQ(
+      out2.str(),
+      R"({"seq":43,"t_ns":-5,"keyframe":false,"tracking":null,"pose":null,"ground":null,)"
+      R"("trail":{"valid":false,"centroid":[null,null],"bbox":[0,0,0,0],"direction_rad":null,)"
+      R"("peak":0,"area_px":0},"validation":null,"timings_ms":{}})"
+      "\n");
   EXPECT_FALSE(Parse(out2.str())[0].pose.has_value());
 }
 

@@ -12,7 +12,7 @@ TEST(MaskResizeTest, AreaThresholdKeepsPixelsAtLeastHalfCovered) {
   m(cv::Rect(0, 0, 2, 2)).setTo(255);  // top-left block fully covered
   m.at<uchar>(2, 2) = 7;               // bottom-right block: 1/4 covered
   m.at<uchar>(0, 2) = 255;
-  m.at<uchar>(1, 2) = 255;             // top-right block: 2/4 covered
+  m.at<uchar>(1, 2) = 255;  // top-right block: 2/4 covered
   const cv::Mat half = ResizeMask(m, cv::Size(2, 2));
   ASSERT_EQ(half.size(), cv::Size(2, 2));
   EXPECT_EQ(half.at<uchar>(0, 0), 255);

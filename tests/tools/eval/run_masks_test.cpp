@@ -1,9 +1,9 @@
 #include "trailscope/eval/run_masks.h"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "trailscope/eval/read_error.h"

@@ -41,9 +41,9 @@ TEST(StatisticsTest, PercentileIsLinearBetweenClosestRanks) {
   const std::vector<double> v = {4, 1, 3, 2};  // sorted 1 2 3 4
   EXPECT_DOUBLE_EQ(Percentile(v, 0), 1.0);
   EXPECT_DOUBLE_EQ(Percentile(v, 100), 4.0);
-  EXPECT_DOUBLE_EQ(Median(v), 2.5);                 // h = 1.5
-  EXPECT_NEAR(P95(v), 3.85, 1e-12);                 // h = 2.85
-  EXPECT_NEAR(Percentile(v, 25), 1.75, 1e-12);      // h = 0.75
+  EXPECT_DOUBLE_EQ(Median(v), 2.5);             // h = 1.5
+  EXPECT_NEAR(P95(v), 3.85, 1e-12);             // h = 2.85
+  EXPECT_NEAR(Percentile(v, 25), 1.75, 1e-12);  // h = 0.75
   EXPECT_DOUBLE_EQ(Median({7, 1, 5}), 5.0);
   EXPECT_DOUBLE_EQ(Median({kNaN, 2.0}), 2.0);
   EXPECT_TRUE(std::isnan(Median({})));

@@ -1,10 +1,10 @@
 #include "trailscope/eval/timing_plot.h"
 
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
 #include <cstdlib>
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "plots_test_util.h"

@@ -48,19 +48,19 @@ TEST(TrailSuccessTest, DilationRadiusIsRoundedTwoPercentOfWidth) {
   const TrailSuccessOptions o;
   EXPECT_EQ(TrailDilationRadiusPx(640, o), 13);  // 12.8
   EXPECT_EQ(TrailDilationRadiusPx(100, o), 2);
-  EXPECT_EQ(TrailDilationRadiusPx(125, o), 3);   // 2.5 rounds half away from zero
-  EXPECT_EQ(TrailDilationRadiusPx(124, o), 2);   // 2.48
-  EXPECT_EQ(TrailDilationRadiusPx(24, o), 0);    // 0.48: no dilation
+  EXPECT_EQ(TrailDilationRadiusPx(125, o), 3);  // 2.5 rounds half away from zero
+  EXPECT_EQ(TrailDilationRadiusPx(124, o), 2);  // 2.48
+  EXPECT_EQ(TrailDilationRadiusPx(24, o), 0);   // 0.48: no dilation
   EXPECT_THROW(TrailDilationRadiusPx(0, o), std::invalid_argument);
 }
 
 TEST(TrailSuccessTest, DiscKernelIsEuclidean) {
   const cv::Mat k = DiscKernel(2);
   ASSERT_EQ(k.size(), cv::Size(5, 5));
-  EXPECT_EQ(cv::countNonZero(k), 13);        // dx² + dy² ≤ 4
-  EXPECT_EQ(k.at<uchar>(2, 0), 1);           // (−2, 0)
-  EXPECT_EQ(k.at<uchar>(1, 1), 1);           // (−1, −1)
-  EXPECT_EQ(k.at<uchar>(1, 0), 0);           // (−2, −1): 5 > 4
+  EXPECT_EQ(cv::countNonZero(k), 13);  // dx² + dy² ≤ 4
+  EXPECT_EQ(k.at<uchar>(2, 0), 1);     // (−2, 0)
+  EXPECT_EQ(k.at<uchar>(1, 1), 1);     // (−1, −1)
+  EXPECT_EQ(k.at<uchar>(1, 0), 0);     // (−2, −1): 5 > 4
   EXPECT_EQ(cv::countNonZero(DiscKernel(0)), 1);
 }
 
@@ -109,8 +109,8 @@ TEST(TrailSuccessTest, NegativeFrameIsFlaggedNotScored) {
   EXPECT_TRUE(with_h.negative);
   EXPECT_TRUE(with_h.false_positive);
   EXPECT_FALSE(with_h.hit);
-  const TrailFrameScore without = ScoreTrailFrame(cv::Mat(100, 100, CV_8UC1, cv::Scalar(0)),
-                                                  no_trail);
+  const TrailFrameScore without =
+      ScoreTrailFrame(cv::Mat(100, 100, CV_8UC1, cv::Scalar(0)), no_trail);
   EXPECT_TRUE(without.negative);
   EXPECT_FALSE(without.false_positive);
 }

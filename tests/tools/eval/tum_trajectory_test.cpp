@@ -58,8 +58,8 @@ TEST(TumTrajectoryTest, WriteReadRoundTripIsExact) {
     StampedPose p;
     p.t = 1305031453.359684 + i / 30.0;
     p.position = Eigen::Vector3d(i / 3.0, -i * 1e-7, 1e5 + i);
-    p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * i + 0.01,
-                                                         Eigen::Vector3d(1, 2, 3).normalized()));
+    p.orientation = Eigen::Quaterniond(
+        Eigen::AngleAxisd(0.1 * i + 0.01, Eigen::Vector3d(1, 2, 3).normalized()));
     t.push_back(p);
   }
   const auto path = std::filesystem::temp_directory_path() / "trailscope_eval_tum_test.txt";

@@ -38,9 +38,8 @@ AteResult ComputeAte(const Trajectory& estimate, const Trajectory& ground_truth,
   }
   out.ground_truth = std::move(gt);
   out.error = SummarizeErrors(out.errors);
-  out.rmse_fraction_of_path = out.gt_path_length > 0
-                                  ? out.error.rmse / out.gt_path_length
-                                  : std::numeric_limits<double>::quiet_NaN();
+  out.rmse_fraction_of_path = out.gt_path_length > 0 ? out.error.rmse / out.gt_path_length
+                                                     : std::numeric_limits<double>::quiet_NaN();
   out.valid = true;
   return out;
 }

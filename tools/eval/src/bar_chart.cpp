@@ -1,9 +1,8 @@
 #include "trailscope/eval/bar_chart.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 #include "trailscope/eval/number_format.h"
@@ -49,8 +48,8 @@ cv::Mat RenderBarChart(const BarChartData& data, const BarChartOptions& options)
       for (size_t g = 0; g < n_groups; ++g)
         if (std::isfinite(data.values[s][g]))
           y_max = std::max(y_max, data.values[s][g] + error_of(s, g));
-    y_max = y_max > options.y_min ? options.y_min + 1.1 * (y_max - options.y_min)
-                                  : options.y_min + 1.0;
+    y_max =
+        y_max > options.y_min ? options.y_min + 1.1 * (y_max - options.y_min) : options.y_min + 1.0;
   }
   // Group g occupies x ∈ [g, g + 1); its bars fill the middle group_width of it.
   PlotCanvas canvas(options.style, 0.0, static_cast<double>(n_groups), options.y_min, y_max);
@@ -67,8 +66,7 @@ cv::Mat RenderBarChart(const BarChartData& data, const BarChartOptions& options)
       const double mid = left + bar_width / 2;
       if (!std::isfinite(value)) {
         canvas.Text("n/a", canvas.ToPixel(mid, options.y_min) - cv::Point(0, 10),
-                    TextAlign::kCenter, options.style.font_scale * 0.8,
-                    cv::Scalar(120, 120, 120));
+                    TextAlign::kCenter, options.style.font_scale * 0.8, cv::Scalar(120, 120, 120));
         continue;
       }
       const double top = std::clamp(value, options.y_min, y_max);

@@ -25,7 +25,8 @@ void WriteCsvTable(std::ostream& out, const Table& table) {
   }
   out << '\n';
   for (const auto& row : flat.rows) {
-    for (size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << CsvField(FlatValueText(row[i]));
+    for (size_t i = 0; i < row.size(); ++i)
+      out << (i ? "," : "") << CsvField(FlatValueText(row[i]));
     out << '\n';
   }
 }

@@ -16,8 +16,8 @@ bool DepthErrorOptions::IsValid(std::string* error) const {
   return true;
 }
 
-DepthErrorResult ComputeDepthError(const cv::Mat& estimated_inverse_depth,
-                                   const cv::Mat& gt_depth, const DepthErrorOptions& options) {
+DepthErrorResult ComputeDepthError(const cv::Mat& estimated_inverse_depth, const cv::Mat& gt_depth,
+                                   const DepthErrorOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("DepthErrorOptions: " + error);
   if (estimated_inverse_depth.empty() || estimated_inverse_depth.type() != CV_32FC1) {

@@ -66,8 +66,7 @@ FrameRecord ParseFrame(const JsonObject& o) {
   }
   if (const auto timings = o.OptionalObject("timings_ms")) {
     for (const auto& entry : timings->node()) {
-      f.timings_ms[entry.first.as<std::string>()] =
-          timings->Number(entry.first.as<std::string>());
+      f.timings_ms[entry.first.as<std::string>()] = timings->Number(entry.first.as<std::string>());
     }
   }
   return f;
@@ -116,8 +115,10 @@ void WriteFrameRecord(std::ostream& out, const FrameRecord& f, int timing_decima
   w.Key("t_ns").Int(f.t_ns);
   w.Key("keyframe").Bool(f.keyframe);
   w.Key("tracking");
-  if (f.tracking) w.String(TrackingStateName(*f.tracking));
-  else w.Null();
+  if (f.tracking)
+    w.String(TrackingStateName(*f.tracking));
+  else
+    w.Null();
   w.Key("pose");
   WritePoseValue(w, f.pose);
   w.Key("ground");
@@ -165,8 +166,10 @@ void WriteFrameRecord(std::ostream& out, const FrameRecord& f, int timing_decima
   w.Key("timings_ms").BeginObject();
   for (const auto& [node, ms] : f.timings_ms) {
     w.Key(node);
-    if (timing_decimals >= 0) w.Double(ms, timing_decimals);
-    else w.Double(ms);
+    if (timing_decimals >= 0)
+      w.Double(ms, timing_decimals);
+    else
+      w.Double(ms);
   }
   w.EndObject();
   w.EndObject();

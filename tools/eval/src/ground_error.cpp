@@ -1,7 +1,6 @@
 #include "trailscope/eval/ground_error.h"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>

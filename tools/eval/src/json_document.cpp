@@ -21,9 +21,9 @@ bool IsQuotedScalar(const YAML::Node& n) { return n.IsScalar() && n.Tag() == "!"
 YAML::Node ParseJson(std::string_view text, const JsonSource& source) {
   JsonSyntaxError error;
   if (!CheckJsonSyntax(text, &error)) {
-    throw ReadError(source.file, source.first_line + error.line - 1,
-                    "malformed JSON at column " + std::to_string(error.column) + ": " +
-                        error.message);
+    throw ReadError(
+        source.file, source.first_line + error.line - 1,
+        "malformed JSON at column " + std::to_string(error.column) + ": " + error.message);
   }
   try {
     return YAML::Load(std::string(text));

@@ -57,12 +57,18 @@ class Checker {
   bool Value(int depth) {
     if (depth > options_.max_depth) return Fail("nesting deeper than the allowed maximum");
     switch (Peek()) {
-      case '{': return Object(depth + 1);
-      case '[': return Array(depth + 1);
-      case '"': return String(nullptr);
-      case 't': return Literal("true");
-      case 'f': return Literal("false");
-      case 'n': return Literal("null");
+      case '{':
+        return Object(depth + 1);
+      case '[':
+        return Array(depth + 1);
+      case '"':
+        return String(nullptr);
+      case 't':
+        return Literal("true");
+      case 'f':
+        return Literal("false");
+      case 'n':
+        return Literal("null");
       case '\0':
         if (AtEnd()) return Fail("unexpected end of input, expected a value");
         return Fail("unexpected character, expected a value");
@@ -156,8 +162,7 @@ class Checker {
             if (pos_ + i >= text_.size() || !IsHex(text_[pos_ + i]))
               return Fail("invalid \\u escape");
           }
-        } else if (std::string_view("\"\\/bfnrt").find(e) == std::string_view::npos ||
-                   AtEnd()) {
+        } else if (std::string_view("\"\\/bfnrt").find(e) == std::string_view::npos || AtEnd()) {
           return Fail("invalid escape in a string");
         }
       }

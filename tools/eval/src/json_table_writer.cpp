@@ -19,10 +19,18 @@ void WriteJsonTable(JsonWriter& w, const Table& table) {
       w.Key(flat.columns[i]);
       const FlatTable::Value& v = row[i];
       switch (v.kind) {
-        case FlatTable::Value::Kind::kNull: w.Null(); break;
-        case FlatTable::Value::Kind::kText: w.String(v.text); break;
-        case FlatTable::Value::Kind::kInteger: w.Int(v.integer); break;
-        case FlatTable::Value::Kind::kNumber: w.Double(v.number); break;
+        case FlatTable::Value::Kind::kNull:
+          w.Null();
+          break;
+        case FlatTable::Value::Kind::kText:
+          w.String(v.text);
+          break;
+        case FlatTable::Value::Kind::kInteger:
+          w.Int(v.integer);
+          break;
+        case FlatTable::Value::Kind::kNumber:
+          w.Double(v.number);
+          break;
       }
     }
     w.EndObject();

@@ -15,9 +15,12 @@ constexpr char kNotAvailable[] = "n/a";
 std::string Escape(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '|') out += "\\|";
-    else if (c == '\n' || c == '\r') out += ' ';
-    else out += c;
+    if (c == '|')
+      out += "\\|";
+    else if (c == '\n' || c == '\r')
+      out += ' ';
+    else
+      out += c;
   }
   return out;
 }
@@ -28,10 +31,14 @@ std::string Number(double v, int decimals) {
 
 std::string CellText(const TableCell& c) {
   switch (c.kind()) {
-    case TableCell::Kind::kEmpty: return kNotAvailable;
-    case TableCell::Kind::kText: return Escape(c.text());
-    case TableCell::Kind::kInteger: return std::to_string(c.integer());
-    case TableCell::Kind::kNumber: return Number(c.number(), c.decimals());
+    case TableCell::Kind::kEmpty:
+      return kNotAvailable;
+    case TableCell::Kind::kText:
+      return Escape(c.text());
+    case TableCell::Kind::kInteger:
+      return std::to_string(c.integer());
+    case TableCell::Kind::kNumber:
+      return Number(c.number(), c.decimals());
     case TableCell::Kind::kMeanStd:
       if (!std::isfinite(c.number())) return kNotAvailable;
       return Number(c.number(), c.decimals()) + " ± " + Number(c.std(), c.decimals());
@@ -46,9 +53,8 @@ bool IsNumeric(TableCell::Kind k) {
 
 // Display width in code points (UTF-8 continuation bytes do not count), for padding.
 size_t Width(const std::string& s) {
-  return static_cast<size_t>(std::count_if(s.begin(), s.end(), [](char c) {
-    return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
-  }));
+  return static_cast<size_t>(std::count_if(
+      s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
 }
 
 std::string Pad(const std::string& s, size_t width, bool right) {
@@ -76,7 +82,8 @@ void WriteMarkdownTable(std::ostream& out, const Table& table) {
   }
   if (!table.title.empty()) out << "### " << Escape(table.title) << "\n\n";
   out << '|';
-  for (size_t i = 0; i < n; ++i) out << ' ' << Pad(Escape(table.columns[i]), width[i], false) << " |";
+  for (size_t i = 0; i < n; ++i)
+    out << ' ' << Pad(Escape(table.columns[i]), width[i], false) << " |";
   out << "\n|";
   for (size_t i = 0; i < n; ++i) {
     out << ' ' << std::string(width[i] - 1, '-') << (numeric[i] ? ':' : '-') << " |";

@@ -1,8 +1,7 @@
 #include "trailscope/eval/mask_metrics.h"
 
-#include <opencv2/core.hpp>
-
 #include <limits>
+#include <opencv2/core.hpp>
 #include <stdexcept>
 
 namespace trailscope::eval {
@@ -30,8 +29,8 @@ MaskScores CompareMasks(const cv::Mat& predicted, const cv::Mat& ground_truth) {
   const int truth_count = cv::countNonZero(g);
   s.false_positives = predicted_count - s.true_positives;
   s.false_negatives = truth_count - s.true_positives;
-  s.true_negatives = static_cast<int>(p.total()) - s.true_positives - s.false_positives -
-                     s.false_negatives;
+  s.true_negatives =
+      static_cast<int>(p.total()) - s.true_positives - s.false_positives - s.false_negatives;
   s.iou = Ratio(s.true_positives, s.true_positives + s.false_positives + s.false_negatives);
   s.precision = Ratio(s.true_positives, predicted_count);
   s.recall = Ratio(s.true_positives, truth_count);

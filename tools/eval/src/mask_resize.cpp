@@ -1,7 +1,6 @@
 #include "trailscope/eval/mask_resize.h"
 
 #include <opencv2/imgproc.hpp>
-
 #include <stdexcept>
 
 namespace trailscope::eval {

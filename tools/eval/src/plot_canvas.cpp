@@ -1,10 +1,9 @@
 #include "trailscope/eval/plot_canvas.h"
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 #include "trailscope/eval/number_format.h"
@@ -23,8 +22,10 @@ double NiceNumber(double x, bool round) {
   const double exponent = std::floor(std::log10(x));
   const double fraction = x / std::pow(10.0, exponent);
   double nice;
-  if (round) nice = fraction < 1.5 ? 1 : fraction < 3 ? 2 : fraction < 7 ? 5 : 10;
-  else nice = fraction <= 1 ? 1 : fraction <= 2 ? 2 : fraction <= 5 ? 5 : 10;
+  if (round)
+    nice = fraction < 1.5 ? 1 : fraction < 3 ? 2 : fraction < 7 ? 5 : 10;
+  else
+    nice = fraction <= 1 ? 1 : fraction <= 2 ? 2 : fraction <= 5 ? 5 : 10;
   return nice * std::pow(10.0, exponent);
 }
 
@@ -33,7 +34,8 @@ int Thickness(double scale) { return scale >= 0.6 ? 2 : 1; }
 }  // namespace
 
 bool PlotStyle::IsValid(std::string* error) const {
-  if (size.width < margin_left + margin_right + 50 || size.height < margin_top + margin_bottom + 50) {
+  if (size.width < margin_left + margin_right + 50 ||
+      size.height < margin_top + margin_bottom + 50) {
     if (error) *error = "image too small for the margins";
     return false;
   }
@@ -47,8 +49,8 @@ bool PlotStyle::IsValid(std::string* error) const {
 cv::Scalar PaletteColor(int index) {
   // Tableau 10, as BGR.
   static const cv::Scalar kColors[] = {
-      {180, 119, 31},  {14, 127, 255}, {44, 160, 44},  {40, 39, 214},   {189, 103, 148},
-      {75, 86, 140},   {194, 119, 227}, {127, 127, 127}, {34, 189, 188}, {207, 190, 23}};
+      {180, 119, 31}, {14, 127, 255},  {44, 160, 44},   {40, 39, 214},  {189, 103, 148},
+      {75, 86, 140},  {194, 119, 227}, {127, 127, 127}, {34, 189, 188}, {207, 190, 23}};
   return kColors[((index % 10) + 10) % 10];
 }
 
@@ -143,8 +145,8 @@ void PlotCanvas::XAxis(const std::string& label, int target_ticks) {
     cv::line(image_, p, p + cv::Point(0, 5), kBlack, 1);
     Text(TickLabel(t, spacing), p + cv::Point(0, 16), TextAlign::kCenter, style_.font_scale);
   }
-  Text(label, cv::Point(area_.x + area_.width / 2, area_.y + area_.height + 50),
-       TextAlign::kCenter, style_.font_scale * kLabelScale);
+  Text(label, cv::Point(area_.x + area_.width / 2, area_.y + area_.height + 50), TextAlign::kCenter,
+       style_.font_scale * kLabelScale);
 }
 
 void PlotCanvas::YAxis(const std::string& label, int target_ticks) {
@@ -159,16 +161,14 @@ void PlotCanvas::YAxis(const std::string& label, int target_ticks) {
   VerticalText(label, cv::Point(18, area_.y + area_.height / 2), style_.font_scale * kLabelScale);
 }
 
-void PlotCanvas::XCategories(const std::vector<std::string>& labels,
-                             const std::vector<double>& x) {
+void PlotCanvas::XCategories(const std::vector<std::string>& labels, const std::vector<double>& x) {
   for (size_t i = 0; i < labels.size() && i < x.size(); ++i) {
     const cv::Point p = ToPixel(x[i], y_min_);
     Text(labels[i], p + cv::Point(0, 18), TextAlign::kCenter, style_.font_scale * kLabelScale);
   }
 }
 
-void PlotCanvas::YCategories(const std::vector<std::string>& labels,
-                             const std::vector<double>& y) {
+void PlotCanvas::YCategories(const std::vector<std::string>& labels, const std::vector<double>& y) {
   for (size_t i = 0; i < labels.size() && i < y.size(); ++i) {
     const cv::Point p = ToPixel(x_min_, y[i]);
     Text(labels[i], p - cv::Point(8, 0), TextAlign::kRight, style_.font_scale * kLabelScale);
@@ -213,8 +213,8 @@ void PlotCanvas::Legend(const std::vector<std::string>& labels,
   }
   int width = 0;
   for (const auto& l : labels) width = std::max(width, TextWidth(l, scale));
-  const cv::Rect box(area_.x + area_.width - width - swatch - 26, area_.y + 8,
-                     width + swatch + 18, row * static_cast<int>(labels.size()) + 8);
+  const cv::Rect box(area_.x + area_.width - width - swatch - 26, area_.y + 8, width + swatch + 18,
+                     row * static_cast<int>(labels.size()) + 8);
   cv::rectangle(image_, box, cv::Scalar(255, 255, 255), cv::FILLED);
   cv::rectangle(image_, box, cv::Scalar(160, 160, 160), 1);
   for (size_t i = 0; i < labels.size(); ++i) {

@@ -17,9 +17,8 @@ std::vector<PosePair> AssociateByTimestamp(const Trajectory& estimate,
   // Ground-truth indices sorted by time, to find each estimate's window by binary search.
   std::vector<size_t> gt_order(ground_truth.size());
   std::iota(gt_order.begin(), gt_order.end(), 0);
-  std::stable_sort(gt_order.begin(), gt_order.end(), [&](size_t a, size_t b) {
-    return ground_truth[a].t < ground_truth[b].t;
-  });
+  std::stable_sort(gt_order.begin(), gt_order.end(),
+                   [&](size_t a, size_t b) { return ground_truth[a].t < ground_truth[b].t; });
   std::vector<double> gt_times;
   gt_times.reserve(gt_order.size());
   for (size_t j : gt_order) gt_times.push_back(ground_truth[j].t);

@@ -65,8 +65,8 @@ PrincipalAxis ComputePrincipalAxis(const cv::Mat& mask) {
   const double lambda_minor = std::max(mean - radius, 0.0);
   out.major_std = std::sqrt(lambda_major);
   out.minor_std = std::sqrt(lambda_minor);
-  out.axis_ratio = out.minor_std > 0 ? out.major_std / out.minor_std
-                                     : std::numeric_limits<double>::infinity();
+  out.axis_ratio =
+      out.minor_std > 0 ? out.major_std / out.minor_std : std::numeric_limits<double>::infinity();
   // Major axis angle θ from +u towards +v; its vector is (cos θ, sin θ) in (u, v).
   const double theta = 0.5 * std::atan2(2.0 * cuv, cuu - cvv);
   // conventions.md angle: from −v towards +u, i.e. atan2(u-component, −v-component).

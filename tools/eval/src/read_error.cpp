@@ -10,7 +10,9 @@ std::string Compose(const std::string& file, int line, const std::string& messag
 }  // namespace
 
 ReadError::ReadError(const std::string& file, int line, const std::string& message)
-    : std::runtime_error(Compose(file, line, message)), file_(file), line_(line),
+    : std::runtime_error(Compose(file, line, message)),
+      file_(file),
+      line_(line),
       detail_(message) {}
 
 }  // namespace trailscope::eval

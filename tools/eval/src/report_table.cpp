@@ -41,8 +41,7 @@ TableCell TableCell::MeanStd(double mean, double std, int decimals) {
 void Table::AddRow(std::vector<TableCell> row) {
   if (row.size() != columns.size()) {
     throw std::invalid_argument("Table::AddRow: row has " + std::to_string(row.size()) +
-                                " cells, the table " + std::to_string(columns.size()) +
-                                " columns");
+                                " cells, the table " + std::to_string(columns.size()) + " columns");
   }
   rows.push_back(std::move(row));
 }
@@ -63,10 +62,14 @@ Value NumberValue(double v) {
 
 std::string FlatValueText(const FlatTable::Value& value) {
   switch (value.kind) {
-    case Value::Kind::kNull: return "";
-    case Value::Kind::kText: return value.text;
-    case Value::Kind::kInteger: return std::to_string(value.integer);
-    case Value::Kind::kNumber: return FormatShortest(value.number);
+    case Value::Kind::kNull:
+      return "";
+    case Value::Kind::kText:
+      return value.text;
+    case Value::Kind::kInteger:
+      return std::to_string(value.integer);
+    case Value::Kind::kNumber:
+      return FormatShortest(value.number);
   }
   return "";
 }
@@ -100,7 +103,8 @@ FlatTable Flatten(const Table& table) {
       const TableCell& c = row[i];
       Value v;
       switch (c.kind()) {
-        case TableCell::Kind::kEmpty: break;
+        case TableCell::Kind::kEmpty:
+          break;
         case TableCell::Kind::kText:
           v.kind = Value::Kind::kText;
           v.text = c.text();
@@ -110,7 +114,9 @@ FlatTable Flatten(const Table& table) {
           v.integer = c.integer();
           break;
         case TableCell::Kind::kNumber:
-        case TableCell::Kind::kMeanStd: v = NumberValue(c.number()); break;
+        case TableCell::Kind::kMeanStd:
+          v = NumberValue(c.number());
+          break;
       }
       values.push_back(v);
       if (split[i]) {

@@ -1,9 +1,8 @@
 #include "trailscope/eval/run_masks.h"
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <cstdio>
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "trailscope/eval/read_error.h"

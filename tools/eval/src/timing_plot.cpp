@@ -1,9 +1,8 @@
 #include "trailscope/eval/timing_plot.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 #include "trailscope/eval/number_format.h"

@@ -13,9 +13,12 @@ std::optional<TrackingState> ParseTrackingState(const std::string& text) {
 
 const char* TrackingStateName(TrackingState state) {
   switch (state) {
-    case TrackingState::kOk: return "ok";
-    case TrackingState::kLost: return "lost";
-    case TrackingState::kInitializing: return "initializing";
+    case TrackingState::kOk:
+      return "ok";
+    case TrackingState::kLost:
+      return "lost";
+    case TrackingState::kInitializing:
+      return "initializing";
   }
   return "?";
 }
@@ -39,8 +42,10 @@ TrackingLossSummary CountTrackingLoss(const std::vector<std::optional<TrackingSt
     }
     in_loss = false;
     run = 0;
-    if (*state == TrackingState::kOk) ++s.ok_frames;
-    else ++s.initializing_frames;
+    if (*state == TrackingState::kOk)
+      ++s.ok_frames;
+    else
+      ++s.initializing_frames;
   }
   return s;
 }

@@ -1,9 +1,8 @@
 #include "trailscope/eval/trail_success.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -93,8 +92,8 @@ TrailFrameScore ScoreTrailFrame(const cv::Mat& hypothesis, const cv::Mat& gt_tra
                                 const TrailSuccessOptions& options) {
   CheckMask(gt_trail, "ground-truth trail");
   // A negative frame needs no dilation.
-  const cv::Mat dilated = cv::countNonZero(gt_trail) == 0 ? cv::Mat(gt_trail != 0)
-                                                          : DilateTrailMask(gt_trail, options);
+  const cv::Mat dilated =
+      cv::countNonZero(gt_trail) == 0 ? cv::Mat(gt_trail != 0) : DilateTrailMask(gt_trail, options);
   return ScoreTrailFrameDilated(hypothesis, gt_trail, dilated, options);
 }
 
@@ -107,8 +106,8 @@ TrailFrameScore ScoreTrailFrameDilated(const cv::Mat& hypothesis, const cv::Mat&
   CheckOptions(options);
   if (hypothesis.size() != gt_trail.size() || gt_dilated.size() != gt_trail.size()) {
     std::ostringstream os;
-    os << "trail success: hypothesis " << hypothesis.size() << ", ground truth "
-       << gt_trail.size() << " and dilated ground truth " << gt_dilated.size()
+    os << "trail success: hypothesis " << hypothesis.size() << ", ground truth " << gt_trail.size()
+       << " and dilated ground truth " << gt_dilated.size()
        << " must have the same size (resize with ResizeMask first)";
     throw std::invalid_argument(os.str());
   }
@@ -119,8 +118,8 @@ TrailFrameScore ScoreTrailFrameDilated(const cv::Mat& hypothesis, const cv::Mat&
   if (cv::countNonZero(gt_trail) == 0) {
     score.negative = true;
     score.false_positive = !score.hypothesis_empty;
-    score.reason = score.false_positive ? "negative frame with a hypothesis"
-                                        : "negative frame, no hypothesis";
+    score.reason =
+        score.false_positive ? "negative frame with a hypothesis" : "negative frame, no hypothesis";
     return score;
   }
   if (score.hypothesis_empty) {
@@ -147,16 +146,15 @@ TrailFrameScore ScoreTrailFrameDilated(const cv::Mat& hypothesis, const cv::Mat&
     reason << "; alignment not judged (axis ratio " << h_axis.axis_ratio << " < "
            << options.min_axis_ratio << ")";
   } else {
-    const cv::Rect box = GrownBox(cv::boundingRect(hypothesis), options.direction_box_growth,
-                                  gt_trail.size());
+    const cv::Rect box =
+        GrownBox(cv::boundingRect(hypothesis), options.direction_box_growth, gt_trail.size());
     const cv::Mat gt_roi = gt_trail(box) != 0;
     if (cv::countNonZero(gt_roi) == 0) {
       reason << "; not aligned (no trail pixel near the hypothesis)";
     } else {
       const PrincipalAxis gt_axis = ComputePrincipalAxis(gt_roi);
       score.trail_direction_rad = gt_axis.direction_rad;
-      score.angle_error_rad =
-          AxisAngleDifference(h_axis.direction_rad, gt_axis.direction_rad);
+      score.angle_error_rad = AxisAngleDifference(h_axis.direction_rad, gt_axis.direction_rad);
       score.aligned = score.angle_error_rad <= options.max_alignment_angle_deg * kPi / 180.0;
       reason << "; " << (score.aligned ? "aligned" : "not aligned") << " ("
              << score.angle_error_rad * 180.0 / kPi << " deg)";

@@ -1,10 +1,9 @@
 #include "trailscope/eval/trajectory_plot.h"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace trailscope::eval {
@@ -33,8 +32,10 @@ cv::Mat RenderTrajectoryPlot(const std::vector<TrajectorySeries>& series,
   double w = std::max(x1 - x0, 1e-6), ht = std::max(y1 - y0, 1e-6);
   w *= 1 + 2 * options.padding;
   ht *= 1 + 2 * options.padding;
-  if (w / ht > area_w / area_h) ht = w * area_h / area_w;
-  else w = ht * area_w / area_h;
+  if (w / ht > area_w / area_h)
+    ht = w * area_h / area_w;
+  else
+    w = ht * area_w / area_h;
   const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
   PlotCanvas canvas(st, cx - w / 2, cx + w / 2, cy - ht / 2, cy + ht / 2);
   const char* names = "xyz";

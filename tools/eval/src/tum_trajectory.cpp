@@ -29,9 +29,9 @@ Trajectory ParseTumTrajectory(std::istream& in, const std::string& name) {
       numbers.push_back(value);
     }
     if (numbers.size() != 8) {
-      throw ReadError(name, line_number,
-                      "expected 8 numbers 't tx ty tz qx qy qz qw', got " +
-                          std::to_string(numbers.size()));
+      throw ReadError(
+          name, line_number,
+          "expected 8 numbers 't tx ty tz qx qy qz qw', got " + std::to_string(numbers.size()));
     }
     StampedPose pose;
     pose.t = numbers[0];

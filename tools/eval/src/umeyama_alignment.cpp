@@ -2,7 +2,6 @@
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
-
 #include <stdexcept>
 
 namespace trailscope::eval {
@@ -41,8 +40,8 @@ SimilarityTransform AlignUmeyama(const std::vector<Eigen::Vector3d>& source,
   }
   mean_x /= static_cast<double>(n);
   mean_y /= static_cast<double>(n);
-  double var_x = 0.0;                                  // σ_x², eq. 36
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();       // Σ_xy, eq. 38
+  double var_x = 0.0;                             // σ_x², eq. 36
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();  // Σ_xy, eq. 38
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d dx = source[i] - mean_x;
     var_x += dx.squaredNorm();
@@ -64,8 +63,8 @@ SimilarityTransform AlignUmeyama(const std::vector<Eigen::Vector3d>& source,
   Eigen::Vector3d s_diag(1.0, 1.0, 1.0);
   if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0) s_diag(2) = -1.0;
   out.rotation = svd.matrixU() * s_diag.asDiagonal() * svd.matrixV().transpose();  // eq. 40
-  out.scale = options.with_scale ? d.dot(s_diag) / var_x : 1.0;                   // eq. 42
-  out.translation = mean_y - out.scale * out.rotation * mean_x;                   // eq. 41
+  out.scale = options.with_scale ? d.dot(s_diag) / var_x : 1.0;                    // eq. 42
+  out.translation = mean_y - out.scale * out.rotation * mean_x;                    // eq. 41
   out.valid = true;
   return out;
 }

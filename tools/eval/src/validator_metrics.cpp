@@ -14,8 +14,8 @@ ValidatorScores ScoreValidator(const std::vector<ValidatorFrame>& frames) {
     s.compromised_and_wrong += f.compromised && f.wrong;
   }
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  s.precision = s.compromised == 0 ? kNaN : static_cast<double>(s.compromised_and_wrong) /
-                                                s.compromised;
+  s.precision =
+      s.compromised == 0 ? kNaN : static_cast<double>(s.compromised_and_wrong) / s.compromised;
   s.recall = s.wrong == 0 ? kNaN : static_cast<double>(s.compromised_and_wrong) / s.wrong;
   return s;
 }

@@ -29,12 +29,12 @@ struct AteOptions {
 
 struct AteResult {
   bool valid = false;
-  std::string reason;                 // why the ATE could not be computed (empty when valid)
-  std::vector<PosePair> pairs;        // the associations used
-  SimilarityTransform alignment;      // maps estimated positions onto ground truth
-  ErrorStats error;                   // over `errors`
-  std::vector<double> errors;         // per pair, in `pairs` order
-  double gt_path_length = 0.0;        // over the associated ground-truth positions
+  std::string reason;             // why the ATE could not be computed (empty when valid)
+  std::vector<PosePair> pairs;    // the associations used
+  SimilarityTransform alignment;  // maps estimated positions onto ground truth
+  ErrorStats error;               // over `errors`
+  std::vector<double> errors;     // per pair, in `pairs` order
+  double gt_path_length = 0.0;    // over the associated ground-truth positions
   double rmse_fraction_of_path = 0.0;
   std::vector<Eigen::Vector3d> aligned_estimate;  // s·R·p_est + t, in `pairs` order (for plots)
   std::vector<Eigen::Vector3d> ground_truth;      // matching ground-truth positions

@@ -3,9 +3,8 @@
 // the value (e.g. mean hit rate over seeds) and a ± error bar (e.g. its std).
 #pragma once
 
-#include <opencv2/core.hpp>
-
 #include <limits>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 

@@ -12,7 +12,6 @@
 #pragma once
 
 #include <opencv2/core.hpp>
-
 #include <string>
 
 namespace trailscope::eval {

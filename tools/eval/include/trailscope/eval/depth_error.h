@@ -10,9 +10,8 @@
 // keyframes.jsonl; gt_coverage the fraction with ground truth.
 #pragma once
 
-#include <opencv2/core.hpp>
-
 #include <limits>
+#include <opencv2/core.hpp>
 #include <string>
 
 namespace trailscope::eval {
@@ -29,14 +28,14 @@ struct DepthErrorOptions {
 
 struct DepthErrorResult {
   bool valid = false;
-  std::string reason;              // e.g. "no pixel has both an estimate and ground truth"
-  int pixels = 0;                  // image pixels
+  std::string reason;  // e.g. "no pixel has both an estimate and ground truth"
+  int pixels = 0;      // image pixels
   int estimated_pixels = 0;
   int ground_truth_pixels = 0;
-  int compared_pixels = 0;         // with both
-  double coverage = 0.0;           // estimated_pixels / pixels
-  double gt_coverage = 0.0;        // ground_truth_pixels / pixels
-  double scale = 1.0;              // s applied to the estimated depth
+  int compared_pixels = 0;   // with both
+  double coverage = 0.0;     // estimated_pixels / pixels
+  double gt_coverage = 0.0;  // ground_truth_pixels / pixels
+  double scale = 1.0;        // s applied to the estimated depth
   double median_relative_error = 0.0;
   double mean_relative_error = 0.0;
   double median_inverse_depth_error = 0.0;  // 1/m
@@ -44,7 +43,7 @@ struct DepthErrorResult {
 
 // idepth and gt_depth: CV_32FC1 of the same size (gt may also be CV_64FC1); else
 // std::invalid_argument. Coverage is filled in even when no pixel can be compared.
-DepthErrorResult ComputeDepthError(const cv::Mat& estimated_inverse_depth,
-                                   const cv::Mat& gt_depth, const DepthErrorOptions& options = {});
+DepthErrorResult ComputeDepthError(const cv::Mat& estimated_inverse_depth, const cv::Mat& gt_depth,
+                                   const DepthErrorOptions& options = {});
 
 }  // namespace trailscope::eval

@@ -13,8 +13,8 @@
 namespace trailscope::eval {
 
 struct JsonSyntaxError {
-  int line = 0;     // 1-based, within the text
-  int column = 0;   // 1-based byte column
+  int line = 0;    // 1-based, within the text
+  int column = 0;  // 1-based byte column
   std::string message;
 };
 

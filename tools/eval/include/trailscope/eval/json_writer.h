@@ -61,7 +61,7 @@ class JsonWriter {
 
  private:
   enum class Scope { kObject, kArray };
-  void BeforeValue();     // commas, indentation, key/value order checks
+  void BeforeValue();  // commas, indentation, key/value order checks
   void NewLine();
   void WriteScalar(const std::string& text);
 

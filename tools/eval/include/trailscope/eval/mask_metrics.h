@@ -13,9 +13,9 @@ struct MaskScores {
   int false_positives = 0;  // predicted, not true
   int false_negatives = 0;  // true, not predicted
   int true_negatives = 0;
-  double iou = 0.0;         // TP / (TP + FP + FN)
-  double precision = 0.0;   // TP / (TP + FP)
-  double recall = 0.0;      // TP / (TP + FN)
+  double iou = 0.0;        // TP / (TP + FP + FN)
+  double precision = 0.0;  // TP / (TP + FP)
+  double recall = 0.0;     // TP / (TP + FN)
 };
 
 // Both masks CV_8UC1 of the same size (bring them there with ResizeMask), else

@@ -23,6 +23,7 @@ struct MaskResizeOptions {
 
 // Any non-zero input pixel is inside. Throws std::invalid_argument for an empty or non-CV_8UC1
 // mask, an empty size, or a threshold outside (0, 1].
-cv::Mat ResizeMask(const cv::Mat& mask, const cv::Size& size, const MaskResizeOptions& options = {});
+cv::Mat ResizeMask(const cv::Mat& mask, const cv::Size& size,
+                   const MaskResizeOptions& options = {});
 
 }  // namespace trailscope::eval

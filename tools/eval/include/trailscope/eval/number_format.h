@@ -6,8 +6,9 @@
 
 namespace trailscope::eval {
 
-// Shortest decimal that reads back to exactly `value` (std::to_chars, round-trip), e.g. 0.1 → "0.1",
-// 1e-300 → "1e-300". Non-finite values give "nan", "inf", "-inf" (callers decide what to write).
+// Shortest decimal that reads back to exactly `value` (std::to_chars, round-trip), e.g. 0.1 →
+// "0.1", 1e-300 → "1e-300". Non-finite values give "nan", "inf", "-inf" (callers decide what to
+// write).
 std::string FormatShortest(double value);
 
 // Fixed notation with `decimals` digits after the point (0..17), e.g. (3.14159, 2) → "3.14";

@@ -4,19 +4,18 @@
 #pragma once
 
 #include <opencv2/core.hpp>
-
 #include <string>
 #include <vector>
 
 namespace trailscope::eval {
 
 struct PlotStyle {
-  cv::Size size{960, 540};       // output image size (px)
-  double font_scale = 0.5;       // Hershey-simplex scale of tick labels; labels ×1.1, title ×1.3
-  int margin_left = 90;          // room for the y tick labels and the y label
+  cv::Size size{960, 540};  // output image size (px)
+  double font_scale = 0.5;  // Hershey-simplex scale of tick labels; labels ×1.1, title ×1.3
+  int margin_left = 90;     // room for the y tick labels and the y label
   int margin_right = 30;
-  int margin_top = 50;           // room for the title
-  int margin_bottom = 80;        // room for the x tick labels and the x label
+  int margin_top = 50;     // room for the title
+  int margin_bottom = 80;  // room for the x tick labels and the x label
 
   bool IsValid(std::string* error) const;
 };

@@ -33,9 +33,9 @@ struct RpeOptions {
 struct RpeResult {
   bool valid = false;
   std::string reason;
-  int relative_pairs = 0;             // number of (k, k + delta) pairs
-  double scale = 1.0;                 // applied to estimated translations
-  ErrorStats translation;             // ground-truth units
+  int relative_pairs = 0;  // number of (k, k + delta) pairs
+  double scale = 1.0;      // applied to estimated translations
+  ErrorStats translation;  // ground-truth units
   ErrorStats rotation_rad;
   std::vector<double> translation_errors;
   std::vector<double> rotation_errors_rad;

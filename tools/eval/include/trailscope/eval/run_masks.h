@@ -2,9 +2,8 @@
 // 255 inside) and masks/<seq>_obstacles.png (255 = obstacle).
 #pragma once
 
-#include <opencv2/core.hpp>
-
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <string>
 
 namespace trailscope::eval {

@@ -17,9 +17,9 @@
 namespace trailscope::eval {
 
 struct MeanStd {
-  int count = 0;        // number of finite values used
-  double mean = 0.0;    // NaN when count == 0
-  double std = 0.0;     // sample std (n − 1); NaN when count < 2
+  int count = 0;      // number of finite values used
+  double mean = 0.0;  // NaN when count == 0
+  double std = 0.0;   // sample std (n − 1); NaN when count < 2
 };
 
 // Mean and sample standard deviation of the finite values.

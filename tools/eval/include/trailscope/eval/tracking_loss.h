@@ -18,7 +18,7 @@ std::optional<TrackingState> ParseTrackingState(const std::string& text);
 const char* TrackingStateName(TrackingState state);
 
 struct TrackingLossSummary {
-  int frames = 0;          // all frames, with or without a state
+  int frames = 0;  // all frames, with or without a state
   int ok_frames = 0;
   int lost_frames = 0;
   int initializing_frames = 0;

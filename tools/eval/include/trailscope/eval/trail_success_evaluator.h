@@ -11,10 +11,9 @@
 // with ResizeMask (hypotheses are at the size of the frames the source emits).
 #pragma once
 
-#include <opencv2/core.hpp>
-
 #include <cstdint>
 #include <map>
+#include <opencv2/core.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,9 +26,9 @@
 namespace trailscope::eval {
 
 struct TrailSuccessEvaluatorOptions {
-  TrailSuccessOptions rule;          // the conventions.md rule
-  BaselineRegionOptions baseline;    // the fixed baseline ellipse
-  MaskResizeOptions gt_resize;       // when the ground truth is not at the hypothesis size
+  TrailSuccessOptions rule;        // the conventions.md rule
+  BaselineRegionOptions baseline;  // the fixed baseline ellipse
+  MaskResizeOptions gt_resize;     // when the ground truth is not at the hypothesis size
 
   bool IsValid(std::string* error) const;
 };

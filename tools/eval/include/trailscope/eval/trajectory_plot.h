@@ -8,7 +8,6 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
-
 #include <string>
 #include <vector>
 

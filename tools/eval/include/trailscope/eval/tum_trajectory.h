@@ -4,7 +4,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -12,8 +11,8 @@
 namespace trailscope::eval {
 
 struct StampedPose {
-  double t = 0.0;                                   // seconds
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // camera centre in the world
+  double t = 0.0;                                                   // seconds
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               // camera centre in the world
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // R_world_cam, unit
 };
 
