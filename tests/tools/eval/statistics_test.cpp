@@ -61,5 +61,11 @@ TEST(StatisticsTest, RootMeanSquare) {
   EXPECT_TRUE(std::isnan(RootMeanSquare({kNaN})));
 }
 
+TEST(StatisticsTest, RatioOrNaN) {
+  EXPECT_DOUBLE_EQ(RatioOrNaN(1, 4), 0.25);
+  EXPECT_DOUBLE_EQ(RatioOrNaN(0, 4), 0.0);
+  EXPECT_TRUE(std::isnan(RatioOrNaN(3, 0)));
+}
+
 }  // namespace
 }  // namespace trailscope::eval

@@ -1,7 +1,6 @@
 #include "trailscope/eval/absolute_trajectory_error.h"
 
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 namespace trailscope::eval {
@@ -38,8 +37,7 @@ AteResult ComputeAte(const Trajectory& estimate, const Trajectory& ground_truth,
   }
   out.ground_truth = std::move(gt);
   out.error = SummarizeErrors(out.errors);
-  out.rmse_fraction_of_path = out.gt_path_length > 0 ? out.error.rmse / out.gt_path_length
-                                                     : std::numeric_limits<double>::quiet_NaN();
+  out.rmse_fraction_of_path = RatioOrNaN(out.error.rmse, out.gt_path_length);
   out.valid = true;
   return out;
 }

@@ -78,15 +78,34 @@ class Checker {
     }
   }
 
-  bool Object(int depth) {
-    ++pos_;  // '{'
+  // Consumes the opening bracket; true (and consumes it) when the closing one follows at once.
+  bool OpenEmpty(char close) {
+    ++pos_;
     SkipSpace();
-    if (Peek() == '}') {
+    if (Peek() != close) return false;
+    ++pos_;
+    return true;
+  }
+
+  // After a member or element: ',' → *more = true; the closing bracket → *more = false.
+  bool Separator(char close, const char* message, bool* more) {
+    SkipSpace();
+    if (Peek() == ',') {
       ++pos_;
+      SkipSpace();
+      *more = true;
       return true;
     }
+    if (Peek() != close) return Fail(message);
+    ++pos_;
+    *more = false;
+    return true;
+  }
+
+  bool Object(int depth) {
+    if (OpenEmpty('}')) return true;
     std::set<std::string> keys;
-    while (true) {
+    for (bool more = true; more;) {
       if (Peek() != '"') return Fail("expected a quoted key");
       const size_t key_pos = pos_;
       std::string key;
@@ -99,42 +118,19 @@ class Checker {
       if (Peek() != ':') return Fail("expected ':' after the key");
       ++pos_;
       SkipSpace();
-      if (!Value(depth)) return false;
-      SkipSpace();
-      if (Peek() == ',') {
-        ++pos_;
-        SkipSpace();
-        continue;
+      if (!Value(depth) || !Separator('}', "expected ',' or '}' in an object", &more)) {
+        return false;
       }
-      if (Peek() == '}') {
-        ++pos_;
-        return true;
-      }
-      return Fail("expected ',' or '}' in an object");
     }
+    return true;
   }
 
   bool Array(int depth) {
-    ++pos_;  // '['
-    SkipSpace();
-    if (Peek() == ']') {
-      ++pos_;
-      return true;
+    if (OpenEmpty(']')) return true;
+    for (bool more = true; more;) {
+      if (!Value(depth) || !Separator(']', "expected ',' or ']' in an array", &more)) return false;
     }
-    while (true) {
-      if (!Value(depth)) return false;
-      SkipSpace();
-      if (Peek() == ',') {
-        ++pos_;
-        SkipSpace();
-        continue;
-      }
-      if (Peek() == ']') {
-        ++pos_;
-        return true;
-      }
-      return Fail("expected ',' or ']' in an array");
-    }
+    return true;
   }
 
   static bool IsHex(char c) {

@@ -81,47 +81,32 @@ void JsonWriter::WriteScalar(const std::string& text) {
   if (stack_.empty()) complete_ = true;
 }
 
-JsonWriter& JsonWriter::BeginObject() {
+JsonWriter& JsonWriter::Open(Scope scope, char bracket) {
   BeforeValue();
-  out_ << '{';
-  stack_.push_back(Scope::kObject);
+  out_ << bracket;
+  stack_.push_back(scope);
   has_items_.push_back(false);
   return *this;
 }
 
-JsonWriter& JsonWriter::BeginArray() {
-  BeforeValue();
-  out_ << '[';
-  stack_.push_back(Scope::kArray);
-  has_items_.push_back(false);
-  return *this;
-}
-
-JsonWriter& JsonWriter::EndObject() {
-  if (stack_.empty() || stack_.back() != Scope::kObject || expect_value_) {
-    throw std::invalid_argument("JsonWriter: EndObject without an open object (or after a key)");
+JsonWriter& JsonWriter::Close(Scope scope, char bracket) {
+  if (stack_.empty() || stack_.back() != scope || expect_value_) {
+    throw std::invalid_argument(std::string("JsonWriter: '") + bracket +
+                                "' without an open scope of that kind (or right after a key)");
   }
   const bool had_items = has_items_.back();
   stack_.pop_back();
   has_items_.pop_back();
   if (had_items) NewLine();
-  out_ << '}';
+  out_ << bracket;
   if (stack_.empty()) complete_ = true;
   return *this;
 }
 
-JsonWriter& JsonWriter::EndArray() {
-  if (stack_.empty() || stack_.back() != Scope::kArray) {
-    throw std::invalid_argument("JsonWriter: EndArray without an open array");
-  }
-  const bool had_items = has_items_.back();
-  stack_.pop_back();
-  has_items_.pop_back();
-  if (had_items) NewLine();
-  out_ << ']';
-  if (stack_.empty()) complete_ = true;
-  return *this;
-}
+JsonWriter& JsonWriter::BeginObject() { return Open(Scope::kObject, '{'); }
+JsonWriter& JsonWriter::BeginArray() { return Open(Scope::kArray, '['); }
+JsonWriter& JsonWriter::EndObject() { return Close(Scope::kObject, '}'); }
+JsonWriter& JsonWriter::EndArray() { return Close(Scope::kArray, ']'); }
 
 JsonWriter& JsonWriter::Key(std::string_view key) {
   if (stack_.empty() || stack_.back() != Scope::kObject || expect_value_) {

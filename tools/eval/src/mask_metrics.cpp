@@ -1,18 +1,11 @@
 #include "trailscope/eval/mask_metrics.h"
 
-#include <limits>
 #include <opencv2/core.hpp>
 #include <stdexcept>
 
+#include "trailscope/eval/statistics.h"
+
 namespace trailscope::eval {
-namespace {
-
-double Ratio(int numerator, int denominator) {
-  return denominator == 0 ? std::numeric_limits<double>::quiet_NaN()
-                          : static_cast<double>(numerator) / denominator;
-}
-
-}  // namespace
 
 MaskScores CompareMasks(const cv::Mat& predicted, const cv::Mat& ground_truth) {
   if (predicted.empty() || ground_truth.empty() || predicted.type() != CV_8UC1 ||
@@ -31,9 +24,9 @@ MaskScores CompareMasks(const cv::Mat& predicted, const cv::Mat& ground_truth) {
   s.false_negatives = truth_count - s.true_positives;
   s.true_negatives =
       static_cast<int>(p.total()) - s.true_positives - s.false_positives - s.false_negatives;
-  s.iou = Ratio(s.true_positives, s.true_positives + s.false_positives + s.false_negatives);
-  s.precision = Ratio(s.true_positives, predicted_count);
-  s.recall = Ratio(s.true_positives, truth_count);
+  s.iou = RatioOrNaN(s.true_positives, s.true_positives + s.false_positives + s.false_negatives);
+  s.precision = RatioOrNaN(s.true_positives, predicted_count);
+  s.recall = RatioOrNaN(s.true_positives, truth_count);
   return s;
 }
 

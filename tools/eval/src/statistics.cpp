@@ -73,6 +73,10 @@ double RootMeanSquare(const std::vector<double>& values) {
   return n == 0 ? kNaN : std::sqrt(sum / n);
 }
 
+double RatioOrNaN(double numerator, double denominator) {
+  return denominator == 0 ? kNaN : numerator / denominator;
+}
+
 ErrorStats SummarizeErrors(const std::vector<double>& errors) {
   ErrorStats s;
   const MeanStd mean_std = ComputeMeanStd(errors);

@@ -80,7 +80,8 @@ cv::Mat DilateTrailMask(const cv::Mat& gt_trail, const TrailSuccessOptions& opti
   CheckOptions(options);
   cv::Mat binary = gt_trail != 0;  // 255 / 0
   const int radius = TrailDilationRadiusPx(gt_trail.cols, options);
-  if (radius == 0) return binary;
+  // Nothing to grow: no dilation (negative frames are common in a run).
+  if (radius == 0 || cv::countNonZero(binary) == 0) return binary;
   cv::Mat dilated;
   // Outside the image counts as "no trail": constant 0 border.
   cv::dilate(binary, dilated, DiscKernel(radius), cv::Point(-1, -1), 1, cv::BORDER_CONSTANT,
@@ -90,10 +91,7 @@ cv::Mat DilateTrailMask(const cv::Mat& gt_trail, const TrailSuccessOptions& opti
 
 TrailFrameScore ScoreTrailFrame(const cv::Mat& hypothesis, const cv::Mat& gt_trail,
                                 const TrailSuccessOptions& options) {
-  CheckMask(gt_trail, "ground-truth trail");
-  // A negative frame needs no dilation.
-  const cv::Mat dilated =
-      cv::countNonZero(gt_trail) == 0 ? cv::Mat(gt_trail != 0) : DilateTrailMask(gt_trail, options);
+  const cv::Mat dilated = DilateTrailMask(gt_trail, options);
   return ScoreTrailFrameDilated(hypothesis, gt_trail, dilated, options);
 }
 

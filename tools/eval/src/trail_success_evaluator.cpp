@@ -39,8 +39,7 @@ const TrailFrameEvaluation& TrailSuccessEvaluator::Process(int64_t seq, bool key
   const cv::Size size = hypothesis.empty() ? gt_trail.size() : hypothesis.size();
   const cv::Mat gt = ResizeMask(gt_trail, size, options_.gt_resize);
   const cv::Mat h = hypothesis.empty() ? cv::Mat(size, CV_8UC1, cv::Scalar(0)) : hypothesis;
-  // Dilate once for both scores (a negative frame needs no dilation).
-  const cv::Mat dilated = cv::countNonZero(gt) == 0 ? gt : DilateTrailMask(gt, options_.rule);
+  const cv::Mat dilated = DilateTrailMask(gt, options_.rule);  // once, for both scores
   TrailFrameEvaluation e;
   e.seq = seq;
   e.keyframe = keyframe;

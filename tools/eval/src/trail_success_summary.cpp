@@ -1,16 +1,8 @@
 #include "trailscope/eval/trail_success_summary.h"
 
-#include <limits>
+#include "trailscope/eval/statistics.h"
 
 namespace trailscope::eval {
-namespace {
-
-double Rate(int numerator, int denominator) {
-  return denominator == 0 ? std::numeric_limits<double>::quiet_NaN()
-                          : static_cast<double>(numerator) / denominator;
-}
-
-}  // namespace
 
 TrailSuccessSummary SummarizeTrailSuccess(const std::vector<TrailFrameScore>& scores) {
   TrailSuccessSummary s;
@@ -28,9 +20,9 @@ TrailSuccessSummary SummarizeTrailSuccess(const std::vector<TrailFrameScore>& sc
     if (f.aligned) ++s.aligned;
     if (f.hit && f.aligned) ++s.hits_aligned;
   }
-  s.hit_rate = Rate(s.hits, s.positive_frames);
-  s.aligned_rate = Rate(s.aligned, s.alignment_judged);
-  s.false_positive_rate = Rate(s.false_positives, s.negative_frames);
+  s.hit_rate = RatioOrNaN(s.hits, s.positive_frames);
+  s.aligned_rate = RatioOrNaN(s.aligned, s.alignment_judged);
+  s.false_positive_rate = RatioOrNaN(s.false_positives, s.negative_frames);
   return s;
 }
 

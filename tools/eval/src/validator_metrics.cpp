@@ -1,7 +1,8 @@
 #include "trailscope/eval/validator_metrics.h"
 
-#include <limits>
 #include <stdexcept>
+
+#include "trailscope/eval/statistics.h"
 
 namespace trailscope::eval {
 
@@ -13,10 +14,8 @@ ValidatorScores ScoreValidator(const std::vector<ValidatorFrame>& frames) {
     s.wrong += f.wrong;
     s.compromised_and_wrong += f.compromised && f.wrong;
   }
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  s.precision =
-      s.compromised == 0 ? kNaN : static_cast<double>(s.compromised_and_wrong) / s.compromised;
-  s.recall = s.wrong == 0 ? kNaN : static_cast<double>(s.compromised_and_wrong) / s.wrong;
+  s.precision = RatioOrNaN(s.compromised_and_wrong, s.compromised);
+  s.recall = RatioOrNaN(s.compromised_and_wrong, s.wrong);
   return s;
 }
 

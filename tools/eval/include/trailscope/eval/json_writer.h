@@ -63,6 +63,8 @@ class JsonWriter {
   enum class Scope { kObject, kArray };
   void BeforeValue();  // commas, indentation, key/value order checks
   void NewLine();
+  JsonWriter& Open(Scope scope, char bracket);
+  JsonWriter& Close(Scope scope, char bracket);
   void WriteScalar(const std::string& text);
 
   std::ostream& out_;

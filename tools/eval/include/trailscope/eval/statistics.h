@@ -36,6 +36,9 @@ double P95(std::vector<double> values);     // Percentile(values, 95)
 // Root mean square of the finite values; NaN when there are none.
 double RootMeanSquare(const std::vector<double>& values);
 
+// numerator / denominator, or NaN when the denominator is 0 (an undefined rate, written as null).
+double RatioOrNaN(double numerator, double denominator);
+
 // The four numbers every error table reports (finite values only; all NaN when there are none).
 struct ErrorStats {
   int count = 0;
