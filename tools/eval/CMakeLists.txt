@@ -27,6 +27,7 @@ add_library(trailscope_eval
   src/keyframes_jsonl.cpp
   src/summary_json.cpp
   src/run_masks.cpp
+  src/run_outputs.cpp
   src/report_table.cpp
   src/csv_table_writer.cpp
   src/json_table_writer.cpp

@@ -24,6 +24,7 @@ add_executable(trailscope_eval_tests
   keyframes_jsonl_test.cpp
   summary_json_test.cpp
   run_masks_test.cpp
+  run_outputs_test.cpp
   report_table_test.cpp
   csv_table_writer_test.cpp
   json_table_writer_test.cpp

@@ -1,0 +1,46 @@
+#include "trailscope/eval/run_outputs.h"
+
+#include <filesystem>
+
+#include "trailscope/eval/frames_jsonl.h"
+#include "trailscope/eval/keyframes_jsonl.h"
+#include "trailscope/eval/summary_json.h"
+
+namespace trailscope::eval {
+
+RunOutputs ReadRunOutputs(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path root(dir);
+  RunOutputs run;
+  run.dir = dir;
+  run.frames = ReadFramesJsonl((root / "frames.jsonl").string());
+  if (fs::exists(root / "keyframes.jsonl")) {
+    run.keyframes = ReadKeyframesJsonl((root / "keyframes.jsonl").string());
+  }
+  if (fs::exists(root / "summary.json")) {
+    run.summary = ReadSummaryJson((root / "summary.json").string());
+  }
+  if (fs::exists(root / "trajectory.txt")) {
+    run.trajectory = ReadTumTrajectory((root / "trajectory.txt").string());
+  }
+  run.has_masks = fs::is_directory(root / "masks");
+  return run;
+}
+
+std::vector<std::optional<TrackingState>> TrackingStates(const std::vector<FrameRecord>& frames) {
+  std::vector<std::optional<TrackingState>> states;
+  states.reserve(frames.size());
+  for (const FrameRecord& f : frames) states.push_back(f.tracking);
+  return states;
+}
+
+std::vector<bool> CompromisedFlags(const std::vector<FrameRecord>& frames) {
+  std::vector<bool> flags;
+  flags.reserve(frames.size());
+  for (const FrameRecord& f : frames) {
+    flags.push_back(f.validation.has_value() && f.validation->status == "compromised");
+  }
+  return flags;
+}
+
+}  // namespace trailscope::eval
