@@ -46,6 +46,8 @@ class RunOutputsTest : public ::testing::Test {
       f.tracking = seq == 3 ? TrackingState::kLost : TrackingState::kOk;
       f.validation = ValidationRecord{seq == 1 || seq == 2 ? "compromised" : "ok", 0.5, 0.1};
       f.timings_ms["detector"] = 2.0 + seq;
+      f.trail = TrailRecord{};
+      f.trail->valid = seq != 3;  // frame 3: below min_peak, no hypothesis
       WriteFrameRecord(frames, f);
       cv::Mat h(120, 160, CV_8UC1, cv::Scalar(0));
       h(cv::Rect(seq % 2 == 0 ? 70 : 5, 20, 20, 60)).setTo(255);
@@ -80,7 +82,7 @@ TEST_F(RunOutputsTest, ReadsAFolderAndComputesTheMetrics) {
   gt.colRange(60, 100).setTo(255);
   TrailSuccessEvaluator eval;
   for (const FrameRecord& f : run.frames) {
-    eval.Process(f.seq, f.keyframe, ReadMask(TrailMaskPath(run.dir, f.seq)), gt);
+    eval.Process(f.seq, f.keyframe, ReadHypothesisMask(run.dir, f), gt);
   }
   const auto all = eval.Summarize(TrailSuccessEvaluator::Source::kHypothesis,
                                   TrailSuccessEvaluator::FrameSet::kAll);
@@ -88,6 +90,8 @@ TEST_F(RunOutputsTest, ReadsAFolderAndComputesTheMetrics) {
                                  TrailSuccessEvaluator::FrameSet::kKeyframes);
   EXPECT_DOUBLE_EQ(all.hit_rate, 0.5);
   EXPECT_DOUBLE_EQ(kf.hit_rate, 1.0);
+  EXPECT_TRUE(eval.frames()[3].hypothesis.hypothesis_empty);  // trail.valid = false
+  EXPECT_FALSE(eval.frames()[1].hypothesis.hypothesis_empty);
 
   std::vector<TrailFrameScore> scores;
   for (const auto& e : eval.frames()) scores.push_back(e.hypothesis);

@@ -4,6 +4,7 @@
 
 #include "trailscope/eval/frames_jsonl.h"
 #include "trailscope/eval/keyframes_jsonl.h"
+#include "trailscope/eval/run_masks.h"
 #include "trailscope/eval/summary_json.h"
 
 namespace trailscope::eval {
@@ -25,6 +26,11 @@ RunOutputs ReadRunOutputs(const std::string& dir) {
   }
   run.has_masks = fs::is_directory(root / "masks");
   return run;
+}
+
+cv::Mat ReadHypothesisMask(const std::string& run_dir, const FrameRecord& frame) {
+  if (!frame.trail || !frame.trail->valid) return cv::Mat();
+  return ReadMask(TrailMaskPath(run_dir, frame.seq));
 }
 
 std::vector<std::optional<TrackingState>> TrackingStates(const std::vector<FrameRecord>& frames) {

@@ -2,6 +2,7 @@
 // metrics take (tracking states for the loss count, `compromised` flags for the validator).
 #pragma once
 
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,13 @@ struct RunOutputs {
 // Reads <dir>/frames.jsonl (a missing one is a ReadError) and whichever of the other files exist;
 // a malformed file is a ReadError naming it and the line.
 RunOutputs ReadRunOutputs(const std::string& dir);
+
+// The hypothesis region H of a frame for the trail-success rule: the frame's
+// masks/<seq>_trail.png, or an empty cv::Mat ("no hypothesis", a miss) when the frame has no
+// `trail` or `trail.valid` is false (conventions.md: valid = a hypothesis exists and its peak is
+// above min_peak — a region below that is not a hypothesis). A valid frame whose mask file is
+// missing is a ReadError (run with --save-masks).
+cv::Mat ReadHypothesisMask(const std::string& run_dir, const FrameRecord& frame);
 
 // frames[i].tracking, for CountTrackingLoss.
 std::vector<std::optional<TrackingState>> TrackingStates(const std::vector<FrameRecord>& frames);
