@@ -112,6 +112,11 @@ TEST(FramesJsonlTest, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(ErrorOf(R"({"seq":1,"t_ns":0,"keyframe":true,"timings_ms":{"a":"fast"}})"),
             "run/frames.jsonl:1: 'timings_ms.a' must be a number or null");
   EXPECT_EQ(ErrorOf("[1,2]"), "run/frames.jsonl:1: expected a JSON object");
+  // Valid JSON that yaml-cpp 0.7 cannot decode (a UTF-16 surrogate pair escape): still a ReadError
+  // naming the line. JsonWriter never writes such escapes (it passes UTF-8 through).
+  EXPECT_EQ(ErrorOf(ok + "\n" + R"({"seq":1,"t_ns":0,"keyframe":true,"x":"\ud83d\ude00"})")
+                .rfind("run/frames.jsonl:2: JSON parse error: ", 0),
+            0u);
   EXPECT_EQ(ErrorOf(R"({"seq":1,"t_ns":0,"keyframe":true,"x":1e999})"), "no error");  // ignored
   try {
     ReadFramesJsonl("/nonexistent/frames.jsonl");
