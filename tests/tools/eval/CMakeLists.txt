@@ -1,0 +1,41 @@
+# One gtest file per unit of trailscope_eval, all in one executable to keep link time low.
+add_executable(trailscope_eval_tests
+  statistics_test.cpp
+  principal_axis_test.cpp
+  trail_success_test.cpp
+  baseline_region_test.cpp
+  trail_success_summary_test.cpp
+  trail_success_evaluator_test.cpp
+  number_format_test.cpp
+  tum_trajectory_test.cpp
+  pose_association_test.cpp
+  umeyama_alignment_test.cpp
+  absolute_trajectory_error_test.cpp
+  relative_pose_error_test.cpp
+  tracking_loss_test.cpp
+  mask_resize_test.cpp
+  mask_metrics_test.cpp
+  depth_error_test.cpp
+  ground_error_test.cpp
+  validator_metrics_test.cpp
+  json_syntax_test.cpp
+  json_writer_test.cpp
+  frames_jsonl_test.cpp
+  keyframes_jsonl_test.cpp
+  summary_json_test.cpp
+  run_masks_test.cpp
+  run_outputs_test.cpp
+  report_table_test.cpp
+  csv_table_writer_test.cpp
+  json_table_writer_test.cpp
+  markdown_table_writer_test.cpp
+  plot_canvas_test.cpp
+  bar_chart_test.cpp
+  trajectory_plot_test.cpp
+  timing_plot_test.cpp
+)
+target_link_libraries(trailscope_eval_tests PRIVATE trailscope_eval trailscope_test_common
+  opencv_imgcodecs yaml-cpp)
+# json_writer_test reads back through the library's internal JSON document helper.
+target_include_directories(trailscope_eval_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/eval/src)
+gtest_discover_tests(trailscope_eval_tests DISCOVERY_TIMEOUT 60)
