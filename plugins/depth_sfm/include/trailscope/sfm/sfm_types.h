@@ -1,0 +1,81 @@
+// Result types of the sparse SfM core: what the node adapter turns into CameraPose and Keyframe
+// packets (architecture.md "Data on the wire"), with the same fields as the semi-dense source.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace trailscope::sfm {
+
+enum class TrackingState { kOk, kLost, kInitializing };
+const char* to_string(TrackingState s);
+
+// A similarity T_world_cam: X_world = scale * rotation * X_cam + translation. SfM keeps scale = 1
+// (each map fixes its scale once at initialisation: median scene depth 1).
+struct Sim3Pose {
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  double scale = 1.0;
+
+  Eigen::Matrix4d matrix() const;
+  Eigen::Vector3d apply(const Eigen::Vector3d& X_cam) const {
+    return scale * (rotation * X_cam) + translation;
+  }
+};
+
+// One revision of a keyframe's depth, immutable once emitted (the images are not shared with the
+// core's state). Revision 0 is the first emission; a new revision follows every bundle adjustment
+// that moved the keyframe or its points; `final` is set on the last one, when the keyframe leaves
+// the bundle-adjustment window (or the map is reset).
+struct KeyframeSnapshot {
+  int64_t id = 0;
+  int revision = 0;
+  bool final = false;
+  int seq = 0;
+  int64_t t_ns = 0;
+  int map_id = 0;            // increments at every re-initialisation: poses of different maps
+                             // live in frames that are only roughly aligned (see SparseSfm docs)
+  Sim3Pose T_world_cam;
+  std::string density = "sparse";
+  cv::Mat inverse_depth;     // CV_32F, image-sized: 1/z at the feature pixels, NaN elsewhere
+  cv::Mat variance;          // CV_32F, image-sized: variance of inverse_depth, NaN elsewhere
+  cv::Mat grey;              // CV_8U source image of the keyframe
+  int points = 0;            // pixels with an estimate
+};
+
+// Wall time of each stage of process(), in milliseconds.
+struct StageTimings {
+  double pyramid_ms = 0;     // image pyramid
+  double tracking_ms = 0;    // KLT feature tracking
+  double pose_ms = 0;        // absolute pose RANSAC + motion-only refinement
+  double init_ms = 0;        // two-view initialisation (relative pose, triangulation, first BA)
+  double mapping_ms = 0;     // new keyframe: triangulation, detection, culling, snapshots
+  double ba_ms = 0;          // local bundle adjustment
+  double total_ms = 0;
+};
+
+struct FrameResult {
+  int seq = 0;
+  int64_t t_ns = 0;
+  TrackingState state = TrackingState::kInitializing;
+  // Pose of this frame. Valid only when state == kOk; otherwise the last good pose (or identity),
+  // for display, and pose_valid is false.
+  Sim3Pose T_world_cam;
+  bool pose_valid = false;
+  int map_id = 0;
+  bool is_new_keyframe = false;
+  int64_t keyframe_id = -1;  // id of the keyframe made at this frame, -1 if none
+  std::vector<KeyframeSnapshot> keyframes;  // new and changed keyframe revisions
+  int tracked_features = 0;  // live KLT tracks after this frame
+  int tracked_points = 0;    // of those, tracks attached to map points
+  int pose_inliers = 0;      // absolute-pose inliers after refinement
+  std::string reason;        // why the state is what it is (e.g. "too few PnP inliers: 12 < 30")
+  StageTimings timings;
+};
+
+}  // namespace trailscope::sfm

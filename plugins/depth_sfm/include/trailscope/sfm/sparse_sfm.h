@@ -1,0 +1,60 @@
+// SparseSfm: the sparse structure-from-motion depth source (algorithms.md "depth_sfm"), free of any
+// framework. One instance per video stream; no global state (any number of instances may live in
+// one process) and deterministic: the same options, seed and frames give bit-identical results.
+//
+// Per frame:
+//  1. KLT-track the live features (FeatureTracker), seeded by a constant-velocity prediction.
+//  2. No map yet: two-view initialisation against a reference frame (5-point RANSAC in OpenGV,
+//     triangulation, parallax test, BA of the two keyframes). Map scale: median depth 1.
+//  3. Map: absolute pose (Kneip P3P / EPnP in OpenGV's RANSAC) on the tracks attached to map points,
+//     motion-only Gauss-Newton refinement; a keyframe when the parallax since the last keyframe or
+//     the loss of tracked points says so.
+//  4. Keyframe: triangulate matured tracks, detect new FAST corners in empty buckets, local BA of
+//     the newest keyframes (Ceres, Huber), cull observations / points, emit snapshots of the
+//     keyframes that changed (new revision) or left the window (final).
+//  5. Tracking fails for MapOptions::reinit_after_lost_frames frames in a row (or nothing is left to
+//     track): the map is closed (its keyframes emitted final) and a new initialisation starts. The
+//     new map is anchored at the last good pose and scaled to the old map's median depth at its
+//     last keyframe - an approximate continuation, not a relocalisation; map_id tells maps apart.
+#pragma once
+
+#include "trailscope/sfm/intrinsics.h"
+#include "trailscope/sfm/sfm_options.h"
+#include "trailscope/sfm/sfm_types.h"
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace trailscope::sfm {
+
+class SparseSfm {
+ public:
+  // Throws std::invalid_argument when options or intrinsics are invalid (with IsValid's message).
+  SparseSfm(const SfmOptions& options, const Intrinsics& intrinsics, uint64_t seed);
+  ~SparseSfm();
+  SparseSfm(SparseSfm&&) noexcept;
+  SparseSfm& operator=(SparseSfm&&) noexcept;
+
+  // One frame: CV_8UC1 of the intrinsics' size (else std::invalid_argument). The image is copied.
+  FrameResult process(const cv::Mat& grey, int64_t t_ns, int seq);
+
+  // End of stream: the final revision of every keyframe not yet emitted final.
+  std::vector<KeyframeSnapshot> finish();
+
+  // Introspection (tests, diagnostics).
+  int num_keyframes() const;       // keyframes of the current map
+  int num_map_points() const;      // points of the current map
+  int map_id() const;              // -1 before the first map
+  const SfmOptions& options() const;
+  const Intrinsics& intrinsics() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+}  // namespace trailscope::sfm

@@ -1,0 +1,25 @@
+#include "trailscope/sfm/intrinsics.h"
+
+#include <cmath>
+
+namespace trailscope::sfm {
+
+bool Intrinsics::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& msg) {
+    if (error) *error = "Intrinsics: " + msg;
+    return false;
+  };
+  if (!(fx > 0 && fy > 0 && std::isfinite(fx) && std::isfinite(fy))) return fail("fx, fy must be > 0");
+  if (!(std::isfinite(cx) && std::isfinite(cy))) return fail("cx, cy must be finite");
+  if (width <= 0 || height <= 0) return fail("width and height must be > 0");
+  return true;
+}
+
+double Intrinsics::angular_threshold(double pixels) const {
+  // OpenGV scores a correspondence by 1 - f·f_model (cosine of the angle between bearing vectors);
+  // a pixel error e at focal f is the angle atan(e / f).
+  const double f = 0.5 * (fx + fy);
+  return 1.0 - std::cos(std::atan(pixels / f));
+}
+
+}  // namespace trailscope::sfm

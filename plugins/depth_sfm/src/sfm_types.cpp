@@ -1,0 +1,21 @@
+#include "trailscope/sfm/sfm_types.h"
+
+namespace trailscope::sfm {
+
+const char* to_string(TrackingState s) {
+  switch (s) {
+    case TrackingState::kOk: return "ok";
+    case TrackingState::kLost: return "lost";
+    case TrackingState::kInitializing: return "initializing";
+  }
+  return "unknown";
+}
+
+Eigen::Matrix4d Sim3Pose::matrix() const {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = scale * rotation.toRotationMatrix();
+  T.topRightCorner<3, 1>() = translation;
+  return T;
+}
+
+}  // namespace trailscope::sfm

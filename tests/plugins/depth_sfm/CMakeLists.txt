@@ -1,0 +1,19 @@
+# Unit and sequence tests of the sparse SfM core. One executable per unit test file.
+set(SFM_TESTS
+    feature_tracker_test
+    triangulation_test
+    relative_pose_test
+    absolute_pose_test
+    bundle_adjustment_test
+    sim3_alignment_test
+    sparse_sfm_test
+    sparse_sfm_robustness_test
+    sparse_sfm_datasets_test)
+foreach(name ${SFM_TESTS})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
+    add_executable(sfm_${name} ${name}.cpp)
+    target_link_libraries(sfm_${name} PRIVATE trailscope_sfm_core trailscope_test_common
+                          opencv_imgcodecs)
+    gtest_discover_tests(sfm_${name} DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()

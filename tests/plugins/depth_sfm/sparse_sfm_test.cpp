@@ -1,0 +1,217 @@
+// Sequence tests of SparseSfm on a synthetic corridor flight with exact poses and depth:
+// accuracy (ATE after Sim(3), point depth), keyframe output contract, determinism, isolation.
+#include "trailscope/sfm/sparse_sfm.h"
+
+#include "synthetic_flight.h"
+#include "trailscope/sfm/sim3_alignment.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+
+namespace trailscope::sfm {
+namespace {
+
+constexpr int kFrames = 150;
+
+const std::vector<Eigen::Isometry3d>& poses() {
+  static const std::vector<Eigen::Isometry3d> p = testing::corridor_flight(kFrames);
+  return p;
+}
+const std::vector<cv::Mat>& images() {
+  static const std::vector<cv::Mat> frames = testing::render_flight_grey(poses());
+  return frames;
+}
+
+struct RunLog {
+  std::vector<FrameResult> frames;
+  std::map<int64_t, KeyframeSnapshot> latest;  // newest revision per keyframe
+  std::vector<KeyframeSnapshot> all;
+};
+
+void record(RunLog* log, FrameResult r) {
+  for (const KeyframeSnapshot& k : r.keyframes) {
+    log->latest[k.id] = k;
+    log->all.push_back(k);
+  }
+  log->frames.push_back(std::move(r));
+}
+
+RunLog run(uint64_t seed, int frames = kFrames, const SfmOptions& options = SfmOptions()) {
+  SparseSfm sfm(options, testing::intrinsics_of(testing::pinhole()), seed);
+  RunLog log;
+  for (int i = 0; i < frames; ++i) record(&log, sfm.process(images()[i], i * 33333333LL, i));
+  for (KeyframeSnapshot& k : sfm.finish()) {
+    log.latest[k.id] = k;
+    log.all.push_back(k);
+  }
+  return log;
+}
+
+const RunLog& reference_run() {
+  static const RunLog log = run(7);
+  return log;
+}
+
+bool same_mat(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  return std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;  // NaN-safe bitwise compare
+}
+
+void expect_identical(const RunLog& a, const RunLog& b) {
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  for (size_t i = 0; i < a.frames.size(); ++i) {
+    const FrameResult &x = a.frames[i], &y = b.frames[i];
+    ASSERT_EQ(x.state, y.state) << "frame " << i;
+    ASSERT_EQ(x.is_new_keyframe, y.is_new_keyframe) << "frame " << i;
+    ASSERT_EQ(x.T_world_cam.translation, y.T_world_cam.translation) << "frame " << i;
+    ASSERT_EQ(x.T_world_cam.rotation.coeffs(), y.T_world_cam.rotation.coeffs()) << "frame " << i;
+  }
+  ASSERT_EQ(a.all.size(), b.all.size());
+  for (size_t i = 0; i < a.all.size(); ++i) {
+    ASSERT_EQ(a.all[i].id, b.all[i].id);
+    ASSERT_EQ(a.all[i].revision, b.all[i].revision);
+    ASSERT_TRUE(same_mat(a.all[i].inverse_depth, b.all[i].inverse_depth)) << "keyframe " << a.all[i].id;
+    ASSERT_TRUE(same_mat(a.all[i].variance, b.all[i].variance)) << "keyframe " << a.all[i].id;
+  }
+}
+
+TEST(SparseSfm, CorridorFlightAccuracy) {
+  const RunLog& log = reference_run();
+  int first_ok = -1, lost = 0;
+  std::vector<Eigen::Vector3d> est, gt;
+  for (const FrameResult& r : log.frames) {
+    if (r.state == TrackingState::kOk && first_ok < 0) first_ok = r.seq;
+    if (first_ok >= 0 && r.state != TrackingState::kOk) ++lost;
+    if (r.state == TrackingState::kOk) {
+      est.push_back(r.T_world_cam.translation);
+      gt.push_back(poses()[r.seq].translation());
+    }
+  }
+  StageTimings sum;
+  for (const FrameResult& r : log.frames) {
+    sum.tracking_ms += r.timings.tracking_ms, sum.pose_ms += r.timings.pose_ms;
+    sum.mapping_ms += r.timings.mapping_ms, sum.ba_ms += r.timings.ba_ms;
+    sum.total_ms += r.timings.total_ms, sum.pyramid_ms += r.timings.pyramid_ms;
+  }
+  std::printf("[ corridor ] total ms/frame %.2f (pyramid %.2f, klt %.2f, pose %.2f, mapping %.2f, "
+              "ba %.2f)\n", sum.total_ms / kFrames, sum.pyramid_ms / kFrames,
+              sum.tracking_ms / kFrames, sum.pose_ms / kFrames, sum.mapping_ms / kFrames,
+              sum.ba_ms / kFrames);
+  ASSERT_GE(first_ok, 0) << "never initialised";
+  EXPECT_LE(first_ok, 20) << "initialisation took too long";
+  EXPECT_EQ(lost, 0) << "tracking lost after initialisation";
+  ASSERT_EQ(log.frames.back().map_id, 0) << "the map was re-initialised";
+  const Sim3Alignment a = align_sim3(est, gt);
+  ASSERT_TRUE(a.ok);
+  const double ate_fraction = a.ate_rmse / a.path_length;
+  std::printf("[ corridor ] frames ok %zu/%d, ATE %.4f m over %.3f m = %.3f%%, scale %.4f\n",
+              est.size(), kFrames, a.ate_rmse, a.path_length, 100 * ate_fraction, a.scale);
+  EXPECT_LE(ate_fraction, 0.02);
+
+  // Depth of every keyframe point (latest revision) against the rendered depth, after the scale.
+  std::vector<double> rel;
+  std::vector<int> per_kf;
+  for (const auto& [id, k] : log.latest) {
+    ASSERT_EQ(k.density, "sparse");
+    ASSERT_EQ(k.inverse_depth.type(), CV_32F);
+    ASSERT_EQ(k.variance.size(), k.inverse_depth.size());
+    ASSERT_EQ(k.grey.size(), k.inverse_depth.size());
+    const cv::Mat depth = testing::render_depth(poses()[k.seq]);
+    int n = 0;
+    for (int v = 0; v < depth.rows; ++v)
+      for (int u = 0; u < depth.cols; ++u) {
+        const float id_est = k.inverse_depth.at<float>(v, u);
+        if (std::isnan(id_est)) {
+          EXPECT_TRUE(std::isnan(k.variance.at<float>(v, u)));
+          continue;
+        }
+        ++n;
+        EXPECT_GT(id_est, 0.f);
+        EXPECT_GT(k.variance.at<float>(v, u), 0.f);
+        const float z = depth.at<float>(v, u);
+        if (std::isnan(z)) continue;
+        rel.push_back(std::abs(a.scale / id_est - z) / z);
+      }
+    EXPECT_EQ(n, k.points);
+    per_kf.push_back(n);
+  }
+  ASSERT_FALSE(rel.empty());
+  std::nth_element(rel.begin(), rel.begin() + rel.size() / 2, rel.end());
+  const double med = rel[rel.size() / 2];
+  std::sort(per_kf.begin(), per_kf.end());
+  std::printf("[ corridor ] keyframes %zu, points per keyframe min %d median %d max %d, "
+              "depth median rel. error %.3f%% over %zu points\n",
+              log.latest.size(), per_kf.front(), per_kf[per_kf.size() / 2], per_kf.back(), 100 * med,
+              rel.size());
+  EXPECT_LE(med, 0.05);
+  EXPECT_GE(per_kf[per_kf.size() / 2], 50);
+}
+
+TEST(SparseSfm, KeyframeRevisionsAndFinalFlags) {
+  const RunLog& log = reference_run();
+  std::map<int64_t, int> last_revision;
+  std::map<int64_t, bool> finalised;
+  for (const KeyframeSnapshot& k : log.all) {
+    auto it = last_revision.find(k.id);
+    EXPECT_EQ(k.revision, it == last_revision.end() ? 0 : it->second + 1) << "keyframe " << k.id;
+    EXPECT_FALSE(finalised[k.id]) << "revision after final, keyframe " << k.id;
+    last_revision[k.id] = k.revision;
+    finalised[k.id] = k.final;
+  }
+  for (const auto& [id, f] : finalised) EXPECT_TRUE(f) << "keyframe " << id << " never final";
+  int revised = 0;
+  for (const auto& [id, r] : last_revision) revised += r > 0;
+  EXPECT_GT(revised, 0) << "bundle adjustment never re-emitted a keyframe";
+  int new_kf = 0;
+  for (const FrameResult& r : log.frames) new_kf += r.is_new_keyframe;
+  EXPECT_GE(new_kf, 5);
+}
+
+// Bit-identical results from the same seed (60 frames: initialisation and several keyframes with
+// bundle adjustment; the full length is compared by the interleaved test below).
+TEST(SparseSfm, SameSeedSameOutput) { expect_identical(run(11, 60), run(11, 60)); }
+
+TEST(SparseSfm, DifferentSeedStillAccurate) {
+  const RunLog log = run(12345, 60);
+  int ok = 0;
+  for (const FrameResult& r : log.frames) ok += r.state == TrackingState::kOk;
+  EXPECT_GE(ok, 45);
+}
+
+TEST(SparseSfm, TwoInstancesInterleavedEqualAlone) {
+  const Intrinsics K = testing::intrinsics_of(testing::pinhole());
+  SparseSfm a(SfmOptions(), K, 7), b(SfmOptions(), K, 99);
+  RunLog la, lb;
+  for (int i = 0; i < kFrames; ++i) {
+    record(&la, a.process(images()[i], i * 33333333LL, i));
+    // b sees the flight backwards for a while: a different stream in the same process.
+    const int j = kFrames - 1 - i;
+    if (i < 60) record(&lb, b.process(images()[j], i * 33333333LL, i));
+  }
+  for (KeyframeSnapshot& k : a.finish()) la.all.push_back(k);
+  expect_identical(reference_run(), la);
+}
+
+TEST(SparseSfm, RejectsBadInput) {
+  const Intrinsics K = testing::intrinsics_of(testing::pinhole());
+  SparseSfm sfm(SfmOptions(), K, 1);
+  EXPECT_THROW(sfm.process(cv::Mat(), 0, 0), std::invalid_argument);
+  EXPECT_THROW(sfm.process(cv::Mat(480, 640, CV_8UC3, cv::Scalar(0)), 0, 0), std::invalid_argument);
+  EXPECT_THROW(sfm.process(cv::Mat(240, 320, CV_8UC1, cv::Scalar(0)), 0, 0), std::invalid_argument);
+  SfmOptions bad;
+  bad.bundle.window_keyframes = 1;
+  std::string error;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_NE(error.find("window_keyframes"), std::string::npos) << error;
+  EXPECT_THROW(SparseSfm(bad, K, 1), std::invalid_argument);
+  Intrinsics badK = K;
+  badK.fx = 0;
+  EXPECT_THROW(SparseSfm(SfmOptions(), badK, 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace trailscope::sfm
