@@ -60,6 +60,16 @@ TwoViewResult initialize_two_view(const std::vector<Eigen::Vector2d>& px_ref,
     return out;
   }
   out.ransac_iterations = ransac.iterations_;
+  // The minimal 5-point model is refined on its inliers (OpenGV's non-linear optimisation of the
+  // relative pose, optimizeModelCoefficients), and the inliers re-selected with the refined model.
+  opengv::transformation_t refined = ransac.model_coefficients_;
+  problem->optimizeModelCoefficients(ransac.inliers_, ransac.model_coefficients_, refined);
+  std::vector<int> inliers;
+  problem->selectWithinDistance(refined, ransac.threshold_, inliers);
+  if (refined.allFinite() && inliers.size() >= ransac.inliers_.size()) {
+    ransac.model_coefficients_ = refined;
+    ransac.inliers_ = inliers;
+  }
   out.ransac_inliers = static_cast<int>(ransac.inliers_.size());
   const double ratio = static_cast<double>(out.ransac_inliers) / n;
   if (ratio < init.min_inlier_ratio) {

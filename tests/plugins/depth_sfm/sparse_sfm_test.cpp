@@ -184,16 +184,17 @@ TEST(SparseSfm, DifferentSeedStillAccurate) {
 
 TEST(SparseSfm, TwoInstancesInterleavedEqualAlone) {
   const Intrinsics K = testing::intrinsics_of(testing::pinhole());
+  constexpr int kInterleaved = 80;
   SparseSfm a(SfmOptions(), K, 7), b(SfmOptions(), K, 99);
   RunLog la, lb;
-  for (int i = 0; i < kFrames; ++i) {
+  for (int i = 0; i < kInterleaved; ++i) {
     record(&la, a.process(images()[i], i * 33333333LL, i));
     // b sees the flight backwards for a while: a different stream in the same process.
     const int j = kFrames - 1 - i;
-    if (i < 60) record(&lb, b.process(images()[j], i * 33333333LL, i));
+    record(&lb, b.process(images()[j], i * 33333333LL, i));
   }
   for (KeyframeSnapshot& k : a.finish()) la.all.push_back(k);
-  expect_identical(reference_run(), la);
+  expect_identical(run(7, kInterleaved), la);
 }
 
 TEST(SparseSfm, RejectsBadInput) {

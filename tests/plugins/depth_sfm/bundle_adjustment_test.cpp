@@ -1,0 +1,138 @@
+#include "trailscope/sfm/bundle_adjustment.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace trailscope::sfm {
+namespace {
+
+// Five cameras moving sideways past 200 points 3..7 m away; the truth and a perturbed copy.
+struct Truth {
+  BaProblem truth, noisy;
+};
+
+Truth make_problem(double pixel_noise, uint32_t seed) {
+  const Intrinsics K;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> g(0, 1);
+  Truth t;
+  for (int c = 0; c < 5; ++c) {
+    BaCamera cam;
+    cam.q_cam_world = Eigen::Quaterniond(Eigen::AngleAxisd(0.03 * c, Eigen::Vector3d::UnitY()));
+    const Eigen::Vector3d centre(0.25 * c, 0.02 * c, 0.1 * c);
+    cam.t_cam_world = -(cam.q_cam_world * centre);
+    cam.fixed = c < 2;  // two fixed cameras fix the gauge (incl. scale)
+    t.truth.cameras.push_back(cam);
+  }
+  for (int p = 0; p < 200; ++p) {
+    const double z = 3 + 4 * u(rng);
+    t.truth.points.push_back({Eigen::Vector3d((u(rng) - 0.3) * z, (u(rng) - 0.5) * 0.8 * z, z)});
+  }
+  for (int p = 0; p < 200; ++p)
+    for (int c = 0; c < 5; ++c) {
+      const BaCamera& cam = t.truth.cameras[c];
+      const Eigen::Vector3d Xc = cam.q_cam_world * t.truth.points[p].X_world + cam.t_cam_world;
+      const Eigen::Vector2d px = K.project(Xc);
+      if (px.x() < 0 || px.y() < 0 || px.x() >= K.width || px.y() >= K.height) continue;
+      t.truth.observations.push_back({c, p, px + pixel_noise * Eigen::Vector2d(g(rng), g(rng))});
+    }
+  t.noisy = t.truth;
+  for (size_t c = 2; c < t.noisy.cameras.size(); ++c) {
+    BaCamera& cam = t.noisy.cameras[c];
+    cam.q_cam_world = Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized())) * cam.q_cam_world;
+    cam.t_cam_world += 0.03 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+  }
+  for (BaPoint& p : t.noisy.points) p.X_world += 0.1 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+  return t;
+}
+
+double centre_error(const BaCamera& a, const BaCamera& b) {
+  return ((a.q_cam_world.conjugate() * a.t_cam_world) - (b.q_cam_world.conjugate() * b.t_cam_world)).norm();
+}
+
+TEST(BundleAdjustment, ReducesReprojectionErrorAndRecoversPosesAndPoints) {
+  Truth t = make_problem(0.2, 1);
+  BundleOptions o;
+  o.max_iterations = 50;
+  BaProblem p = t.noisy;
+  const BundleSummary s = bundle_adjust(&p, Intrinsics(), o);
+  ASSERT_TRUE(s.ok) << s.reason;
+  EXPECT_GT(s.initial_rmse_px, 5.0);
+  EXPECT_LT(s.final_rmse_px, 0.3);  // ~ the 0.2 px noise per axis (x sqrt(2) for the 2-vector)
+  for (size_t c = 2; c < p.cameras.size(); ++c) {
+    EXPECT_LT(centre_error(p.cameras[c], t.truth.cameras[c]), 0.005) << "camera " << c;
+    EXPECT_LT(p.cameras[c].q_cam_world.angularDistance(t.truth.cameras[c].q_cam_world), 1e-3);
+  }
+  double before = 0, after = 0;
+  for (size_t i = 0; i < p.points.size(); ++i) {
+    before += (t.noisy.points[i].X_world - t.truth.points[i].X_world).norm();
+    after += (p.points[i].X_world - t.truth.points[i].X_world).norm();
+  }
+  EXPECT_LT(after, 0.25 * before);
+  for (int c = 0; c < 2; ++c) {  // fixed cameras stay put
+    EXPECT_EQ(p.cameras[c].t_cam_world, t.noisy.cameras[c].t_cam_world);
+  }
+}
+
+TEST(BundleAdjustment, RobustLossKeepsOutliersVisible) {
+  Truth t = make_problem(0.3, 2);
+  BaProblem p = t.noisy;
+  for (size_t i = 0; i < p.observations.size(); i += 37) p.observations[i].pixel += Eigen::Vector2d(25, -15);
+  BundleOptions o;
+  o.max_iterations = 50;
+  const BundleSummary s = bundle_adjust(&p, Intrinsics(), o);
+  ASSERT_TRUE(s.ok);
+  int flagged = 0, total = 0;
+  for (size_t i = 0; i < p.observations.size(); i += 37) {
+    ++total;
+    flagged += s.residual_px[i] > o.outlier_threshold_px;
+  }
+  EXPECT_EQ(flagged, total);  // the Huber loss does not let them drag the solution onto them
+  for (size_t c = 2; c < p.cameras.size(); ++c)
+    EXPECT_LT(centre_error(p.cameras[c], t.truth.cameras[c]), 0.01);
+}
+
+TEST(BundleAdjustment, PointCovarianceShrinksWithMoreViews) {
+  Truth t = make_problem(0.0, 3);
+  BaProblem few = t.truth, many = t.truth;
+  // Point 0 in "few" keeps only its first two observations.
+  int kept = 0;
+  std::vector<BaObservation> obs;
+  for (const BaObservation& o : few.observations)
+    if (o.point != 0 || kept++ < 2) obs.push_back(o);
+  few.observations = obs;
+  BundleOptions o;
+  o.max_iterations = 0;  // covariance at the truth
+  const BundleSummary sf = bundle_adjust(&few, Intrinsics(), o);
+  const BundleSummary sm = bundle_adjust(&many, Intrinsics(), o);
+  ASSERT_TRUE(sf.covariance_valid[0] && sm.covariance_valid[0]);
+  EXPECT_GT(sf.point_covariance[0].trace(), sm.point_covariance[0].trace());
+  const BaCamera& cam = t.truth.cameras[0];
+  const double v = inverse_depth_variance(sm.point_covariance[0], cam.q_cam_world, cam.t_cam_world,
+                                          t.truth.points[0].X_world);
+  EXPECT_GT(v, 0);
+  // Scales with the pixel noise squared.
+  o.pixel_noise_px = 2.0;
+  const BundleSummary s2 = bundle_adjust(&many, Intrinsics(), o);
+  EXPECT_NEAR(s2.point_covariance[0].trace(), 4 * sm.point_covariance[0].trace(),
+              1e-9 * sm.point_covariance[0].trace() + 1e-15);
+}
+
+TEST(BundleAdjustment, RejectsBadIndices) {
+  Truth t = make_problem(0.0, 4);
+  t.noisy.observations.push_back({9, 0, {0, 0}});
+  EXPECT_THROW(bundle_adjust(&t.noisy, Intrinsics(), BundleOptions()), std::invalid_argument);
+}
+
+TEST(BundleAdjustment, InverseDepthVarianceFirstOrder) {
+  // Camera at the origin, point on the axis at z = 2 with sigma_z = 0.1: var(1/z) = 0.01 / 16.
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  cov(2, 2) = 0.01;
+  EXPECT_NEAR(inverse_depth_variance(cov, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(),
+                                     Eigen::Vector3d(0, 0, 2)), 0.01 / 16, 1e-15);
+}
+
+}  // namespace
+}  // namespace trailscope::sfm

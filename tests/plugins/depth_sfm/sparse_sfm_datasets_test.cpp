@@ -1,0 +1,143 @@
+// SparseSfm on the third-party sequences with ground-truth poses in ../shared/data (each test skips
+// with a message when its folder is absent). Intrinsics as the folders' READMEs give them.
+#include "trailscope/sfm/sparse_sfm.h"
+
+#include "shared_data.h"
+#include "trailscope/sfm/sim3_alignment.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace trailscope::sfm {
+namespace {
+
+struct Stamped {
+  double t;
+  std::string value;
+};
+
+// "timestamp rest-of-line" files (TUM layout), comments skipped.
+std::vector<Stamped> read_list(const std::filesystem::path& file) {
+  std::vector<Stamped> out;
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    Stamped s;
+    ss >> s.t;
+    std::getline(ss >> std::ws, s.value);
+    out.push_back(s);
+  }
+  return out;
+}
+
+// The ground-truth camera centre nearest in time (TUM: t tx ty tz qx qy qz qw).
+Eigen::Vector3d centre_at(const std::vector<Stamped>& gt, double t, double* dt) {
+  size_t best = 0;
+  for (size_t i = 1; i < gt.size(); ++i)
+    if (std::abs(gt[i].t - t) < std::abs(gt[best].t - t)) best = i;
+  *dt = std::abs(gt[best].t - t);
+  std::istringstream ss(gt[best].value);
+  Eigen::Vector3d c;
+  ss >> c.x() >> c.y() >> c.z();
+  return c;
+}
+
+struct DatasetRun {
+  int frames = 0, ok = 0, keyframes = 0, maps = 0;
+  double ate_fraction = -1, path = 0, points_per_keyframe = 0, tracking_ms = 0;
+};
+
+DatasetRun run_dataset(const std::string& name, const std::string& gt_file, const Intrinsics& K,
+                       const cv::Mat& distortion = cv::Mat()) {
+  const auto dir = trailscope::testing::shared_data(name);
+  const auto images = read_list(dir / "rgb.txt");
+  const auto gt = read_list(dir / gt_file);
+  SparseSfm sfm(SfmOptions(), K, 5);
+  DatasetRun out;
+  std::map<int, std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector3d>>> per_map;
+  std::map<int64_t, int> points_of;
+  const cv::Mat Kcv = (cv::Mat_<double>(3, 3) << K.fx, 0, K.cx, 0, K.fy, K.cy, 0, 0, 1);
+  int tracked_frames = 0;
+  for (size_t i = 0; i < images.size(); ++i) {
+    cv::Mat img = cv::imread((dir / images[i].value).string(), cv::IMREAD_GRAYSCALE);
+    if (img.empty()) continue;  // listed but absent
+    if (!distortion.empty()) {
+      cv::Mat u;
+      cv::undistort(img, u, Kcv, distortion);
+      img = u;
+    }
+    const FrameResult r = sfm.process(img, static_cast<int64_t>(images[i].t * 1e9), static_cast<int>(i));
+    ++out.frames;
+    for (const KeyframeSnapshot& k : r.keyframes) points_of[k.id] = k.points;
+    if (r.state != TrackingState::kOk) continue;
+    if (!r.is_new_keyframe) {
+      out.tracking_ms += r.timings.total_ms;
+      ++tracked_frames;
+    }
+    ++out.ok;
+    double dt = 0;
+    const Eigen::Vector3d c = centre_at(gt, images[i].t, &dt);
+    if (dt > 0.02) continue;
+    per_map[r.map_id].first.push_back(r.T_world_cam.translation);
+    per_map[r.map_id].second.push_back(c);
+  }
+  for (const KeyframeSnapshot& k : sfm.finish()) points_of[k.id] = k.points;
+  out.keyframes = static_cast<int>(points_of.size());
+  for (const auto& [id, n] : points_of) out.points_per_keyframe += n;
+  if (out.keyframes) out.points_per_keyframe /= out.keyframes;
+  if (tracked_frames) out.tracking_ms /= tracked_frames;
+  out.maps = static_cast<int>(per_map.size());
+  // The longest map is evaluated (one Sim(3) per map: maps have independent scales).
+  size_t best = 0;
+  for (const auto& [m, v] : per_map) {
+    if (v.first.size() <= best) continue;
+    best = v.first.size();
+    const Sim3Alignment a = align_sim3(v.first, v.second);
+    if (a.ok) out.ate_fraction = a.ate_rmse / a.path_length, out.path = a.path_length;
+  }
+  std::printf("[ %s ] frames %d, ok %d, maps %d, keyframes %d, points/keyframe %.0f, "
+              "ATE %.3f%% of %.3f path, tracking %.1f ms/frame\n",
+              name.c_str(), out.frames, out.ok, out.maps, out.keyframes, out.points_per_keyframe,
+              100 * out.ate_fraction, out.path, out.tracking_ms);
+  return out;
+}
+
+TEST(SparseSfmDatasets, NewTsukuba) {
+  TRAILSCOPE_REQUIRE_SHARED_DATA("new_tsukuba_150");
+  Intrinsics K;  // README: fx = fy = 615, cx = 320, cy = 240
+  K.fx = K.fy = 615, K.cx = 320, K.cy = 240;
+  const DatasetRun r = run_dataset("new_tsukuba_150", "groundtruth_tum.txt", K);
+  EXPECT_GE(r.ok, 120);
+  EXPECT_GE(r.ate_fraction, 0);
+  EXPECT_LE(r.ate_fraction, 0.02);
+}
+
+TEST(SparseSfmDatasets, VispCastle) {
+  TRAILSCOPE_REQUIRE_SHARED_DATA("visp_castle_simu");
+  Intrinsics K;  // README: px = py = 700, u0 = 320, v0 = 240
+  K.fx = K.fy = 700, K.cx = 320, K.cy = 240;
+  const DatasetRun r = run_dataset("visp_castle_simu", "groundtruth_tum.txt", K);
+  // Only ~16% of each image is textured (the castle): report, and require honesty, not accuracy.
+  EXPECT_EQ(r.frames, 40);
+  if (r.ate_fraction >= 0) EXPECT_LE(r.ate_fraction, 0.05);
+}
+
+TEST(SparseSfmDatasets, TumDesk9Frames) {
+  TRAILSCOPE_REQUIRE_SHARED_DATA("tum_fr1_desk_9frames");
+  Intrinsics K;  // README (freiburg1): fx 517.3, fy 516.5, cx 318.6, cy 255.3 + distortion
+  K.fx = 517.3, K.fy = 516.5, K.cx = 318.6, K.cy = 255.3;
+  const cv::Mat d = (cv::Mat_<double>(1, 5) << 0.2624, -0.9531, -0.0054, 0.0026, 1.1633);
+  const DatasetRun r = run_dataset("tum_fr1_desk_9frames", "groundtruth.txt", K, d);
+  EXPECT_EQ(r.frames, 9);  // 9 frames, 11 cm: too short for a trajectory error (README)
+}
+
+}  // namespace
+}  // namespace trailscope::sfm
