@@ -120,6 +120,52 @@ TEST(BundleAdjustment, PointCovarianceShrinksWithMoreViews) {
               1e-9 * sm.point_covariance[0].trace() + 1e-15);
 }
 
+// With the cameras fixed, sigma^2 (J^T J)^-1 is the covariance of the least-squares point: compare
+// it with the scatter of the estimates over many noise draws.
+TEST(BundleAdjustment, PointCovarianceMatchesMonteCarlo) {
+  const Intrinsics K;
+  const Eigen::Vector3d X(0.4, -0.3, 5.0);
+  BaProblem base;
+  for (int c = 0; c < 3; ++c) {
+    BaCamera cam;
+    cam.t_cam_world = -Eigen::Vector3d(0.3 * c, 0.05 * c, 0.2 * c);
+    cam.fixed = true;
+    base.cameras.push_back(cam);
+  }
+  base.points.push_back({X});
+  BundleOptions o;
+  o.max_iterations = 20;
+  o.function_tolerance = 1e-12;
+  o.huber_delta_px = 100;  // no robust down-weighting: plain least squares
+  o.pixel_noise_px = 0.7;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0, o.pixel_noise_px);
+  const int trials = 400;
+  std::vector<Eigen::Vector3d> est;
+  Eigen::Matrix3d predicted = Eigen::Matrix3d::Zero();
+  for (int t = 0; t < trials; ++t) {
+    BaProblem p = base;
+    for (int c = 0; c < 3; ++c)
+      p.observations.push_back({c, 0, K.project(p.cameras[c].t_cam_world + X) + Eigen::Vector2d(g(rng), g(rng))});
+    const BundleSummary s = bundle_adjust(&p, K, o);
+    ASSERT_TRUE(s.ok && s.covariance_valid[0]);
+    est.push_back(p.points[0].X_world);
+    predicted += s.point_covariance[0] / trials;
+  }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& e : est) mean += e / trials;
+  Eigen::Matrix3d empirical = Eigen::Matrix3d::Zero();
+  for (const auto& e : est) empirical += (e - mean) * (e - mean).transpose() / (trials - 1);
+  // Depth variance dominates; 400 draws estimate it to ~7% (1 sigma).
+  EXPECT_NEAR(empirical(2, 2) / predicted(2, 2), 1.0, 0.25);
+  EXPECT_NEAR(empirical.trace() / predicted.trace(), 1.0, 0.25);
+  const double v_pred = inverse_depth_variance(predicted, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), X);
+  double v_emp = 0, m = 0;
+  for (const auto& e : est) m += 1.0 / e.z() / trials;
+  for (const auto& e : est) v_emp += (1.0 / e.z() - m) * (1.0 / e.z() - m) / (trials - 1);
+  EXPECT_NEAR(v_emp / v_pred, 1.0, 0.25);
+}
+
 TEST(BundleAdjustment, RejectsBadIndices) {
   Truth t = make_problem(0.0, 4);
   t.noisy.observations.push_back({9, 0, {0, 0}});

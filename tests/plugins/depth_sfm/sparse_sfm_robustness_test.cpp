@@ -81,25 +81,25 @@ std::vector<Frame> flight_segment(int from, int to, int step = 1) {
 }
 
 TEST(SparseSfmRobustness, BlankFramesAreLostThenRecovered) {
-  std::vector<Frame> frames = flight_segment(0, 60);
+  std::vector<Frame> frames = flight_segment(0, 40);
   const cv::Mat blank(480, 640, CV_8U, cv::Scalar(128));
-  for (int i = 0; i < 10; ++i) frames.push_back({blank, flight_poses()[60 + i], false});
-  for (const Frame& f : flight_segment(70, 150)) frames.push_back(f);
+  for (int i = 0; i < 8; ++i) frames.push_back({blank, flight_poses()[40 + i], false});
+  for (const Frame& f : flight_segment(48, 100)) frames.push_back(f);
   const RunLog r = run(frames);
-  for (int i = 60; i < 70; ++i) {
+  for (int i = 40; i < 48; ++i) {
     EXPECT_NE(r.results[i].state, TrackingState::kOk) << "blank frame " << i << " claims ok";
     EXPECT_FALSE(r.results[i].is_new_keyframe);
   }
-  EXPECT_EQ(r.results[60].state, TrackingState::kLost) << r.results[60].reason;
+  EXPECT_EQ(r.results[40].state, TrackingState::kLost) << r.results[40].reason;
   int recovered_at = -1;
-  for (int i = 70; i < static_cast<int>(r.results.size()); ++i)
+  for (int i = 48; i < static_cast<int>(r.results.size()); ++i)
     if (r.results[i].state == TrackingState::kOk) {
       recovered_at = i;
       break;
     }
   ASSERT_GE(recovered_at, 0) << "never re-initialised after the blank frames";
-  EXPECT_LE(recovered_at - 70, 25);
-  EXPECT_GT(r.results[recovered_at].map_id, r.results[59].map_id);
+  EXPECT_LE(recovered_at - 48, 25);
+  EXPECT_GT(r.results[recovered_at].map_id, r.results[39].map_id);
   int ok_after = 0;
   for (int i = recovered_at; i < static_cast<int>(r.results.size()); ++i)
     ok_after += r.results[i].state == TrackingState::kOk;

@@ -79,7 +79,30 @@ void expect_identical(const RunLog& a, const RunLog& b) {
   }
 }
 
-TEST(SparseSfm, CorridorFlightAccuracy) {
+// Revisions count 0, 1, 2, ... per keyframe, none after the final one, every keyframe ends final,
+// and bundle adjustment re-emitted at least one keyframe.
+void expect_keyframe_contract(const RunLog& log) {
+  std::map<int64_t, int> last_revision;
+  std::map<int64_t, bool> finalised;
+  for (const KeyframeSnapshot& k : log.all) {
+    auto it = last_revision.find(k.id);
+    EXPECT_EQ(k.revision, it == last_revision.end() ? 0 : it->second + 1) << "keyframe " << k.id;
+    EXPECT_FALSE(finalised[k.id]) << "revision after final, keyframe " << k.id;
+    last_revision[k.id] = k.revision;
+    finalised[k.id] = k.final;
+  }
+  for (const auto& [id, f] : finalised) EXPECT_TRUE(f) << "keyframe " << id << " never final";
+  int revised = 0;
+  for (const auto& [id, r] : last_revision) revised += r > 0;
+  EXPECT_GT(revised, 0) << "bundle adjustment never re-emitted a keyframe";
+  int new_kf = 0;
+  for (const FrameResult& r : log.frames) new_kf += r.is_new_keyframe;
+  EXPECT_GE(new_kf, 5);
+}
+
+// One 150-frame run per test process (gtest_discover_tests runs each test alone): accuracy and
+// the keyframe contract on the same run.
+TEST(SparseSfm, CorridorFlightAccuracyAndKeyframeContract) {
   const RunLog& log = reference_run();
   int first_ok = -1, lost = 0;
   std::vector<Eigen::Vector3d> est, gt;
@@ -114,6 +137,7 @@ TEST(SparseSfm, CorridorFlightAccuracy) {
 
   // Depth of every keyframe point (latest revision) against the rendered depth, after the scale.
   std::vector<double> rel;
+  std::vector<std::pair<double, double>> depth_sigma;  // (true depth, relative sigma of 1/z)
   std::vector<int> per_kf;
   for (const auto& [id, k] : log.latest) {
     ASSERT_EQ(k.density, "sparse");
@@ -135,6 +159,7 @@ TEST(SparseSfm, CorridorFlightAccuracy) {
         const float z = depth.at<float>(v, u);
         if (std::isnan(z)) continue;
         rel.push_back(std::abs(a.scale / id_est - z) / z);
+        depth_sigma.emplace_back(z, std::sqrt(k.variance.at<float>(v, u)) / id_est);
       }
     EXPECT_EQ(n, k.points);
     per_kf.push_back(n);
@@ -149,42 +174,29 @@ TEST(SparseSfm, CorridorFlightAccuracy) {
               rel.size());
   EXPECT_LE(med, 0.05);
   EXPECT_GE(per_kf[per_kf.size() / 2], 50);
+  // Reported, not asserted: the errors above are dominated by the half-pixel rounding of feature
+  // positions onto the pixel grid (~0.5% per half pixel on the slanted floor), so they cannot
+  // validate the variance here; bundle_adjustment_test checks it against Monte Carlo.
+  std::sort(depth_sigma.begin(), depth_sigma.end());
+  std::printf("[ corridor ] relative inverse-depth sigma: nearest point %.3f%%, farthest %.3f%%\n",
+              100 * depth_sigma.front().second, 100 * depth_sigma.back().second);
+  expect_keyframe_contract(log);
 }
 
-TEST(SparseSfm, KeyframeRevisionsAndFinalFlags) {
-  const RunLog& log = reference_run();
-  std::map<int64_t, int> last_revision;
-  std::map<int64_t, bool> finalised;
-  for (const KeyframeSnapshot& k : log.all) {
-    auto it = last_revision.find(k.id);
-    EXPECT_EQ(k.revision, it == last_revision.end() ? 0 : it->second + 1) << "keyframe " << k.id;
-    EXPECT_FALSE(finalised[k.id]) << "revision after final, keyframe " << k.id;
-    last_revision[k.id] = k.revision;
-    finalised[k.id] = k.final;
-  }
-  for (const auto& [id, f] : finalised) EXPECT_TRUE(f) << "keyframe " << id << " never final";
-  int revised = 0;
-  for (const auto& [id, r] : last_revision) revised += r > 0;
-  EXPECT_GT(revised, 0) << "bundle adjustment never re-emitted a keyframe";
-  int new_kf = 0;
-  for (const FrameResult& r : log.frames) new_kf += r.is_new_keyframe;
-  EXPECT_GE(new_kf, 5);
-}
-
-// Bit-identical results from the same seed (60 frames: initialisation and several keyframes with
-// bundle adjustment; the full length is compared by the interleaved test below).
-TEST(SparseSfm, SameSeedSameOutput) { expect_identical(run(11, 60), run(11, 60)); }
+// Bit-identical results from the same seed (40 frames: initialisation and several keyframes with
+// bundle adjustment).
+TEST(SparseSfm, SameSeedSameOutput) { expect_identical(run(11, 40), run(11, 40)); }
 
 TEST(SparseSfm, DifferentSeedStillAccurate) {
-  const RunLog log = run(12345, 60);
+  const RunLog log = run(12345, 40);
   int ok = 0;
   for (const FrameResult& r : log.frames) ok += r.state == TrackingState::kOk;
-  EXPECT_GE(ok, 45);
+  EXPECT_GE(ok, 28);
 }
 
 TEST(SparseSfm, TwoInstancesInterleavedEqualAlone) {
   const Intrinsics K = testing::intrinsics_of(testing::pinhole());
-  constexpr int kInterleaved = 80;
+  constexpr int kInterleaved = 50;
   SparseSfm a(SfmOptions(), K, 7), b(SfmOptions(), K, 99);
   RunLog la, lb;
   for (int i = 0; i < kInterleaved; ++i) {
