@@ -6,14 +6,14 @@
 //   med_err - median end-point error (px)
 //   good    - fraction with error < 1 px
 // Run: taskset -c 0 build/plugins/depth_sfm/benchmarks/sfm_feature_benchmark
-#include "synthetic_flight.h"
-#include "trailscope/sfm/feature_tracker.h"
-
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/features2d.hpp>
 
-#include <algorithm>
+#include "synthetic_flight.h"
+#include "trailscope/sfm/feature_tracker.h"
 
 namespace {
 
@@ -58,8 +58,11 @@ void accuracy(benchmark::State& state, const Pair& P, const std::vector<cv::Poin
   std::sort(err.begin(), err.end());
   state.counters["tracks"] = static_cast<double>(from.size());
   state.counters["med_err"] = err.empty() ? -1 : err[err.size() / 2];
-  state.counters["good"] = err.empty() ? 0
-      : static_cast<double>(std::lower_bound(err.begin(), err.end(), 1.0) - err.begin()) / err.size();
+  state.counters["good"] =
+      err.empty()
+          ? 0
+          : static_cast<double>(std::lower_bound(err.begin(), err.end(), 1.0) - err.begin()) /
+                err.size();
 }
 
 void BM_FastKlt(benchmark::State& state) {
@@ -83,7 +86,10 @@ void BM_FastKlt(benchmark::State& state) {
     if (ok[i]) from.push_back(pts[i]), to.push_back(next[i]);
   accuracy(state, P, from, to);
 }
-BENCHMARK(BM_FastKlt)->ArgsProduct({{1, 4}, {0, 1}})->ArgNames({"gap", "fb"})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastKlt)
+    ->ArgsProduct({{1, 4}, {0, 1}})
+    ->ArgNames({"gap", "fb"})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_FastDetect(benchmark::State& state) {
   cv::setNumThreads(1);

@@ -1,18 +1,19 @@
 // Speed of the sparse SfM core at 640x480 (run on one core: `taskset -c 0`):
-//  BM_Sequence           - the 150-frame synthetic corridor flight through SparseSfm::process; counters:
+//  BM_Sequence           - the 150-frame synthetic corridor flight through SparseSfm::process;
+//  counters:
 //                          track_ms / track_fps (mean of non-keyframe frames: the per-frame path),
 //                          kf_ms (mean of keyframe frames), ba_ms (bundle adjustment per keyframe),
 //                          keyframes, points_per_kf.
 //  BM_TrackingFrame      - one non-keyframe frame: pyramid + KLT + absolute pose, steady state.
 //  BM_BundleAdjustment   - local BA alone on a synthetic window (6 keyframes, N points).
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core/utility.hpp>
+#include <random>
+
 #include "synthetic_flight.h"
 #include "trailscope/sfm/bundle_adjustment.h"
 #include "trailscope/sfm/sparse_sfm.h"
-
-#include <benchmark/benchmark.h>
-#include <opencv2/core/utility.hpp>
-
-#include <random>
 
 namespace {
 
@@ -33,7 +34,8 @@ void BM_Sequence(benchmark::State& state) {
   for (auto _ : state) {
     SparseSfm sfm(SfmOptions(), K, 7);
     for (size_t i = 0; i < frames.size(); ++i) {
-      const FrameResult r = sfm.process(frames[i].grey, static_cast<int64_t>(i) * 33333333, static_cast<int>(i));
+      const FrameResult r =
+          sfm.process(frames[i].grey, static_cast<int64_t>(i) * 33333333, static_cast<int>(i));
       if (r.is_new_keyframe) {
         kf_ms += r.timings.total_ms, ba_ms += r.timings.ba_ms, ++kfs;
       } else if (r.state == TrackingState::kOk) {
@@ -91,12 +93,14 @@ void BM_BundleAdjustment(benchmark::State& state) {
     const double z = 3 + 4 * u(rng);
     truth.points.push_back({Eigen::Vector3d((u(rng) - 0.5) * z, (u(rng) - 0.5) * 0.7 * z, z)});
     for (int c = 0; c < 6; ++c) {
-      const Eigen::Vector3d Xc = truth.cameras[c].q_cam_world * truth.points.back().X_world + truth.cameras[c].t_cam_world;
+      const Eigen::Vector3d Xc =
+          truth.cameras[c].q_cam_world * truth.points.back().X_world + truth.cameras[c].t_cam_world;
       truth.observations.push_back({c, p, K.project(Xc) + 0.5 * Eigen::Vector2d(g(rng), g(rng))});
     }
   }
   BaProblem noisy = truth;
-  for (size_t c = 1; c < noisy.cameras.size(); ++c) noisy.cameras[c].t_cam_world += 0.01 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+  for (size_t c = 1; c < noisy.cameras.size(); ++c)
+    noisy.cameras[c].t_cam_world += 0.01 * Eigen::Vector3d(g(rng), g(rng), g(rng));
   for (BaPoint& p : noisy.points) p.X_world += 0.03 * Eigen::Vector3d(g(rng), g(rng), g(rng));
   double rmse = 0;
   for (auto _ : state) {

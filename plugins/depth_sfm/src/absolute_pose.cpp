@@ -1,17 +1,15 @@
 #include "trailscope/sfm/absolute_pose.h"
 
-#include "opengv_seeding.h"
-
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <memory>
 #include <opengv/absolute_pose/CentralAbsoluteAdapter.hpp>
 #include <opengv/sac/Ransac.hpp>
 #include <opengv/sac_problems/absolute_pose/AbsolutePoseSacProblem.hpp>
-
-#include <Eigen/Cholesky>
-
-#include <cmath>
-#include <memory>
 #include <sstream>
 #include <stdexcept>
+
+#include "opengv_seeding.h"
 
 namespace trailscope::sfm {
 
@@ -77,7 +75,8 @@ RefinementResult refine_pose(const std::vector<Eigen::Vector2d>& pixels,
     if (!delta.allFinite()) break;
     Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
     const double angle = delta.head<3>().norm();
-    if (angle > 0) step.linear() = Eigen::AngleAxisd(angle, delta.head<3>() / angle).toRotationMatrix();
+    if (angle > 0)
+      step.linear() = Eigen::AngleAxisd(angle, delta.head<3>() / angle).toRotationMatrix();
     step.translation() = delta.tail<3>();
     const Eigen::Isometry3d candidate = step * T_cw;
     const double new_cost = robust_cost(pixels, points_world, use, K, candidate, huber_delta_px);

@@ -32,8 +32,9 @@ struct ReprojectionCost {
   Intrinsics K;
 };
 
-double reprojection_error(const Intrinsics& K, const Eigen::Quaterniond& q, const Eigen::Vector3d& t,
-                          const Eigen::Vector3d& X, const Eigen::Vector2d& u) {
+double reprojection_error(const Intrinsics& K, const Eigen::Quaterniond& q,
+                          const Eigen::Vector3d& t, const Eigen::Vector3d& X,
+                          const Eigen::Vector2d& u) {
   const Eigen::Vector3d Xc = q * X + t;
   if (Xc.z() <= 1e-9) return 1e3;
   return (K.project(Xc) - u).norm();
@@ -41,7 +42,8 @@ double reprojection_error(const Intrinsics& K, const Eigen::Quaterniond& q, cons
 
 }  // namespace
 
-double inverse_depth_variance(const Eigen::Matrix3d& cov_world, const Eigen::Quaterniond& q_cam_world,
+double inverse_depth_variance(const Eigen::Matrix3d& cov_world,
+                              const Eigen::Quaterniond& q_cam_world,
                               const Eigen::Vector3d& t_cam_world, const Eigen::Vector3d& X_world) {
   const Eigen::Vector3d Xc = q_cam_world * X_world + t_cam_world;
   const Eigen::Vector3d r3 = q_cam_world.toRotationMatrix().row(2).transpose();
@@ -121,10 +123,12 @@ BundleSummary bundle_adjust(BaProblem* problem, const Intrinsics& K, const Bundl
 
   if (out.ok) {
     for (int c = 0; c < nc; ++c) {
-      problem->cameras[c].q_cam_world = Eigen::Quaterniond(q[c][3], q[c][0], q[c][1], q[c][2]).normalized();
+      problem->cameras[c].q_cam_world =
+          Eigen::Quaterniond(q[c][3], q[c][0], q[c][1], q[c][2]).normalized();
       problem->cameras[c].t_cam_world = Eigen::Vector3d(t[c][0], t[c][1], t[c][2]);
     }
-    for (int p = 0; p < np; ++p) problem->points[p].X_world = Eigen::Vector3d(X[p][0], X[p][1], X[p][2]);
+    for (int p = 0; p < np; ++p)
+      problem->points[p].X_world = Eigen::Vector3d(X[p][0], X[p][1], X[p][2]);
   }
 
   // Residuals and the per-point information J_p^T W J_p (analytic Jacobian of the projection with
@@ -157,11 +161,12 @@ BundleSummary bundle_adjust(BaProblem* problem, const Intrinsics& K, const Bundl
     const Eigen::Vector3d ev = es.eigenvalues();
     // A point seen along (nearly) one ray has a singular information: no covariance.
     if (ev(0) <= 1e-12 * std::max(1.0, ev(2))) continue;
-    out.point_covariance[p] = s2 * es.eigenvectors() * ev.cwiseInverse().asDiagonal() *
-                              es.eigenvectors().transpose();
+    out.point_covariance[p] =
+        s2 * es.eigenvectors() * ev.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
     out.covariance_valid[p] = 1;
   }
-  out.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  out.solve_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 

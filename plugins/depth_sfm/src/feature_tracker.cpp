@@ -1,10 +1,9 @@
 #include "trailscope/sfm/feature_tracker.h"
 
-#include <opencv2/features2d.hpp>
-#include <opencv2/video/tracking.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/features2d.hpp>
+#include <opencv2/video/tracking.hpp>
 #include <stdexcept>
 
 namespace trailscope::sfm {
@@ -19,7 +18,8 @@ Pyramid FeatureTracker::build_pyramid(const cv::Mat& grey) const {
   // With derivatives: without them calcOpticalFlowPyrLK recomputes Scharr derivatives of the whole
   // previous image at every level on every call (twice per frame with the forward-backward check);
   // stored once here, each frame's derivatives are computed once and used by both directions.
-  cv::buildOpticalFlowPyramid(grey, p.levels, cv::Size(options_.klt_window_px, options_.klt_window_px),
+  cv::buildOpticalFlowPyramid(grey, p.levels,
+                              cv::Size(options_.klt_window_px, options_.klt_window_px),
                               options_.klt_pyramid_levels, /*withDerivatives=*/true);
   return p;
 }
@@ -62,8 +62,8 @@ void FeatureTracker::track(const Pyramid& previous, const Pyramid& current,
   if (fwd.empty()) return;
   std::vector<unsigned char> status_back;
   cv::calcOpticalFlowPyrLK(current.levels, previous.levels, fwd, back, status_back, err, win,
-                           options_.klt_pyramid_levels, criteria,
-                           cv::OPTFLOW_USE_INITIAL_FLOW, options_.klt_min_eigen);
+                           options_.klt_pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW,
+                           options_.klt_min_eigen);
   const double max_fb2 = options_.max_forward_backward_px * options_.max_forward_backward_px;
   for (size_t k = 0; k < index.size(); ++k) {
     const cv::Point2f d = back[k] - prev[index[k]];
@@ -137,8 +137,10 @@ std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey,
     std::vector<cv::KeyPoint> low;
     if (candidates->empty() && options_.fast_min_threshold < options_.fast_threshold) {
       // Low-contrast cell: retry with the low threshold inside it (ROI grown by FAST's radius).
-      const int x0 = static_cast<int>((c % cols) * cell_w), y0 = static_cast<int>((c / cols) * cell_h);
-      const int x1 = static_cast<int>((c % cols + 1) * cell_w), y1 = static_cast<int>((c / cols + 1) * cell_h);
+      const int x0 = static_cast<int>((c % cols) * cell_w),
+                y0 = static_cast<int>((c / cols) * cell_h);
+      const int x1 = static_cast<int>((c % cols + 1) * cell_w),
+                y1 = static_cast<int>((c / cols + 1) * cell_h);
       const cv::Rect roi = cv::Rect(x0 - 3, y0 - 3, x1 - x0 + 6, y1 - y0 + 6) & inner;
       if (roi.width > 6 && roi.height > 6) {
         for (const cv::KeyPoint& k : detect_in(roi, options_.fast_min_threshold))

@@ -9,7 +9,8 @@ bool Intrinsics::IsValid(std::string* error) const {
     if (error) *error = "Intrinsics: " + msg;
     return false;
   };
-  if (!(fx > 0 && fy > 0 && std::isfinite(fx) && std::isfinite(fy))) return fail("fx, fy must be > 0");
+  if (!(fx > 0 && fy > 0 && std::isfinite(fx) && std::isfinite(fy)))
+    return fail("fx, fy must be > 0");
   if (!(std::isfinite(cx) && std::isfinite(cy))) return fail("cx, cy must be finite");
   if (width <= 0 || height <= 0) return fail("width and height must be > 0");
   return true;

@@ -1,15 +1,14 @@
 #include "trailscope/sfm/relative_pose.h"
 
-#include "opengv_seeding.h"
-#include "trailscope/sfm/triangulation.h"
-
+#include <algorithm>
+#include <memory>
 #include <opengv/relative_pose/CentralRelativeAdapter.hpp>
 #include <opengv/sac/Ransac.hpp>
 #include <opengv/sac_problems/relative_pose/CentralRelativePoseSacProblem.hpp>
-
-#include <algorithm>
-#include <memory>
 #include <sstream>
+
+#include "opengv_seeding.h"
+#include "trailscope/sfm/triangulation.h"
 
 namespace trailscope::sfm {
 
@@ -46,7 +45,8 @@ TwoViewResult initialize_two_view(const std::vector<Eigen::Vector2d>& px_ref,
   }
   opengv::relative_pose::CentralRelativeAdapter adapter(b_ref, b_cur);
   auto problem = std::make_shared<Problem>(
-      adapter, init.algorithm == RelativePoseAlgorithm::kNister ? Problem::NISTER : Problem::STEWENIUS,
+      adapter,
+      init.algorithm == RelativePoseAlgorithm::kNister ? Problem::NISTER : Problem::STEWENIUS,
       /*randomSeed=*/false);
   internal::seed_opengv_problem(*problem, seed);
   opengv::sac::Ransac<Problem> ransac;
@@ -106,8 +106,8 @@ TwoViewResult initialize_two_view(const std::vector<Eigen::Vector2d>& px_ref,
     return out;
   }
   if (out.median_parallax_deg < init.min_median_parallax_deg) {
-    why << "median parallax " << out.median_parallax_deg << " deg < " << init.min_median_parallax_deg
-        << " deg (baseline too short or pure rotation)";
+    why << "median parallax " << out.median_parallax_deg << " deg < "
+        << init.min_median_parallax_deg << " deg (baseline too short or pure rotation)";
     out.reason = why.str();
     return out;
   }

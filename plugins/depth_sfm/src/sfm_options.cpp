@@ -64,7 +64,8 @@ bool InitOptions::IsValid(std::string* error) const {
 bool TriangulationOptions::IsValid(std::string* error) const {
   return Checker("TriangulationOptions", error)
       .require(max_reprojection_error_px > 0, "max_reprojection_error_px must be > 0")
-      .require(min_parallax_deg >= 0 && min_parallax_deg < 90, "min_parallax_deg must be in [0, 90)")
+      .require(min_parallax_deg >= 0 && min_parallax_deg < 90,
+               "min_parallax_deg must be in [0, 90)")
       .require(min_depth >= 0, "min_depth must be >= 0")
       .ok();
 }

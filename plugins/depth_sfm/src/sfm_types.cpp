@@ -4,9 +4,12 @@ namespace trailscope::sfm {
 
 const char* to_string(TrackingState s) {
   switch (s) {
-    case TrackingState::kOk: return "ok";
-    case TrackingState::kLost: return "lost";
-    case TrackingState::kInitializing: return "initializing";
+    case TrackingState::kOk:
+      return "ok";
+    case TrackingState::kLost:
+      return "lost";
+    case TrackingState::kInitializing:
+      return "initializing";
   }
   return "unknown";
 }

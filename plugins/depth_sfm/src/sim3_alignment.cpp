@@ -1,7 +1,6 @@
 #include "trailscope/sfm/sim3_alignment.h"
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <stdexcept>
 

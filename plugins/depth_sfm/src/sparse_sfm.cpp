@@ -1,11 +1,5 @@
 #include "trailscope/sfm/sparse_sfm.h"
 
-#include "trailscope/sfm/absolute_pose.h"
-#include "trailscope/sfm/bundle_adjustment.h"
-#include "trailscope/sfm/feature_tracker.h"
-#include "trailscope/sfm/relative_pose.h"
-#include "trailscope/sfm/triangulation.h"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +9,12 @@
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+
+#include "trailscope/sfm/absolute_pose.h"
+#include "trailscope/sfm/bundle_adjustment.h"
+#include "trailscope/sfm/feature_tracker.h"
+#include "trailscope/sfm/relative_pose.h"
+#include "trailscope/sfm/triangulation.h"
 
 namespace trailscope::sfm {
 
@@ -37,12 +37,12 @@ Eigen::Vector2d to_eigen(const cv::Point2f& p) { return Eigen::Vector2d(p.x, p.y
 // adjustment and triangulation use.
 struct Track {
   int64_t id = 0;
-  cv::Point2f px;                   // position in the latest frame
-  cv::Point2f ref_px;               // position in the initialisation reference frame
-  int64_t point = -1;               // attached map point, -1 if none yet
+  cv::Point2f px;      // position in the latest frame
+  cv::Point2f ref_px;  // position in the initialisation reference frame
+  int64_t point = -1;  // attached map point, -1 if none yet
   std::vector<std::pair<int64_t, Eigen::Vector2d>> kf_obs;  // (keyframe id, pixel)
-  int outlier_frames = 0;           // consecutive frames as an absolute-pose outlier
-  bool pose_inlier = false;         // inlier of the current frame's pose
+  int outlier_frames = 0;    // consecutive frames as an absolute-pose outlier
+  bool pose_inlier = false;  // inlier of the current frame's pose
 };
 
 struct MapPoint {
@@ -50,7 +50,7 @@ struct MapPoint {
   std::map<int64_t, Eigen::Vector2d> obs;  // keyframe id -> pixel
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   bool has_cov = false;
-  int64_t track = -1;               // live track following it, -1 if none
+  int64_t track = -1;  // live track following it, -1 if none
 };
 
 struct Keyframe {
@@ -59,8 +59,8 @@ struct Keyframe {
   int64_t t_ns = 0;
   Eigen::Quaterniond q_cw = Eigen::Quaterniond::Identity();  // camera-from-world
   Eigen::Vector3d t_cw = Eigen::Vector3d::Zero();
-  cv::Mat grey;                     // released once final
-  int revision = -1;                // last emitted revision, -1 = never emitted
+  cv::Mat grey;       // released once final
+  int revision = -1;  // last emitted revision, -1 = never emitted
   bool final = false;
   // What was last emitted, to decide whether BA changed the keyframe enough for a new revision.
   std::map<int64_t, double> emitted_idepth;
@@ -477,8 +477,7 @@ struct SparseSfm::State {
       why << "initialising: median flow " << med_flow << " px < " << opt.init.min_median_flow_px;
     } else {
       const auto t0 = Clock::now();
-      const TwoViewResult tv =
-          initialize_two_view(a, b, K, opt.init, opt.triangulation, rng());
+      const TwoViewResult tv = initialize_two_view(a, b, K, opt.init, opt.triangulation, rng());
       if (tv.ok) {
         create_map(image, seq, t_ns, tv, res);
         res->timings.init_ms = ms_since(t0) - res->timings.ba_ms;
@@ -498,7 +497,8 @@ struct SparseSfm::State {
                   FrameResult* res) {
     ++map_id;
     mapped = true;
-    const Eigen::Isometry3d T_world_ref = has_anchor ? anchor_T_world_cam : Eigen::Isometry3d::Identity();
+    const Eigen::Isometry3d T_world_ref =
+        has_anchor ? anchor_T_world_cam : Eigen::Isometry3d::Identity();
     const double s = has_anchor ? anchor_scale : 1.0;
     Eigen::Isometry3d T_ref_cur = tv.T_ref_cur;
     T_ref_cur.translation() *= s;
@@ -525,7 +525,8 @@ struct SparseSfm::State {
     keyframes.emplace(cid, std::move(cur));
 
     std::vector<int> point_of(tracks.size(), -1);
-    for (size_t k = 0; k < tv.point_index.size(); ++k) point_of[tv.point_index[k]] = static_cast<int>(k);
+    for (size_t k = 0; k < tv.point_index.size(); ++k)
+      point_of[tv.point_index[k]] = static_cast<int>(k);
     std::vector<Track> keep;
     for (size_t i = 0; i < tracks.size(); ++i) {
       if (point_of[i] < 0) continue;  // RANSAC outlier or failed triangulation: not trusted
@@ -627,14 +628,17 @@ struct SparseSfm::State {
     for (const Track& t : tracks) {
       if (t.kf_obs.empty() || t.kf_obs.back().first != last.id) continue;
       const Eigen::Vector2d& pk = t.kf_obs.back().second;
-      parallax.push_back(ray_angle_deg(R_wk * K.bearing(pk.x(), pk.y()), R_wc * K.bearing(t.px.x, t.px.y)));
+      parallax.push_back(
+          ray_angle_deg(R_wk * K.bearing(pk.x(), pk.y()), R_wc * K.bearing(t.px.x, t.px.y)));
     }
     const double med_parallax = median(parallax);
     const KeyframeOptions& ko = opt.keyframes;
     const char* why_kf = nullptr;
     if (frames_since_kf >= ko.min_frames_between) {
-      if (med_parallax >= ko.min_parallax_deg) why_kf = "parallax";
-      else if (tracked < ko.min_tracked_ratio * tracked_at_last_kf || tracked < ko.min_tracked_points)
+      if (med_parallax >= ko.min_parallax_deg)
+        why_kf = "parallax";
+      else if (tracked < ko.min_tracked_ratio * tracked_at_last_kf ||
+               tracked < ko.min_tracked_points)
         why_kf = "track loss";
       else if (ko.max_frames_between > 0 && frames_since_kf >= ko.max_frames_between)
         why_kf = "interval";
@@ -683,14 +687,17 @@ FrameResult SparseSfm::process(const cv::Mat& grey, int64_t t_ns, int seq) {
     t0 = Clock::now();
     s.track_features(pyr);
     res.timings.tracking_ms = ms_since(t0);
-    if (!s.mapped) s.initialize(image, seq, t_ns, &res);
-    else s.track_pose(image, seq, t_ns, &res);
+    if (!s.mapped)
+      s.initialize(image, seq, t_ns, &res);
+    else
+      s.track_pose(image, seq, t_ns, &res);
   }
   s.prev_pyr = std::move(pyr);
   s.has_prev = true;
   res.map_id = s.map_id;
-  res.T_world_cam = to_sim3(s.mapped ? s.T_cw_last.inverse()
-                                     : (s.has_anchor ? s.anchor_T_world_cam : Eigen::Isometry3d::Identity()));
+  res.T_world_cam =
+      to_sim3(s.mapped ? s.T_cw_last.inverse()
+                       : (s.has_anchor ? s.anchor_T_world_cam : Eigen::Isometry3d::Identity()));
   res.tracked_features = static_cast<int>(s.tracks.size());
   for (const Track& t : s.tracks) res.tracked_points += t.point >= 0;
   res.timings.total_ms = ms_since(t_start);

@@ -1,7 +1,6 @@
 #include "trailscope/sfm/triangulation.h"
 
 #include <Eigen/SVD>
-
 #include <algorithm>
 #include <cmath>
 
@@ -9,11 +8,16 @@ namespace trailscope::sfm {
 
 const char* to_string(TriangulationStatus s) {
   switch (s) {
-    case TriangulationStatus::kOk: return "ok";
-    case TriangulationStatus::kDegenerate: return "degenerate";
-    case TriangulationStatus::kBehindCamera: return "behind camera";
-    case TriangulationStatus::kReprojectionError: return "reprojection error";
-    case TriangulationStatus::kLowParallax: return "low parallax";
+    case TriangulationStatus::kOk:
+      return "ok";
+    case TriangulationStatus::kDegenerate:
+      return "degenerate";
+    case TriangulationStatus::kBehindCamera:
+      return "behind camera";
+    case TriangulationStatus::kReprojectionError:
+      return "reprojection error";
+    case TriangulationStatus::kLowParallax:
+      return "low parallax";
   }
   return "unknown";
 }
@@ -55,11 +59,14 @@ TriangulationResult triangulate(const std::vector<TriangulationView>& views, con
     r.max_reprojection_error_px =
         std::max(r.max_reprojection_error_px, (K.project(Xc) - v.pixel).norm());
   }
-  if (behind) r.status = TriangulationStatus::kBehindCamera;
+  if (behind)
+    r.status = TriangulationStatus::kBehindCamera;
   else if (r.max_reprojection_error_px > options.max_reprojection_error_px)
     r.status = TriangulationStatus::kReprojectionError;
-  else if (r.parallax_deg < options.min_parallax_deg) r.status = TriangulationStatus::kLowParallax;
-  else r.status = TriangulationStatus::kOk;
+  else if (r.parallax_deg < options.min_parallax_deg)
+    r.status = TriangulationStatus::kLowParallax;
+  else
+    r.status = TriangulationStatus::kOk;
   return r;
 }
 

@@ -66,7 +66,9 @@ TEST(AbsolutePose, EpnpRecoversKnownPose) { expect_recovers(AbsolutePoseAlgorith
 TEST(AbsolutePose, RefinementConvergesFromPerturbedPose) {
   const Scene s = make_scene(true_pose(), 0.0, 0.0, 2);
   Eigen::Isometry3d start = true_pose();
-  start.linear() = start.linear() * Eigen::AngleAxisd(0.02, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  start.linear() =
+      start.linear() *
+      Eigen::AngleAxisd(0.02, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   start.translation() += Eigen::Vector3d(0.05, -0.03, 0.04);
   const RefinementResult r = refine_pose(s.px, s.X, {}, Intrinsics(), start, 20, 2.45);
   EXPECT_LT(r.final_cost, 1e-8 * (1 + r.initial_cost));
@@ -76,11 +78,13 @@ TEST(AbsolutePose, RefinementConvergesFromPerturbedPose) {
 
 TEST(AbsolutePose, FailsHonestlyOnTooFewPointsOrGarbage) {
   const Scene few = make_scene(true_pose(), 0.0, 0.0, 3, 10);
-  const AbsolutePoseResult a = estimate_absolute_pose(few.px, few.X, Intrinsics(), TrackingOptions(), 1);
+  const AbsolutePoseResult a =
+      estimate_absolute_pose(few.px, few.X, Intrinsics(), TrackingOptions(), 1);
   EXPECT_FALSE(a.ok);
   EXPECT_NE(a.reason.find("too few"), std::string::npos) << a.reason;
   const Scene garbage = make_scene(true_pose(), 0.0, 1.0, 4);  // every pixel random
-  const AbsolutePoseResult b = estimate_absolute_pose(garbage.px, garbage.X, Intrinsics(), TrackingOptions(), 1);
+  const AbsolutePoseResult b =
+      estimate_absolute_pose(garbage.px, garbage.X, Intrinsics(), TrackingOptions(), 1);
   EXPECT_FALSE(b.ok) << "inliers " << b.num_inliers;
   EXPECT_THROW(estimate_absolute_pose(few.px, garbage.X, Intrinsics(), TrackingOptions(), 1),
                std::invalid_argument);

@@ -41,7 +41,9 @@ Truth make_problem(double pixel_noise, uint32_t seed) {
   t.noisy = t.truth;
   for (size_t c = 2; c < t.noisy.cameras.size(); ++c) {
     BaCamera& cam = t.noisy.cameras[c];
-    cam.q_cam_world = Eigen::Quaterniond(Eigen::AngleAxisd(0.01, Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized())) * cam.q_cam_world;
+    cam.q_cam_world = Eigen::Quaterniond(Eigen::AngleAxisd(
+                          0.01, Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized())) *
+                      cam.q_cam_world;
     cam.t_cam_world += 0.03 * Eigen::Vector3d(g(rng), g(rng), g(rng));
   }
   for (BaPoint& p : t.noisy.points) p.X_world += 0.1 * Eigen::Vector3d(g(rng), g(rng), g(rng));
@@ -49,7 +51,8 @@ Truth make_problem(double pixel_noise, uint32_t seed) {
 }
 
 double centre_error(const BaCamera& a, const BaCamera& b) {
-  return ((a.q_cam_world.conjugate() * a.t_cam_world) - (b.q_cam_world.conjugate() * b.t_cam_world)).norm();
+  return ((a.q_cam_world.conjugate() * a.t_cam_world) - (b.q_cam_world.conjugate() * b.t_cam_world))
+      .norm();
 }
 
 TEST(BundleAdjustment, ReducesReprojectionErrorAndRecoversPosesAndPoints) {
@@ -79,7 +82,8 @@ TEST(BundleAdjustment, ReducesReprojectionErrorAndRecoversPosesAndPoints) {
 TEST(BundleAdjustment, RobustLossKeepsOutliersVisible) {
   Truth t = make_problem(0.3, 2);
   BaProblem p = t.noisy;
-  for (size_t i = 0; i < p.observations.size(); i += 37) p.observations[i].pixel += Eigen::Vector2d(25, -15);
+  for (size_t i = 0; i < p.observations.size(); i += 37)
+    p.observations[i].pixel += Eigen::Vector2d(25, -15);
   BundleOptions o;
   o.max_iterations = 50;
   const BundleSummary s = bundle_adjust(&p, Intrinsics(), o);
@@ -146,7 +150,8 @@ TEST(BundleAdjustment, PointCovarianceMatchesMonteCarlo) {
   for (int t = 0; t < trials; ++t) {
     BaProblem p = base;
     for (int c = 0; c < 3; ++c)
-      p.observations.push_back({c, 0, K.project(p.cameras[c].t_cam_world + X) + Eigen::Vector2d(g(rng), g(rng))});
+      p.observations.push_back(
+          {c, 0, K.project(p.cameras[c].t_cam_world + X) + Eigen::Vector2d(g(rng), g(rng))});
     const BundleSummary s = bundle_adjust(&p, K, o);
     ASSERT_TRUE(s.ok && s.covariance_valid[0]);
     est.push_back(p.points[0].X_world);
@@ -159,7 +164,8 @@ TEST(BundleAdjustment, PointCovarianceMatchesMonteCarlo) {
   // Depth variance dominates; 400 draws estimate it to ~7% (1 sigma).
   EXPECT_NEAR(empirical(2, 2) / predicted(2, 2), 1.0, 0.25);
   EXPECT_NEAR(empirical.trace() / predicted.trace(), 1.0, 0.25);
-  const double v_pred = inverse_depth_variance(predicted, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), X);
+  const double v_pred =
+      inverse_depth_variance(predicted, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), X);
   double v_emp = 0, m = 0;
   for (const auto& e : est) m += 1.0 / e.z() / trials;
   for (const auto& e : est) v_emp += (1.0 / e.z() - m) * (1.0 / e.z() - m) / (trials - 1);
@@ -177,7 +183,8 @@ TEST(BundleAdjustment, InverseDepthVarianceFirstOrder) {
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   cov(2, 2) = 0.01;
   EXPECT_NEAR(inverse_depth_variance(cov, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(),
-                                     Eigen::Vector3d(0, 0, 2)), 0.01 / 16, 1e-15);
+                                     Eigen::Vector3d(0, 0, 2)),
+              0.01 / 16, 1e-15);
 }
 
 }  // namespace

@@ -1,9 +1,10 @@
 #include "trailscope/sfm/feature_tracker.h"
 
-#include "planes_scene.h"
-
 #include <gtest/gtest.h>
+
 #include <opencv2/imgproc.hpp>
+
+#include "planes_scene.h"
 
 namespace trailscope::sfm {
 namespace {
@@ -24,7 +25,8 @@ TEST(FeatureTracker, DetectionIsBucketedAndSpaced) {
   for (const cv::Point2f& p : pts) {
     EXPECT_GE(p.x, o.border_px);
     EXPECT_LT(p.x, img.cols - o.border_px);
-    ++per_cell[static_cast<int>(p.y / (480.0 / o.grid_rows)) * o.grid_cols + static_cast<int>(p.x / (640.0 / o.grid_cols))];
+    ++per_cell[static_cast<int>(p.y / (480.0 / o.grid_rows)) * o.grid_cols +
+               static_cast<int>(p.x / (640.0 / o.grid_cols))];
   }
   const int cap = (o.max_features + o.grid_cols * o.grid_rows - 1) / (o.grid_cols * o.grid_rows);
   for (int c : per_cell) {
@@ -43,7 +45,8 @@ TEST(FeatureTracker, ExistingPointsFillTheirBuckets) {
   const std::vector<cv::Point2f> again = tracker.detect(img, first);
   EXPECT_LT(again.size(), first.size() / 10) << "full buckets must not receive new corners";
   for (const cv::Point2f& p : again)
-    for (const cv::Point2f& q : first) EXPECT_GE(cv::norm(p - q), FeatureOptions().min_distance_px - 1e-4);
+    for (const cv::Point2f& q : first)
+      EXPECT_GE(cv::norm(p - q), FeatureOptions().min_distance_px - 1e-4);
 }
 
 TEST(FeatureTracker, LowContrastCellsUseTheLowThreshold) {

@@ -59,7 +59,8 @@ void expect_recovers(RelativePoseAlgorithm algorithm) {
   InitOptions init;
   init.algorithm = algorithm;
   init.min_inlier_ratio = 0.6;  // 20% outliers by construction
-  const TwoViewResult r = initialize_two_view(v.a, v.b, Intrinsics(), init, TriangulationOptions(), 42);
+  const TwoViewResult r =
+      initialize_two_view(v.a, v.b, Intrinsics(), init, TriangulationOptions(), 42);
   ASSERT_TRUE(r.ok) << r.reason;
   EXPECT_LT(rotation_error_deg(r.T_ref_cur.linear(), truth.linear()), 0.2);
   const double dir_err = std::acos(std::clamp(
@@ -84,14 +85,17 @@ void expect_recovers(RelativePoseAlgorithm algorithm) {
   EXPECT_GE(close, 0.9 * r.point_index.size());
 }
 
-TEST(RelativePose, NisterRecoversKnownMotionUpToScale) { expect_recovers(RelativePoseAlgorithm::kNister); }
+TEST(RelativePose, NisterRecoversKnownMotionUpToScale) {
+  expect_recovers(RelativePoseAlgorithm::kNister);
+}
 TEST(RelativePose, SteweniusRecoversKnownMotionUpToScale) {
   expect_recovers(RelativePoseAlgorithm::kStewenius);
 }
 
 TEST(RelativePose, MapScaleIsMedianDepthOne) {
   const TwoViews v = make_views(motion(2.0, {0.4, 0, 0.1}), 0.2, 0.0, 6);
-  const TwoViewResult r = initialize_two_view(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 1);
+  const TwoViewResult r =
+      initialize_two_view(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 1);
   ASSERT_TRUE(r.ok) << r.reason;
   std::vector<double> z;
   for (const auto& X : r.points_ref) z.push_back(X.z());
@@ -101,14 +105,16 @@ TEST(RelativePose, MapScaleIsMedianDepthOne) {
 
 TEST(RelativePose, PureRotationIsRejectedForParallax) {
   const TwoViews v = make_views(motion(5.0, {0, 0, 0}), 0.3, 0.0, 7);
-  const TwoViewResult r = initialize_two_view(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 3);
+  const TwoViewResult r =
+      initialize_two_view(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 3);
   EXPECT_FALSE(r.ok);
   EXPECT_FALSE(r.reason.empty());
 }
 
 TEST(RelativePose, TooFewCorrespondences) {
   const TwoViews v = make_views(motion(2.0, {0.3, 0, 0}), 0.0, 0.0, 8, 20);
-  const TwoViewResult r = initialize_two_view(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 3);
+  const TwoViewResult r =
+      initialize_two_view(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 3);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.reason.find("too few"), std::string::npos) << r.reason;
 }

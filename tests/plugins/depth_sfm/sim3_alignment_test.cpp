@@ -9,7 +9,8 @@ namespace {
 
 TEST(Sim3Alignment, RecoversKnownSimilarity) {
   std::vector<Eigen::Vector3d> gt, est;
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -1).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -1).normalized()).toRotationMatrix();
   const Eigen::Vector3d t(3, -1, 2);
   const double s = 4.2;
   for (int i = 0; i < 50; ++i) {

@@ -1,18 +1,17 @@
 // SparseSfm on the third-party sequences with ground-truth poses in ../shared/data (each test skips
 // with a message when its folder is absent). Intrinsics as the folders' READMEs give them.
-#include "trailscope/sfm/sparse_sfm.h"
-
-#include "shared_data.h"
-#include "trailscope/sfm/sim3_alignment.h"
-
 #include <gtest/gtest.h>
-#include <opencv2/calib3d.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <fstream>
 #include <map>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
+
+#include "shared_data.h"
+#include "trailscope/sfm/sim3_alignment.h"
+#include "trailscope/sfm/sparse_sfm.h"
 
 namespace trailscope::sfm {
 namespace {
@@ -74,7 +73,8 @@ DatasetRun run_dataset(const std::string& name, const std::string& gt_file, cons
       cv::undistort(img, u, Kcv, distortion);
       img = u;
     }
-    const FrameResult r = sfm.process(img, static_cast<int64_t>(images[i].t * 1e9), static_cast<int>(i));
+    const FrameResult r =
+        sfm.process(img, static_cast<int64_t>(images[i].t * 1e9), static_cast<int>(i));
     ++out.frames;
     for (const KeyframeSnapshot& k : r.keyframes) points_of[k.id] = k.points;
     if (r.state != TrackingState::kOk) continue;
@@ -103,10 +103,11 @@ DatasetRun run_dataset(const std::string& name, const std::string& gt_file, cons
     const Sim3Alignment a = align_sim3(v.first, v.second);
     if (a.ok) out.ate_fraction = a.ate_rmse / a.path_length, out.path = a.path_length;
   }
-  std::printf("[ %s ] frames %d, ok %d, maps %d, keyframes %d, points/keyframe %.0f, "
-              "ATE %.3f%% of %.3f path, tracking %.1f ms/frame\n",
-              name.c_str(), out.frames, out.ok, out.maps, out.keyframes, out.points_per_keyframe,
-              100 * out.ate_fraction, out.path, out.tracking_ms);
+  std::printf(
+      "[ %s ] frames %d, ok %d, maps %d, keyframes %d, points/keyframe %.0f, "
+      "ATE %.3f%% of %.3f path, tracking %.1f ms/frame\n",
+      name.c_str(), out.frames, out.ok, out.maps, out.keyframes, out.points_per_keyframe,
+      100 * out.ate_fraction, out.path, out.tracking_ms);
   return out;
 }
 

@@ -1,14 +1,13 @@
 // Robustness of SparseSfm: blank and low-texture frames, pure rotation, fast motion and a teleport.
 // Expectations: no crash, an honest tracking state (never "ok" with a wrong pose; "lost" or
 // "initializing" when there is nothing to track), and recovery by re-initialisation.
-#include "trailscope/sfm/sparse_sfm.h"
-
-#include "synthetic_flight.h"
-#include "trailscope/sfm/sim3_alignment.h"
-
 #include <gtest/gtest.h>
 
 #include <map>
+
+#include "synthetic_flight.h"
+#include "trailscope/sfm/sim3_alignment.h"
+#include "trailscope/sfm/sparse_sfm.h"
 
 namespace trailscope::sfm {
 namespace {
@@ -37,7 +36,8 @@ RunLog run(const std::vector<Frame>& frames, uint64_t seed = 3) {
   SparseSfm sfm(SfmOptions(), testing::intrinsics_of(testing::pinhole()), seed);
   RunLog r;
   for (size_t i = 0; i < frames.size(); ++i) {
-    FrameResult f = sfm.process(frames[i].grey, static_cast<int64_t>(i) * 33333333, static_cast<int>(i));
+    FrameResult f =
+        sfm.process(frames[i].grey, static_cast<int64_t>(i) * 33333333, static_cast<int>(i));
     for (const KeyframeSnapshot& k : f.keyframes) r.keyframes.push_back(k);
     r.results.push_back(std::move(f));
   }
@@ -46,7 +46,8 @@ RunLog run(const std::vector<Frame>& frames, uint64_t seed = 3) {
 }
 
 // Honesty: within each map, the frames claiming "ok" align to the truth by one Sim(3) with every
-// frame's error below `tol` of that map's ground-truth path extent (max distance between ok frames).
+// frame's error below `tol` of that map's ground-truth path extent (max distance between ok
+// frames).
 void expect_ok_frames_are_right(const RunLog& r, const std::vector<Frame>& frames, double tol) {
   std::map<int, std::vector<int>> by_map;
   for (const FrameResult& f : r.results)
@@ -131,7 +132,9 @@ std::vector<Frame> rotation_frames(int n, double deg_per_frame, const Eigen::Iso
   std::vector<Eigen::Isometry3d> poses;
   for (int i = 0; i < n; ++i) {
     Eigen::Isometry3d T = start;
-    T.linear() = start.linear() * Eigen::AngleAxisd(i * deg_per_frame * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    T.linear() =
+        start.linear() * Eigen::AngleAxisd(i * deg_per_frame * M_PI / 180, Eigen::Vector3d::UnitY())
+                             .toRotationMatrix();
     poses.push_back(T);
   }
   const std::vector<cv::Mat> imgs = testing::render_flight_grey(poses);
@@ -162,7 +165,8 @@ TEST(SparseSfmRobustness, RotationAfterInitialisationIsTrackedHonestly) {
     if (f.state != TrackingState::kOk || f.map_id != r.results[40].map_id) continue;
     ++ok;
     const Eigen::Quaterniond rel_est = q40.conjugate() * f.T_world_cam.rotation;
-    const Eigen::Quaterniond rel_gt(frames[40].T_world_cam.linear().transpose() * frames[i].T_world_cam.linear());
+    const Eigen::Quaterniond rel_gt(frames[40].T_world_cam.linear().transpose() *
+                                    frames[i].T_world_cam.linear());
     EXPECT_LT(rel_est.angularDistance(rel_gt) * 180 / M_PI, 0.5) << "frame " << i;
   }
   EXPECT_GE(ok, 20) << "rotation should be tracked while the map is in view";
@@ -175,7 +179,8 @@ TEST(SparseSfmRobustness, FastMotionIsHonest) {
   expect_ok_frames_are_right(r, frames, 0.05);
   int ok = 0;
   for (const FrameResult& f : r.results) ok += f.state == TrackingState::kOk;
-  std::printf("[ fast motion ] %d/%zu frames ok, %d maps\n", ok, frames.size(), r.results.back().map_id + 1);
+  std::printf("[ fast motion ] %d/%zu frames ok, %d maps\n", ok, frames.size(),
+              r.results.back().map_id + 1);
 }
 
 TEST(SparseSfmRobustness, TeleportIsNotTrackedAsOk) {

@@ -2,15 +2,15 @@
 // accuracy (ATE after Sim(3), point depth), keyframe output contract, determinism, isolation.
 #include "trailscope/sfm/sparse_sfm.h"
 
-#include "synthetic_flight.h"
-#include "trailscope/sfm/sim3_alignment.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
+
+#include "synthetic_flight.h"
+#include "trailscope/sfm/sim3_alignment.h"
 
 namespace trailscope::sfm {
 namespace {
@@ -74,7 +74,8 @@ void expect_identical(const RunLog& a, const RunLog& b) {
   for (size_t i = 0; i < a.all.size(); ++i) {
     ASSERT_EQ(a.all[i].id, b.all[i].id);
     ASSERT_EQ(a.all[i].revision, b.all[i].revision);
-    ASSERT_TRUE(same_mat(a.all[i].inverse_depth, b.all[i].inverse_depth)) << "keyframe " << a.all[i].id;
+    ASSERT_TRUE(same_mat(a.all[i].inverse_depth, b.all[i].inverse_depth))
+        << "keyframe " << a.all[i].id;
     ASSERT_TRUE(same_mat(a.all[i].variance, b.all[i].variance)) << "keyframe " << a.all[i].id;
   }
 }
@@ -120,10 +121,11 @@ TEST(SparseSfm, CorridorFlightAccuracyAndKeyframeContract) {
     sum.mapping_ms += r.timings.mapping_ms, sum.ba_ms += r.timings.ba_ms;
     sum.total_ms += r.timings.total_ms, sum.pyramid_ms += r.timings.pyramid_ms;
   }
-  std::printf("[ corridor ] total ms/frame %.2f (pyramid %.2f, klt %.2f, pose %.2f, mapping %.2f, "
-              "ba %.2f)\n", sum.total_ms / kFrames, sum.pyramid_ms / kFrames,
-              sum.tracking_ms / kFrames, sum.pose_ms / kFrames, sum.mapping_ms / kFrames,
-              sum.ba_ms / kFrames);
+  std::printf(
+      "[ corridor ] total ms/frame %.2f (pyramid %.2f, klt %.2f, pose %.2f, mapping %.2f, "
+      "ba %.2f)\n",
+      sum.total_ms / kFrames, sum.pyramid_ms / kFrames, sum.tracking_ms / kFrames,
+      sum.pose_ms / kFrames, sum.mapping_ms / kFrames, sum.ba_ms / kFrames);
   ASSERT_GE(first_ok, 0) << "never initialised";
   EXPECT_LE(first_ok, 20) << "initialisation took too long";
   EXPECT_EQ(lost, 0) << "tracking lost after initialisation";
@@ -168,10 +170,11 @@ TEST(SparseSfm, CorridorFlightAccuracyAndKeyframeContract) {
   std::nth_element(rel.begin(), rel.begin() + rel.size() / 2, rel.end());
   const double med = rel[rel.size() / 2];
   std::sort(per_kf.begin(), per_kf.end());
-  std::printf("[ corridor ] keyframes %zu, points per keyframe min %d median %d max %d, "
-              "depth median rel. error %.3f%% over %zu points\n",
-              log.latest.size(), per_kf.front(), per_kf[per_kf.size() / 2], per_kf.back(), 100 * med,
-              rel.size());
+  std::printf(
+      "[ corridor ] keyframes %zu, points per keyframe min %d median %d max %d, "
+      "depth median rel. error %.3f%% over %zu points\n",
+      log.latest.size(), per_kf.front(), per_kf[per_kf.size() / 2], per_kf.back(), 100 * med,
+      rel.size());
   EXPECT_LE(med, 0.05);
   EXPECT_GE(per_kf[per_kf.size() / 2], 50);
   // Reported, not asserted: the errors above are dominated by the half-pixel rounding of feature

@@ -2,12 +2,9 @@
 // sequence tests and benchmarks.
 #pragma once
 
-#include "planes_scene.h"
-#include "trailscope/sfm/intrinsics.h"
-
-#include <Eigen/Geometry>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -15,6 +12,9 @@
 #include <map>
 #include <string>
 #include <vector>
+
+#include "planes_scene.h"
+#include "trailscope/sfm/intrinsics.h"
 
 namespace trailscope::sfm::testing {
 
@@ -32,7 +32,8 @@ inline Intrinsics intrinsics_of(const trailscope::testing::PinholeK& k) {
   return K;
 }
 
-inline Eigen::Isometry3d make_pose(const Eigen::Vector3d& c, double yaw, double pitch, double roll) {
+inline Eigen::Isometry3d make_pose(const Eigen::Vector3d& c, double yaw, double pitch,
+                                   double roll) {
   // OpenCV camera axes: yaw about y (down), pitch about x (right), roll about z (forward).
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) *
@@ -51,7 +52,8 @@ inline std::vector<Eigen::Isometry3d> corridor_flight(int frames, double length 
     const double a = static_cast<double>(i) / std::max(1, frames - 1);
     const Eigen::Vector3d c(0.5 * std::sin(2 * M_PI * a), 0.15 * std::sin(4 * M_PI * a),
                             0.2 + length * a);
-    poses.push_back(make_pose(c, 0.12 * std::sin(2 * M_PI * a + 0.5), 0.08, 0.03 * std::sin(6 * M_PI * a)));
+    poses.push_back(
+        make_pose(c, 0.12 * std::sin(2 * M_PI * a + 0.5), 0.08, 0.03 * std::sin(6 * M_PI * a)));
   }
   return poses;
 }
@@ -114,8 +116,10 @@ inline std::vector<cv::Mat> render_flight_grey(const std::vector<Eigen::Isometry
     bool ok = true;
     for (const cv::Mat& m : out) ok &= std::fwrite(m.data, 1, frame_bytes, f) == frame_bytes;
     ok &= std::fclose(f) == 0;
-    if (ok) std::filesystem::rename(tmp, file, ec);
-    else std::filesystem::remove(tmp, ec);
+    if (ok)
+      std::filesystem::rename(tmp, file, ec);
+    else
+      std::filesystem::remove(tmp, ec);
   }
 #endif
   return out;

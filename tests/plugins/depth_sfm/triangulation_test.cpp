@@ -20,9 +20,8 @@ TriangulationView view(const Eigen::Isometry3d& T_cw, const Eigen::Vector3d& X) 
 
 TEST(Triangulation, RecoversExactPoint) {
   const Eigen::Vector3d X(0.3, -0.2, 4.0);
-  const std::vector<TriangulationView> views = {view(cam_at({0, 0, 0}), X),
-                                                view(cam_at({0.5, 0, 0}), X),
-                                                view(cam_at({0.2, 0.3, 0.4}), X)};
+  const std::vector<TriangulationView> views = {
+      view(cam_at({0, 0, 0}), X), view(cam_at({0.5, 0, 0}), X), view(cam_at({0.2, 0.3, 0.4}), X)};
   const TriangulationResult r = triangulate(views, K(), TriangulationOptions());
   ASSERT_TRUE(r.ok()) << to_string(r.status);
   EXPECT_LT((r.X_world - X).norm(), 1e-6);

@@ -3,15 +3,14 @@
 // error with a Huber weight (analytic Jacobian on SE(3)).
 #pragma once
 
-#include "trailscope/sfm/intrinsics.h"
-#include "trailscope/sfm/sfm_options.h"
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "trailscope/sfm/intrinsics.h"
+#include "trailscope/sfm/sfm_options.h"
 
 namespace trailscope::sfm {
 
@@ -23,7 +22,7 @@ struct AbsolutePoseResult {
   int num_inliers = 0;
   int ransac_inliers = 0;
   int ransac_iterations = 0;
-  double rmse_px = 0;                 // reprojection RMSE over the inliers after refinement
+  double rmse_px = 0;  // reprojection RMSE over the inliers after refinement
 };
 
 // pixels[i] observes points_world[i]. Fails (ok = false, with a reason) when RANSAC finds no model

@@ -3,14 +3,13 @@
 // Huber loss. Afterwards, a covariance per point for the inverse-depth variance of the keyframes.
 #pragma once
 
-#include "trailscope/sfm/intrinsics.h"
-#include "trailscope/sfm/sfm_options.h"
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
 #include <string>
 #include <vector>
+
+#include "trailscope/sfm/intrinsics.h"
+#include "trailscope/sfm/sfm_options.h"
 
 namespace trailscope::sfm {
 
@@ -35,9 +34,9 @@ struct BaProblem {
 
 struct BundleSummary {
   bool ok = false;
-  std::string reason;             // Ceres' termination message, or why nothing ran
+  std::string reason;  // Ceres' termination message, or why nothing ran
   int iterations = 0;
-  double initial_rmse_px = 0;     // over all observations, before / after
+  double initial_rmse_px = 0;  // over all observations, before / after
   double final_rmse_px = 0;
   double solve_ms = 0;
   std::vector<double> residual_px;  // per observation, after
@@ -56,7 +55,8 @@ BundleSummary bundle_adjust(BaProblem* problem, const Intrinsics& K, const Bundl
 
 // Variance of the inverse depth 1/z of X_world in a camera, from the point covariance:
 // d(1/z)/dX = -(1/z^2) r3 with r3 the third row of R_cam_world (first-order propagation).
-double inverse_depth_variance(const Eigen::Matrix3d& cov_world, const Eigen::Quaterniond& q_cam_world,
+double inverse_depth_variance(const Eigen::Matrix3d& cov_world,
+                              const Eigen::Quaterniond& q_cam_world,
                               const Eigen::Vector3d& t_cam_world, const Eigen::Vector3d& X_world);
 
 }  // namespace trailscope::sfm

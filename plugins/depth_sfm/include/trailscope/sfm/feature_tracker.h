@@ -3,11 +3,10 @@
 // Stateless apart from its options: the caller owns the tracks and the previous pyramid.
 #pragma once
 
-#include "trailscope/sfm/sfm_options.h"
-
 #include <opencv2/core.hpp>
-
 #include <vector>
+
+#include "trailscope/sfm/sfm_options.h"
 
 namespace trailscope::sfm {
 
@@ -19,7 +18,8 @@ struct Pyramid {
 
 class FeatureTracker {
  public:
-  explicit FeatureTracker(const FeatureOptions& options);  // throws std::invalid_argument if invalid
+  explicit FeatureTracker(
+      const FeatureOptions& options);  // throws std::invalid_argument if invalid
 
   Pyramid build_pyramid(const cv::Mat& grey) const;
 

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <string>
 
 namespace trailscope::sfm {
@@ -11,7 +10,8 @@ namespace trailscope::sfm {
 struct Intrinsics {
   double fx = 500.0;  // focal length in pixels along u
   double fy = 500.0;  // focal length in pixels along v
-  double cx = 319.5;  // principal point u; (0, 0) is the centre of the top-left pixel (conventions.md)
+  double cx =
+      319.5;  // principal point u; (0, 0) is the centre of the top-left pixel (conventions.md)
   double cy = 239.5;  // principal point v
   int width = 640;    // image size the frames must have
   int height = 480;

@@ -4,27 +4,26 @@
 // rejects short baselines and pure rotations.
 #pragma once
 
-#include "trailscope/sfm/intrinsics.h"
-#include "trailscope/sfm/sfm_options.h"
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "trailscope/sfm/intrinsics.h"
+#include "trailscope/sfm/sfm_options.h"
 
 namespace trailscope::sfm {
 
 struct TwoViewResult {
   bool ok = false;
-  std::string reason;                 // why it failed, or "ok"
+  std::string reason;  // why it failed, or "ok"
   // Pose of the current camera in the reference camera's frame (T_ref_cur), translation scaled so
   // the median depth of the triangulated points in the reference camera is 1.
   Eigen::Isometry3d T_ref_cur = Eigen::Isometry3d::Identity();
   int ransac_inliers = 0;
   int ransac_iterations = 0;
-  std::vector<int> point_index;       // correspondence index of each triangulated point
+  std::vector<int> point_index;             // correspondence index of each triangulated point
   std::vector<Eigen::Vector3d> points_ref;  // the points, in the reference camera frame
   double median_parallax_deg = 0;
 };

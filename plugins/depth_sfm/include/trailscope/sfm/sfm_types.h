@@ -4,9 +4,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <opencv2/core.hpp>
-
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -38,24 +37,24 @@ struct KeyframeSnapshot {
   bool final = false;
   int seq = 0;
   int64_t t_ns = 0;
-  int map_id = 0;            // increments at every re-initialisation: poses of different maps
-                             // live in frames that are only roughly aligned (see SparseSfm docs)
+  int map_id = 0;  // increments at every re-initialisation: poses of different maps
+                   // live in frames that are only roughly aligned (see SparseSfm docs)
   Sim3Pose T_world_cam;
   std::string density = "sparse";
-  cv::Mat inverse_depth;     // CV_32F, image-sized: 1/z at the feature pixels, NaN elsewhere
-  cv::Mat variance;          // CV_32F, image-sized: variance of inverse_depth, NaN elsewhere
-  cv::Mat grey;              // CV_8U source image of the keyframe
-  int points = 0;            // pixels with an estimate
+  cv::Mat inverse_depth;  // CV_32F, image-sized: 1/z at the feature pixels, NaN elsewhere
+  cv::Mat variance;       // CV_32F, image-sized: variance of inverse_depth, NaN elsewhere
+  cv::Mat grey;           // CV_8U source image of the keyframe
+  int points = 0;         // pixels with an estimate
 };
 
 // Wall time of each stage of process(), in milliseconds.
 struct StageTimings {
-  double pyramid_ms = 0;     // image pyramid
-  double tracking_ms = 0;    // KLT feature tracking
-  double pose_ms = 0;        // absolute pose RANSAC + motion-only refinement
-  double init_ms = 0;        // two-view initialisation (relative pose, triangulation, first BA)
-  double mapping_ms = 0;     // new keyframe: triangulation, detection, culling, snapshots
-  double ba_ms = 0;          // local bundle adjustment
+  double pyramid_ms = 0;   // image pyramid
+  double tracking_ms = 0;  // KLT feature tracking
+  double pose_ms = 0;      // absolute pose RANSAC + motion-only refinement
+  double init_ms = 0;      // two-view initialisation (relative pose, triangulation, first BA)
+  double mapping_ms = 0;   // new keyframe: triangulation, detection, culling, snapshots
+  double ba_ms = 0;        // local bundle adjustment
   double total_ms = 0;
 };
 
@@ -69,12 +68,12 @@ struct FrameResult {
   bool pose_valid = false;
   int map_id = 0;
   bool is_new_keyframe = false;
-  int64_t keyframe_id = -1;  // id of the keyframe made at this frame, -1 if none
+  int64_t keyframe_id = -1;                 // id of the keyframe made at this frame, -1 if none
   std::vector<KeyframeSnapshot> keyframes;  // new and changed keyframe revisions
-  int tracked_features = 0;  // live KLT tracks after this frame
-  int tracked_points = 0;    // of those, tracks attached to map points
-  int pose_inliers = 0;      // absolute-pose inliers after refinement
-  std::string reason;        // why the state is what it is (e.g. "too few PnP inliers: 12 < 30")
+  int tracked_features = 0;                 // live KLT tracks after this frame
+  int tracked_points = 0;                   // of those, tracks attached to map points
+  int pose_inliers = 0;                     // absolute-pose inliers after refinement
+  std::string reason;  // why the state is what it is (e.g. "too few PnP inliers: 12 < 30")
   StageTimings timings;
 };
 

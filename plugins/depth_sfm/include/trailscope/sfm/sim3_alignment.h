@@ -5,18 +5,17 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
 #include <vector>
 
 namespace trailscope::sfm {
 
 struct Sim3Alignment {
   bool ok = false;
-  double scale = 1.0;              // gt ~ scale * R * est + t
+  double scale = 1.0;  // gt ~ scale * R * est + t
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  double ate_rmse = 0;             // RMSE of positions after alignment (ground-truth units)
-  double path_length = 0;          // length of the ground-truth path
+  double ate_rmse = 0;     // RMSE of positions after alignment (ground-truth units)
+  double path_length = 0;  // length of the ground-truth path
   Eigen::Vector3d apply(const Eigen::Vector3d& p) const { return scale * (R * p) + t; }
 };
 

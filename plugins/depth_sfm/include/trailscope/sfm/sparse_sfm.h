@@ -6,28 +6,29 @@
 //  1. KLT-track the live features (FeatureTracker), seeded by a constant-velocity prediction.
 //  2. No map yet: two-view initialisation against a reference frame (5-point RANSAC in OpenGV,
 //     triangulation, parallax test, BA of the two keyframes). Map scale: median depth 1.
-//  3. Map: absolute pose (Kneip P3P / EPnP in OpenGV's RANSAC) on the tracks attached to map points,
+//  3. Map: absolute pose (Kneip P3P / EPnP in OpenGV's RANSAC) on the tracks attached to map
+//  points,
 //     motion-only Gauss-Newton refinement; a keyframe when the parallax since the last keyframe or
 //     the loss of tracked points says so.
 //  4. Keyframe: triangulate matured tracks, detect new FAST corners in empty buckets, local BA of
 //     the newest keyframes (Ceres, Huber), cull observations / points, emit snapshots of the
 //     keyframes that changed (new revision) or left the window (final).
-//  5. Tracking fails for MapOptions::reinit_after_lost_frames frames in a row (or nothing is left to
+//  5. Tracking fails for MapOptions::reinit_after_lost_frames frames in a row (or nothing is left
+//  to
 //     track): the map is closed (its keyframes emitted final) and a new initialisation starts. The
 //     new map is anchored at the last good pose and scaled to the old map's median depth at its
 //     last keyframe - an approximate continuation, not a relocalisation; map_id tells maps apart.
 #pragma once
 
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <vector>
+
 #include "trailscope/sfm/intrinsics.h"
 #include "trailscope/sfm/sfm_options.h"
 #include "trailscope/sfm/sfm_types.h"
-
-#include <Eigen/Core>
-#include <opencv2/core.hpp>
-
-#include <cstdint>
-#include <memory>
-#include <vector>
 
 namespace trailscope::sfm {
 
@@ -46,9 +47,9 @@ class SparseSfm {
   std::vector<KeyframeSnapshot> finish();
 
   // Introspection (tests, diagnostics).
-  int num_keyframes() const;       // keyframes of the current map
-  int num_map_points() const;      // points of the current map
-  int map_id() const;              // -1 before the first map
+  int num_keyframes() const;   // keyframes of the current map
+  int num_map_points() const;  // points of the current map
+  int map_id() const;          // -1 before the first map
   const SfmOptions& options() const;
   const Intrinsics& intrinsics() const;
 

@@ -3,14 +3,13 @@
 // parallax between the most separated rays.
 #pragma once
 
-#include "trailscope/sfm/intrinsics.h"
-#include "trailscope/sfm/sfm_options.h"
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
 #include <string>
 #include <vector>
+
+#include "trailscope/sfm/intrinsics.h"
+#include "trailscope/sfm/sfm_options.h"
 
 namespace trailscope::sfm {
 
@@ -20,7 +19,13 @@ struct TriangulationView {
   Eigen::Vector2d pixel;
 };
 
-enum class TriangulationStatus { kOk, kDegenerate, kBehindCamera, kReprojectionError, kLowParallax };
+enum class TriangulationStatus {
+  kOk,
+  kDegenerate,
+  kBehindCamera,
+  kReprojectionError,
+  kLowParallax
+};
 const char* to_string(TriangulationStatus s);
 
 struct TriangulationResult {
@@ -31,8 +36,8 @@ struct TriangulationResult {
   bool ok() const { return status == TriangulationStatus::kOk; }
 };
 
-// Triangulates from >= 2 views. Checks run in the order cheirality, reprojection, parallax; the first
-// failing one is the status (the point is still returned, for diagnostics).
+// Triangulates from >= 2 views. Checks run in the order cheirality, reprojection, parallax; the
+// first failing one is the status (the point is still returned, for diagnostics).
 TriangulationResult triangulate(const std::vector<TriangulationView>& views, const Intrinsics& K,
                                 const TriangulationOptions& options);
 
