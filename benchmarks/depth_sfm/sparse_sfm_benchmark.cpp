@@ -8,6 +8,7 @@
 //  BM_BundleAdjustment   - local BA alone on a synthetic window (6 keyframes, N points).
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <opencv2/core/utility.hpp>
 #include <random>
 
@@ -20,6 +21,13 @@ namespace {
 using namespace trailscope::sfm;
 namespace st = trailscope::sfm::testing;
 
+// CPU time of the calling thread: on a shared machine wall time includes other processes' turns.
+double thread_cpu_ms() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
 const std::vector<st::FlightFrame>& flight() {
   static const auto f = st::render_flight(st::corridor_flight(150));
   return f;
@@ -29,23 +37,28 @@ void BM_Sequence(benchmark::State& state) {
   cv::setNumThreads(1);
   const auto& frames = flight();
   const Intrinsics K = st::intrinsics_of(st::pinhole());
-  double track_ms = 0, kf_ms = 0, ba_ms = 0;
+  double track_ms = 0, kf_ms = 0, ba_ms = 0, track_cpu = 0, kf_cpu = 0;
   int tracked = 0, kfs = 0, points = 0, snapshots = 0;
   for (auto _ : state) {
     SparseSfm sfm(SfmOptions(), K, 7);
     for (size_t i = 0; i < frames.size(); ++i) {
+      const double c0 = thread_cpu_ms();
       const FrameResult r =
           sfm.process(frames[i].grey, static_cast<int64_t>(i) * 33333333, static_cast<int>(i));
+      const double cpu = thread_cpu_ms() - c0;
       if (r.is_new_keyframe) {
-        kf_ms += r.timings.total_ms, ba_ms += r.timings.ba_ms, ++kfs;
+        kf_ms += r.timings.total_ms, ba_ms += r.timings.ba_ms, kf_cpu += cpu, ++kfs;
       } else if (r.state == TrackingState::kOk) {
-        track_ms += r.timings.total_ms, ++tracked;
+        track_ms += r.timings.total_ms, track_cpu += cpu, ++tracked;
       }
       for (const KeyframeSnapshot& k : r.keyframes) points += k.points, ++snapshots;
     }
   }
   state.counters["track_ms"] = tracked ? track_ms / tracked : 0;
   state.counters["track_fps"] = tracked ? 1000.0 * tracked / track_ms : 0;
+  state.counters["track_cpu_ms"] = tracked ? track_cpu / tracked : 0;
+  state.counters["track_cpu_fps"] = tracked ? 1000.0 * tracked / track_cpu : 0;
+  state.counters["kf_cpu_ms"] = kfs ? kf_cpu / kfs : 0;
   state.counters["kf_ms"] = kfs ? kf_ms / kfs : 0;
   state.counters["ba_ms"] = kfs ? ba_ms / kfs : 0;
   state.counters["keyframes"] = static_cast<double>(kfs) / state.iterations();

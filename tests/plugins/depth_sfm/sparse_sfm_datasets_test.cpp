@@ -55,7 +55,8 @@ struct DatasetRun {
 };
 
 DatasetRun run_dataset(const std::string& name, const std::string& gt_file, const Intrinsics& K,
-                       const cv::Mat& distortion = cv::Mat()) {
+                       const cv::Mat& distortion = cv::Mat(),
+                       std::map<int64_t, KeyframeSnapshot>* latest = nullptr) {
   const auto dir = trailscope::testing::shared_data(name);
   const auto images = read_list(dir / "rgb.txt");
   const auto gt = read_list(dir / gt_file);
@@ -76,7 +77,10 @@ DatasetRun run_dataset(const std::string& name, const std::string& gt_file, cons
     const FrameResult r =
         sfm.process(img, static_cast<int64_t>(images[i].t * 1e9), static_cast<int>(i));
     ++out.frames;
-    for (const KeyframeSnapshot& k : r.keyframes) points_of[k.id] = k.points;
+    for (const KeyframeSnapshot& k : r.keyframes) {
+      points_of[k.id] = k.points;
+      if (latest) (*latest)[k.id] = k;
+    }
     if (r.state != TrackingState::kOk) continue;
     if (!r.is_new_keyframe) {
       out.tracking_ms += r.timings.total_ms;
@@ -89,7 +93,10 @@ DatasetRun run_dataset(const std::string& name, const std::string& gt_file, cons
     per_map[r.map_id].first.push_back(r.T_world_cam.translation);
     per_map[r.map_id].second.push_back(c);
   }
-  for (const KeyframeSnapshot& k : sfm.finish()) points_of[k.id] = k.points;
+  for (const KeyframeSnapshot& k : sfm.finish()) {
+    points_of[k.id] = k.points;
+    if (latest) (*latest)[k.id] = k;
+  }
   out.keyframes = static_cast<int>(points_of.size());
   for (const auto& [id, n] : points_of) out.points_per_keyframe += n;
   if (out.keyframes) out.points_per_keyframe /= out.keyframes;
@@ -136,8 +143,74 @@ TEST(SparseSfmDatasets, TumDesk9Frames) {
   Intrinsics K;  // README (freiburg1): fx 517.3, fy 516.5, cx 318.6, cy 255.3 + distortion
   K.fx = 517.3, K.fy = 516.5, K.cx = 318.6, K.cy = 255.3;
   const cv::Mat d = (cv::Mat_<double>(1, 5) << 0.2624, -0.9531, -0.0054, 0.0026, 1.1633);
-  const DatasetRun r = run_dataset("tum_fr1_desk_9frames", "groundtruth.txt", K, d);
+  std::map<int64_t, KeyframeSnapshot> latest;
+  const DatasetRun r = run_dataset("tum_fr1_desk_9frames", "groundtruth.txt", K, d, &latest);
   EXPECT_EQ(r.frames, 9);  // 9 frames, 11 cm: too short for a trajectory error (README)
+  // Depth check against the Kinect depth (registered to the colour image, metres = value / 5000),
+  // undistorted like the images (nearest neighbour), after one median scale per keyframe.
+  const auto dir = trailscope::testing::shared_data("tum_fr1_desk_9frames");
+  const auto depths = read_list(dir / "depth.txt");
+  const cv::Mat Kcv = (cv::Mat_<double>(3, 3) << K.fx, 0, K.cx, 0, K.fy, K.cy, 0, 0, 1);
+  cv::Mat map1, map2;
+  cv::initUndistortRectifyMap(Kcv, d, cv::Mat(), Kcv, cv::Size(K.width, K.height), CV_32FC1, map1,
+                              map2);
+  std::vector<double> all_rel, near_rel;
+  for (const auto& [id, k] : latest) {
+    size_t best = 0;
+    const double t = k.t_ns * 1e-9;
+    for (size_t i = 1; i < depths.size(); ++i)
+      if (std::abs(depths[i].t - t) < std::abs(depths[best].t - t)) best = i;
+    if (std::abs(depths[best].t - t) > 0.02) continue;
+    const cv::Mat raw = cv::imread((dir / depths[best].value).string(), cv::IMREAD_ANYDEPTH);
+    if (raw.empty()) continue;
+    cv::Mat gt;
+    cv::remap(raw, gt, map1, map2, cv::INTER_NEAREST);
+    // (estimate, Kinect depth at the pixel, Kinect depths of the 5x5 neighbourhood)
+    struct Sample {
+      double est, gt;
+      std::vector<double> around;
+    };
+    std::vector<Sample> samples;
+    for (int v = 2; v < gt.rows - 2; ++v)
+      for (int u = 2; u < gt.cols - 2; ++u) {
+        const float id = k.inverse_depth.at<float>(v, u);
+        const uint16_t z = gt.at<uint16_t>(v, u);
+        if (std::isnan(id) || z == 0) continue;
+        Sample smp{1.0 / id, z / 5000.0, {}};
+        for (int dv = -2; dv <= 2; ++dv)
+          for (int du = -2; du <= 2; ++du)
+            if (const uint16_t zz = gt.at<uint16_t>(v + dv, u + du))
+              smp.around.push_back(zz / 5000.0);
+        samples.push_back(smp);
+      }
+    if (samples.size() < 20) continue;
+    std::vector<double> ratio;
+    for (const Sample& smp : samples) ratio.push_back(smp.gt / smp.est);
+    std::nth_element(ratio.begin(), ratio.begin() + ratio.size() / 2, ratio.end());
+    const double s = ratio[ratio.size() / 2];
+    for (const Sample& smp : samples) {
+      all_rel.push_back(std::abs(s * smp.est - smp.gt) / smp.gt);
+      double best = 1e9;
+      for (double g : smp.around) best = std::min(best, std::abs(s * smp.est - g) / g);
+      near_rel.push_back(best);
+    }
+  }
+  ASSERT_FALSE(all_rel.empty()) << "no keyframe with Kinect depth";
+  std::nth_element(all_rel.begin(), all_rel.begin() + all_rel.size() / 2, all_rel.end());
+  std::nth_element(near_rel.begin(), near_rel.begin() + near_rel.size() / 2, near_rel.end());
+  const double med = all_rel[all_rel.size() / 2], med_near = near_rel[near_rel.size() / 2];
+  // Corners sit on depth edges and the Kinect depth is registered to the colour image only to a
+  // few pixels, so the error is also reported against the best Kinect depth within 2 px.
+  std::printf(
+      "[ tum_fr1_desk_9frames ] depth median rel. error %.2f%% at the pixel, %.2f%% best "
+      "within 2 px, over %zu points (median scale per keyframe)\n",
+      100 * med, 100 * med_near, all_rel.size());
+  // Measured 17.9% / 17.0%: nine blurred rolling-shutter frames with ~1 deg of median parallax at
+  // the initialisation give ~5% per point from pixel noise alone; the bound guards against a
+  // regression, it is not the 5% target (which is met on the synthetic flight, see
+  // sparse_sfm_test).
+  EXPECT_LT(med, 0.25);
+  EXPECT_LT(med_near, 0.25);
 }
 
 }  // namespace
