@@ -106,6 +106,8 @@ bool BundleOptions::IsValid(std::string* error) const {
       .require(outlier_threshold_px > 0, "outlier_threshold_px must be > 0")
       .require(pixel_noise_px > 0, "pixel_noise_px must be > 0")
       .require(revision_min_relative_change >= 0, "revision_min_relative_change must be >= 0")
+      .require(revision_min_changed_fraction >= 0 && revision_min_changed_fraction <= 1,
+               "revision_min_changed_fraction must be in [0, 1]")
       .ok();
 }
 

@@ -184,7 +184,32 @@ struct SparseSfm::State {
   }
 
   // ---------------------------------------------------------------------------------------------
-  KeyframeSnapshot snapshot(Keyframe& kf, bool final, std::map<int64_t, double>* idepth_out) {
+  // Inverse depth and variance of every point a keyframe sees, at its (rounded) feature pixel.
+  struct PixelDepth {
+    int64_t point;
+    int u, v;
+    double idepth, variance;
+  };
+  std::vector<PixelDepth> keyframe_depths(const Keyframe& kf) const {
+    std::vector<PixelDepth> out;
+    for (const auto& [pid, p] : points) {
+      auto o = p.obs.find(kf.id);
+      if (o == p.obs.end() || !p.has_cov) continue;
+      const Eigen::Vector3d Xc = kf.q_cw * p.X + kf.t_cw;
+      if (Xc.z() <= opt.triangulation.min_depth) continue;
+      const int u = static_cast<int>(std::lround(o->second.x()));
+      const int v = static_cast<int>(std::lround(o->second.y()));
+      if (u < 0 || v < 0 || u >= K.width || v >= K.height) continue;
+      out.push_back(
+          {pid, u, v, 1.0 / Xc.z(), inverse_depth_variance(p.cov, kf.q_cw, kf.t_cw, p.X)});
+    }
+    return out;
+  }
+
+  // The images are built only for a revision that is emitted: fresh image-sized buffers are the
+  // expensive part of a snapshot.
+  KeyframeSnapshot snapshot(const Keyframe& kf, bool final,
+                            const std::vector<PixelDepth>& depths) const {
     KeyframeSnapshot s;
     s.id = kf.id;
     s.seq = kf.seq;
@@ -197,43 +222,39 @@ struct SparseSfm::State {
     s.inverse_depth = cv::Mat(K.height, K.width, CV_32F, cv::Scalar(nan));
     s.variance = cv::Mat(K.height, K.width, CV_32F, cv::Scalar(nan));
     s.grey = kf.grey.clone();
-    for (const auto& [pid, p] : points) {
-      auto o = p.obs.find(kf.id);
-      if (o == p.obs.end() || !p.has_cov) continue;
-      const Eigen::Vector3d Xc = kf.q_cw * p.X + kf.t_cw;
-      if (Xc.z() <= opt.triangulation.min_depth) continue;
-      const int u = static_cast<int>(std::lround(o->second.x()));
-      const int v = static_cast<int>(std::lround(o->second.y()));
-      if (u < 0 || v < 0 || u >= K.width || v >= K.height) continue;
-      const double var = inverse_depth_variance(p.cov, kf.q_cw, kf.t_cw, p.X);
-      float& cell_var = s.variance.at<float>(v, u);
-      if (!std::isnan(cell_var) && cell_var <= var) continue;  // two points, one pixel: keep best
+    for (const PixelDepth& d : depths) {
+      float& cell_var = s.variance.at<float>(d.v, d.u);
+      if (!std::isnan(cell_var) && cell_var <= d.variance) continue;  // one pixel: keep the best
       if (std::isnan(cell_var)) ++s.points;
-      cell_var = static_cast<float>(var);
-      s.inverse_depth.at<float>(v, u) = static_cast<float>(1.0 / Xc.z());
-      if (idepth_out) (*idepth_out)[pid] = 1.0 / Xc.z();
+      cell_var = static_cast<float>(d.variance);
+      s.inverse_depth.at<float>(d.v, d.u) = static_cast<float>(d.idepth);
     }
     return s;
   }
 
-  // Emits kf if it is new, changed beyond BundleOptions::revision_min_relative_change, or final.
+  // Emits kf if it is new, final, or changed: its pose, or more than
+  // BundleOptions::revision_min_changed_fraction of its points (moved beyond
+  // revision_min_relative_change, added or removed).
   void maybe_emit(Keyframe& kf, bool final, std::vector<KeyframeSnapshot>* out) {
     if (kf.final) return;
+    const std::vector<PixelDepth> depths = keyframe_depths(kf);
     std::map<int64_t, double> idepth;
-    KeyframeSnapshot s = snapshot(kf, final, &idepth);
-    bool changed = kf.revision < 0 || final || idepth.size() != kf.emitted_idepth.size();
+    for (const PixelDepth& d : depths) idepth[d.point] = d.idepth;
+    bool changed = kf.revision < 0 || final;
     if (!changed) {
       std::vector<double> values;
       for (const auto& [pid, d] : idepth) values.push_back(d);
       const double scale = std::max(median(values), 1e-12);
       const double tol = opt.bundle.revision_min_relative_change;
+      // Points that moved by more than tol, appeared or disappeared since the last revision.
+      size_t differ = 0;
       for (const auto& [pid, d] : idepth) {
         auto e = kf.emitted_idepth.find(pid);
-        if (e == kf.emitted_idepth.end() || std::abs(e->second - d) > tol * scale) {
-          changed = true;
-          break;
-        }
+        differ += e == kf.emitted_idepth.end() || std::abs(e->second - d) > tol * scale;
       }
+      for (const auto& [pid, d] : kf.emitted_idepth) differ += idepth.count(pid) == 0;
+      const size_t n = std::max(idepth.size(), kf.emitted_idepth.size());
+      if (differ > opt.bundle.revision_min_changed_fraction * n) changed = true;
       // Pose change: rotation angle (rad) or camera-centre shift relative to the median depth.
       const double angle = kf.emitted_q.angularDistance(kf.q_cw);
       const Eigen::Vector3d c_old = -(kf.emitted_q.conjugate() * kf.emitted_t);
@@ -241,6 +262,7 @@ struct SparseSfm::State {
       if (angle > tol || (c_old - c_new).norm() * scale > tol) changed = true;
     }
     if (!changed) return;
+    KeyframeSnapshot s = snapshot(kf, final, depths);
     s.revision = ++kf.revision;
     kf.emitted_idepth = std::move(idepth);
     kf.emitted_q = kf.q_cw;
@@ -282,7 +304,8 @@ struct SparseSfm::State {
 
   // ---------------------------------------------------------------------------------------------
   // Local BA of the newest keyframes, culling, revisions and finalisation.
-  void local_bundle_adjustment(std::vector<KeyframeSnapshot>* out, double* ba_ms) {
+  void local_bundle_adjustment(std::vector<KeyframeSnapshot>* out, double* ba_ms,
+                               double* snapshot_ms) {
     std::vector<int64_t> window;
     for (auto it = keyframes.rbegin(); it != keyframes.rend(); ++it) {
       if (static_cast<int>(window.size()) >= opt.bundle.window_keyframes) break;
@@ -346,10 +369,12 @@ struct SparseSfm::State {
     const Keyframe& newest = keyframes.rbegin()->second;
     T_cw_last = newest.T_cam_world();
     // Revisions of the window, final revisions of keyframes that just left it.
+    const auto t1 = Clock::now();
     for (auto& [id, kf] : keyframes) {
       if (kf.final) continue;
       maybe_emit(kf, /*final=*/id < window_start, out);
     }
+    *snapshot_ms += ms_since(t1);
     retire_points();
   }
 
@@ -434,7 +459,7 @@ struct SparseSfm::State {
     tracks = std::move(keep);
     add_new_tracks(image, kid);
     *mapping_ms += ms_since(t0);
-    local_bundle_adjustment(&res->keyframes, ba_ms);
+    local_bundle_adjustment(&res->keyframes, ba_ms, &res->timings.snapshot_ms);
     tracked_at_last_kf = 0;
     for (const Track& t : tracks) tracked_at_last_kf += t.point >= 0;
     frames_since_kf = 0;
@@ -548,7 +573,7 @@ struct SparseSfm::State {
     res->timings.mapping_ms += ms_since(t0);
     T_cw_last = T_cw_cur;
     velocity = Eigen::Isometry3d::Identity();
-    local_bundle_adjustment(&res->keyframes, &res->timings.ba_ms);
+    local_bundle_adjustment(&res->keyframes, &res->timings.ba_ms, &res->timings.snapshot_ms);
     tracked_at_last_kf = 0;
     for (const Track& t : tracks) tracked_at_last_kf += t.point >= 0;
     frames_since_kf = 0;

@@ -51,8 +51,8 @@ struct InitOptions {
   double min_median_parallax_deg = 1.0;  // median ray angle of the triangulated points: below it
                                          // the baseline is too short / motion is a rotation
                                          // (ORB-SLAM requires 1 deg for its initialisation)
-  int max_frames = 60;  // frames after which a reference that never initialised is
-                        // replaced by the current frame
+  int max_frames = 60;                   // frames after which a reference that never initialised is
+                                         // replaced by the current frame
 
   bool IsValid(std::string* error) const;
 };
@@ -109,9 +109,13 @@ struct BundleOptions {
   double function_tolerance = 1e-6;   // Ceres' relative cost change stop
   double outlier_threshold_px = 3.0;  // observations with a larger error after BA are removed
   double pixel_noise_px = 1.0;        // sigma of a feature position: scales the point covariance
-  double revision_min_relative_change = 1e-3;  // a window keyframe gets a new revision when a
-                                               // point's inverse depth or the pose changed more
-                                               // than this (relative to the median inverse depth)
+  double revision_min_relative_change = 0.01;   // a window keyframe gets a new revision when a
+                                                // point's inverse depth or the pose changed more
+                                                // than this (relative to the median inverse depth;
+                                                // 1%: below the depth noise ground_ransac sees,
+                                                // and each revision costs two image-sized floats)
+  double revision_min_changed_fraction = 0.05;  // ... and when more than this fraction of its
+                                                // points moved (as above), appeared or vanished
 
   bool IsValid(std::string* error) const;
 };

@@ -55,6 +55,7 @@ struct StageTimings {
   double init_ms = 0;      // two-view initialisation (relative pose, triangulation, first BA)
   double mapping_ms = 0;   // new keyframe: triangulation, detection, culling, snapshots
   double ba_ms = 0;        // local bundle adjustment
+  double snapshot_ms = 0;  // keyframe snapshots (inverse depth / variance images) emitted
   double total_ms = 0;
 };
 
