@@ -12,7 +12,7 @@ DEBS := cmake make g++ pkg-config libeigen3-dev libopencv-dev libpcl-dev libopen
 
 DEMO_DIR ?= out/demo
 DEMO_SAMPLE ?= $(BUILD)/sample/trailsim_distractors
-DEMO_CONFIG ?= configs/demo.yaml
+DEMO_CONFIG ?= configs/paper.yaml
 
 .PHONY: deps configure build test demo lint bench clean
 

@@ -257,7 +257,18 @@ struct Runner::Impl {
       assemble(i, trig, in.get());
       if (n.worker) {
         std::lock_guard<std::mutex> lock(n.worker->mutex);
-        if (n.worker->pending) ++n.dropped;  // latest-only: the older waiting trigger gives way
+        if (n.worker->pending) {
+          // Latest-only: the older waiting trigger gives way, but what its queue inputs held (e.g. keyframe
+          // revisions) is not lost: it goes in front of the newer call's queue.
+          ++n.dropped;
+          for (const auto& spec : n.plan->cls->contract.inputs) {
+            auto& old_q = n.worker->pending->slot_mut(spec.name).queue;
+            auto& new_q = in->slot_mut(spec.name).queue;
+            if (old_q.empty()) continue;
+            new_q.insert(new_q.begin(), old_q.begin(), old_q.end());
+            if (!in->slot_mut(spec.name).packet) in->slot_mut(spec.name).packet = new_q.back();
+          }
+        }
         n.worker->pending = std::move(in);
         n.worker->cv.notify_one();
         continue;

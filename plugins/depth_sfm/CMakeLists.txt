@@ -27,3 +27,6 @@ endif()
 if(TRAILSCOPE_BUILD_BENCHMARKS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/benchmarks/depth_sfm ${CMAKE_CURRENT_BINARY_DIR}/benchmarks)
 endif()
+
+# The node adapter: libtrailscope_depth_sfm.so.
+trailscope_add_plugin(depth_sfm SOURCES node.cpp LIBRARIES trailscope_sfm_core)

@@ -29,3 +29,6 @@ if(TRAILSCOPE_BUILD_BENCHMARKS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/benchmarks/ground_ransac
                    ${CMAKE_CURRENT_BINARY_DIR}/benchmarks)
 endif()
+
+# The node adapter: libtrailscope_ground_ransac.so.
+trailscope_add_plugin(ground_ransac SOURCES node.cpp LIBRARIES trailscope_ground_ransac_core)

@@ -8,3 +8,6 @@ target_compile_options(trailscope_validator_core PRIVATE -Wall -Wextra)
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/plugins/validator ${CMAKE_CURRENT_BINARY_DIR}/tests)
 endif()
+
+# The node adapter: libtrailscope_validator.so.
+trailscope_add_plugin(validator SOURCES node.cpp LIBRARIES trailscope_validator_core)

@@ -1,0 +1,37 @@
+# The paper's system (Silva, Mendonça, Santana): LSD-style semi-dense monocular SLAM -> ground plane and
+# obstacles (PCL) -> the saliency swarm detector with 3-D modulation -> the validator.
+#   trailscope run configs/paper.yaml --input SEQUENCE [--camera CAMERA.yaml] --output OUT
+trailscope: 1
+seed: 7
+nodes:
+  - id: video
+    plugin: source_video
+  - id: depth
+    plugin: depth_lsd             # swap for depth_sfm (configs/sfm.yaml); nothing else changes
+    inputs: { frames: video/frames }
+  - id: ground
+    plugin: ground_ransac
+    inputs: { frames: video/frames, keyframes: depth/keyframes, poses: depth/poses }
+  - id: detector
+    plugin: detector_swarm
+    inputs:
+      frames: video/frames
+      poses: depth/poses
+      obstacles: { from: ground/obstacles, sync: latest_before, max_age_ms: 2000 }
+      ground: { from: ground/ground, sync: latest_before, max_age_ms: 2000 }
+  - id: validator
+    plugin: validator
+    inputs:
+      trail: detector/trail
+      obstacles: { from: ground/obstacles, sync: latest_before, max_age_ms: 2000 }
+  - id: out
+    plugin: sink_run
+    inputs:
+      frames: video/frames
+      trail: detector/trail
+      validation: validator/validation
+      poses: depth/poses
+      keyframes: depth/keyframes
+      clouds: ground/clouds
+      ground: { from: ground/ground, sync: latest_before }
+      obstacles: { from: ground/obstacles, sync: latest_before }
