@@ -320,10 +320,10 @@ World make_world(const ScenarioParams& params, uint64_t seed, int frames) {
       }
   }
   // Trail field, edge noise, sunlight patches, ground tint.
-  w.trail_edge = make_grid(x0, y0, x1, y1, 0.08f, 4.f);
+  w.trail_edge = make_grid(x0, y0, x1, y1, 0.1f, 4.f);
   rasterise_path(w.trail, 4.f, &w.trail_edge);
   for (const auto& b : w.branches) rasterise_path(b, 4.f, &w.trail_edge);
-  w.edge_noise = make_grid(x0, y0, x1, y1, 0.1f, 0.f);
+  w.edge_noise = make_grid(x0, y0, x1, y1, 0.2f, 0.f);
   fill_noise(&w.edge_noise, 1.2, rng_terrain);
   w.trail_field = w.trail_edge;
   for (int iy = 0; iy < w.trail_field.ny; ++iy)
