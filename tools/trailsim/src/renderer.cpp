@@ -272,7 +272,7 @@ RenderedFrame Renderer::render_pose(const Eigen::Isometry3d& T_world_cam, double
           const float cosi = std::max(0.25f, std::abs(n.dot(d)) / dnorm);
           const float fp = r * inv_f / cosi;
           const float tr = w.trailness(p.x(), p.y());
-          const float tint = w.tint.at(p.x(), p.y());
+          const float tint = w.ground_shade.at(p.x(), p.y());
           float g[3] = {0, 0, 0}, e[3] = {0, 0, 0};
           if (tr < 1.f) w.grass.sample(p.x(), p.y(), fp, g);
           if (tr > 0.f) w.earth.sample(p.x(), p.y(), fp, e);

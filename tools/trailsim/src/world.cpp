@@ -446,6 +446,42 @@ World make_world(const ScenarioParams& params, uint64_t seed, int frames) {
     if (edge_at(p) > size * 0.6) place.bush(p, true, size);
   });
 
+  // Ground shade: tint times the objects' ambient occlusion on the ground (a world-fixed field, so
+  // it is consistent between frames).
+  w.ground_shade = make_grid(x0, y0, x1, y1, 0.15f, 1.f);
+  for (int iy = 0; iy < w.ground_shade.ny; ++iy)
+    for (int ix = 0; ix < w.ground_shade.nx; ++ix)
+      w.ground_shade.v[static_cast<size_t>(iy) * w.ground_shade.nx + ix] =
+          w.tint.at(x0 + ix * w.ground_shade.cell, y0 + iy * w.ground_shade.cell);
+  auto occlude = [&](float cx, float cy, float radius, float strength) {
+    ScalarGrid& g = w.ground_shade;
+    const float reach = 1.5f * radius + 0.2f;
+    const int ix0 = std::max(0, static_cast<int>((cx - reach - g.x0) * g.inv_cell));
+    const int ix1 = std::min(g.nx - 1, static_cast<int>((cx + reach - g.x0) * g.inv_cell) + 1);
+    const int iy0 = std::max(0, static_cast<int>((cy - reach - g.y0) * g.inv_cell));
+    const int iy1 = std::min(g.ny - 1, static_cast<int>((cy + reach - g.y0) * g.inv_cell) + 1);
+    for (int iy = iy0; iy <= iy1; ++iy)
+      for (int ix = ix0; ix <= ix1; ++ix) {
+        const float dx = g.x0 + ix * g.cell - cx, dy = g.y0 + iy * g.cell - cy;
+        const float s = std::sqrt(dx * dx + dy * dy);
+        g.v[static_cast<size_t>(iy) * g.nx + ix] *= 1.f - strength * smoothstep(reach, 0.7f * radius, s);
+      }
+  };
+  for (const SceneObject& o : w.objects) {
+    const float ground = w.height(o.p.x(), o.p.y());
+    if (o.box_min.z() > ground + 0.3f) continue;  // crowns: not on the ground
+    if (o.shape == SceneObject::Shape::kEllipsoid) {
+      occlude(o.p.x(), o.p.y(), std::max(o.axis.x(), o.axis.y()), 0.45f);
+    } else if (o.axis.z() > 0.7f) {  // trunk
+      occlude(o.p.x(), o.p.y(), o.radius, 0.35f);
+    } else {  // fallen branch: along its length
+      for (float s = 0; s <= o.length; s += 0.2f) {
+        const Eigen::Vector3f q = o.p + s * o.axis;
+        occlude(q.x(), q.y(), o.radius, 0.25f);
+      }
+    }
+  }
+
   // Flight and exposure signals.
   const double wander = fp.wander_period_s, wobble = fp.wobble_period_s;
   const double periods[World::kNumSignals] = {wander, wander * 0.8, wander * 0.6, wobble, wobble,

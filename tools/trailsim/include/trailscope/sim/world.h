@@ -87,6 +87,9 @@ struct World {
   ScalarGrid trail_field;          // trail_edge + edge_noise_m * edge_noise (< 0: trail mask)
   ScalarGrid sun;                  // direct-light factor in [canopy_sun, 1] (sunlight patches)
   ScalarGrid tint;                 // low-frequency brightness variation of the ground in [0.8, 1.2]
+  // What the ground's colour is multiplied by: tint times the ambient occlusion of the objects
+  // standing on it (darker around bushes, rocks and trunks, so they sit on the ground).
+  ScalarGrid ground_shade;
   std::vector<SceneObject> objects;
   Texture grass, earth, bark, salient_bark, foliage, salient_foliage, rock;
   Eigen::Vector3f sun_dir;         // unit, towards the sun
