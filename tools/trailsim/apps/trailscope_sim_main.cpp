@@ -174,9 +174,12 @@ int main(int argc, char** argv) {
       std::cerr << "trailscope-sim: " << sum.reason << "\n";
       return 1;
     }
-    std::fprintf(stderr, "wrote %d frames to %s (render %.1f fps, render+write %.1f fps)\n",
-                 sum.frames, a.output.c_str(), sum.frames / std::max(sum.render_s, 1e-9),
-                 sum.frames / std::max(sum.render_s + sum.write_s, 1e-9));
+    const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+    std::fprintf(stderr,
+                 "wrote %d frames to %s in %.1f s (%.1f fps overall; rendering %.1f fps, "
+                 "PNG writing %.1f ms/frame)\n",
+                 sum.frames, a.output.c_str(), wall, sum.frames / std::max(wall, 1e-9),
+                 sum.frames / std::max(sum.render_s, 1e-9), 1e3 * sum.write_s / std::max(sum.frames, 1));
   } catch (const std::invalid_argument& e) {
     usage_error(e.what());
   } catch (const std::exception& e) {
