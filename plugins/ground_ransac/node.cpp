@@ -82,6 +82,8 @@ class GroundRansacNode final : public Node {
     c.output<GroundEstimate>("ground", "the ground plane in the frame's camera, pitch, roll, horizon row");
     c.output<trailscope::ObstacleMask>("obstacles", "obstacle mask at frame size and the detector's 80x60");
     c.output<PointCloud>("clouds", "each keyframe's accumulated cloud with ground/obstacle labels");
+    c.param_int("segment_every_revisions", 5, 1, 1000000,
+                "re-segment a revised keyframe after this many revisions (new and final keyframes always are)");
     c.param_bool("reproject_every_frame", true, "carry the latest obstacles into every tracked frame (off: keyframe masks only, as the paper)");
     binder().declare(&c);
     return c;
@@ -93,18 +95,33 @@ class GroundRansacNode final : public Node {
     if (!o.IsValid(&err)) return Status::Error(err);
     core_ = std::make_unique<GroundRansac>(o, ctx.seed());
     reproject_ = p.get_bool("reproject_every_frame");
+    segment_every_revisions_ = static_cast<int>(p.get_int("segment_every_revisions"));
     return Status::Ok();
   }
 
   Status process(Inputs& in, Outputs& out) override {
     auto frame = in.get<Frame>("frames");
     bool keyframe_here = false;
-    for (const auto& kf : in.queue<trailscope::Keyframe>("keyframes")) {
-      if (!kf->camera || kf->idepth.empty()) continue;
+    // Only the newest revision of each keyframe in the queue matters (a newer one replaces an older).
+    std::map<int64_t, std::shared_ptr<const trailscope::Keyframe>> newest;
+    for (const auto& kf : in.queue<trailscope::Keyframe>("keyframes"))
+      if (kf->camera && !kf->idepth.empty() && (!newest.count(kf->id) || newest[kf->id]->revision <= kf->revision))
+        newest[kf->id] = kf;
+    for (const auto& [id, kf] : newest) {
       KeyframeView view;
       view.id = kf->id, view.revision = kf->revision, view.density = to_core(kf->density);
       view.inverse_depth = kf->idepth, view.variance = kf->idepth_var;
       view.camera = to_core(*kf->camera), view.T_world_cam = to_core(kf->T_world_cam);
+      // Segment a keyframe when it is new, final, or revised enough since it was last segmented;
+      // otherwise only refresh its points in the accumulator.
+      auto last = segmented_revision_.find(id);
+      const bool segment = last == segmented_revision_.end() || kf->final ||
+                           kf->revision - last->second >= segment_every_revisions_;
+      if (!segment) {
+        core_->AddKeyframe(view);
+        continue;
+      }
+      segmented_revision_[id] = kf->revision;
       const GroundResult g = core_->ProcessKeyframe(view);
       emit_ground(out, *kf, g.valid, g.reason, g.plane, g.attitude, static_cast<int>(g.segmentation.ransac_inliers));
       if (g.valid && !g.mask.binary.empty()) emit_mask(out, kf->seq, kf->t_ns, kf->seq, kf->t_ns, g.mask, false, frame->bgr.size());
@@ -161,6 +178,8 @@ class GroundRansacNode final : public Node {
   std::unique_ptr<GroundRansac> core_;
   bool reproject_ = true;
   std::map<int64_t, std::pair<int64_t, int64_t>> kf_times_;  // keyframe id -> (seq, t_ns)
+  std::map<int64_t, int> segmented_revision_;                // keyframe id -> revision last segmented
+  int segment_every_revisions_ = 5;
 };
 
 }  // namespace

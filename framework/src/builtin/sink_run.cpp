@@ -87,6 +87,7 @@ class SinkRun final : public Node {
       w.key("n").array({ground->n.x(), ground->n.y(), ground->n.z()}).key("d").value(ground->d);
       w.key("pitch_rad").value(ground->pitch_rad).key("roll_rad").value(ground->roll_rad);
       w.key("horizon_row").value(ground->horizon_row).key("age_frames").value(frame->seq - ground->seq);
+      if (!ground->valid) w.key("reason").value(ground->reason);  // why not: a user's first question
       w.end_object();
     } else {
       w.null();

@@ -94,6 +94,13 @@ GroundResult GroundRansac::ProcessKeyframe(const KeyframeView& kf) {
   return result;
 }
 
+InsertOutcome GroundRansac::AddKeyframe(const KeyframeView& kf) {
+  kf.CheckValid();
+  BackProjectionStats stats;
+  std::vector<Eigen::Vector3f> points = BackProjectKeyframe(kf, options_.backprojection, &stats);
+  return accumulator_.Insert(kf.id, kf.revision, kf.T_world_cam, std::move(points));
+}
+
 GroundResult GroundRansac::ProcessCloud(const std::vector<Eigen::Vector3f>& points,
                                         DepthDensity density,
                                         const std::optional<PinholeCamera>& camera) {

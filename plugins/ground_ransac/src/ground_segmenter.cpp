@@ -4,6 +4,7 @@
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
+#include <pcl/console/print.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
@@ -170,6 +171,10 @@ PointLabel ClassifyPoint(const Plane& plane, double gamma, double obstacle_thres
 }
 
 GroundSegmenter::GroundSegmenter(const SegmenterOptions& options) : options_(options) {
+  // PCL reports "no model found" and similar algorithm outcomes on stderr, hundreds of lines per run;
+  // here they are data in the result's status and reason. Only PCL's fatal messages stay on. (PCL's
+  // verbosity is process-wide; every GroundSegmenter sets it the same way.)
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   std::string error;
   if (!options_.IsValid(&error)) throw std::invalid_argument("SegmenterOptions: " + error);
 }

@@ -78,6 +78,9 @@ class GroundRansac {
   // camera frame and renders its obstacle mask. Algorithm outcomes are in the result; malformed
   // input throws std::invalid_argument.
   GroundResult ProcessKeyframe(const KeyframeView& keyframe);
+  // Adds (or revises) a keyframe in the accumulator without segmenting: for revisions that arrive
+  // faster than segmentation is worth running (LSD-style sources revise the active keyframe every frame).
+  InsertOutcome AddKeyframe(const KeyframeView& keyframe);
 
   // A plain cloud from anywhere (camera coordinates, or any frame with options.segmenter.up_axis):
   // no accumulation; the mask is rendered only when `camera` is given. Does not change the state
