@@ -8,6 +8,10 @@ nodes:
     plugin: source_video
   - id: depth
     plugin: depth_lsd             # swap for depth_sfm (configs/sfm.yaml); nothing else changes
+    # two_view: on trailsim the random-depth start (LSD-SLAM's, the node's default) bends the first
+    # maps so much that ground_ransac finds no plane in 100 frames; the two-view start gives a plane on
+    # 187 of 200 frames of `distractors` (seed 1), pitch within ~1.5 deg of the truth.
+    params: { initialization: two_view }
     inputs: { frames: video/frames }
   - id: ground
     plugin: ground_ransac
