@@ -38,7 +38,9 @@ build: configure
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
-demo: build
+# The demo needs only the command lines and the plugins, not the tests and benchmarks.
+demo: configure
+	cmake --build $(BUILD) -j$(JOBS) --target trailscope trailscope-sim
 	@scripts/demo.sh "$(BUILD)" "$(DEMO_CONFIG)" "$(DEMO_SAMPLE)" "$(DEMO_DIR)"
 
 bench: build
