@@ -13,6 +13,10 @@
 
 #include <unistd.h>
 
+#ifdef TRAILSCOPE_HAS_EVAL
+#include <trailscope/eval/eval_command.h>  // tools/eval links itself into this executable
+#endif
+
 namespace fs = std::filesystem;
 using namespace trailscope;
 using namespace trailscope::host;
@@ -30,7 +34,7 @@ commands:
   validate CONFIG   check a graph file (every problem at once, with file:line:column) without running it
   plugins           list the plugins found in the search paths
   inspect PLUGIN    print a plugin's node classes: ports, sync policies and parameters
-  eval EVAL.yaml    evaluation over sequences, configs and seeds (not yet available)
+  eval EVAL.yaml    evaluation over sequences, configs and seeds: report.md, CSV, JSON, plots
 
 Run 'trailscope <command> --help' for a command's options.
 )";
@@ -245,8 +249,12 @@ int main(int argc, char** argv) {
   const char* help = a.command == "run" ? kRunHelp : a.command == "validate" ? kValidateHelp
                    : a.command == "plugins" ? kPluginsHelp : a.command == "inspect" ? kInspectHelp : nullptr;
   if (a.command == "eval") {
-    std::cerr << "trailscope eval: not yet available (it lands with the evaluation issue)\n";
+#ifdef TRAILSCOPE_HAS_EVAL
+    return trailscope::eval::RunEvalCommand(argc - 1, argv + 1);
+#else
+    std::cerr << "trailscope eval: not built (tools/eval is missing from this build)\n";
     return kExitUsage;
+#endif
   }
   if (!help) {
     std::cerr << "trailscope: unknown command '" << a.command << "'\n" << kMainHelp;

@@ -46,6 +46,25 @@ target_link_libraries(trailscope_eval
   PRIVATE opencv_imgcodecs yaml-cpp)
 target_compile_options(trailscope_eval PRIVATE -Wall -Wextra)
 
+# The evaluation driver (`trailscope eval`): eval files, runs as `trailscope run` subprocesses,
+# the report. Separate from the metric library so the metrics stay free of trailsim.
+add_library(trailscope_eval_driver STATIC
+  src/eval_file.cpp
+  src/evaluation_runner.cpp
+  src/report.cpp
+  src/eval_command.cpp
+)
+target_link_libraries(trailscope_eval_driver
+  PUBLIC trailscope_eval
+  PRIVATE trailscope_sim opencv_imgcodecs yaml-cpp Threads::Threads)
+target_compile_options(trailscope_eval_driver PRIVATE -Wall -Wextra)
+# `trailscope eval` is linked in from here: the framework's folder is added before this one, and
+# target_link_libraries on a target of another directory is allowed (CMake >= 3.13).
+if(TARGET trailscope)
+  target_link_libraries(trailscope PRIVATE trailscope_eval_driver)
+  target_compile_definitions(trailscope PRIVATE TRAILSCOPE_HAS_EVAL=1)
+endif()
+
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/tools/eval ${CMAKE_CURRENT_BINARY_DIR}/tests)
 endif()

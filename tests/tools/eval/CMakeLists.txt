@@ -39,3 +39,16 @@ target_link_libraries(trailscope_eval_tests PRIVATE trailscope_eval trailscope_t
 # json_writer_test reads back through the library's internal JSON document helper.
 target_include_directories(trailscope_eval_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/eval/src)
 gtest_discover_tests(trailscope_eval_tests DISCOVERY_TIMEOUT 60)
+
+# The evaluation driver (`trailscope eval`): eval-file validation and an end-to-end evaluation that
+# runs the real `trailscope` binary and plugins on two tiny rendered sequences.
+add_executable(trailscope_eval_driver_tests
+  eval_file_test.cpp
+  evaluation_end_to_end_test.cpp
+)
+target_link_libraries(trailscope_eval_driver_tests PRIVATE trailscope_eval_driver trailscope_eval
+  trailscope_sim trailscope_test_common opencv_imgcodecs yaml-cpp)
+if(TARGET trailscope)
+  add_dependencies(trailscope_eval_driver_tests trailscope)
+endif()
+gtest_discover_tests(trailscope_eval_driver_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,164 @@
+// Eval-file validation: every problem reported with file:line:column.
+#include "trailscope/eval/eval_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace trailscope::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+class EvalFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(TRAILSCOPE_BINARY_DIR) / "test_tmp" / "eval_file_test";
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "graph.yaml") << "trailscope: 1\nnodes: []\n";
+  }
+  std::string Write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  static bool Has(const std::vector<std::string>& errors, const std::string& needle) {
+    for (const auto& e : errors)
+      if (e.find(needle) != std::string::npos) return true;
+    return false;
+  }
+  static std::string Join(const std::vector<std::string>& errors) {
+    std::string s;
+    for (const auto& e : errors) s += e + "\n";
+    return s;
+  }
+  fs::path dir_;
+};
+
+TEST_F(EvalFileTest, ReadsAValidFile) {
+  const std::string p = Write("ok.yaml",
+                              "trailscope_eval: 1\n"
+                              "sequences:\n"
+                              "  - { scenario: straight, seed: 3, frames: 40, size: 320x240 }\n"
+                              "  - { name: real, path: ., configs: [two_d] }\n"
+                              "configs:\n"
+                              "  - { name: two_d, path: graph.yaml, set: { detector.gamma: 0.3 } }\n"
+                              "  - { name: other, path: graph.yaml }\n"
+                              "seeds: [1, 2]\n"
+                              "keyframe_mode: run\n");
+  EvalSpec spec;
+  std::vector<std::string> errors;
+  ASSERT_TRUE(LoadEvalFile(p, &spec, &errors)) << Join(errors);
+  ASSERT_EQ(spec.sequences.size(), 2u);
+  EXPECT_EQ(spec.sequences[0].kind, EvalSequence::Kind::kRender);
+  EXPECT_EQ(spec.sequences[0].name, "straight");
+  EXPECT_EQ(spec.sequences[0].seed, 3);
+  EXPECT_EQ(spec.sequences[0].frames, 40);
+  EXPECT_EQ(spec.sequences[0].width, 320);
+  EXPECT_EQ(spec.sequences[0].height, 240);
+  EXPECT_EQ(spec.sequences[1].kind, EvalSequence::Kind::kFolder);
+  EXPECT_EQ(fs::path(spec.sequences[1].path), fs::path(dir_).lexically_normal());
+  EXPECT_EQ(spec.sequences[1].configs, std::vector<std::string>{"two_d"});
+  ASSERT_EQ(spec.configs.size(), 2u);
+  EXPECT_EQ(fs::path(spec.configs[0].path), (dir_ / "graph.yaml").lexically_normal());
+  EXPECT_EQ(spec.configs[0].set, std::vector<std::string>{"detector.gamma=0.3"});
+  EXPECT_EQ(spec.seeds, (std::vector<int>{1, 2}));
+  EXPECT_EQ(spec.keyframe_mode, KeyframeMode::kRun);
+}
+
+TEST_F(EvalFileTest, UnknownKeyIsReportedWithItsPosition) {
+  const std::string p = Write("unknown.yaml",
+                              "trailscope_eval: 1\n"
+                              "sequences:\n"
+                              "  - scenario: straight\n"
+                              "    framez: 40\n"
+                              "configs:\n"
+                              "  - { name: a, path: graph.yaml }\n"
+                              "seedz: [1]\n");
+  EvalSpec spec;
+  std::vector<std::string> errors;
+  EXPECT_FALSE(LoadEvalFile(p, &spec, &errors));
+  EXPECT_TRUE(Has(errors, p + ":4:5: error: unknown key 'framez' in a sequence")) << Join(errors);
+  EXPECT_TRUE(Has(errors, p + ":7:1: error: unknown key 'seedz' in the eval file")) << Join(errors);
+}
+
+TEST_F(EvalFileTest, MissingConfigFileIsReportedAtItsPath) {
+  const std::string p = Write("missing.yaml",
+                              "trailscope_eval: 1\n"
+                              "sequences: [ { scenario: straight } ]\n"
+                              "configs:\n"
+                              "  - name: a\n"
+                              "    path: no_such_graph.yaml\n");
+  EvalSpec spec;
+  std::vector<std::string> errors;
+  EXPECT_FALSE(LoadEvalFile(p, &spec, &errors));
+  EXPECT_TRUE(Has(errors, p + ":5:11: error: config file not found: ")) << Join(errors);
+  EXPECT_TRUE(Has(errors, "no_such_graph.yaml")) << Join(errors);
+}
+
+TEST_F(EvalFileTest, ReportsEveryProblemAtOnce) {
+  const std::string p = Write("many.yaml",
+                              "trailscope_eval: 1\n"
+                              "sequences:\n"
+                              "  - { scenario: swamp }\n"
+                              "  - { photo: nope.jpg }\n"
+                              "  - { scenario: straight, path: . }\n"
+                              "  - { scenario: dark, size: 320by240, configs: [zzz] }\n"
+                              "configs:\n"
+                              "  - { name: a, path: graph.yaml }\n"
+                              "  - { name: a, path: graph.yaml, set: { gamma: 1 } }\n"
+                              "seeds: [1, 1]\n"
+                              "keyframe_mode: sometimes\n");
+  EvalSpec spec;
+  std::vector<std::string> errors;
+  EXPECT_FALSE(LoadEvalFile(p, &spec, &errors));
+  EXPECT_TRUE(Has(errors, ":3:17: error: unknown trailsim scenario 'swamp'")) << Join(errors);
+  EXPECT_TRUE(Has(errors, ":4:5: error: a photo sequence needs 'mask'")) << Join(errors);
+  EXPECT_TRUE(Has(errors, ":5:5: error: a sequence needs exactly one of")) << Join(errors);
+  EXPECT_TRUE(Has(errors, ":6:29: error: 'size' must be WxH")) << Join(errors);
+  EXPECT_TRUE(Has(errors, "unknown config 'zzz'")) << Join(errors);
+  EXPECT_TRUE(Has(errors, ":9:13: error: duplicate config name 'a'")) << Join(errors);
+  EXPECT_TRUE(Has(errors, "'set' key 'gamma' must be NODE.PARAM")) << Join(errors);
+  EXPECT_TRUE(Has(errors, ":10:12: error: duplicate seed 1")) << Join(errors);
+  EXPECT_TRUE(Has(errors, ":11:16: error: 'keyframe_mode' must be every_n or run")) << Join(errors);
+}
+
+TEST_F(EvalFileTest, SyntaxErrorAndMissingFile) {
+  EvalSpec spec;
+  std::vector<std::string> errors;
+  EXPECT_FALSE(LoadEvalFile((dir_ / "absent.yaml").string(), &spec, &errors));
+  EXPECT_TRUE(Has(errors, "absent.yaml: error: cannot read the eval file")) << Join(errors);
+  errors.clear();
+  const std::string p = Write("syntax.yaml", "trailscope_eval: 1\nsequences: [ { a: 1 \n");
+  EXPECT_FALSE(LoadEvalFile(p, &spec, &errors));
+  ASSERT_FALSE(errors.empty());
+  EXPECT_EQ(errors[0].rfind(p + ":", 0), 0u) << Join(errors);
+}
+
+TEST_F(EvalFileTest, OptionalPhotoMayBeAbsent) {
+  const std::string p = Write("optional.yaml",
+                              "trailscope_eval: 1\n"
+                              "sequences:\n"
+                              "  - { photo: nope.jpg, mask: nope.png, optional: true }\n"
+                              "configs: [ { name: a, path: graph.yaml } ]\n");
+  EvalSpec spec;
+  std::vector<std::string> errors;
+  EXPECT_TRUE(LoadEvalFile(p, &spec, &errors)) << Join(errors);
+  ASSERT_EQ(spec.sequences.size(), 1u);
+  EXPECT_EQ(spec.sequences[0].name, "nope");
+  EXPECT_TRUE(spec.sequences[0].optional);
+  errors.clear();
+  const std::string q = Write("required.yaml",
+                              "trailscope_eval: 1\n"
+                              "sequences:\n"
+                              "  - { photo: nope.jpg, mask: nope.png }\n"
+                              "configs: [ { name: a, path: graph.yaml } ]\n");
+  EXPECT_FALSE(LoadEvalFile(q, &spec, &errors));
+  EXPECT_TRUE(Has(errors, ":3:14: error: photo not found")) << Join(errors);
+}
+
+}  // namespace
+}  // namespace trailscope::eval

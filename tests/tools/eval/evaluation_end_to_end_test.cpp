@@ -1,0 +1,210 @@
+// End to end: `trailscope eval` on two tiny rendered sequences with the original detector and the
+// oracle config, run through the real `trailscope` binary and plugins. Checks that report.md, the
+// CSV/JSON and the plots exist and hold the numbers the runs produced, recomputing one of them
+// independently from a run's outputs (frames.jsonl + masks/ against trail_mask/).
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "trailscope/eval/eval_file.h"
+#include "trailscope/eval/evaluation_runner.h"
+#include "trailscope/eval/frames_jsonl.h"
+#include "trailscope/eval/report.h"
+#include "trailscope/eval/run_masks.h"
+#include "trailscope/eval/trail_success.h"
+
+namespace trailscope::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A simple CSV (no quoted fields in the columns read here): header → values of each row.
+std::vector<std::map<std::string, std::string>> ReadCsv(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::stringstream s(l);
+    for (std::string f; std::getline(s, f, ',');) out.push_back(f);
+    if (!l.empty() && l.back() == ',') out.push_back("");
+    return out;
+  };
+  if (!std::getline(in, line)) return rows;
+  header = split(line);
+  while (std::getline(in, line)) {
+    const auto f = split(line);
+    std::map<std::string, std::string> row;
+    for (size_t i = 0; i < header.size() && i < f.size(); ++i) row[header[i]] = f[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+class EvaluationEndToEndTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::path(TRAILSCOPE_BINARY_DIR) / "test_tmp" / "eval_end_to_end");
+    fs::remove_all(*dir_ / "out");
+    fs::create_directories(*dir_);
+    const fs::path configs = fs::path(TRAILSCOPE_SOURCE_DIR) / "configs";
+    std::ofstream(*dir_ / "e2e.yaml")
+        << "trailscope_eval: 1\n"
+           "sequences:\n"
+           "  - { scenario: straight, seed: 1, frames: 40, size: 320x240 }\n"
+           "  - { scenario: curved, seed: 2, frames: 40, size: 320x240 }\n"
+           "configs:\n"
+           "  - { name: original, path: "
+        << (configs / "original_detector.yaml").string()
+        << " }\n"
+           "  - { name: oracle, path: "
+        << (configs / "oracle.yaml").string()
+        << " }\n"
+           "seeds: [1]\n"
+           "cache: cache\n";
+    std::vector<std::string> errors;
+    spec_ = new EvalSpec;
+    ASSERT_TRUE(LoadEvalFile((*dir_ / "e2e.yaml").string(), spec_, &errors));
+    EvaluationOptions options;
+    options.output = (*dir_ / "out").string();
+    options.trailscope_exe = (fs::path(TRAILSCOPE_BINARY_DIR) / "bin" / "trailscope").string();
+    options.jobs = 2;
+    options.quiet = true;
+    result_ = new EvaluationResult(RunEvaluation(*spec_, options, nullptr));
+    WriteReport(*result_, options.output);
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete spec_;
+    delete dir_;
+  }
+  static fs::path Out() { return *dir_ / "out"; }
+
+  static fs::path* dir_;
+  static EvalSpec* spec_;
+  static EvaluationResult* result_;
+};
+fs::path* EvaluationEndToEndTest::dir_ = nullptr;
+EvalSpec* EvaluationEndToEndTest::spec_ = nullptr;
+EvaluationResult* EvaluationEndToEndTest::result_ = nullptr;
+
+TEST_F(EvaluationEndToEndTest, EveryRunSucceeds) {
+  ASSERT_EQ(result_->sequences.size(), 2u);
+  for (const auto& s : result_->sequences) EXPECT_TRUE(s.available) << s.skip_reason;
+  ASSERT_EQ(result_->runs.size(), 4u);  // 2 sequences × 2 configs × 1 seed
+  for (const auto& r : result_->runs) {
+    EXPECT_TRUE(r.ok) << r.dir << ": " << r.error;
+    EXPECT_EQ(r.metrics.frames, 40);
+    EXPECT_TRUE(r.metrics.has_trail);
+    EXPECT_EQ(r.metrics.keyframes, 4);  // every 10th of 40 frames
+  }
+  ASSERT_EQ(result_->speed.size(), 2u);  // one serial run per config
+  for (const auto& r : result_->speed) EXPECT_TRUE(r.ok) << r.error;
+}
+
+TEST_F(EvaluationEndToEndTest, Table2HoldsAnIndependentlyRecomputedHitRate) {
+  // Recompute the original detector's keyframe hit rate on `straight` from the run's outputs,
+  // without the evaluator: frames.jsonl → masks/<seq>_trail.png (or no hypothesis) vs trail_mask/.
+  const fs::path run = Out() / "runs" / "straight" / "original" / "seed_1";
+  const fs::path seq = result_->sequences[0].dir;
+  const auto frames = ReadFramesJsonl((run / "frames.jsonl").string());
+  ASSERT_EQ(frames.size(), 40u);
+  int hits = 0, positives = 0;
+  for (const auto& f : frames) {
+    if (f.seq % 10 != 0) continue;
+    char name[32];
+    std::snprintf(name, sizeof(name), "%06lld.png", static_cast<long long>(f.seq));
+    const cv::Mat gt = cv::imread((seq / "trail_mask" / name).string(), cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(gt.empty());
+    cv::Mat h = cv::Mat::zeros(gt.size(), CV_8UC1);
+    if (f.trail && f.trail->valid) h = ReadMask(TrailMaskPath(run.string(), f.seq));
+    const TrailFrameScore s = ScoreTrailFrame(h, gt);
+    if (s.negative) continue;
+    ++positives;
+    hits += s.hit ? 1 : 0;
+  }
+  ASSERT_GT(positives, 0);
+  const double expected = 100.0 * hits / positives;
+
+  const auto rows = ReadCsv(Out() / "table2.csv");
+  ASSERT_EQ(rows.size(), 3u);  // straight, curved, overall
+  EXPECT_EQ(rows[0].at("sequence"), "straight");
+  EXPECT_EQ(rows[0].at("keyframes"), "4");
+  EXPECT_NEAR(std::stod(rows[0].at("original %_mean")), expected, 1e-9);
+  EXPECT_EQ(rows[2].at("sequence"), "overall");
+  EXPECT_FALSE(rows[0].at("oracle %_mean").empty());
+
+  // The same number in report.json and (rounded to 1 decimal) in report.md's Table 2.
+  const YAML::Node json = YAML::LoadFile((Out() / "report.json").string());
+  const YAML::Node t2 = json["tables"]["table2"]["rows"];
+  ASSERT_TRUE(t2.IsSequence());
+  EXPECT_EQ(t2[0]["sequence"].as<std::string>(), "straight");
+  EXPECT_NEAR(t2[0]["original %_mean"].as<double>(), expected, 1e-9);
+  const std::string md = ReadText(Out() / "report.md");
+  EXPECT_NE(md.find("## Table 2: trail success on keyframes"), std::string::npos);
+  char cell[32];
+  std::snprintf(cell, sizeof(cell), "%.1f", expected);
+  const size_t row = md.find("| straight");
+  ASSERT_NE(row, std::string::npos);
+  const std::string line = md.substr(row, md.find('\n', row) - row);
+  EXPECT_NE(line.find(cell), std::string::npos) << line << " should hold " << cell;
+  for (const char* section : {"## Trail success", "## Depth sources", "## Ground and obstacles",
+                              "## Validator", "## Speed", "## Plots"})
+    EXPECT_NE(md.find(section), std::string::npos) << section;
+}
+
+TEST_F(EvaluationEndToEndTest, OracleTrajectoryMatchesGroundTruth) {
+  // The oracle publishes ground-truth poses: its ATE after Sim(3) alignment is ~0.
+  const auto rows = ReadCsv(Out() / "trajectory.csv");
+  bool found = false;
+  for (const auto& r : rows) {
+    if (r.at("config") != "oracle") continue;
+    found = true;
+    EXPECT_LT(std::stod(r.at("ATE rmse m_mean")), 0.01) << r.at("sequence");
+    EXPECT_NEAR(std::stod(r.at("tracked %_mean")), 100.0, 1e-9);
+  }
+  EXPECT_TRUE(found);
+  for (const auto& r : rows) EXPECT_NE(r.at("config"), "original");  // no depth source
+}
+
+TEST_F(EvaluationEndToEndTest, TablesAndPlotsExist) {
+  for (const char* csv : {"table2.csv", "trail_success.csv", "trajectory.csv", "ground.csv",
+                          "validator.csv", "speed.csv", "runs.csv"})
+    EXPECT_TRUE(fs::exists(Out() / csv)) << csv;
+  const auto speed = ReadCsv(Out() / "speed.csv");
+  std::map<std::string, int> whole;
+  for (const auto& r : speed)
+    if (r.at("node") == "(whole run)") {
+      ++whole[r.at("config")];
+      EXPECT_GT(std::stod(r.at("fps")), 0.0);
+    }
+  EXPECT_EQ(whole["original"], 1);
+  EXPECT_EQ(whole["oracle"], 1);
+  for (const char* png : {"trail_success_keyframes.png", "trail_success_all.png",
+                          "trajectory_straight.png", "trajectory_curved.png", "node_times.png",
+                          "examples.png"}) {
+    const cv::Mat image = cv::imread((Out() / "plots" / png).string());
+    EXPECT_FALSE(image.empty()) << png;
+    EXPECT_GT(image.cols, 300) << png;
+  }
+}
+
+}  // namespace
+}  // namespace trailscope::eval

@@ -1,0 +1,63 @@
+// The evaluation file of `trailscope eval` (README.md, "Evaluation"): which sequences, which graph
+// configs and which seeds to run, read from YAML and validated with file:line:column errors.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace trailscope::eval {
+
+// One input sequence and its ground truth. Exactly one of three kinds:
+// - kRender: a trailsim scenario rendered on the fly (scenario, seed, frames, width x height) into
+//   the cache folder; its ground truth is the rendered folder.
+// - kFolder: an existing sequence folder (trailsim layout for ground truth: trail_mask/,
+//   groundtruth.txt, ground.txt, obstacle_mask/; whatever is present is used).
+// - kPhoto: a photo + trail mask turned into a hovering sequence (trailsim's photo sequence).
+struct EvalSequence {
+  enum class Kind { kRender, kFolder, kPhoto };
+  Kind kind = Kind::kRender;
+  std::string name;      // unique; the row label of every table
+  std::string scenario;  // kRender
+  int seed = 1;          // kRender world seed / kPhoto jitter seed
+  int frames = 300;      // kRender, kPhoto
+  int width = 640;       // kRender, kPhoto
+  int height = 480;
+  std::string path;        // kFolder: the folder (absolute)
+  std::string photo;       // kPhoto: the image (absolute)
+  std::string mask;        // kPhoto: its trail mask (absolute)
+  bool optional = false;   // skipped with a message when its input is absent
+  std::vector<std::string> configs;  // config names to run on it; empty = all
+  int line = 0;            // position in the eval file, for messages
+};
+
+// One graph config: a graph file plus `--set` overrides.
+struct EvalConfig {
+  std::string name;  // unique; column / legend label
+  std::string path;  // graph file (absolute)
+  std::vector<std::string> set;  // "NODE.PARAM=VALUE", passed as --set
+  int line = 0;
+};
+
+// Which frames are the "keyframes" of trail success (the paper scores keyframes only):
+// kEveryN: every `keyframe_every`-th frame (seq % N == 0), the same frames for every config, so the
+//          2-D detector and the 3-D aided one are scored on one set (default);
+// kRun:    the frames each run marked as keyframes in frames.jsonl (a 2-D run has none).
+enum class KeyframeMode { kEveryN, kRun };
+
+struct EvalSpec {
+  std::string file;  // the eval file (absolute)
+  std::vector<EvalSequence> sequences;
+  std::vector<EvalConfig> configs;
+  std::vector<int> seeds;
+  KeyframeMode keyframe_mode = KeyframeMode::kEveryN;
+  int keyframe_every = 10;  // kEveryN period (frames); 10 = depth_oracle's keyframe_every
+  std::string cache;        // render cache folder (absolute; "" = <output>/sequences)
+};
+
+// Reads and validates an eval file. Relative paths are relative to the file's folder. Returns
+// false and appends one "file:line:column: error: ..." message per problem (all of them: unknown
+// keys, wrong types, missing or duplicate names, missing config files, unknown scenarios).
+bool LoadEvalFile(const std::string& path, EvalSpec* spec, std::vector<std::string>* errors);
+
+}  // namespace trailscope::eval

@@ -1,0 +1,98 @@
+// The driver of `trailscope eval`: prepares the sequences of an eval file (renders trailsim
+// scenarios and photo sequences into a cache), runs every (sequence, config, seed) as a
+// `trailscope run --save-masks` subprocess on `jobs` parallel workers, then a separate SERIAL
+// speed pass (one run per config, nothing else running), and computes every metric from the runs'
+// outputs only (frames.jsonl, trajectory.txt, masks/, summary.json) with this library.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "trailscope/eval/eval_file.h"
+#include "trailscope/eval/run_records.h"
+#include "trailscope/eval/tracking_loss.h"
+#include "trailscope/eval/trail_success_evaluator.h"
+#include "trailscope/eval/trail_success_summary.h"
+#include "trailscope/eval/validator_metrics.h"
+
+namespace trailscope::eval {
+
+struct EvaluationOptions {
+  std::string output;         // report folder (runs go to <output>/runs, the speed pass to /speed)
+  std::string trailscope_exe; // the `trailscope` binary the runs are made with
+  int jobs = 2;               // parallel runs (and renders); the machine's cores
+  bool quiet = false;         // no progress line
+  bool speed_pass = true;     // the serial timing pass
+  bool IsValid(std::string* error) const;
+};
+
+// A sequence after preparation: the folder the runs read, or why it was skipped.
+struct PreparedSequence {
+  EvalSequence spec;
+  std::string dir;          // sequence folder (input of the runs and its ground truth)
+  bool available = false;   // false: skipped (optional input absent, or preparation failed)
+  std::string skip_reason;  // why it was skipped
+  int frames = 0;           // frames in the folder
+  bool has_trail_gt = false, has_poses = false, has_ground = false, has_obstacles = false;
+};
+
+// Every metric of one run, computed from its outputs.
+struct RunMetrics {
+  int frames = 0;      // frames.jsonl lines
+  int keyframes = 0;   // frames scored as keyframes (keyframe_mode)
+  // Trail success (needs the sequence's trail_mask/): hypothesis and the fixed baseline, on every
+  // frame and on keyframes only.
+  bool has_trail = false;
+  TrailSuccessSummary trail_all, trail_keyframes, baseline_all, baseline_keyframes;
+  std::vector<TrailFrameEvaluation> trail_frames;
+  // Depth source: trajectory against groundtruth.txt (Sim(3) ATE, RPE over 1 frame), tracking.
+  bool has_tracking = false;  // some frame has a tracking state
+  TrackingLossSummary tracking;
+  bool has_trajectory = false;  // ATE/RPE computed
+  std::string trajectory_reason;  // why not, when the run has tracking but no ATE
+  int trajectory_poses = 0;  // associated poses
+  double ate_rmse_m = 0, ate_fraction_of_path = 0, rpe_translation_m = 0, rpe_rotation_deg = 0;
+  std::vector<Eigen::Vector3d> aligned_estimate, ground_truth;  // for the top-view plot
+  // Ground plane (frames with a valid estimate) and obstacle masks (masks/<seq>_obstacles.png).
+  int ground_frames = 0;
+  double ground_normal_deg = 0, ground_abs_pitch_deg = 0;  // means over ground_frames
+  int obstacle_frames = 0;
+  double obstacle_iou = 0;  // mean IoU over frames where it is defined
+  // Validator: `compromised` against wrong hypotheses (non-hits on positive frames).
+  bool has_validation = false;
+  ValidatorScores validator;
+  SummaryRecord summary;  // summary.json
+};
+
+struct RunResult {
+  int sequence = 0, config = 0, seed = 0;  // indices into the spec / the seed value
+  std::string dir;                          // run output folder
+  bool ok = false;
+  std::string error;  // why the run or its evaluation failed (see <dir>/log.txt)
+  double wall_s = 0;  // subprocess wall time
+  RunMetrics metrics;
+};
+
+struct EvaluationResult {
+  EvalSpec spec;
+  std::vector<PreparedSequence> sequences;
+  std::vector<RunResult> runs;   // every (available sequence, config, seed), in that order
+  std::vector<RunResult> speed;  // the serial pass: one run per config (on its first sequence)
+  double wall_s = 0;
+  int failed_runs() const;
+};
+
+// Computes a run's metrics from its output folder against the sequence's ground truth. Throws
+// ReadError / std::runtime_error for unreadable outputs.
+RunMetrics EvaluateRun(const std::string& run_dir, const PreparedSequence& sequence,
+                       const EvalSpec& spec, bool has_masks);
+
+// The whole evaluation. Messages (skipped sequences, failed runs) and the progress line go to
+// `log` (nullptr = silent). A failed run is recorded, not fatal.
+EvaluationResult RunEvaluation(const EvalSpec& spec, const EvaluationOptions& options,
+                               std::ostream* log);
+
+}  // namespace trailscope::eval

@@ -1,0 +1,535 @@
+// The report of `trailscope eval` (report.h).
+#include "trailscope/eval/report.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "trailscope/eval/bar_chart.h"
+#include "trailscope/eval/csv_table_writer.h"
+#include "trailscope/eval/json_table_writer.h"
+#include "trailscope/eval/json_writer.h"
+#include "trailscope/eval/markdown_table_writer.h"
+#include "trailscope/eval/plot_canvas.h"
+#include "trailscope/eval/run_masks.h"
+#include "trailscope/eval/statistics.h"
+#include "trailscope/eval/timing_plot.h"
+#include "trailscope/eval/trajectory_plot.h"
+#include "trailscope/sim/sequence_reader.h"
+
+namespace trailscope::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Example strip: hits and misses per config row, tiles this wide.
+constexpr int kExampleTileWidth = 320;
+constexpr int kExamplesPerKind = 2;
+
+TableCell MS(const std::vector<double>& v, int decimals) {
+  const MeanStd m = ComputeMeanStd(v);
+  if (m.count == 0) return TableCell();
+  return TableCell::MeanStd(m.mean, m.std, decimals);
+}
+
+// The ok runs of (sequence, config), seed order.
+std::vector<const RunResult*> RunsOf(const EvaluationResult& r, int s, int c) {
+  std::vector<const RunResult*> out;
+  for (const auto& run : r.runs)
+    if (run.sequence == s && run.config == c && run.ok) out.push_back(&run);
+  return out;
+}
+
+const TrailSuccessSummary& Pick(const RunMetrics& m, bool keyframes, bool baseline) {
+  return baseline ? (keyframes ? m.baseline_keyframes : m.baseline_all)
+                  : (keyframes ? m.trail_keyframes : m.trail_all);
+}
+
+double Percent(double rate, int denominator) { return denominator > 0 ? 100.0 * rate : NAN; }
+
+// Hit rate (%) per seed, pooled over the given sequences (sum of hits / sum of positives).
+std::vector<double> PooledHitRates(const EvaluationResult& r, int c, bool keyframes,
+                                   bool baseline) {
+  std::vector<double> out;
+  for (int seed : r.spec.seeds) {
+    int hits = 0, positives = 0;
+    for (const auto& run : r.runs) {
+      if (run.config != c || run.seed != seed || !run.ok || !run.metrics.has_trail) continue;
+      const auto& t = Pick(run.metrics, keyframes, baseline);
+      hits += t.hits;
+      positives += t.positive_frames;
+    }
+    if (positives > 0) out.push_back(100.0 * hits / positives);
+  }
+  return out;
+}
+
+cv::Mat ExampleTile(const PreparedSequence& seq, const RunResult& run,
+                    const TrailFrameEvaluation& e, const std::string& label) {
+  const sim::SequenceReader reader(seq.dir);
+  cv::Mat bgr = reader.load_bgr(static_cast<int>(e.seq));
+  const cv::Mat gt = reader.load_trail_mask(static_cast<int>(e.seq));
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(gt.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  const int thick = std::max(1, bgr.cols / 200);
+  cv::drawContours(bgr, contours, -1, cv::Scalar(0, 220, 255), thick);  // ground truth: yellow
+  const std::string mask_path = TrailMaskPath(run.dir, e.seq);
+  const cv::Scalar colour = e.hypothesis.hit ? cv::Scalar(0, 200, 0) : cv::Scalar(0, 0, 255);
+  if (!e.hypothesis.hypothesis_empty && fs::exists(mask_path)) {
+    cv::Mat h = ReadMask(mask_path);
+    if (h.size() == bgr.size()) {
+      cv::Mat tint(bgr.size(), bgr.type(), colour);
+      cv::Mat blended;
+      cv::addWeighted(bgr, 0.65, tint, 0.35, 0, blended);
+      blended.copyTo(bgr, h);
+      contours.clear();
+      cv::findContours(h.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+      cv::drawContours(bgr, contours, -1, colour, thick + 1);
+    }
+  }
+  cv::Mat tile;
+  const double scale = static_cast<double>(kExampleTileWidth) / bgr.cols;
+  cv::resize(bgr, tile, cv::Size(kExampleTileWidth, static_cast<int>(bgr.rows * scale)), 0, 0,
+             cv::INTER_AREA);
+  cv::Mat out(tile.rows + 40, tile.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+  tile.copyTo(out(cv::Rect(0, 40, tile.cols, tile.rows)));
+  cv::putText(out, label, cv::Point(4, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
+  char buf[96];
+  std::snprintf(buf, sizeof(buf), "frame %lld: %s (%.0f%% inside)", static_cast<long long>(e.seq),
+                e.hypothesis.hypothesis_empty ? "MISS, no hypothesis"
+                : e.hypothesis.hit            ? "HIT"
+                                              : "MISS",
+                100.0 * e.hypothesis.inside_fraction);
+  cv::putText(out, buf, cv::Point(4, 34), cv::FONT_HERSHEY_SIMPLEX, 0.45, colour * 0.8, 1,
+              cv::LINE_AA);
+  return out;
+}
+
+// Rows of hits then misses of the first sequence with trail ground truth, one row per config.
+cv::Mat ExampleStrip(const EvaluationResult& r) {
+  std::vector<cv::Mat> rows;
+  for (size_t c = 0; c < r.spec.configs.size(); ++c) {
+    const RunResult* run = nullptr;
+    for (const auto& x : r.runs)
+      if (x.config == static_cast<int>(c) && x.ok && x.metrics.has_trail) {
+        run = &x;
+        break;
+      }
+    if (!run) continue;
+    std::vector<const TrailFrameEvaluation*> hits, misses;
+    const auto& frames = run->metrics.trail_frames;
+    // Spread the picks over the sequence: every k-th hit / miss.
+    std::vector<const TrailFrameEvaluation*> all_hits, all_misses;
+    for (const auto& e : frames) {
+      if (e.hypothesis.negative) continue;
+      (e.hypothesis.hit ? all_hits : all_misses).push_back(&e);
+    }
+    for (auto* list : {&all_hits, &all_misses}) {
+      auto& dst = list == &all_hits ? hits : misses;
+      for (int k = 0; k < kExamplesPerKind && !list->empty(); ++k) {
+        const size_t idx = (list->size() * (2 * k + 1)) / (2 * kExamplesPerKind);
+        if (dst.empty() || dst.back() != (*list)[idx]) dst.push_back((*list)[idx]);
+      }
+    }
+    const auto& seq = r.sequences[run->sequence];
+    const std::string label = r.spec.configs[c].name + " on " + seq.spec.name + ", seed " +
+                              std::to_string(run->seed);
+    std::vector<cv::Mat> tiles;
+    for (auto* e : hits) tiles.push_back(ExampleTile(seq, *run, *e, label));
+    for (auto* e : misses) tiles.push_back(ExampleTile(seq, *run, *e, label));
+    if (tiles.empty()) continue;
+    while (tiles.size() < 2 * kExamplesPerKind)
+      tiles.push_back(cv::Mat(tiles[0].size(), CV_8UC3, cv::Scalar(255, 255, 255)));
+    cv::Mat row;
+    cv::hconcat(tiles, row);
+    rows.push_back(row);
+  }
+  if (rows.empty()) return {};
+  int width = 0;
+  for (auto& row : rows) width = std::max(width, row.cols);
+  for (auto& row : rows)
+    if (row.cols < width)
+      cv::copyMakeBorder(row, row, 0, 0, 0, width - row.cols, cv::BORDER_CONSTANT,
+                         cv::Scalar(255, 255, 255));
+  cv::Mat strip;
+  cv::vconcat(rows, strip);
+  cv::Mat header(36, strip.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::putText(header,
+              "Example frames: yellow = ground-truth trail, green = hypothesis that is a hit, "
+              "red = a miss",
+              cv::Point(6, 24), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::vconcat(header, strip, strip);
+  return strip;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, const Table*>> ReportTables::All() const {
+  return {{"table2", &table2},       {"trail_success", &trail_success},
+          {"trajectory", &trajectory}, {"ground", &ground},
+          {"validator", &validator}, {"speed", &speed},
+          {"runs", &runs}};
+}
+
+ReportTables BuildReportTables(const EvaluationResult& r) {
+  ReportTables t;
+  const auto& configs = r.spec.configs;
+  const int nseq = static_cast<int>(r.sequences.size());
+  const int ncfg = static_cast<int>(configs.size());
+
+  // Table 2: the paper's layout (sequence, keyframes, one success % column per config).
+  t.table2.title = std::string("Trail success on keyframes, % (mean ± std over ") +
+                   std::to_string(r.spec.seeds.size()) + " seeds)";
+  t.table2.columns = {"sequence", "keyframes"};
+  for (const auto& c : configs) t.table2.columns.push_back(c.name + " %");
+  t.table2.columns.push_back("baseline %");
+  for (int s = 0; s < nseq; ++s) {
+    if (!r.sequences[s].available || !r.sequences[s].has_trail_gt) continue;
+    std::vector<TableCell> row = {TableCell::Text(r.sequences[s].spec.name), TableCell()};
+    std::vector<double> baseline;
+    for (int c = 0; c < ncfg; ++c) {
+      std::vector<double> v;
+      for (auto* run : RunsOf(r, s, c)) {
+        if (!run->metrics.has_trail) continue;
+        if (row[1].kind() == TableCell::Kind::kEmpty)
+          row[1] = TableCell::Integer(run->metrics.trail_keyframes.frames);
+        v.push_back(Percent(run->metrics.trail_keyframes.hit_rate,
+                            run->metrics.trail_keyframes.positive_frames));
+        baseline.push_back(Percent(run->metrics.baseline_keyframes.hit_rate,
+                                   run->metrics.baseline_keyframes.positive_frames));
+      }
+      row.push_back(MS(v, 1));
+    }
+    row.push_back(MS(baseline, 1));
+    t.table2.AddRow(row);
+  }
+  {
+    std::vector<TableCell> row = {TableCell::Text("overall"), TableCell()};
+    std::vector<double> baseline;
+    for (int c = 0; c < ncfg; ++c) {
+      row.push_back(MS(PooledHitRates(r, c, true, false), 1));
+      if (baseline.empty()) baseline = PooledHitRates(r, c, true, true);
+    }
+    row.push_back(MS(baseline, 1));
+    t.table2.AddRow(row);
+  }
+
+  // Trail success, both frame sets, with aligned and the baseline beside.
+  t.trail_success.title = "Trail success: hits, aligned and the fixed baseline (% , mean ± std)";
+  t.trail_success.columns = {"sequence", "config", "frames", "positive", "hit %", "aligned %",
+                             "baseline hit %", "false positives", "seeds"};
+  for (bool keyframes : {true, false}) {
+    for (int s = 0; s <= nseq; ++s) {
+      const bool overall = s == nseq;
+      if (!overall && (!r.sequences[s].available || !r.sequences[s].has_trail_gt)) continue;
+      for (int c = 0; c < ncfg; ++c) {
+        std::vector<double> hit, aligned, base, fp;
+        int positive = 0, seeds = 0;
+        if (overall) {
+          hit = PooledHitRates(r, c, keyframes, false);
+          base = PooledHitRates(r, c, keyframes, true);
+          for (const auto& run : r.runs)
+            if (run.config == c && run.ok && run.metrics.has_trail && run.seed == r.spec.seeds[0])
+              positive += Pick(run.metrics, keyframes, false).positive_frames;
+          seeds = static_cast<int>(hit.size());
+        } else {
+          for (auto* run : RunsOf(r, s, c)) {
+            if (!run->metrics.has_trail) continue;
+            const auto& h = Pick(run->metrics, keyframes, false);
+            const auto& b = Pick(run->metrics, keyframes, true);
+            hit.push_back(Percent(h.hit_rate, h.positive_frames));
+            aligned.push_back(Percent(h.aligned_rate, h.alignment_judged));
+            base.push_back(Percent(b.hit_rate, b.positive_frames));
+            fp.push_back(h.false_positives);
+            positive = h.positive_frames;
+            ++seeds;
+          }
+        }
+        if (seeds == 0) continue;
+        t.trail_success.AddRow({TableCell::Text(overall ? "overall" : r.sequences[s].spec.name),
+                                TableCell::Text(configs[c].name),
+                                TableCell::Text(keyframes ? "keyframes" : "all"),
+                                TableCell::Integer(positive), MS(hit, 1), MS(aligned, 1),
+                                MS(base, 1), MS(fp, 1), TableCell::Integer(seeds)});
+      }
+    }
+  }
+
+  // Depth sources.
+  t.trajectory.title = "Depth source: trajectory vs groundtruth.txt (Sim(3) ATE, RPE Δ=1 frame)";
+  t.trajectory.columns = {"sequence", "config", "ATE rmse m", "ATE % of path", "RPE trans m",
+                          "RPE rot deg", "tracked %", "lost frames", "loss events", "note"};
+  // Ground and obstacles.
+  t.ground.title = "Ground plane vs ground.txt and obstacle masks vs obstacle_mask/";
+  t.ground.columns = {"sequence", "config", "ground frames", "normal error deg",
+                      "|pitch error| deg", "obstacle frames", "obstacle IoU"};
+  t.validator.title = "Validator: `compromised` against wrong hypotheses";
+  t.validator.columns = {"sequence", "config", "frames", "compromised", "wrong", "precision",
+                         "recall"};
+  for (int s = 0; s < nseq; ++s) {
+    for (int c = 0; c < ncfg; ++c) {
+      const auto runs = RunsOf(r, s, c);
+      std::vector<double> ate, frac, rpet, rper, tracked, lost, events, gframes, gn, gp, oframes,
+          iou, vframes, comp, wrong, prec, rec;
+      std::string note;
+      bool tracking = false, ground = false, validation = false;
+      for (auto* run : runs) {
+        const RunMetrics& m = run->metrics;
+        if (m.has_tracking) {
+          tracking = true;
+          tracked.push_back(100.0 * m.tracking.ok_frames / std::max(1, m.tracking.frames));
+          lost.push_back(m.tracking.lost_frames);
+          events.push_back(m.tracking.loss_events);
+          if (m.has_trajectory) {
+            ate.push_back(m.ate_rmse_m);
+            frac.push_back(100.0 * m.ate_fraction_of_path);
+            rpet.push_back(m.rpe_translation_m);
+            rper.push_back(m.rpe_rotation_deg);
+          } else if (note.empty()) {
+            note = m.trajectory_reason;
+          }
+        }
+        if (m.ground_frames > 0 || m.obstacle_frames > 0) {
+          ground = true;
+          gframes.push_back(m.ground_frames);
+          gn.push_back(m.ground_normal_deg);
+          gp.push_back(m.ground_abs_pitch_deg);
+          oframes.push_back(m.obstacle_frames);
+          iou.push_back(m.obstacle_iou);
+        }
+        if (m.has_validation) {
+          validation = true;
+          vframes.push_back(m.validator.frames);
+          comp.push_back(m.validator.compromised);
+          wrong.push_back(m.validator.wrong);
+          prec.push_back(m.validator.precision);
+          rec.push_back(m.validator.recall);
+        }
+      }
+      const TableCell seq = TableCell::Text(r.sequences[s].spec.name);
+      const TableCell cfg = TableCell::Text(configs[c].name);
+      if (tracking)
+        t.trajectory.AddRow({seq, cfg, MS(ate, 3), MS(frac, 2), MS(rpet, 4), MS(rper, 3),
+                             MS(tracked, 1), MS(lost, 1), MS(events, 1), TableCell::Text(note)});
+      if (ground)
+        t.ground.AddRow({seq, cfg, MS(gframes, 1), MS(gn, 2), MS(gp, 2), MS(oframes, 1),
+                         MS(iou, 3)});
+      if (validation)
+        t.validator.AddRow({seq, cfg, MS(vframes, 1), MS(comp, 1), MS(wrong, 1), MS(prec, 3),
+                            MS(rec, 3)});
+    }
+  }
+
+  // Speed (serial pass).
+  t.speed.title = "Speed (serial pass, one run per config, no masks written)";
+  t.speed.columns = {"config", "sequence", "node", "calls", "mean ms", "p95 ms", "fps"};
+  for (const auto& run : r.speed) {
+    const TableCell cfg = TableCell::Text(configs[run.config].name);
+    const TableCell seq = TableCell::Text(r.sequences[run.sequence].spec.name);
+    if (!run.ok) {
+      t.speed.AddRow({cfg, seq, TableCell::Text("(run failed)"), TableCell(), TableCell(),
+                      TableCell(), TableCell()});
+      continue;
+    }
+    const SummaryRecord& sm = run.metrics.summary;
+    for (const auto& [node, timing] : sm.nodes)
+      t.speed.AddRow({cfg, seq, TableCell::Text(node), TableCell::Integer(timing.calls),
+                      TableCell::Number(timing.mean_ms, 2), TableCell::Number(timing.p95_ms, 2),
+                      TableCell()});
+    t.speed.AddRow({cfg, seq, TableCell::Text("(whole run)"), TableCell::Integer(sm.frames),
+                    TableCell::Number(sm.frames > 0 ? 1000.0 * sm.wall_s / sm.frames : NAN, 2),
+                    TableCell(),
+                    TableCell::Number(sm.wall_s > 0 ? sm.frames / sm.wall_s : NAN, 1)});
+  }
+
+  t.runs.title = "Runs";
+  t.runs.columns = {"sequence", "config", "seed", "status", "wall s", "frames", "folder", "error"};
+  for (const auto& run : r.runs)
+    t.runs.AddRow({TableCell::Text(r.sequences[run.sequence].spec.name),
+                   TableCell::Text(configs[run.config].name), TableCell::Integer(run.seed),
+                   TableCell::Text(run.ok ? "ok" : "failed"), TableCell::Number(run.wall_s, 1),
+                   TableCell::Integer(run.metrics.frames), TableCell::Text(run.dir),
+                   TableCell::Text(run.error)});
+  return t;
+}
+
+std::vector<std::string> WriteReport(const EvaluationResult& r, const std::string& dir) {
+  std::vector<std::string> written;
+  fs::create_directories(fs::path(dir) / "plots");
+  const ReportTables tables = BuildReportTables(r);
+  for (const auto& [stem, table] : tables.All()) {
+    const std::string p = (fs::path(dir) / (stem + ".csv")).string();
+    WriteCsvTableFile(p, *table);
+    written.push_back(p);
+  }
+  {
+    const std::string p = (fs::path(dir) / "report.json").string();
+    std::ofstream out(p);
+    JsonWriterOptions jo;
+    jo.indent = 2;
+    JsonWriter w(out, jo);
+    w.BeginObject();
+    w.Key("eval_file").String(r.spec.file);
+    w.Key("seeds").BeginArray();
+    for (int s : r.spec.seeds) w.Int(s);
+    w.EndArray();
+    w.Key("keyframe_mode").String(r.spec.keyframe_mode == KeyframeMode::kRun ? "run" : "every_n");
+    w.Key("keyframe_every").Int(r.spec.keyframe_every);
+    w.Key("wall_s").Double(r.wall_s);
+    w.Key("failed_runs").Int(r.failed_runs());
+    w.Key("skipped_sequences").BeginArray();
+    for (const auto& s : r.sequences)
+      if (!s.available)
+        w.BeginObject().Key("name").String(s.spec.name).Key("reason").String(s.skip_reason).EndObject();
+    w.EndArray();
+    w.Key("tables").BeginObject();
+    for (const auto& [stem, table] : tables.All()) {
+      w.Key(stem);
+      WriteJsonTable(w, *table);
+    }
+    w.EndObject();
+    w.EndObject();
+    out << "\n";
+    if (!out) throw std::runtime_error("cannot write " + p);
+    written.push_back(p);
+  }
+
+  // Plots.
+  std::vector<std::pair<std::string, std::string>> plots;  // file, caption
+  auto save = [&](const std::string& name, const cv::Mat& image, const std::string& caption) {
+    if (image.empty()) return;
+    const std::string p = (fs::path(dir) / "plots" / name).string();
+    WritePng(p, image);
+    written.push_back(p);
+    plots.push_back({"plots/" + name, caption});
+  };
+  for (bool keyframes : {true, false}) {
+    BarChartData d;
+    d.title = std::string("Trail success, ") + (keyframes ? "keyframes" : "every frame") +
+              " (mean +- std over seeds)";
+    d.y_label = "hit %";
+    for (size_t s = 0; s < r.sequences.size(); ++s)
+      if (r.sequences[s].available && r.sequences[s].has_trail_gt)
+        d.groups.push_back(r.sequences[s].spec.name);
+    for (const auto& c : r.spec.configs) d.series.push_back(c.name);
+    for (size_t c = 0; c < r.spec.configs.size(); ++c) {
+      std::vector<double> v, e;
+      for (size_t s = 0; s < r.sequences.size(); ++s) {
+        if (!r.sequences[s].available || !r.sequences[s].has_trail_gt) continue;
+        std::vector<double> x;
+        for (auto* run : RunsOf(r, static_cast<int>(s), static_cast<int>(c))) {
+          const auto& h = Pick(run->metrics, keyframes, false);
+          if (run->metrics.has_trail) x.push_back(Percent(h.hit_rate, h.positive_frames));
+        }
+        const MeanStd m = ComputeMeanStd(x);
+        v.push_back(m.count ? m.mean : NAN);
+        e.push_back(m.count > 1 ? m.std : (m.count ? 0.0 : NAN));
+      }
+      d.values.push_back(v);
+      d.errors.push_back(e);
+    }
+    if (d.groups.empty()) continue;
+    BarChartOptions bo;
+    bo.y_max = 110;
+    bo.value_decimals = 0;
+    bo.style.size = cv::Size(std::max(960, 140 * static_cast<int>(d.groups.size()) + 200), 540);
+    save(keyframes ? "trail_success_keyframes.png" : "trail_success_all.png",
+         RenderBarChart(d, bo), d.title);
+  }
+  for (size_t s = 0; s < r.sequences.size(); ++s) {
+    std::vector<TrajectorySeries> series;
+    for (size_t c = 0; c < r.spec.configs.size(); ++c) {
+      for (auto* run : RunsOf(r, static_cast<int>(s), static_cast<int>(c))) {
+        if (!run->metrics.has_trajectory) continue;
+        if (series.empty())
+          series.push_back({"ground truth", run->metrics.ground_truth, cv::Scalar(0, 0, 0)});
+        series.push_back({r.spec.configs[c].name + " (seed " + std::to_string(run->seed) + ")",
+                          run->metrics.aligned_estimate, PaletteColor(static_cast<int>(c))});
+        break;
+      }
+    }
+    if (series.empty()) continue;
+    TrajectoryPlotOptions to;
+    to.title = "Trajectory, " + r.sequences[s].spec.name + " (top view, Sim(3)-aligned)";
+    to.horizontal_axis = 0;  // trailsim world: x along the trail, y left, z up
+    to.vertical_axis = 1;
+    save("trajectory_" + r.sequences[s].spec.name + ".png", RenderTrajectoryPlot(series, to),
+         to.title);
+  }
+  {
+    std::vector<NodeTimingBar> bars;
+    for (const auto& run : r.speed) {
+      if (!run.ok) continue;
+      for (const auto& [node, timing] : run.metrics.summary.nodes)
+        bars.push_back({r.spec.configs[run.config].name + ": " + node, timing.mean_ms,
+                        timing.p95_ms});
+    }
+    if (!bars.empty()) {
+      TimingPlotOptions po;
+      po.title = "Time per node, ms (bar = mean, whisker = p95; serial pass)";
+      int label = 0;
+      for (const auto& b : bars) label = std::max(label, PlotCanvas::TextWidth(b.node, 0.55));
+      po.style.margin_left = label + 20;
+      po.style.size = cv::Size(960 + label, std::max(360, 60 + 26 * static_cast<int>(bars.size()) + 90));
+      save("node_times.png", RenderTimingPlot(bars, po), po.title);
+    }
+  }
+  save("examples.png", ExampleStrip(r),
+       "Example frames per config: two hits and two misses (yellow ground truth, green hit, red "
+       "miss)");
+
+  // report.md
+  const std::string p = (fs::path(dir) / "report.md").string();
+  std::ofstream md(p);
+  md << "# trailscope evaluation\n\n";
+  md << "- eval file: `" << r.spec.file << "`\n";
+  md << "- seeds: ";
+  for (size_t i = 0; i < r.spec.seeds.size(); ++i) md << (i ? ", " : "") << r.spec.seeds[i];
+  md << "\n- keyframes: "
+     << (r.spec.keyframe_mode == KeyframeMode::kRun
+             ? std::string("the frames each run marked as keyframes")
+             : "every " + std::to_string(r.spec.keyframe_every) + "th frame (the same for every config)")
+     << "\n";
+  md << "- runs: " << r.runs.size() << " (" << r.failed_runs() << " failed), wall time "
+     << static_cast<int>(std::lround(r.wall_s)) << " s\n";
+  md << "- trail success: conventions.md rule (hit: ≥ 70% of the hypothesis inside the trail "
+        "dilated by 2% of the width); baseline = the fixed bottom-centre ellipse\n";
+  for (const auto& s : r.sequences)
+    if (!s.available) md << "- skipped sequence `" << s.spec.name << "`: " << s.skip_reason << "\n";
+  md << "\n## Table 2: trail success on keyframes\n\n";
+  WriteMarkdownTable(md, tables.table2);
+  const std::vector<std::pair<std::string, const Table*>> sections = {
+      {"Trail success", &tables.trail_success}, {"Depth sources", &tables.trajectory},
+      {"Ground and obstacles", &tables.ground},  {"Validator", &tables.validator},
+      {"Speed", &tables.speed}};
+  for (const auto& [name, table] : sections) {
+    md << "\n## " << name << "\n\n";
+    if (table->rows.empty()) md << "No config in this evaluation produces these metrics.\n";
+    else WriteMarkdownTable(md, *table);
+  }
+  md << "\n## Plots\n\n";
+  for (const auto& [file, caption] : plots) md << "![" << caption << "](" << file << ")\n\n";
+  md << "## Runs\n\nEvery run's outputs and log are in `runs/<sequence>/<config>/seed_<n>/`; "
+        "the speed pass in `speed/<config>/`. CSV and JSON: `<table>.csv`, `report.json`.\n";
+  if (r.failed_runs() > 0) {
+    md << "\nFailed runs:\n\n";
+    for (const auto* list : {&r.runs, &r.speed})
+      for (const auto& run : *list)
+        if (!run.ok)
+          md << "- " << r.sequences[run.sequence].spec.name << " / "
+             << r.spec.configs[run.config].name << " / seed " << run.seed << ": " << run.error
+             << "\n";
+  }
+  if (!md) throw std::runtime_error("cannot write " + p);
+  written.push_back(p);
+  return written;
+}
+
+}  // namespace trailscope::eval
