@@ -270,6 +270,8 @@ RunMetrics EvaluateRun(const std::string& run_dir, const PreparedSequence& seque
 
   // Ground plane and obstacle masks.
   std::vector<double> normal_deg, pitch_deg, iou;
+  bool has_ground_stage = false;
+  for (const auto& f : run.frames) has_ground_stage = has_ground_stage || f.ground.has_value();
   for (const auto& f : run.frames) {
     if (!in_sequence(f.seq)) continue;
     const int i = static_cast<int>(f.seq);
@@ -278,7 +280,9 @@ RunMetrics EvaluateRun(const std::string& run_dir, const PreparedSequence& seque
       normal_deg.push_back(e.normal_angle_rad * kRadToDeg);
       pitch_deg.push_back(e.abs_pitch_error_rad * kRadToDeg);
     }
-    if (has_masks && gt.has_obstacle_mask()) {
+    // Only pipelines with a ground/obstacle stage (some frame has a `ground` record): the 2-D
+    // detector writes an empty obstacle mask, which is no estimate to score.
+    if (has_masks && gt.has_obstacle_mask() && has_ground_stage) {
       const std::string p = ObstacleMaskPath(run_dir, f.seq);
       if (fs::exists(p)) {
         cv::Mat predicted = ReadMask(p);

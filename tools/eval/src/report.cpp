@@ -116,34 +116,39 @@ cv::Mat ExampleTile(const PreparedSequence& seq, const RunResult& run,
 cv::Mat ExampleStrip(const EvaluationResult& r) {
   std::vector<cv::Mat> rows;
   for (size_t c = 0; c < r.spec.configs.size(); ++c) {
-    const RunResult* run = nullptr;
-    for (const auto& x : r.runs)
-      if (x.config == static_cast<int>(c) && x.ok && x.metrics.has_trail) {
-        run = &x;
-        break;
-      }
-    if (!run) continue;
-    std::vector<const TrailFrameEvaluation*> hits, misses;
-    const auto& frames = run->metrics.trail_frames;
-    // Spread the picks over the sequence: every k-th hit / miss.
-    std::vector<const TrailFrameEvaluation*> all_hits, all_misses;
-    for (const auto& e : frames) {
-      if (e.hypothesis.negative) continue;
-      (e.hypothesis.hit ? all_hits : all_misses).push_back(&e);
-    }
-    for (auto* list : {&all_hits, &all_misses}) {
-      auto& dst = list == &all_hits ? hits : misses;
-      for (int k = 0; k < kExamplesPerKind && !list->empty(); ++k) {
-        const size_t idx = (list->size() * (2 * k + 1)) / (2 * kExamplesPerKind);
-        if (dst.empty() || dst.back() != (*list)[idx]) dst.push_back((*list)[idx]);
+    // Candidates over every sequence (first seed): hits, misses with a hypothesis in the wrong
+    // place, and (only when there are none of those) misses without a hypothesis.
+    using Example = std::pair<const RunResult*, const TrailFrameEvaluation*>;
+    std::vector<Example> all_hits, wrong_place, empty;
+    for (const auto& x : r.runs) {
+      if (x.config != static_cast<int>(c) || !x.ok || !x.metrics.has_trail ||
+          x.seed != r.spec.seeds.front())
+        continue;
+      for (const auto& e : x.metrics.trail_frames) {
+        if (e.hypothesis.negative) continue;
+        if (e.hypothesis.hit) all_hits.push_back({&x, &e});
+        else (e.hypothesis.hypothesis_empty ? empty : wrong_place).push_back({&x, &e});
       }
     }
-    const auto& seq = r.sequences[run->sequence];
-    const std::string label = r.spec.configs[c].name + " on " + seq.spec.name + ", seed " +
-                              std::to_string(run->seed);
+    const std::vector<Example>& all_misses = wrong_place.empty() ? empty : wrong_place;
+    // Spread the picks over the list: the centres of kExamplesPerKind equal parts.
+    auto spread = [](const std::vector<Example>& list) {
+      std::vector<Example> out;
+      for (int k = 0; k < kExamplesPerKind && !list.empty(); ++k) {
+        const size_t idx = (list.size() * (2 * k + 1)) / (2 * kExamplesPerKind);
+        if (out.empty() || out.back().second != list[idx].second) out.push_back(list[idx]);
+      }
+      return out;
+    };
     std::vector<cv::Mat> tiles;
-    for (auto* e : hits) tiles.push_back(ExampleTile(seq, *run, *e, label));
-    for (auto* e : misses) tiles.push_back(ExampleTile(seq, *run, *e, label));
+    for (const std::vector<Example>* list :
+         std::initializer_list<const std::vector<Example>*>{&all_hits, &all_misses})
+      for (const auto& [run, e] : spread(*list)) {
+        const auto& seq = r.sequences[run->sequence];
+        tiles.push_back(ExampleTile(seq, *run, *e,
+                                    r.spec.configs[c].name + " on " + seq.spec.name + ", seed " +
+                                        std::to_string(run->seed)));
+      }
     if (tiles.empty()) continue;
     while (tiles.size() < 2 * kExamplesPerKind)
       tiles.push_back(cv::Mat(tiles[0].size(), CV_8UC3, cv::Scalar(255, 255, 255)));
@@ -186,7 +191,7 @@ ReportTables BuildReportTables(const EvaluationResult& r) {
 
   // Table 2: the paper's layout (sequence, keyframes, one success % column per config).
   t.table2.title = std::string("Trail success on keyframes, % (mean ± std over ") +
-                   std::to_string(r.spec.seeds.size()) + " seeds)";
+                   std::to_string(r.spec.seeds.size()) + (r.spec.seeds.size() == 1 ? " seed)" : " seeds)");
   t.table2.columns = {"sequence", "keyframes"};
   for (const auto& c : configs) t.table2.columns.push_back(c.name + " %");
   t.table2.columns.push_back("baseline %");
@@ -194,6 +199,7 @@ ReportTables BuildReportTables(const EvaluationResult& r) {
     if (!r.sequences[s].available || !r.sequences[s].has_trail_gt) continue;
     std::vector<TableCell> row = {TableCell::Text(r.sequences[s].spec.name), TableCell()};
     std::vector<double> baseline;
+    int baseline_config = -1;
     for (int c = 0; c < ncfg; ++c) {
       std::vector<double> v;
       for (auto* run : RunsOf(r, s, c)) {
@@ -202,8 +208,12 @@ ReportTables BuildReportTables(const EvaluationResult& r) {
           row[1] = TableCell::Integer(run->metrics.trail_keyframes.frames);
         v.push_back(Percent(run->metrics.trail_keyframes.hit_rate,
                             run->metrics.trail_keyframes.positive_frames));
-        baseline.push_back(Percent(run->metrics.baseline_keyframes.hit_rate,
-                                   run->metrics.baseline_keyframes.positive_frames));
+        // The baseline does not depend on the config: take it from the first config that ran.
+        if (baseline_config < 0 || baseline_config == c) {
+          baseline_config = c;
+          baseline.push_back(Percent(run->metrics.baseline_keyframes.hit_rate,
+                                     run->metrics.baseline_keyframes.positive_frames));
+        }
       }
       row.push_back(MS(v, 1));
     }
@@ -473,7 +483,7 @@ std::vector<std::string> WriteReport(const EvaluationResult& r, const std::strin
     }
     if (!bars.empty()) {
       TimingPlotOptions po;
-      po.title = "Time per node, ms (bar = mean, whisker = p95; serial pass)";
+      po.title = "Time per node (serial pass)";
       int label = 0;
       for (const auto& b : bars) label = std::max(label, PlotCanvas::TextWidth(b.node, 0.55));
       po.style.margin_left = label + 20;
