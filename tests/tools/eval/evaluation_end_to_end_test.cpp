@@ -206,5 +206,35 @@ TEST_F(EvaluationEndToEndTest, TablesAndPlotsExist) {
   }
 }
 
+// An optional sequence whose input is absent (e.g. ../shared/data missing) is skipped with a
+// message, and the report is still written.
+TEST(EvaluationSkipTest, AbsentOptionalSequenceIsSkippedWithAMessage) {
+  const fs::path dir = fs::path(TRAILSCOPE_BINARY_DIR) / "test_tmp" / "eval_skip";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "skip.yaml")
+      << "trailscope_eval: 1\n"
+         "sequences:\n"
+         "  - { name: gone, photo: absent.jpg, mask: absent.png, optional: true }\n"
+         "configs: [ { name: two_d, path: "
+      << (fs::path(TRAILSCOPE_SOURCE_DIR) / "configs" / "original_detector.yaml").string()
+      << " } ]\n";
+  EvalSpec spec;
+  std::vector<std::string> errors;
+  ASSERT_TRUE(LoadEvalFile((dir / "skip.yaml").string(), &spec, &errors));
+  EvaluationOptions options;
+  options.output = (dir / "out").string();
+  options.trailscope_exe = (fs::path(TRAILSCOPE_BINARY_DIR) / "bin" / "trailscope").string();
+  std::ostringstream log;
+  const EvaluationResult result = RunEvaluation(spec, options, &log);
+  ASSERT_EQ(result.sequences.size(), 1u);
+  EXPECT_FALSE(result.sequences[0].available);
+  EXPECT_TRUE(result.runs.empty());
+  EXPECT_NE(log.str().find("skipping sequence 'gone'"), std::string::npos) << log.str();
+  WriteReport(result, options.output);
+  const std::string md = ReadText(dir / "out" / "report.md");
+  EXPECT_NE(md.find("skipped sequence `gone`"), std::string::npos) << md;
+}
+
 }  // namespace
 }  // namespace trailscope::eval

@@ -509,6 +509,8 @@ std::vector<std::string> WriteReport(const EvaluationResult& r, const std::strin
      << "\n";
   md << "- runs: " << r.runs.size() << " (" << r.failed_runs() << " failed), wall time "
      << static_cast<int>(std::lround(r.wall_s)) << " s\n";
+  md << "- overall rows pool the sequences each config ran on (sum of hits / sum of positive frames, "
+        "per seed)\n";
   md << "- trail success: conventions.md rule (hit: ≥ 70% of the hypothesis inside the trail "
         "dilated by 2% of the width); baseline = the fixed bottom-centre ellipse\n";
   for (const auto& s : r.sequences)
