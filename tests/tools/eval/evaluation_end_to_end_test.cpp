@@ -179,6 +179,9 @@ TEST_F(EvaluationEndToEndTest, OracleTrajectoryMatchesGroundTruth) {
     found = true;
     EXPECT_LT(std::stod(r.at("ATE rmse m_mean")), 0.01) << r.at("sequence");
     EXPECT_NEAR(std::stod(r.at("tracked %_mean")), 100.0, 1e-9);
+    // Its keyframe inverse depth is the rendered depth: relative error ~0, keyframes 0, 10, 20, 30.
+    EXPECT_GE(std::stod(r.at("depth keyframes_mean")), 3.0) << r.at("sequence");
+    EXPECT_LT(std::stod(r.at("depth rel error_mean")), 0.01) << r.at("sequence");
   }
   EXPECT_TRUE(found);
   for (const auto& r : rows) EXPECT_NE(r.at("config"), "original");  // no depth source

@@ -16,12 +16,16 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
+
+#include <opencv2/imgcodecs.hpp>
 #include <iostream>
 #include <mutex>
 #include <sstream>
 #include <thread>
 
 #include "trailscope/eval/absolute_trajectory_error.h"
+#include "trailscope/eval/depth_error.h"
 #include "trailscope/eval/ground_error.h"
 #include "trailscope/eval/mask_metrics.h"
 #include "trailscope/eval/mask_resize.h"
@@ -268,6 +272,32 @@ RunMetrics EvaluateRun(const std::string& run_dir, const PreparedSequence& seque
     }
   }
 
+  // Keyframe depth against depth/: the last revision of each keyframe.
+  if (has_masks && gt.has_depth() && run.keyframes) {
+    std::map<int64_t, const KeyframeRecord*> last;
+    for (const auto& k : *run.keyframes)
+      if (!last.count(k.id) || last[k.id]->revision <= k.revision) last[k.id] = &k;
+    std::vector<double> rel, inv, cov;
+    for (const auto& [id, k] : last) {
+      if (!in_sequence(k->seq)) continue;
+      const fs::path p = fs::path(run_dir) / "keyframes" /
+                         (std::to_string(id) + "_" + std::to_string(k->revision) + "_idepth.tiff");
+      if (!fs::exists(p)) continue;
+      const cv::Mat idepth = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
+      const cv::Mat depth = gt.load_depth_m(static_cast<int>(k->seq));
+      if (idepth.empty() || idepth.type() != CV_32FC1 || idepth.size() != depth.size()) continue;
+      const DepthErrorResult e = ComputeDepthError(idepth, depth);
+      cov.push_back(e.coverage);
+      if (!e.valid) continue;
+      rel.push_back(e.median_relative_error);
+      inv.push_back(e.median_inverse_depth_error);
+    }
+    m.depth_keyframes = static_cast<int>(rel.size());
+    m.depth_relative_error = MeanOf(rel);
+    m.depth_inverse_error = MeanOf(inv);
+    m.depth_coverage = MeanOf(cov);
+  }
+
   // Ground plane and obstacle masks.
   std::vector<double> normal_deg, pitch_deg, iou;
   bool has_ground_stage = false;
@@ -367,7 +397,10 @@ EvaluationResult RunEvaluation(const EvalSpec& spec, const EvaluationOptions& op
     std::vector<std::string> args = {options.trailscope_exe, "run", cfg.path, "--input", seq.dir,
                                      "--output", r.dir, "--seed", std::to_string(r.seed),
                                      "--quiet"};
-    if (save_masks) args.push_back("--save-masks");
+    if (save_masks) {  // the evaluated runs; the speed pass writes neither
+      args.push_back("--save-masks");
+      args.push_back("--save-keyframes");
+    }
     for (const auto& s : cfg.set) {
       args.push_back("--set");
       args.push_back(s);

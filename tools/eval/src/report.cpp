@@ -273,9 +273,12 @@ ReportTables BuildReportTables(const EvaluationResult& r) {
   }
 
   // Depth sources.
-  t.trajectory.title = "Depth source: trajectory vs groundtruth.txt (Sim(3) ATE, RPE Δ=1 frame)";
+  t.trajectory.title = "Depth source: trajectory vs groundtruth.txt (Sim(3) ATE, RPE Δ=1 frame); "
+                     "keyframe depth vs depth/ (median-scaled, last revision per keyframe)";
   t.trajectory.columns = {"sequence", "config", "ATE rmse m", "ATE % of path", "RPE trans m",
-                          "RPE rot deg", "tracked %", "lost frames", "loss events", "note"};
+                          "RPE rot deg", "tracked %", "lost frames", "loss events",
+                          "depth keyframes", "depth rel error", "idepth error 1/m",
+                          "depth coverage %", "note"};
   // Ground and obstacles.
   t.ground.title = "Ground plane vs ground.txt and obstacle masks vs obstacle_mask/";
   t.ground.columns = {"sequence", "config", "ground frames", "normal error deg",
@@ -286,7 +289,7 @@ ReportTables BuildReportTables(const EvaluationResult& r) {
   for (int s = 0; s < nseq; ++s) {
     for (int c = 0; c < ncfg; ++c) {
       const auto runs = RunsOf(r, s, c);
-      std::vector<double> ate, frac, rpet, rper, tracked, lost, events, gframes, gn, gp, oframes,
+      std::vector<double> dk, drel, dinv, dcov, ate, frac, rpet, rper, tracked, lost, events, gframes, gn, gp, oframes,
           iou, vframes, comp, wrong, prec, rec;
       std::string note;
       bool tracking = false, ground = false, validation = false;
@@ -297,6 +300,12 @@ ReportTables BuildReportTables(const EvaluationResult& r) {
           tracked.push_back(100.0 * m.tracking.ok_frames / std::max(1, m.tracking.frames));
           lost.push_back(m.tracking.lost_frames);
           events.push_back(m.tracking.loss_events);
+          if (m.depth_keyframes > 0) {
+            dk.push_back(m.depth_keyframes);
+            drel.push_back(m.depth_relative_error);
+            dinv.push_back(m.depth_inverse_error);
+            dcov.push_back(100.0 * m.depth_coverage);
+          }
           if (m.has_trajectory) {
             ate.push_back(m.ate_rmse_m);
             frac.push_back(100.0 * m.ate_fraction_of_path);
@@ -327,7 +336,8 @@ ReportTables BuildReportTables(const EvaluationResult& r) {
       const TableCell cfg = TableCell::Text(configs[c].name);
       if (tracking)
         t.trajectory.AddRow({seq, cfg, MS(ate, 3), MS(frac, 2), MS(rpet, 4), MS(rper, 3),
-                             MS(tracked, 1), MS(lost, 1), MS(events, 1), TableCell::Text(note)});
+                             MS(tracked, 1), MS(lost, 1), MS(events, 1), MS(dk, 1), MS(drel, 3),
+                             MS(dinv, 4), MS(dcov, 1), TableCell::Text(note)});
       if (ground)
         t.ground.AddRow({seq, cfg, MS(gframes, 1), MS(gn, 2), MS(gp, 2), MS(oframes, 1),
                          MS(iou, 3)});

@@ -56,6 +56,10 @@ struct RunMetrics {
   int trajectory_poses = 0;  // associated poses
   double ate_rmse_m = 0, ate_fraction_of_path = 0, rpe_translation_m = 0, rpe_rotation_deg = 0;
   std::vector<Eigen::Vector3d> aligned_estimate, ground_truth;  // for the top-view plot
+  // Inverse depth of each keyframe's last revision (keyframes/<id>_<rev>_idepth.tiff, the runs use
+  // --save-keyframes) against depth/ (median-scale aligned): means over the compared keyframes.
+  int depth_keyframes = 0;
+  double depth_relative_error = 0, depth_inverse_error = 0, depth_coverage = 0;
   // Ground plane (frames with a valid estimate) and obstacle masks (masks/<seq>_obstacles.png).
   int ground_frames = 0;
   double ground_normal_deg = 0, ground_abs_pitch_deg = 0;  // means over ground_frames
