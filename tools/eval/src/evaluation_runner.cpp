@@ -352,7 +352,8 @@ EvaluationResult RunEvaluation(const EvalSpec& spec, const EvaluationOptions& op
 
   // 1. Sequences (renders in parallel; cached by scenario, seed, frames and size).
   result.sequences.resize(spec.sequences.size());
-  message("eval: preparing " + std::to_string(spec.sequences.size()) + " sequences in " + cache);
+  if (!options.quiet)
+    message("eval: preparing " + std::to_string(spec.sequences.size()) + " sequences in " + cache);
   ParallelFor(static_cast<int>(spec.sequences.size()), options.jobs, [&](int i) {
     const auto t0 = Clock::now();
     PrepareSequence(spec.sequences[i], cache, &result.sequences[i]);
@@ -416,6 +417,9 @@ EvaluationResult RunEvaluation(const EvalSpec& spec, const EvaluationOptions& op
     try {
       r.metrics = EvaluateRun(r.dir, seq, spec, save_masks);
       r.ok = true;
+      // Keyframe depth maps and clouds are large (≈ 100 MB for 300 frames at 640x480) and their
+      // numbers are in the report: drop them once scored. frames.jsonl, masks/ etc. stay.
+      fs::remove_all(fs::path(r.dir) / "keyframes", ec);
     } catch (const std::exception& e) {
       r.error = std::string("evaluating the outputs failed: ") + e.what();
     }
