@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 constexpr int kExitOk = 0, kExitFailure = 1, kExitUsage = 2;
 
-const char* kEvalHelp = R"(usage: trailscope eval EVAL.yaml [--output D] [--jobs N] [--quiet] [--no-speed]
+const char* kEvalHelp = R"(usage: trailscope eval EVAL.yaml [--output D] [--jobs N] [--quiet] [--no-speed] [--dry-run]
 
 Runs every (sequence, config, seed) of the evaluation file with `trailscope run --save-masks`, --jobs at a
 time, then one run per config serially for the speed table, and writes into D: report.md (Table 2 and one
@@ -31,6 +31,7 @@ options:
   --jobs N           parallel runs (default 2)
   --quiet            no progress, warnings and errors only
   --no-speed         skip the serial speed pass
+  --dry-run          check the eval file and list the sequences, configs and number of runs; run nothing
   --trailscope EXE   the trailscope binary the runs use (default: this one)
   -h, --help         this help
 
@@ -49,7 +50,7 @@ std::string SelfExe() {
 int RunEvalCommand(int argc, char** argv) {
   std::string file, output, exe;
   int jobs = 2;
-  bool quiet = false, speed = true;
+  bool quiet = false, speed = true, dry_run = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string* out) {
@@ -80,6 +81,8 @@ int RunEvalCommand(int argc, char** argv) {
       }
     } else if (a == "--quiet") {
       quiet = true;
+    } else if (a == "--dry-run") {
+      dry_run = true;
     } else if (a == "--no-speed") {
       speed = false;
     } else if (!a.empty() && a[0] == '-') {
@@ -101,6 +104,22 @@ int RunEvalCommand(int argc, char** argv) {
   if (!LoadEvalFile(file, &spec, &errors)) {
     for (const auto& e : errors) std::cerr << e << "\n";
     return kExitUsage;
+  }
+  if (dry_run) {
+    size_t runs = 0;
+    for (const auto& q : spec.sequences) {
+      const size_t configs = q.configs.empty() ? spec.configs.size() : q.configs.size();
+      runs += configs * spec.seeds.size();
+      const bool present = q.kind == EvalSequence::Kind::kRender ||
+                           (q.kind == EvalSequence::Kind::kFolder ? fs::is_directory(q.path)
+                                                                  : fs::is_regular_file(q.photo));
+      std::cout << "sequence " << q.name << ": " << configs << " configs"
+                << (present ? "" : " (input absent: will be skipped)") << "\n";
+    }
+    for (const auto& c : spec.configs) std::cout << "config " << c.name << ": " << c.path << "\n";
+    std::cout << runs << " runs (" << spec.seeds.size() << " seeds) + " << spec.configs.size()
+              << " speed runs\n";
+    return kExitOk;
   }
   EvaluationOptions options;
   options.output = output.empty() ? (fs::path("out/eval") / fs::path(file).stem()).string() : output;
