@@ -96,6 +96,12 @@ class EvaluationEndToEndTest : public ::testing::Test {
     delete dir_;
   }
   static fs::path Out() { return *dir_ / "out"; }
+  // The checks, each a member so that one test (one evaluation, also under ctest, which runs every
+  // test in its own process) runs them all.
+  void EveryRunSucceeds();
+  void Table2HoldsAnIndependentlyRecomputedHitRate();
+  void OracleTrajectoryMatchesGroundTruth();
+  void TablesAndPlotsExist();
 
   static fs::path* dir_;
   static EvalSpec* spec_;
@@ -105,7 +111,7 @@ fs::path* EvaluationEndToEndTest::dir_ = nullptr;
 EvalSpec* EvaluationEndToEndTest::spec_ = nullptr;
 EvaluationResult* EvaluationEndToEndTest::result_ = nullptr;
 
-TEST_F(EvaluationEndToEndTest, EveryRunSucceeds) {
+void EvaluationEndToEndTest::EveryRunSucceeds() {
   ASSERT_EQ(result_->sequences.size(), 2u);
   for (const auto& s : result_->sequences) EXPECT_TRUE(s.available) << s.skip_reason;
   ASSERT_EQ(result_->runs.size(), 4u);  // 2 sequences × 2 configs × 1 seed
@@ -119,7 +125,7 @@ TEST_F(EvaluationEndToEndTest, EveryRunSucceeds) {
   for (const auto& r : result_->speed) EXPECT_TRUE(r.ok) << r.error;
 }
 
-TEST_F(EvaluationEndToEndTest, Table2HoldsAnIndependentlyRecomputedHitRate) {
+void EvaluationEndToEndTest::Table2HoldsAnIndependentlyRecomputedHitRate() {
   // Recompute the original detector's keyframe hit rate on `straight` from the run's outputs,
   // without the evaluator: frames.jsonl → masks/<seq>_trail.png (or no hypothesis) vs trail_mask/.
   const fs::path run = Out() / "runs" / "straight" / "original" / "seed_1";
@@ -170,7 +176,7 @@ TEST_F(EvaluationEndToEndTest, Table2HoldsAnIndependentlyRecomputedHitRate) {
     EXPECT_NE(md.find(section), std::string::npos) << section;
 }
 
-TEST_F(EvaluationEndToEndTest, OracleTrajectoryMatchesGroundTruth) {
+void EvaluationEndToEndTest::OracleTrajectoryMatchesGroundTruth() {
   // The oracle publishes ground-truth poses: its ATE after Sim(3) alignment is ~0.
   const auto rows = ReadCsv(Out() / "trajectory.csv");
   bool found = false;
@@ -187,7 +193,7 @@ TEST_F(EvaluationEndToEndTest, OracleTrajectoryMatchesGroundTruth) {
   for (const auto& r : rows) EXPECT_NE(r.at("config"), "original");  // no depth source
 }
 
-TEST_F(EvaluationEndToEndTest, TablesAndPlotsExist) {
+void EvaluationEndToEndTest::TablesAndPlotsExist() {
   for (const char* csv : {"table2.csv", "trail_success.csv", "trajectory.csv", "ground.csv",
                           "validator.csv", "speed.csv", "runs.csv"})
     EXPECT_TRUE(fs::exists(Out() / csv)) << csv;
@@ -206,6 +212,26 @@ TEST_F(EvaluationEndToEndTest, TablesAndPlotsExist) {
     const cv::Mat image = cv::imread((Out() / "plots" / png).string());
     EXPECT_FALSE(image.empty()) << png;
     EXPECT_GT(image.cols, 300) << png;
+  }
+}
+
+// One evaluation (≈ 10-20 s here), every check on it.
+TEST_F(EvaluationEndToEndTest, ReportHoldsTheNumbersTheRunsProduced) {
+  {
+    SCOPED_TRACE("EveryRunSucceeds");
+    EveryRunSucceeds();
+  }
+  {
+    SCOPED_TRACE("Table2HoldsAnIndependentlyRecomputedHitRate");
+    Table2HoldsAnIndependentlyRecomputedHitRate();
+  }
+  {
+    SCOPED_TRACE("OracleTrajectoryMatchesGroundTruth");
+    OracleTrajectoryMatchesGroundTruth();
+  }
+  {
+    SCOPED_TRACE("TablesAndPlotsExist");
+    TablesAndPlotsExist();
   }
 }
 
