@@ -1,0 +1,18 @@
+# Whole-graph integration tests (the shipped configs on trailsim, scored with tools/eval) and the
+# long measurements of issues 4-7 (built, not registered: scripts/measure_integration.sh runs them).
+add_library(trailscope_integration_util STATIC integration_util.cpp)
+target_link_libraries(trailscope_integration_util PUBLIC trailscope_core trailscope_eval trailscope_sim
+                      trailscope_test_common opencv_imgcodecs)
+
+set(integration_plugins trailscope_plugin_detector_swarm trailscope_plugin_depth_oracle
+    trailscope_plugin_ground_ransac trailscope_plugin_validator trailscope_plugin_depth_lsd
+    trailscope_plugin_depth_sfm)
+
+add_executable(trailscope_integration_tests whole_graph_test.cpp)
+target_link_libraries(trailscope_integration_tests PRIVATE trailscope_integration_util)
+add_dependencies(trailscope_integration_tests ${integration_plugins})
+gtest_discover_tests(trailscope_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
+
+add_executable(trailscope_integration_measure measure_integration.cpp)
+target_link_libraries(trailscope_integration_measure PRIVATE trailscope_integration_util)
+add_dependencies(trailscope_integration_measure ${integration_plugins})
