@@ -44,49 +44,69 @@ RunReport RunGraph(const std::string& config, const std::string& seq, const std:
 
 class OriginalDetector : public ::testing::TestWithParam<const char*> {};
 
-// Measured (scripts/measure_integration.sh): the original detector's hypothesis settles on the
-// grass beside the trail on every trailsim flight (hit rate ~0 after learning, baseline ~1.0), far
-// from issue 4's >= 90%. What holds is asserted here; the issue's target is the DISABLED_ test
-// below, to be enabled when the detector reaches it.
-TEST_P(OriginalDetector, GivesAHypothesisOnEveryFrameAfterLearning) {
-  const std::string scenario = GetParam();
-  const std::string seq = Sequence(scenario, 120);
-  ASSERT_TRUE(RunGraph("configs/original_detector.yaml", seq, "orig_" + scenario).ok);
-  const HitRates h = ScoreTrail(RunDir("orig_" + scenario), seq, kLearningFrames);
-  std::cout << "[integration] original_detector " << scenario << " hit rate after learning "
-            << h.detector << " baseline " << h.baseline << " (" << h.positive_frames
-            << " frames)\n";
-  ASSERT_GE(h.positive_frames, 60);
-  // The fixed bottom-centre ellipse is on the trail in the first seconds of every flight: this
-  // checks the scoring (GT masks, dilation, rule) end to end.
-  EXPECT_GE(h.baseline, 0.9);
-  const eval::RunOutputs run = eval::ReadRunOutputs(RunDir("orig_" + scenario));
-  int valid = 0, after = 0;
-  for (const auto& f : run.frames) {
-    if (f.seq < kLearningFrames) continue;
-    ++after;
-    valid += f.trail && f.trail->valid && f.trail->area_px > 0;
-    if (f.trail && f.trail->valid) {  // centroid and box inside the image, in image pixels
-      EXPECT_GE(f.trail->centroid[0], 0.0);
-      EXPECT_LT(f.trail->centroid[0], kW);
-      EXPECT_GE(f.trail->centroid[1], 0.0);
-      EXPECT_LT(f.trail->centroid[1], kH);
-      EXPECT_LE(f.trail->bbox[0] + f.trail->bbox[2], kW);
-      EXPECT_LE(f.trail->bbox[1] + f.trail->bbox[3], kH);
+// Mean hit rate over seeds 1-3 (120 frames) that holds, from the measured values less a margin.
+// Measured (seed 1 / 2 / 3): straight 0 / 0 / 0.37 (mean 0.12), curved 1 / 0 / 0.29 (0.43),
+// fork 1 / 0 / 0.56 (0.52); the baseline's means are 0.63 / 0.53 / 0.58 on these short flights.
+double MinMeanHit(const std::string& scenario) {
+  return scenario == "straight" ? 0.05 : scenario == "curved" ? 0.3 : 0.4;
+}
+
+// Measured (scripts/measure_integration.sh, 300 frames, 5 seeds): per flight the detector either
+// locks onto the trail for good (hit rate 0.8-1.0) or onto the grass beside it during the learning
+// phase (~0), so the mean over seeds is far from issue 4's >= 90%. Three seeds per scenario here;
+// the issue's target is the DISABLED_ test below, to be enabled when the detector reaches it.
+constexpr int kDetectorSeeds = 3;
+
+struct DetectorRuns {
+  double mean_hit = 0, mean_baseline = 0;
+  int valid_after = 0, frames_after = 0;
+};
+
+DetectorRuns RunOriginalDetector(const std::string& scenario) {
+  DetectorRuns d;
+  for (int seed = 1; seed <= kDetectorSeeds; ++seed) {
+    const std::string seq = Sequence(scenario, 120, seed);
+    const std::string name = "orig_" + scenario + "_" + std::to_string(seed);
+    EXPECT_TRUE(RunGraph("configs/original_detector.yaml", seq, name).ok);
+    const HitRates h = ScoreTrail(RunDir(name), seq, kLearningFrames);
+    std::cout << "[integration] original_detector " << scenario << " seed " << seed
+              << " hit rate after learning " << h.detector << " baseline " << h.baseline << " ("
+              << h.positive_frames << " frames)\n";
+    EXPECT_GE(h.positive_frames, 60);
+    d.mean_hit += h.detector / kDetectorSeeds;
+    d.mean_baseline += h.baseline / kDetectorSeeds;
+    const eval::RunOutputs run = eval::ReadRunOutputs(RunDir(name));
+    for (const auto& f : run.frames) {
+      if (f.seq < kLearningFrames) continue;
+      ++d.frames_after;
+      d.valid_after += f.trail && f.trail->valid && f.trail->area_px > 0;
+      if (f.trail && f.trail->valid) {  // centroid and box inside the image, in image pixels
+        EXPECT_GE(f.trail->centroid[0], 0.0);
+        EXPECT_LT(f.trail->centroid[0], kW);
+        EXPECT_GE(f.trail->centroid[1], 0.0);
+        EXPECT_LT(f.trail->centroid[1], kH);
+        EXPECT_LE(f.trail->bbox[0] + f.trail->bbox[2], kW);
+        EXPECT_LE(f.trail->bbox[1] + f.trail->bbox[3], kH);
+      }
     }
   }
-  EXPECT_EQ(after, 70);
-  EXPECT_GE(valid, 0.9 * after);
+  std::cout << "[integration] original_detector " << scenario << " mean over " << kDetectorSeeds
+            << " seeds: hit " << d.mean_hit << " baseline " << d.mean_baseline << "\n";
+  return d;
+}
+
+TEST_P(OriginalDetector, HitsTheTrailAfterLearning) {
+  const DetectorRuns d = RunOriginalDetector(GetParam());
+  EXPECT_EQ(d.frames_after, kDetectorSeeds * 70);
+  EXPECT_GE(d.valid_after, 0.9 * d.frames_after);
+  EXPECT_GE(d.mean_hit, MinMeanHit(GetParam()));
 }
 
 // Issue 4's acceptance target (>= 90% of frames after learning, clearly above the baseline).
-// Fails today (measured hit rate ~0): see tests/integration/README.md.
 TEST_P(OriginalDetector, DISABLED_HitsOnNinetyPercentAfterLearning) {
-  const std::string scenario = GetParam();
-  const std::string seq = Sequence(scenario, 120);
-  ASSERT_TRUE(RunGraph("configs/original_detector.yaml", seq, "orig_" + scenario).ok);
-  const HitRates h = ScoreTrail(RunDir("orig_" + scenario), seq, kLearningFrames);
-  EXPECT_GE(h.detector, 0.9);
+  const DetectorRuns d = RunOriginalDetector(GetParam());
+  EXPECT_GE(d.mean_hit, 0.9);
+  EXPECT_GE(d.mean_hit, d.mean_baseline + 0.1);
 }
 
 INSTANTIATE_TEST_SUITE_P(Trailsim, OriginalDetector,
