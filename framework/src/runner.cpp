@@ -41,6 +41,18 @@ uint64_t node_seed(uint64_t graph_seed, const std::string& id) {
   return mix(graph_seed ^ mix(h));
 }
 
+// Runs one node call; an exception becomes an error Status, so nothing a node throws escapes the graph.
+template <class F>
+Status guarded(F&& f) {
+  try {
+    return f();
+  } catch (const std::exception& e) {
+    return Status::Error(std::string("exception: ") + e.what());
+  } catch (...) {
+    return Status::Error("unknown exception");
+  }
+}
+
 struct Buffer {
   const Connection* conn = nullptr;
   std::deque<PacketPtr> packets;  // trigger: pending; exact/latest_before: recent history; queue: FIFO
@@ -221,15 +233,8 @@ struct Runner::Impl {
   bool call(int i, Inputs& in, int64_t avail) {
     NodeState& n = nodes[i];
     Outputs out;
-    Status st;
     const auto t0 = Clock::now();
-    try {
-      st = n.node->process(in, out);
-    } catch (const std::exception& e) {
-      st = Status::Error(std::string("exception: ") + e.what());
-    } catch (...) {
-      st = Status::Error("unknown exception");
-    }
+    const Status st = guarded([&] { return n.node->process(in, out); });
     record_timing(i, in.seq() >= 0 ? in.seq() : avail, ms_since(t0));
     if (!st.ok() && !st.end_of_stream()) {
       ++n.errors;
@@ -293,15 +298,8 @@ struct Runner::Impl {
           w->busy = true;
         }
         Outputs out;
-        Status st;
         const auto t0 = Clock::now();
-        try {
-          st = nodes[i].node->process(*in, out);
-        } catch (const std::exception& e) {
-          st = Status::Error(std::string("exception: ") + e.what());
-        } catch (...) {
-          st = Status::Error("unknown exception");
-        }
+        const Status st = guarded([&] { return nodes[i].node->process(*in, out); });
         record_timing(i, in->seq(), ms_since(t0));
         if (!st.ok()) {
           std::lock_guard<std::mutex> lock(outbox_mutex);
@@ -408,14 +406,7 @@ bool Runner::configure(std::string* error) {
       *error = m.who(static_cast<int>(i)) + ": " + err;
       return false;
     }
-    Status st;
-    try {
-      st = n.node->configure(n.plan->params, *n.context);
-    } catch (const std::exception& e) {
-      st = Status::Error(std::string("exception: ") + e.what());
-    } catch (...) {
-      st = Status::Error("unknown exception");
-    }
+    const Status st = guarded([&] { return n.node->configure(n.plan->params, *n.context); });
     if (!st.ok()) {
       *error = m.who(static_cast<int>(i)) + ": configure failed: " + st.message();
       return false;
@@ -453,15 +444,8 @@ RunResult Runner::run() {
       Inputs in;
       in.reset(-1, 0, nullptr);
       Outputs out;
-      Status st;
       const auto t0 = Clock::now();
-      try {
-        st = n.node->process(in, out);
-      } catch (const std::exception& e) {
-        st = Status::Error(std::string("exception: ") + e.what());
-      } catch (...) {
-        st = Status::Error("unknown exception");
-      }
+      const Status st = guarded([&] { return n.node->process(in, out); });
       const double ms = ms_since(t0);
       if (st.end_of_stream()) {
         ended[s] = true;
@@ -553,14 +537,7 @@ RunResult Runner::run() {
     auto& n = m.nodes[i];
     if (!m.fatal_set()) m.run_pending(static_cast<int>(i), last);
     Outputs out;
-    Status st;
-    try {
-      st = n.node->finish(out);
-    } catch (const std::exception& e) {
-      st = Status::Error(std::string("exception: ") + e.what());
-    } catch (...) {
-      st = Status::Error("unknown exception");
-    }
+    const Status st = guarded([&] { return n.node->finish(out); });
     if (!st.ok()) m.set_fatal(m.who(static_cast<int>(i)) + ": finish failed: " + st.message());
     m.deliver(static_cast<int>(i), out.emitted(), last);
     m.drain_outbox(last);
