@@ -8,9 +8,10 @@ nodes:
     plugin: source_video
   - id: depth
     plugin: depth_lsd             # swap for depth_sfm (configs/sfm.yaml); nothing else changes
-    # two_view: on trailsim the random-depth start (LSD-SLAM's, the node's default) bends the first
-    # maps so much that ground_ransac finds no plane in 100 frames; the two-view start gives a plane on
-    # 187 of 200 frames of `distractors` (seed 1), pitch within ~1.5 deg of the truth.
+    # two_view rather than LSD-SLAM's random-depth start (the node's default). The evidence is mixed:
+    # distractors seed 1, 640x480, 200 frames: random start -> no ground plane in 100 frames, two_view ->
+    # plane on 187/200 frames, pitch ~1.5 deg off. curved seed 1, 320x240, 300 frames: random 97/300
+    # planes (6.5 deg off), two_view 0/300. Compare with --set depth.initialization=random.
     params: { initialization: two_view }
     inputs: { frames: video/frames }
   - id: ground
