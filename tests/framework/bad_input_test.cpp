@@ -190,3 +190,42 @@ TEST(BadInput, MissingInputAndOutput) {
 }
 
 }  // namespace
+
+namespace {
+
+// The listing layouts (TUM, EuRoC, trailsim): frames, timestamps, and a malformed line named by file:line.
+TEST(SourceLayouts, TumEurocAndTrailsimListingsAreRead) {
+  TempDir dir;
+  for (int i = 0; i < 3; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.png", i);
+    const cv::Mat img(48, 64, CV_8UC3, cv::Scalar(i * 40, 10, 10));
+    for (const char* sub : {"tum/rgb/", "euroc/mav0/cam0/data/", "sim/rgb/"}) {
+      std::filesystem::create_directories(dir.path() / sub);
+      cv::imwrite((dir.path() / sub / name).string(), img);
+    }
+  }
+  dir.file("tum/rgb.txt", "# timestamp filename\n1.5 rgb/000000.png\n1.6 rgb/000001.png\n1.7 rgb/000002.png\n");
+  dir.file("euroc/mav0/cam0/data.csv", "#timestamp [ns],filename\n1000,000000.png\n2000,000001.png\r\n3000,000002.png\n");
+  dir.file("sim/times.txt", "0.00\n0.02\n0.04\n");
+  const std::string graph = dir.file("g.yaml", kVideoGraph);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"tum", "\"t_ns\":1700000000"}, {"euroc", "\"t_ns\":3000"}, {"sim", "\"t_ns\":40000000"}};
+  for (const auto& [name, last_t] : cases) {
+    host::GraphOverrides ov;
+    ov.input = (dir.path() / name).string(), ov.output = (dir.path() / ("out_" + name)).string();
+    GraphRun r = run_graph(graph, ov);
+    ASSERT_TRUE(r.configured) << name << ": " << r.configure_error;
+    ASSERT_TRUE(r.result.ok) << name << ": " << r.result.error;
+    const std::string frames = read_file(dir.path() / ("out_" + name) / "frames.jsonl");
+    EXPECT_EQ(std::count(frames.begin(), frames.end(), '\n'), 3) << name;
+    EXPECT_NE(frames.find(last_t), std::string::npos) << name << "\n" << frames;
+  }
+  dir.file("euroc/mav0/cam0/data.csv", "#timestamp [ns],filename\n1000,000000.png\nbroken line\n");
+  host::GraphOverrides ov;
+  ov.input = (dir.path() / "euroc").string(), ov.output = (dir.path() / "out_bad").string();
+  const std::string f = failure(run_graph(graph, ov));
+  EXPECT_NE(f.find("data.csv:3: expected 'timestamp_ns,filename', got 'broken line'"), std::string::npos) << f;
+}
+
+}  // namespace

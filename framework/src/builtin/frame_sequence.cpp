@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -132,37 +135,53 @@ std::unique_ptr<FrameSequence> open_images(const fs::path& dir, double fps, std:
   return std::make_unique<FileList>("image folder " + dir.string(), files, t, std::vector<std::string>(files.size()));
 }
 
-// TUM: rgb.txt with "timestamp filename" lines, '#' comments.
-std::unique_ptr<FrameSequence> open_tum(const fs::path& dir, std::string* error) {
-  const fs::path list = dir / "rgb.txt";
+// A frame listing: one frame per non-empty, non-'#' line of `list`, which `parse` turns into an image file
+// and a timestamp (or an error message). Shared by the TUM, EuRoC and trailsim layouts.
+using LineParser = std::function<bool(const std::string& line, size_t index, std::string* file, int64_t* t_ns,
+                                      std::string* why)>;
+
+std::unique_ptr<FrameSequence> read_listing(const std::string& what, const fs::path& root, const fs::path& list,
+                                            const LineParser& parse, std::string* error) {
   std::ifstream in(list);
   if (!in) {
-    *error = "TUM sequence '" + dir.string() + "': cannot read " + list.string();
+    *error = what + " '" + root.string() + "': cannot read " + list.string();
     return nullptr;
   }
   std::vector<std::string> files, origin;
   std::vector<int64_t> t;
-  std::string line;
+  std::string line, file, why;
   int n = 0;
   while (std::getline(in, line)) {
     ++n;
     if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    double ts;
-    std::string f;
-    if (!(ss >> ts >> f)) {
-      *error = list.string() + ":" + std::to_string(n) + ": expected 'timestamp filename', got '" + line + "'";
+    int64_t t_ns = 0;
+    if (!parse(line, files.size(), &file, &t_ns, &why)) {
+      *error = list.string() + ":" + std::to_string(n) + ": " + why + ", got '" + line + "'";
       return nullptr;
     }
-    files.push_back((dir / f).string());
-    t.push_back(static_cast<int64_t>(std::llround(ts * 1e9)));
+    files.push_back(file);
+    t.push_back(t_ns);
     origin.push_back(" (listed at " + list.string() + ":" + std::to_string(n) + ")");
   }
   if (files.empty()) {
     *error = list.string() + " lists no frames";
     return nullptr;
   }
-  return std::make_unique<FileList>("TUM sequence " + dir.string(), files, t, origin);
+  return std::make_unique<FileList>(what + " " + root.string(), files, t, origin);
+}
+
+// TUM: rgb.txt with "timestamp filename" lines.
+std::unique_ptr<FrameSequence> open_tum(const fs::path& dir, std::string* error) {
+  return read_listing("TUM sequence", dir, dir / "rgb.txt",
+                      [&](const std::string& line, size_t, std::string* file, int64_t* t_ns, std::string* why) {
+                        std::istringstream ss(line);
+                        double ts;
+                        std::string f;
+                        if (!(ss >> ts >> f)) return *why = "expected 'timestamp filename'", false;
+                        *file = (dir / f).string(), *t_ns = static_cast<int64_t>(std::llround(ts * 1e9));
+                        return true;
+                      },
+                      error);
 }
 
 // EuRoC: mav0/cam0/data.csv with "#timestamp [ns],filename" and mav0/cam0/data/.
@@ -171,68 +190,33 @@ std::unique_ptr<FrameSequence> open_euroc(const fs::path& root, std::string* err
   std::error_code ec;
   if (fs::exists(root / "mav0" / "cam0" / "data.csv", ec)) cam = root / "mav0" / "cam0";
   else if (fs::exists(root / "cam0" / "data.csv", ec)) cam = root / "cam0";
-  const fs::path csv = cam / "data.csv";
-  std::ifstream in(csv);
-  if (!in) {
-    *error = "EuRoC sequence '" + root.string() + "': cannot read " + csv.string();
-    return nullptr;
-  }
-  std::vector<std::string> files, origin;
-  std::vector<int64_t> t;
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty() || line[0] == '#') continue;
-    const size_t comma = line.find(',');
-    if (comma == std::string::npos) {
-      *error = csv.string() + ":" + std::to_string(n) + ": expected 'timestamp,filename'";
-      return nullptr;
-    }
-    std::string f = line.substr(comma + 1);
-    while (!f.empty() && (f.back() == '\r' || f.back() == ' ')) f.pop_back();
-    files.push_back((cam / "data" / f).string());
-    t.push_back(std::stoll(line.substr(0, comma)));
-    origin.push_back(" (listed at " + csv.string() + ":" + std::to_string(n) + ")");
-  }
-  if (files.empty()) {
-    *error = csv.string() + " lists no frames";
-    return nullptr;
-  }
-  return std::make_unique<FileList>("EuRoC sequence " + root.string(), files, t, origin);
+  return read_listing("EuRoC sequence", root, cam / "data.csv",
+                      [&](const std::string& line, size_t, std::string* file, int64_t* t_ns, std::string* why) {
+                        const size_t comma = line.find(',');
+                        char* end = nullptr;
+                        const long long ts = comma == std::string::npos ? 0 : std::strtoll(line.c_str(), &end, 10);
+                        if (comma == std::string::npos || end != line.c_str() + comma)
+                          return *why = "expected 'timestamp_ns,filename'", false;
+                        std::string f = line.substr(comma + 1);
+                        while (!f.empty() && (f.back() == '\r' || f.back() == ' ')) f.pop_back();
+                        *file = (cam / "data" / f).string(), *t_ns = ts;
+                        return true;
+                      },
+                      error);
 }
 
 // trailsim: rgb/000000.png ... and times.txt (one timestamp in seconds per frame).
 std::unique_ptr<FrameSequence> open_trailsim(const fs::path& dir, std::string* error) {
-  const fs::path times = dir / "times.txt";
-  std::ifstream in(times);
-  if (!in) {
-    *error = "trailsim sequence '" + dir.string() + "': cannot read " + times.string();
-    return nullptr;
-  }
-  std::vector<std::string> files, origin;
-  std::vector<int64_t> t;
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty() || line[0] == '#') continue;
-    double ts;
-    if (!(std::istringstream(line) >> ts)) {
-      *error = times.string() + ":" + std::to_string(n) + ": expected a timestamp in seconds, got '" + line + "'";
-      return nullptr;
-    }
-    char name[32];
-    std::snprintf(name, sizeof name, "%06zu.png", files.size());
-    files.push_back((dir / "rgb" / name).string());
-    t.push_back(static_cast<int64_t>(std::llround(ts * 1e9)));
-    origin.push_back(" (frame " + std::to_string(files.size() - 1) + " of " + times.string() + ")");
-  }
-  if (files.empty()) {
-    *error = times.string() + " lists no frames";
-    return nullptr;
-  }
-  return std::make_unique<FileList>("trailsim sequence " + dir.string(), files, t, origin);
+  return read_listing("trailsim sequence", dir, dir / "times.txt",
+                      [&](const std::string& line, size_t index, std::string* file, int64_t* t_ns, std::string* why) {
+                        double ts;
+                        if (!(std::istringstream(line) >> ts)) return *why = "expected a timestamp in seconds", false;
+                        char name[32];
+                        std::snprintf(name, sizeof name, "%06zu.png", index);
+                        *file = (dir / "rgb" / name).string(), *t_ns = static_cast<int64_t>(std::llround(ts * 1e9));
+                        return true;
+                      },
+                      error);
 }
 
 }  // namespace
