@@ -183,6 +183,36 @@ TEST(SparseSfmRobustness, FastMotionIsHonest) {
               r.results.back().map_id + 1);
 }
 
+// The first frame at or after `from` that claims ok, or -1.
+int first_ok_from(const RunLog& r, int from) {
+  for (int i = from; i < static_cast<int>(r.results.size()); ++i)
+    if (r.results[i].state == TrackingState::kOk) return i;
+  return -1;
+}
+
+// A burst of jumps far beyond what KLT can follow (35 frames of the flight, ~85 cm, per frame),
+// then normal motion again: the burst must not be claimed as well tracked, and tracking must come
+// back (same map or a new one) once the motion is trackable.
+TEST(SparseSfmRobustness, FastMotionBurstIsLostThenRecovered) {
+  std::vector<Frame> frames = flight_segment(0, 40);
+  for (const Frame& f : flight_segment(40, 110, 35)) frames.push_back(f);  // 40, 75
+  const int resume = static_cast<int>(frames.size());
+  for (const Frame& f : flight_segment(110, 150)) frames.push_back(f);
+  const RunLog r = run(frames);
+  ASSERT_EQ(r.results[40].state, TrackingState::kOk);
+  expect_ok_frames_are_right(r, frames, 0.05);
+  const int recovered_at = first_ok_from(r, resume);
+  ASSERT_GE(recovered_at, 0) << "never tracked again after the burst";
+  EXPECT_LE(recovered_at - resume, 25);
+  EXPECT_NE(r.results[41].state, TrackingState::kOk) << "the 85 cm jump claims ok";
+  std::printf("[ burst ] jump frame %s, ok again %d frames after the burst, %d maps\n",
+              to_string(r.results[41].state), recovered_at - resume, r.results.back().map_id + 1);
+  int ok_after = 0;
+  for (int i = recovered_at; i < static_cast<int>(r.results.size()); ++i)
+    ok_after += r.results[i].state == TrackingState::kOk;
+  EXPECT_GE(ok_after, static_cast<int>(r.results.size()) - recovered_at - 2);
+}
+
 TEST(SparseSfmRobustness, TeleportIsNotTrackedAsOk) {
   std::vector<Frame> frames = flight_segment(0, 50);
   for (const Frame& f : flight_segment(120, 150)) frames.push_back(f);  // jump 70 frames ahead
@@ -190,6 +220,11 @@ TEST(SparseSfmRobustness, TeleportIsNotTrackedAsOk) {
   ASSERT_EQ(r.results[49].state, TrackingState::kOk);
   EXPECT_NE(r.results[50].state, TrackingState::kOk) << r.results[50].reason;
   expect_ok_frames_are_right(r, frames, 0.05);
+  // ...and after the jump it re-initialises on the new view.
+  const int recovered_at = first_ok_from(r, 50);
+  ASSERT_GE(recovered_at, 0) << "never re-initialised after the teleport";
+  EXPECT_LE(recovered_at - 50, 25);
+  EXPECT_GT(r.results[recovered_at].map_id, r.results[49].map_id);
 }
 
 }  // namespace
