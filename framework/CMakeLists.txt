@@ -5,7 +5,6 @@ file(MAKE_DIRECTORY "${TRAILSCOPE_PLUGIN_BUILD_DIR}")
 add_library(trailscope_core SHARED
   src/camera.cpp
   src/graph.cpp
-  src/json_writer.cpp
   src/log.cpp
   src/packets.cpp
   src/params.cpp
@@ -23,7 +22,11 @@ target_include_directories(trailscope_core PUBLIC
 target_compile_features(trailscope_core PUBLIC cxx_std_17)
 target_link_libraries(trailscope_core
   PUBLIC Eigen3::Eigen opencv_core opencv_imgproc
-  PRIVATE opencv_imgcodecs opencv_videoio opencv_calib3d yaml-cpp ${CMAKE_DL_LIBS} Threads::Threads)
+  # trailscope_eval (static, framework-free) holds the run-output record types and writers.
+  PRIVATE trailscope_eval opencv_imgcodecs opencv_videoio opencv_calib3d yaml-cpp ${CMAKE_DL_LIBS}
+          Threads::Threads)
+# Keep eval's symbols private to the library (the command line links its own copy).
+target_link_options(trailscope_core PRIVATE "LINKER:--exclude-libs,libtrailscope_eval.a")
 target_compile_definitions(trailscope_core PRIVATE
   TRAILSCOPE_BUILD_PLUGIN_DIR="${TRAILSCOPE_PLUGIN_BUILD_DIR}"
   TRAILSCOPE_INSTALL_PLUGIN_SUBDIR="${CMAKE_INSTALL_LIBDIR}/trailscope/plugins")

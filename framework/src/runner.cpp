@@ -1,6 +1,6 @@
 #include <trailscope/host/log.h>
 #include <trailscope/host/runner.h>
-#include <trailscope/json_writer.h>
+#include <trailscope/eval/summary_json.h>
 #include <trailscope/packets.h>
 
 #include <opencv2/core.hpp>
@@ -572,22 +572,18 @@ RunResult Runner::run() {
 }
 
 bool write_summary(const std::string& path, const RunResult& r, std::string* error) {
-  JsonWriter w;
-  w.begin_object();
-  w.key("frames").value(r.frames).key("keyframes").value(r.keyframes).key("dropped").value(r.dropped);
-  w.key("wall_s").value(r.wall_s).key("ok").value(r.ok);
-  if (!r.ok) w.key("error").value(r.error);
-  w.key("nodes").begin_object();
+  // tools/eval's record and writer define the format: the run writes exactly what eval reads.
+  eval::SummaryRecord summary;
+  summary.frames = r.frames, summary.keyframes = r.keyframes, summary.dropped = r.dropped;
+  summary.wall_s = r.wall_s, summary.ok = r.ok, summary.error = r.error;
   for (const auto& n : r.nodes) {
-    w.key(n.id).begin_object();
-    w.key("node").value(n.node_class).key("calls").value(n.calls).key("errors").value(n.errors);
-    w.key("dropped").value(n.dropped);
-    w.key("mean_ms").value(n.mean_ms).key("p50_ms").value(n.p50_ms).key("p95_ms").value(n.p95_ms);
-    w.key("max_ms").value(n.max_ms).end_object();
+    eval::NodeTimingRecord t;
+    t.node = n.node_class, t.calls = n.calls, t.errors = n.errors, t.dropped = n.dropped;
+    t.mean_ms = n.mean_ms, t.p50_ms = n.p50_ms, t.p95_ms = n.p95_ms, t.max_ms = n.max_ms;
+    summary.nodes[n.id] = t;
   }
-  w.end_object().end_object();
   std::ofstream out(path);
-  out << w.str() << "\n";
+  eval::WriteSummaryJson(out, summary);
   if (!out) {
     *error = "cannot write " + path;
     return false;

@@ -18,10 +18,10 @@ foreach(kind_name 1:bad_abi 2:new_minor 3:bad_fingerprint 4:no_symbol 5:throw_cr
   list(APPEND broken_plugins trailscope_broken_${name})
 endforeach()
 
-set(framework_tests camera_test graph_validation_test loader_test replay_test realtime_test bad_input_test cli_test json_writer_test option_binder_test)
+set(framework_tests camera_test graph_validation_test loader_test replay_test realtime_test bad_input_test cli_test option_binder_test)
 foreach(t ${framework_tests})
   add_executable(${t} ${t}.cpp)
-  target_link_libraries(${t} PRIVATE trailscope_core trailscope_test_common opencv_imgcodecs opencv_videoio opencv_imgproc opencv_calib3d)
+  target_link_libraries(${t} PRIVATE trailscope_core trailscope_eval trailscope_test_common opencv_imgcodecs opencv_videoio opencv_imgproc opencv_calib3d)
   target_compile_definitions(${t} PRIVATE TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}"
                              TRAILSCOPE_EXE="$<TARGET_FILE:trailscope>")
   add_dependencies(${t} trailscope_test_nodes ${broken_plugins} trailscope)

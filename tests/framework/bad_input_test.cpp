@@ -1,6 +1,7 @@
 // Bad input gets a clear error naming the file, key or node, a failed run, and the outputs written so far
 // left intact.
 #include "graph_test_util.h"
+#include <trailscope/eval/summary_json.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -79,8 +80,11 @@ TEST(BadInput, UnreadableImageInFolderStopsTheRunAndKeepsOutputs) {
   EXPECT_FALSE(r.result.ok);
   EXPECT_NE(r.result.error.find("002.png' cannot be read"), std::string::npos) << r.result.error;
   EXPECT_EQ(lines(dir.path() / "out" / "frames.jsonl"), 2u);  // frames 0 and 1 were written and kept
-  EXPECT_TRUE(std::filesystem::exists(dir.path() / "out" / "summary.json"));
-  EXPECT_NE(read_file(dir.path() / "out" / "summary.json").find("\"ok\":false"), std::string::npos);
+  // summary.json says the run failed and why, read back with eval's reader.
+  const eval::SummaryRecord summary = eval::ReadSummaryJson((dir.path() / "out" / "summary.json").string());
+  EXPECT_FALSE(summary.ok);
+  EXPECT_EQ(summary.error, r.result.error);
+  EXPECT_EQ(summary.frames, r.result.frames);
 }
 
 TEST(BadInput, CameraFileProblemsNameTheFile) {

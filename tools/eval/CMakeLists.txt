@@ -1,6 +1,6 @@
 # trailscope_eval: the metric functions of `trailscope eval`, computed from a run's outputs.
 # Framework-free: OpenCV + Eigen + yaml-cpp only.
-add_library(trailscope_eval
+add_library(trailscope_eval STATIC
   src/statistics.cpp
   src/principal_axis.cpp
   src/trail_success.cpp

@@ -3,7 +3,8 @@
 // Every line is flushed as it is written, so a run that fails later leaves what it wrote intact.
 #include "builtins.h"
 
-#include <trailscope/json_writer.h>
+#include <trailscope/eval/frames_jsonl.h>
+#include <trailscope/eval/keyframes_jsonl.h>
 #include <trailscope/packets.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -28,12 +29,53 @@ std::string seq6(int64_t seq) {
   return buf;
 }
 
-void write_pose(JsonWriter& w, const Sim3& p) {
-  w.begin_object();
-  w.key("t").array({p.t.x(), p.t.y(), p.t.z()});
-  w.key("q").array({p.q.x(), p.q.y(), p.q.z(), p.q.w()});
-  w.key("s").value(p.s);
-  w.end_object();
+// The record types and writers of tools/eval define the file formats: the run writes exactly what
+// `trailscope eval` reads.
+eval::PoseRecord pose_record(const Sim3& p) {
+  eval::PoseRecord r;
+  r.t = p.t, r.q = p.q, r.s = p.s;
+  return r;
+}
+
+eval::TrackingState tracking_record(TrackingState s) {
+  switch (s) {
+    case TrackingState::kOk: return eval::TrackingState::kOk;
+    case TrackingState::kLost: return eval::TrackingState::kLost;
+    default: return eval::TrackingState::kInitializing;
+  }
+}
+
+eval::FrameRecord frame_record(const Frame& frame, bool new_keyframe, const CameraPose* pose,
+                               const GroundEstimate* ground, const TrailEstimate* trail,
+                               const Validation* validation) {
+  eval::FrameRecord f;
+  f.seq = frame.seq, f.t_ns = frame.t_ns, f.keyframe = new_keyframe;
+  if (pose) f.tracking = tracking_record(pose->tracking);
+  if (pose && pose->tracking == TrackingState::kOk) f.pose = pose_record(pose->T_world_cam);
+  if (ground) {
+    eval::GroundRecord g;
+    g.valid = ground->valid, g.n = ground->n, g.d = ground->d;
+    g.pitch_rad = ground->pitch_rad, g.roll_rad = ground->roll_rad;
+    g.horizon_row = ground->horizon_row, g.age_frames = frame.seq - ground->seq;
+    g.reason = ground->reason;
+    f.ground = g;
+  }
+  if (trail) {
+    eval::TrailRecord t;
+    t.valid = trail->valid;
+    t.centroid = {trail->centroid.x, trail->centroid.y};
+    t.bbox = {static_cast<double>(trail->bbox.x), static_cast<double>(trail->bbox.y),
+              static_cast<double>(trail->bbox.width), static_cast<double>(trail->bbox.height)};
+    t.direction_rad = trail->direction_rad, t.peak = trail->peak, t.area_px = trail->area_px;
+    f.trail = t;
+  }
+  if (validation) {
+    eval::ValidationRecord v;
+    v.status = to_string(validation->status);
+    v.confidence = validation->confidence, v.conflict_fraction = validation->conflict_fraction;
+    f.validation = v;
+  }
+  return f;
 }
 
 class SinkRun final : public Node {
@@ -72,48 +114,11 @@ class SinkRun final : public Node {
     for (const auto& cloud : in.queue<PointCloud>("clouds"))
       if (save_keyframes_) write_ply(*cloud);
 
-    JsonWriter w;
-    w.begin_object();
-    w.key("seq").value(frame->seq).key("t_ns").value(frame->t_ns).key("keyframe").value(new_keyframe);
-    w.key("tracking");
-    if (pose) w.value(to_string(pose->tracking));
-    else w.null();
-    w.key("pose");
-    if (pose && pose->tracking == TrackingState::kOk) write_pose(w, pose->T_world_cam);
-    else w.null();
-    w.key("ground");
-    if (ground) {
-      w.begin_object().key("valid").value(ground->valid);
-      w.key("n").array({ground->n.x(), ground->n.y(), ground->n.z()}).key("d").value(ground->d);
-      w.key("pitch_rad").value(ground->pitch_rad).key("roll_rad").value(ground->roll_rad);
-      w.key("horizon_row").value(ground->horizon_row).key("age_frames").value(frame->seq - ground->seq);
-      if (!ground->valid) w.key("reason").value(ground->reason);  // why not: a user's first question
-      w.end_object();
-    } else {
-      w.null();
-    }
-    w.key("trail");
-    if (trail) {
-      w.begin_object().key("valid").value(trail->valid);
-      w.key("centroid").array({trail->centroid.x, trail->centroid.y});
-      w.key("bbox").array({trail->bbox.x, trail->bbox.y, trail->bbox.width, trail->bbox.height});
-      w.key("direction_rad").value(trail->direction_rad).key("peak").value(trail->peak);
-      w.key("area_px").value(trail->area_px).end_object();
-    } else {
-      w.null();
-    }
-    w.key("validation");
-    if (validation) {
-      w.begin_object().key("status").value(to_string(validation->status));
-      w.key("confidence").value(validation->confidence);
-      w.key("conflict_fraction").value(validation->conflict_fraction).end_object();
-    } else {
-      w.null();
-    }
-    w.key("timings_ms").begin_object();
-    for (const auto& [id, ms] : ctx_->frame_timings(frame->seq)) w.key(id).value(ms);
-    w.end_object().end_object();
-    frames_ << w.str() << "\n" << std::flush;
+    eval::FrameRecord record =
+        frame_record(*frame, new_keyframe, pose.get(), ground.get(), trail.get(), validation.get());
+    for (const auto& [id, ms] : ctx_->frame_timings(frame->seq)) record.timings_ms[id] = ms;
+    eval::WriteFrameRecord(frames_, record);
+    frames_ << std::flush;
 
     if (pose && pose->tracking == TrackingState::kOk) {
       const Sim3& T = pose->T_world_cam;
@@ -149,14 +154,13 @@ class SinkRun final : public Node {
   }
 
   void write_keyframe(const Keyframe& kf) {
-    JsonWriter w;
-    w.begin_object();
-    w.key("id").value(kf.id).key("revision").value(kf.revision).key("final").value(kf.final);
-    w.key("seq").value(kf.seq).key("t_ns").value(kf.t_ns).key("pose");
-    write_pose(w, kf.T_world_cam);
-    w.key("density").value(to_string(kf.density)).key("points").value(kf.points());
-    w.key("coverage").value(kf.coverage()).end_object();
-    keyframes_ << w.str() << "\n" << std::flush;
+    eval::KeyframeRecord record;
+    record.id = kf.id, record.revision = kf.revision, record.final = kf.final;
+    record.seq = kf.seq, record.t_ns = kf.t_ns, record.pose = pose_record(kf.T_world_cam);
+    record.density = to_string(kf.density), record.points = kf.points();
+    record.coverage = kf.coverage();
+    eval::WriteKeyframeRecord(keyframes_, record);
+    keyframes_ << std::flush;
     if (!save_keyframes_ || kf.idepth.empty()) return;
     const std::string base = (fs::path(dir_) / "keyframes" / (std::to_string(kf.id) + "_" + std::to_string(kf.revision))).string();
     cv::imwrite(base + "_idepth.tiff", kf.idepth);

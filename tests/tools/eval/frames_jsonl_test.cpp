@@ -162,6 +162,21 @@ TEST(FramesJsonlTest, WriterRoundTripsEveryMember) {
   EXPECT_FALSE(Parse(out2.str())[0].pose.has_value());
 }
 
+TEST(FramesJsonlTest, GroundReasonIsWrittenOnlyWhenThereIsNoPlane) {
+  FrameRecord f;
+  f.ground = GroundRecord();
+  f.ground->reason = "no plane: 12 of 900 points fit";
+  std::ostringstream out;
+  WriteFrameRecord(out, f);
+  EXPECT_NE(out.str().find(R"("reason":"no plane: 12 of 900 points fit")"), std::string::npos);
+  EXPECT_EQ(Parse(out.str())[0].ground->reason, f.ground->reason);
+  f.ground->valid = true;  // a stale reason next to a valid plane is not written
+  std::ostringstream valid;
+  WriteFrameRecord(valid, f);
+  EXPECT_EQ(valid.str().find("reason"), std::string::npos);
+  EXPECT_EQ(Parse(valid.str())[0].ground->reason, "");
+}
+
 TEST(FramesJsonlTest, TimingsUseFixedDecimals) {
   FrameRecord f;
   f.timings_ms["detector"] = 1.0 / 3.0;

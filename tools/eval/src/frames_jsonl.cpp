@@ -45,6 +45,7 @@ FrameRecord ParseFrame(const JsonObject& o) {
     r.roll_rad = g->Number("roll_rad");
     r.horizon_row = g->Number("horizon_row");
     r.age_frames = g->Int("age_frames");
+    if (const auto reason = g->OptionalString("reason")) r.reason = *reason;
     f.ground = r;
   }
   if (const auto t = o.OptionalObject("trail")) {
@@ -133,6 +134,7 @@ void WriteFrameRecord(std::ostream& out, const FrameRecord& f, int timing_decima
     w.Key("roll_rad").Double(g.roll_rad);
     w.Key("horizon_row").Double(g.horizon_row);
     w.Key("age_frames").Int(g.age_frames);
+    if (!g.valid && !g.reason.empty()) w.Key("reason").String(g.reason);  // a user's first question
     w.EndObject();
   } else {
     w.Null();

@@ -18,12 +18,17 @@ SummaryRecord ParseSummaryJson(const std::string& text, const std::string& name)
   s.keyframes = o.Int("keyframes");
   s.dropped = o.Int("dropped");
   s.wall_s = o.Number("wall_s");
+  if (o.HasValue("ok")) s.ok = o.Bool("ok");
+  if (const auto error = o.OptionalString("error")) s.error = *error;
   const internal::JsonObject nodes = o.Object("nodes");
   for (const auto& entry : nodes.node()) {
     const std::string id = entry.first.as<std::string>();
     const internal::JsonObject n = nodes.Object(id);
     NodeTimingRecord t;
+    if (const auto node = n.OptionalString("node")) t.node = *node;
     t.calls = n.Int("calls");
+    if (n.HasValue("errors")) t.errors = n.Int("errors");
+    if (n.HasValue("dropped")) t.dropped = n.Int("dropped");
     t.mean_ms = n.Number("mean_ms");
     t.p50_ms = n.Number("p50_ms");
     t.p95_ms = n.Number("p95_ms");
@@ -50,10 +55,15 @@ void WriteSummaryJson(std::ostream& out, const SummaryRecord& s) {
   w.Key("keyframes").Int(s.keyframes);
   w.Key("dropped").Int(s.dropped);
   w.Key("wall_s").Double(s.wall_s, 3);
+  w.Key("ok").Bool(s.ok);
+  if (!s.ok) w.Key("error").String(s.error);
   w.Key("nodes").BeginObject();
   for (const auto& [id, t] : s.nodes) {
     w.Key(id).BeginObject();
+    if (!t.node.empty()) w.Key("node").String(t.node);
     w.Key("calls").Int(t.calls);
+    w.Key("errors").Int(t.errors);
+    w.Key("dropped").Int(t.dropped);
     w.Key("mean_ms").Double(t.mean_ms, 3);
     w.Key("p50_ms").Double(t.p50_ms, 3);
     w.Key("p95_ms").Double(t.p95_ms, 3);

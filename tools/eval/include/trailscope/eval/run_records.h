@@ -22,7 +22,7 @@ struct PoseRecord {
   double s = 1.0;
 };
 
-// `ground` {valid, n [x, y, z], d, pitch_rad, roll_rad, horizon_row, age_frames}.
+// `ground` {valid, n [x, y, z], d, pitch_rad, roll_rad, horizon_row, age_frames[, reason]}.
 struct GroundRecord {
   bool valid = false;
   Eigen::Vector3d n = Eigen::Vector3d::Zero();
@@ -31,6 +31,7 @@ struct GroundRecord {
   double roll_rad = 0.0;
   double horizon_row = 0.0;
   int64_t age_frames = 0;
+  std::string reason;  // why there is no valid plane; written only when not valid and not empty
 };
 
 // `trail` {valid, centroid [u, v], bbox [x, y, w, h], direction_rad, peak, area_px}.
@@ -77,9 +78,12 @@ struct KeyframeRecord {
   double coverage = 0.0;  // fraction of pixels with depth
 };
 
-// summary.json's per-node timing.
+// summary.json's per-node counts and timing.
 struct NodeTimingRecord {
+  std::string node;  // the node's class ("depth_lsd"); optional in the file
   int64_t calls = 0;
+  int64_t errors = 0;   // optional in the file (0 when missing)
+  int64_t dropped = 0;  // optional in the file (0 when missing)
   double mean_ms = 0.0;
   double p50_ms = 0.0;
   double p95_ms = 0.0;
@@ -91,6 +95,8 @@ struct SummaryRecord {
   int64_t keyframes = 0;
   int64_t dropped = 0;
   double wall_s = 0.0;
+  bool ok = true;     // optional in the file (true when missing)
+  std::string error;  // written only when not ok
   std::map<std::string, NodeTimingRecord> nodes;
 };
 
