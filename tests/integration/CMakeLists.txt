@@ -16,3 +16,7 @@ gtest_discover_tests(trailscope_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIE
 add_executable(trailscope_integration_measure measure_integration.cpp)
 target_link_libraries(trailscope_integration_measure PRIVATE trailscope_integration_util)
 add_dependencies(trailscope_integration_measure ${integration_plugins})
+
+# Developer diagnostics of the detector core on cached sequences (issue 4; not a test).
+add_executable(trailscope_swarm_diag swarm_diag.cpp)
+target_link_libraries(trailscope_swarm_diag PRIVATE trailscope_integration_util trailscope_detector_swarm_core)

@@ -125,13 +125,14 @@ cv::Point AgentSwarm::Launch(const cv::Mat& consp, const cv::Mat& own, double ph
 }
 
 void AgentSwarm::Deposit(const std::vector<cv::Point>& path, double amount, cv::Mat* own,
-                         cv::Mat* other) const {
+                         cv::Mat* other, cv::Mat* record) const {
   const float sat = static_cast<float>(options_.pheromone_saturation);
   const int k_max = options_.lateral_spread;
   const int w = own->cols;
   for (const cv::Point& p : path) {
     float* po = own->ptr<float>(p.y);
     float* px = other->ptr<float>(p.y);
+    float* pr = record ? record->ptr<float>(p.y) : nullptr;
     for (int k = -k_max; k <= k_max; ++k) {
       const int x = p.x + k;
       if (x < 0 || x >= w) continue;
@@ -139,13 +140,14 @@ void AgentSwarm::Deposit(const std::vector<cv::Point>& path, double amount, cv::
       const float add = static_cast<float>(amount * weight);
       po[x] = std::min(sat, po[x] + add);
       px[x] = std::min(sat, px[x] + static_cast<float>(options_.cross_deposit) * add);
+      if (pr) pr[x] = std::min(sat, pr[x] + add);
     }
   }
 }
 
 AgentTrace AgentSwarm::RunAgent(const cv::Mat& consp, cv::Mat* own, cv::Mat* other,
                                 cv::Point launch, const AgentFrameInput& input,
-                                std::mt19937_64* rng) const {
+                                std::mt19937_64* rng, cv::Mat* record) const {
   AgentTrace t;
   t.launch = launch;
   const int w = consp.cols, h = consp.rows;
@@ -248,7 +250,7 @@ AgentTrace AgentSwarm::RunAgent(const cv::Mat& consp, cv::Mat* own, cv::Mat* oth
   if (t.modulated_reward > options_.epsilon) {
     t.deposited = true;
     t.amount = options_.deposit_gain * t.modulated_reward + options_.deposit_base;
-    Deposit(t.path, t.amount, own, other);
+    Deposit(t.path, t.amount, own, other, record);
   }
   return t;
 }
@@ -276,6 +278,10 @@ void AgentSwarm::Run(const AgentFrameInput& input, std::mt19937_64* rng, AgentFr
   cv::min(start, options_.pheromone_saturation, start);
   start.copyTo(out->pheromone[0]);
   start.copyTo(out->pheromone[1]);
+  for (cv::Mat& d : out->deposits_only) {
+    d.create(size, CV_32F);
+    d.setTo(0);
+  }
   out->traces.clear();
   out->deposits = 0;
   double phi = options_.phi_initial;
@@ -284,14 +290,18 @@ void AgentSwarm::Run(const AgentFrameInput& input, std::mt19937_64* rng, AgentFr
     const cv::Mat& consp = m == 0 ? *input.intensity : *input.colour;
     int rejections = 0;
     const cv::Point launch = Launch(consp, out->pheromone[m], phi, rng, &rejections);
-    AgentTrace t = RunAgent(consp, &out->pheromone[m], &out->pheromone[1 - m], launch, input, rng);
+    AgentTrace t = RunAgent(consp, &out->pheromone[m], &out->pheromone[1 - m], launch, input, rng,
+                            &out->deposits_only[m]);
     t.map = m;
     t.launch_rejections = rejections;
     if (t.deposited) ++out->deposits;
     if (keep_traces) out->traces.push_back(std::move(t));
     if (m == 1) phi = std::min(options_.phi_max, phi + options_.phi_step);
   }
-  cv::Mat mean = 0.5f * (out->pheromone[0] + out->pheromone[1]);
+  const std::array<cv::Mat, 2>& src =
+      options_.frame_pheromone == AgentOptions::FramePheromone::kDeposits ? out->deposits_only
+                                                                          : out->pheromone;
+  cv::Mat mean = 0.5f * (src[0] + src[1]);
   StretchTo(mean, 0.0f, 255.0f, &out->frame_pheromone);
   if (options_.pheromone_blur_ksize > 1) {
     const int k = options_.pheromone_blur_ksize;

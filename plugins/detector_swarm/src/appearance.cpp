@@ -99,7 +99,11 @@ AppearanceUpdate AppearanceModel::Learn(const cv::Mat& bgr_map, const Conspicuit
   cv::Mat high = field > thr;
   // Saliency: the mean of the two bottom-up conspicuity maps.
   cv::Mat saliency;
-  cv::addWeighted(maps.intensity, 0.5, maps.colour, 0.5, 0.0, saliency);
+  if (options_.sample_on_topdown && !td_saliency_.empty() && td_saliency_.size() == field.size()) {
+    saliency = td_saliency_;
+  } else {
+    cv::addWeighted(maps.intensity, 0.5, maps.colour, 0.5, 0.0, saliency);
+  }
   cv::Point seed;
   double smax = 0.0;
   cv::minMaxLoc(saliency, nullptr, &smax, nullptr, &seed, high);
@@ -135,7 +139,8 @@ AppearanceUpdate AppearanceModel::Learn(const cv::Mat& bgr_map, const Conspicuit
   double norm2 = 0.0;
   for (float v : h) norm2 += static_cast<double>(v) * v;
   const float inv = static_cast<float>(1.0 / std::sqrt(norm2));
-  const float a = static_cast<float>(options_.histogram_blend);
+  const bool first = !has_histogram_ && options_.first_sample_initialises;
+  const float a = first ? 1.0f : static_cast<float>(options_.histogram_blend);
   for (size_t k = 0; k < h.size(); ++k) histogram_[k] = (1.0f - a) * histogram_[k] + a * h[k] * inv;
   has_histogram_ = true;
 
@@ -147,7 +152,8 @@ AppearanceUpdate AppearanceModel::Learn(const cv::Mat& bgr_map, const Conspicuit
     const double out = cv::mean(maps.features[f], outside)[0];
     if (!(out > 1e-9)) continue;  // undefined ratio: keep the old score
     const double s_new = in / out;
-    scores_[f] = options_.score_smoothing * scores_[f] + (1.0 - options_.score_smoothing) * s_new;
+    const double keep = first ? 0.0 : options_.score_smoothing;
+    scores_[f] = keep * scores_[f] + (1.0 - keep) * s_new;
   }
   update.sampled = true;
   return update;
@@ -194,9 +200,15 @@ void AppearanceModel::AgentMaps(const cv::Mat& bgr_map, const ConspicuityMaps& m
                                 cv::Mat* intensity, cv::Mat* colour) {
   cv::Mat p_trail;
   if (has_histogram_) BackProject(bgr_map, &p_trail);
-  auto combine = [&](int first, int last, const cv::Mat& bottom_up, cv::Mat* dst) {
-    cv::Mat td;
-    if (!TopDown(maps, first, last, &td)) td = bottom_up;
+  cv::Mat td_i, td_c;
+  bool informative = false;
+  auto combine = [&](int first, int last, const cv::Mat& bottom_up, cv::Mat* dst, cv::Mat* td_out) {
+    cv::Mat& td = *td_out;
+    if (TopDown(maps, first, last, &td)) {
+      informative = true;
+    } else {
+      td = bottom_up;
+    }
     if (p_trail.empty()) {
       td.copyTo(*dst);
       return;
@@ -205,8 +217,14 @@ void AppearanceModel::AgentMaps(const cv::Mat& bgr_map, const ConspicuityMaps& m
     cv::addWeighted(td, 0.5, p_trail, 0.5, 0.0, mean, CV_32F);
     StretchTo8U(mean, dst);
   };
-  combine(kIntensityOn, kIntensityOff + 1, maps.intensity, intensity);
-  combine(kRedGreen, kYellowBlue + 1, maps.colour, colour);
+  combine(kIntensityOn, kIntensityOff + 1, maps.intensity, intensity, &td_i);
+  combine(kRedGreen, kYellowBlue + 1, maps.colour, colour, &td_c);
+  // The top-down saliency the next sample is flood-filled on (authors' computeTDSaliency).
+  if (informative) {
+    cv::Mat mean;
+    cv::addWeighted(td_i, 0.5, td_c, 0.5, 0.0, mean, CV_32F);
+    StretchTo8U(mean, &td_saliency_);
+  }
 }
 
 }  // namespace trailscope::detector_swarm

@@ -109,14 +109,16 @@ AffineNormalisation ComputeNormalisation(const cv::Mat& src, Normaliser normalis
       mx = std::max(mx, v);
       rs += v;
     }
-    const double w = std::sqrt(static_cast<double>(r) / h);  // BottomWeightedMean's weights
+    const double w = normaliser == Normaliser::kTrailBiasedTop
+                         ? std::sqrt(1.0 - static_cast<double>(r) / h)
+                         : std::sqrt(static_cast<double>(r) / h);  // BottomWeightedMean's weights
     wmean_raw += w * rs;
     wsum += w * src.cols;
   }
   if (!(mx > mn)) return a;
   const double scale = kMax / (static_cast<double>(mx) - mn);
   double mean_stretched = 0.0;
-  if (normaliser == Normaliser::kTrailBiased) {
+  if (normaliser != Normaliser::kItti) {
     mean_stretched = wsum > 0.0 ? (wmean_raw / wsum - mn) * scale : 0.0;
   } else {
     // Local maxima are invariant under the stretch; their mean maps affinely.

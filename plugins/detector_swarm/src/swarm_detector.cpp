@@ -142,7 +142,11 @@ TrailResult SwarmDetector::Process(const cv::Mat& bgr, const Obstacles3D* aid) {
 
   // Appearance learning (every frame) and the maps the agents walk on.
   cv::resize(work_, bgr_map_, map_size_, 0, 0, cv::INTER_AREA);
-  res.appearance = appearance_.Learn(bgr_map_, maps_, field_);
+  if (!res.learning || options_.appearance.learn_in_learning_phase) {
+    res.appearance = appearance_.Learn(bgr_map_, maps_, field_);
+  } else {
+    res.appearance.reason = "learning phase";
+  }
   const cv::Mat* walk_i = &maps_.intensity;
   const cv::Mat* walk_c = &maps_.colour;
   if (!res.learning) {
@@ -162,8 +166,17 @@ TrailResult SwarmDetector::Process(const cv::Mat& bgr, const Obstacles3D* aid) {
       res.used_mask && options_.obstacles.modulate_deposit ? &res.obstacle_mask : nullptr;
   in.combination = options_.obstacles.combination;
   in.h_max = h_max;
-  agents_.Run(in, &rng_, &agent_out_);
+  agents_.Run(in, &rng_, &agent_out_, options_.keep_maps);
   res.deposits = agent_out_.deposits;
+  if (options_.keep_maps) {
+    res.maps.intensity = maps_.intensity.clone();
+    res.maps.colour = maps_.colour.clone();
+    res.maps.agent_intensity = walk_i->clone();
+    res.maps.agent_colour = walk_c->clone();
+    res.maps.pheromone = agent_out_.frame_pheromone.clone();
+    for (int f = 0; f < kNumFeatures; ++f) res.maps.features[f] = maps_.features[f].clone();
+    res.maps.traces = agent_out_.traces;
+  }
   auto t5 = Clock::now();
   res.timings_ms.agents = Ms(t4, t5);
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include <cmath>
 #include <cstdio>
 
@@ -49,6 +51,62 @@ TEST(AgentsTest, PheromoneConcentratesOnABrightVerticalBand) {
     if (t.path.back().x >= 42 && t.path.back().x < 54) ++ended_on;
   }
   EXPECT_GT(ended_on, 24);
+}
+
+// Issue 4 bug: the frame pheromone P (the field's input) was built from the walk maps, which start
+// at 0.1·255·F, so F fed its own input and stayed wherever it first settled. P must hold the agents'
+// own deposits only (authors' code keeps pheromoneMapI/C apart from the maps the p-ants walk on):
+// a field blob away from the band leaves no trace in P, and the deposit-only maps equal the walk
+// maps minus the feedback and the cross-deposit.
+TEST(AgentsTest, FieldFeedbackGuidesAgentsButStaysOutOfTheFramePheromone) {
+  const cv::Mat band = BandMap(44, 8);
+  cv::Mat field = cv::Mat::zeros(60, 80, CV_32F);
+  field(cv::Rect(8, 30, 10, 25)).setTo(1.0f);  // a strong field blob far left of the band
+  AgentFrameInput in;
+  in.intensity = &band;
+  in.colour = &band;
+  in.field = &field;
+  in.h_max = 40;
+  // No agents: P is empty (flat 0) however strong F is; with the old reading it is F's blob.
+  {
+    AgentOptions o;
+    o.agents_per_map = 0;
+    AgentFrameOutput out;
+    std::mt19937_64 rng(1);
+    AgentSwarm(o).Run(in, &rng, &out);
+    double mx = 0;
+    cv::minMaxLoc(out.frame_pheromone, nullptr, &mx);
+    EXPECT_EQ(mx, 0.0);
+    o.frame_pheromone = AgentOptions::FramePheromone::kWalkMaps;
+    AgentSwarm(o).Run(in, &rng, &out);
+    EXPECT_NEAR(out.frame_pheromone.at<float>(40, 12), 255.0f, 1e-3);
+  }
+  // With agents: the walk maps still start at 0.1·255·F (guidance), the deposit-only maps hold
+  // exactly the own deposits: own walk map = feedback + own deposits + 0.3 x the other's deposits.
+  AgentOptions o;
+  o.pheromone_saturation = 1e9;  // no saturation, so the sums are exact
+  AgentFrameOutput out;
+  std::mt19937_64 rng(2);
+  AgentSwarm(o).Run(in, &rng, &out, true);
+  cv::Mat feedback = field * (0.1 * 255.0);
+  for (int m = 0; m < 2; ++m) {
+    cv::Mat expect = feedback + out.deposits_only[m] + 0.3 * out.deposits_only[1 - m];
+    EXPECT_LT(cv::norm(out.pheromone[m], expect, cv::NORM_INF), 1e-3) << "map " << m;
+  }
+  // P is exactly the stretched, 7x7-blurred mean of the deposit-only maps.
+  cv::Mat mean = 0.5 * (out.deposits_only[0] + out.deposits_only[1]), p;
+  cv::normalize(mean, p, 0, 255, cv::NORM_MINMAX, CV_32F);
+  cv::GaussianBlur(p, p, cv::Size(7, 7), 0.0);
+  EXPECT_LT(cv::norm(out.frame_pheromone, p, cv::NORM_INF), 1e-3);
+  // And the pheromone mass is on the band, not on the blob.
+  cv::Mat cols;
+  cv::reduce(out.frame_pheromone, cols, 0, cv::REDUCE_SUM, CV_64F);
+  double on = 0, blob = 0;
+  for (int x = 0; x < 80; ++x) {
+    if (x >= 38 && x < 58) on += cols.at<double>(x);
+    if (x >= 8 && x < 18) blob += cols.at<double>(x);
+  }
+  EXPECT_GT(on, 3.0 * blob);
 }
 
 // Φ = 2R/255 + 2 laid with weights max(0, 1 − 0.15|k|), k ∈ [−6, 6], cross-deposit 0.3.

@@ -76,6 +76,24 @@ TEST(AppearanceTest, LearnSamplesThePatchAndUpdatesModel) {
   EXPECT_EQ(mc.at<uint8_t>(40, 36), 255);
 }
 
+// The authors' first-sample rule (option): the first sample sets histogram and scores outright.
+TEST(AppearanceTest, FirstSampleInitialisesWhenAsked) {
+  Scene s = MakeScene();
+  AppearanceOptions o;
+  o.first_sample_initialises = true;
+  AppearanceModel model(o, Normaliser::kTrailBiased);
+  ASSERT_TRUE(model.Learn(s.bgr, s.maps, s.field).sampled);
+  cv::Mat bins;
+  model.BinIndices(s.bgr, &bins);
+  EXPECT_NEAR(model.histogram()[bins.at<int>(40, 36)], 1.0, 1e-6);  // one colour, L2 norm 1
+  EXPECT_NEAR(model.scores()[0], 40.0 / 10.0, 1e-9);
+  EXPECT_NEAR(model.scores()[1], 5.0 / 10.0, 1e-9);
+  // The second sample blends as usual: 0.9·1 + 0.1·1 for the same colour, 0.98·s + 0.02·s_new.
+  ASSERT_TRUE(model.Learn(s.bgr, s.maps, s.field).sampled);
+  EXPECT_NEAR(model.histogram()[bins.at<int>(40, 36)], 1.0, 1e-6);
+  EXPECT_NEAR(model.scores()[1], 0.5, 1e-9);
+}
+
 // Top-down: maps with score > 1 add with weight s, maps with score < 1 subtract with weight 1/s.
 TEST(AppearanceTest, TopDownWeightsByScore) {
   Scene s = MakeScene();

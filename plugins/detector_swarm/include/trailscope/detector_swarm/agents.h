@@ -98,6 +98,16 @@ struct AgentOptions {
   // Pheromone maps start each frame at field_feedback·255·F, clamped to [0, saturation]
   // (algorithms.md: 0.1).
   double field_feedback = 0.1;
+  // What the frame pheromone P (the neural field's input) is built from. The agents always walk on
+  // maps that start at field_feedback·255·F and receive their own deposits plus the cross-deposit.
+  // kDeposits (default): P comes from separate maps holding only each population's own deposits,
+  // as in the authors' code (AntSystem keeps pheromoneMapI/C apart from the nf_phMap the p-ants
+  // walk on: "neural field activity is used to guide p-ants but should not directly propagate to
+  // the saliency map, which will in turn feed the neural field"). kWalkMaps: P from the walk maps
+  // themselves (an earlier reading of algorithms.md): F then feeds its own input directly, a
+  // positive loop that keeps the field wherever the learning phase put it (issue 4 diagnostics).
+  enum class FramePheromone { kDeposits, kWalkMaps };
+  FramePheromone frame_pheromone = FramePheromone::kDeposits;
   // Gaussian blur of the frame pheromone P = blur(stretch(mean of both maps)) (algorithms.md: 7x7).
   int pheromone_blur_ksize = 7;
 
@@ -127,7 +137,8 @@ struct AgentFrameInput {
 };
 
 struct AgentFrameOutput {
-  std::array<cv::Mat, 2> pheromone;  // CV_32F per-modality pheromone maps after all deposits
+  std::array<cv::Mat, 2> pheromone;  // CV_32F per-modality walk maps (feedback + deposits + cross)
+  std::array<cv::Mat, 2> deposits_only;  // CV_32F per-modality maps of the own deposits alone
   cv::Mat frame_pheromone;           // P: CV_32F 0..255, blurred
   std::vector<AgentTrace> traces;    // filled only when requested
   int deposits = 0;                  // agents that deposited
@@ -143,9 +154,11 @@ class AgentSwarm {
            bool keep_traces = false) const;
 
   // Runs a single agent on `consp` with pheromone `own` (and `other` for the cross-deposit),
-  // launched at `launch`; exposed for tests. Returns its trace; deposits into own/other.
+  // launched at `launch`; exposed for tests. Returns its trace; deposits into own/other, and the
+  // own deposit alone also into `record` when given.
   AgentTrace RunAgent(const cv::Mat& consp, cv::Mat* own, cv::Mat* other, cv::Point launch,
-                      const AgentFrameInput& input, std::mt19937_64* rng) const;
+                      const AgentFrameInput& input, std::mt19937_64* rng,
+                      cv::Mat* record = nullptr) const;
 
   const AgentOptions& options() const { return options_; }
 
@@ -156,8 +169,8 @@ class AgentSwarm {
   // Launch point selection (the φ-weighted acceptance test).
   cv::Point Launch(const cv::Mat& consp, const cv::Mat& own, double phi, std::mt19937_64* rng,
                    int* rejections) const;
-  void Deposit(const std::vector<cv::Point>& path, double amount, cv::Mat* own,
-               cv::Mat* other) const;
+  void Deposit(const std::vector<cv::Point>& path, double amount, cv::Mat* own, cv::Mat* other,
+               cv::Mat* record) const;
 
   AgentOptions options_;
   std::array<std::vector<Offset>, 5> region_samples_;  // left, up-left, up, up-right, right

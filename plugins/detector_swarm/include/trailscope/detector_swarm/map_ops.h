@@ -12,6 +12,8 @@ enum class Normaliser {
   kTrailBiased,
   // Itti et al. 1998: stretch to 0..255, multiply by ((M - mean of the other local maxima)/M)^2.
   kItti,
+  // Experimental: the trail-biased mean with the weights reversed, sqrt(1 − row/height).
+  kTrailBiasedTop,
 };
 
 // Min-max stretch of a single-channel map into [lo, hi] as CV_32F. A constant map becomes all `lo`.

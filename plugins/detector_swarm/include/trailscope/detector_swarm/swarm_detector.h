@@ -31,6 +31,8 @@ struct SwarmOptions {
   ObstacleAidOptions obstacles;
   // Warp the field with the frame-to-frame homography before each update (algorithms.md: on).
   bool motion_compensation = true;
+  // Copy this frame's bottom-up and agent maps into TrailResult::maps (diagnostics; off by default).
+  bool keep_maps = false;
 
   bool IsValid(std::string* error) const;
 };
@@ -69,6 +71,13 @@ struct TrailResult {
   MotionEstimate motion;           // frame-to-frame motion (valid = field was warped)
   AppearanceUpdate appearance;     // this frame's learning step
   SwarmTimings timings_ms;
+  // With SwarmOptions::keep_maps: the bottom-up conspicuity maps and the maps the agents walked on
+  // (CV_8U, map size), and the frame pheromone P (CV_32F 0..255).
+  struct Maps {
+    cv::Mat intensity, colour, agent_intensity, agent_colour, pheromone;
+    std::array<cv::Mat, kNumFeatures> features;  // CV_32F, N(·)-normalised
+    std::vector<AgentTrace> traces;               // every agent of the frame
+  } maps;
   // Region upsampled to the input image (conventions.md's H). Nearest neighbour, 0/255.
   cv::Mat RegionImage() const;
 };
