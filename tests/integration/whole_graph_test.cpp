@@ -53,9 +53,11 @@ double MinMeanHit(const std::string& scenario) {
 
 // Measured (scripts/measure_integration.sh, 300 frames, 5 seeds): per flight the detector either
 // locks onto the trail for good (hit rate 0.8-1.0) or onto the grass beside it during the learning
-// phase (~0), so the mean over seeds is far from issue 4's >= 90%. Three seeds per scenario here;
-// the issue's target is the DISABLED_ test below, to be enabled when the detector reaches it.
-constexpr int kDetectorSeeds = 3;
+// phase (~0), so the mean over seeds is far from issue 4's >= 90%. Five seeds per scenario here (the
+// issues' protocol; with three, 120-frame straight seeds 1-3 all lock onto the grass since the
+// frame-pheromone fix of issue 4, mean 0 — measured over 5 seeds: 0.40 / 0.39 / 0.47). The issue's
+// target is the DISABLED_ test below, to be enabled when the detector reaches it.
+constexpr int kDetectorSeeds = 5;
 
 struct DetectorRuns {
   double mean_hit = 0, mean_baseline = 0;

@@ -12,7 +12,10 @@ enum class Normaliser {
   kTrailBiased,
   // Itti et al. 1998: stretch to 0..255, multiply by ((M - mean of the other local maxima)/M)^2.
   kItti,
-  // Experimental: the trail-biased mean with the weights reversed, sqrt(1 − row/height).
+  // The trail-biased mean with the weights reversed, sqrt(1 − row/height): a map active only near
+  // the bottom is then not penalised. Not the authors' code (their Normalizer weights
+  // sqrt(row/height), as algorithms.md says). Measured worse on trailsim (issue 4, 15 flights:
+  // bottom-up only 0.62 vs 0.79 mean hit; with learning 0.50 vs 0.67); kept for experiments.
   kTrailBiasedTop,
 };
 
