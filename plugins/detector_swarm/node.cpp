@@ -24,7 +24,7 @@ const OptionBinder<O>& binder() {
     b.real("colour_gain", [](O& o) -> double& { return o.conspicuity.colour_gain; }, 0, 1e4, "R, G, B, Y are scaled by this and saturated to 0..255");
     b.flag("yellow_half_abs_rg", [](O& o) -> bool& { return o.conspicuity.yellow_half_abs_rg; }, "Y uses |r-g|/2 (Itti's paper) instead of |r-g| (authors' code)");
     b.choice("normaliser", [](O& o) -> Normaliser& { return o.conspicuity.normaliser; },
-             std::vector<std::pair<std::string, Normaliser>>{{"trail_biased", Normaliser::kTrailBiased}, {"itti", Normaliser::kItti}},
+             std::vector<std::pair<std::string, Normaliser>>{{"trail_biased", Normaliser::kTrailBiased}, {"itti", Normaliser::kItti}, {"trail_biased_top", Normaliser::kTrailBiasedTop}},
              "N(.): trail-biased mean with sqrt(row/height) weights, or Itti's (M - mean of local maxima)^2");
     b.integer("conspicuity_median", [](O& o) -> int& { return o.conspicuity.median_ksize; }, 1, 9, "median filter on conspicuity maps (odd)");
     // Learned appearance.
@@ -34,7 +34,14 @@ const OptionBinder<O>& binder() {
     b.integer("histogram_bins", [](O& o) -> int& { return o.appearance.histogram_bins; }, 2, 64, "c1c2c3 histogram bins per axis");
     b.real("histogram_blend", [](O& o) -> double& { return o.appearance.histogram_blend; }, 0, 1, "weight of a new sample's histogram in the running one");
     b.real("score_smoothing", [](O& o) -> double& { return o.appearance.score_smoothing; }, 0, 1, "top-down score s <- k*s + (1-k)*s_new");
+    b.flag("learn_in_learning_phase", [](O& o) -> bool& { return o.appearance.learn_in_learning_phase; }, "learn the appearance from frame 0 (off: only after the learning phase, authors' code)");
+    b.flag("first_sample_initialises", [](O& o) -> bool& { return o.appearance.first_sample_initialises; }, "the first appearance sample sets histogram and scores (authors' code)");
+    b.flag("sample_on_topdown", [](O& o) -> bool& { return o.appearance.sample_on_topdown; }, "flood-fill the sample on the previous top-down saliency (authors' code)");
     // Agents.
+    b.flag("launch_pheromone_max", [](O& o) -> bool& { return o.agents.launch_pheromone_max; }, "launch test uses the window maximum of the pheromone (authors' code), not the mean");
+    b.choice("frame_pheromone", [](O& o) -> AgentOptions::FramePheromone& { return o.agents.frame_pheromone; },
+             std::vector<std::pair<std::string, AgentOptions::FramePheromone>>{{"deposits", AgentOptions::FramePheromone::kDeposits}, {"walk_maps", AgentOptions::FramePheromone::kWalkMaps}},
+             "the field's input P from the agents' own deposits (authors' code) or from the walk maps that carry the field feedback");
     b.integer("agents_per_map", [](O& o) -> int& { return o.agents.agents_per_map; }, 0, 10000, "p-ants per map per frame");
     b.integer("launch_x_min", [](O& o) -> int& { return o.agents.launch_x_min; }, 0, 1000, "launch column range, 80x60 map pixels");
     b.integer("launch_x_max", [](O& o) -> int& { return o.agents.launch_x_max; }, 0, 1000, "upper end of the launch column range");

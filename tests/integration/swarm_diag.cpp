@@ -61,6 +61,7 @@ void Apply(ds::SwarmOptions* o, const std::string& kv) {
   else if (k == "learn_early") o->appearance.learn_in_learning_phase = v != 0;
   else if (k == "first_init") o->appearance.first_sample_initialises = v != 0;
   else if (k == "sample_td") o->appearance.sample_on_topdown = v != 0;
+  else if (k == "launch_max") o->agents.launch_pheromone_max = v != 0;
   else if (k == "agents") o->agents.agents_per_map = static_cast<int>(v);
   else throw std::invalid_argument("unknown key " + k);
 }

@@ -108,6 +108,16 @@ cv::Point AgentSwarm::Launch(const cv::Mat& consp, const cv::Mat& own, double ph
   }
   const int half = options_.launch_window / 2;
   const int rows = y1 - y0 + 1;
+  std::vector<double> pmax;
+  if (options_.launch_pheromone_max) {
+    std::vector<double> colmax(w, 0.0);
+    for (int x = 0; x < w; ++x)
+      for (int y = y0; y <= y1; ++y) colmax[x] = std::max(colmax[x], double(own.at<float>(y, x)));
+    pmax.assign(w, 0.0);
+    for (int x = 0; x < w; ++x)
+      for (int k = std::max(0, x - half); k <= std::min(w - 1, x + half); ++k)
+        pmax[x] = std::max(pmax[x], colmax[k]);
+  }
   *rejections = 0;
   while (true) {
     const int x = std::min(w - 1, UniformInt(rng, options_.launch_x_min, options_.launch_x_max));
@@ -116,7 +126,7 @@ cv::Point AgentSwarm::Launch(const cv::Mat& consp, const cv::Mat& own, double ph
     const int a = std::max(0, x - half), b = std::min(w - 1, x + half);
     const double n = static_cast<double>((b - a + 1) * rows);
     const double c_near = (pc[b + 1] - pc[a]) / n;
-    const double p_near = (pp[b + 1] - pp[a]) / n;
+    const double p_near = pmax.empty() ? (pp[b + 1] - pp[a]) / n : pmax[x];
     if (u < phi * p_near + (1.0 - phi) * c_near || *rejections >= options_.max_launch_rejections) {
       return {x, y};
     }

@@ -109,6 +109,41 @@ TEST(AgentsTest, FieldFeedbackGuidesAgentsButStaysOutOfTheFramePheromone) {
   EXPECT_GT(on, 3.0 * blob);
 }
 
+// The launch test's pheromone term as the window maximum (authors' createPheroVect, an option):
+// with φ = 1 and pheromone only in column 20 of the launch rows, every launch falls within the
+// 9-wide window around it.
+TEST(AgentsTest, LaunchOnTheWindowMaximumOfThePheromone) {
+  const cv::Mat dark(60, 80, CV_8U, cv::Scalar(0));
+  cv::Mat field = cv::Mat::zeros(60, 80, CV_32F);
+  field(cv::Rect(20, 50, 1, 6)).setTo(10.0f);  // walk maps start at min(255, 0.1·255·F) = 255
+  AgentOptions o;
+  o.launch_pheromone_max = true;
+  o.phi_initial = 1.0;
+  AgentFrameInput in;
+  in.intensity = &dark;
+  in.colour = &dark;
+  in.field = &field;
+  in.h_max = 40;
+  AgentFrameOutput out;
+  std::mt19937_64 rng(4);
+  AgentSwarm(o).Run(in, &rng, &out, true);
+  ASSERT_EQ(out.traces.size(), 40u);
+  double rejections = 0;
+  for (const AgentTrace& t : out.traces) {
+    EXPECT_GE(t.launch.x, 16);
+    EXPECT_LE(t.launch.x, 24);
+    rejections += t.launch_rejections / 40.0;
+  }
+  // Max: a draw inside the window is always accepted (p = 255), so ~61/9 ≈ 7 draws per launch;
+  // the mean (255/9 ≈ 28 in the window) accepts ~11% of those, ~60 draws per launch.
+  EXPECT_LT(rejections, 15.0);
+  o.launch_pheromone_max = false;
+  AgentSwarm(o).Run(in, &rng, &out, true);
+  double mean_rejections = 0;
+  for (const AgentTrace& t : out.traces) mean_rejections += t.launch_rejections / 40.0;
+  EXPECT_GT(mean_rejections, 30.0);
+}
+
 // Φ = 2R/255 + 2 laid with weights max(0, 1 − 0.15|k|), k ∈ [−6, 6], cross-deposit 0.3.
 TEST(AgentsTest, DepositFollowsTheFormula) {
   AgentOptions o;

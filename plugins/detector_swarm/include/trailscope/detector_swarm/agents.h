@@ -42,6 +42,11 @@ struct AgentOptions {
   // Width of the window over which pheromone and conspicuity are averaged (over the launch rows)
   // for the launch test (algorithms.md: 9).
   int launch_window = 9;
+  // The launch test's pheromone term: the mean over the window and launch rows (false, default,
+  // algorithms.md "averaged"), or the maximum there (true; the authors' createPheroVect takes the
+  // max of the walk map over the 9-wide window and 5 rows). Measured neutral on trailsim (issue 4,
+  // 15 flights: mean hit 0.64 vs 0.67), so the default stays with algorithms.md.
+  bool launch_pheromone_max = false;
   // Launch test U(0,255) < φ·pheromone + (1−φ)·conspicuity; φ starts at phi_initial every frame and
   // grows by phi_step per colour agent up to phi_max (algorithms.md: 0.3, 0.05, 1).
   double phi_initial = 0.3;
