@@ -22,6 +22,9 @@ const OptionBinder<O>& binder() {
   static const OptionBinder<O> b = [] {
     OptionBinder<O> b;
     b.real("max_relative_depth_variance", [](O& o) -> double& { return o.backprojection.max_relative_depth_variance; }, 0, 1e6, "skip pixels with sigma^2*d^4/D^2 above this (1e-3)");
+    b.choice("confidence_rule", [](O& o) -> BackProjectionOptions::ConfidenceRule& { return o.backprojection.confidence_rule; },
+             std::vector<std::pair<std::string, BackProjectionOptions::ConfidenceRule>>{{"height", BackProjectionOptions::ConfidenceRule::kHeight}, {"depth", BackProjectionOptions::ConfidenceRule::kDepth}},
+             "the variance test bounds the height error above the last ground plane (default) or the depth error (the paper's)");
     b.flag("neighbour_support", [](O& o) -> bool& { return o.backprojection.neighbour_support_for_semi_dense; }, "semi-dense keyframes: require LSD-style neighbour support");
     b.integer("min_neighbour_support", [](O& o) -> int& { return o.backprojection.min_neighbour_support; }, 0, 9, "of the 9 pixels of a 3x3 window, this many within 2 sigma (7)");
     b.real("support_sigmas", [](O& o) -> double& { return o.backprojection.support_sigmas; }, 0, 100, "neighbour support tolerance in sigmas (2)");

@@ -16,3 +16,8 @@ gtest_discover_tests(trailscope_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIE
 add_executable(trailscope_integration_measure measure_integration.cpp)
 target_link_libraries(trailscope_integration_measure PRIVATE trailscope_integration_util)
 add_dependencies(trailscope_integration_measure ${integration_plugins})
+
+# Diagnosis of ground_ransac's obstacle masks on a trailsim sequence (issue 5; built, not registered).
+add_executable(trailscope_ground_diagnose ground_diagnose.cpp)
+target_link_libraries(trailscope_ground_diagnose PRIVATE trailscope_ground_ransac_core
+                      trailscope_depth_oracle_core trailscope_sim trailscope_eval)

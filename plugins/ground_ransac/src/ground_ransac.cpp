@@ -57,6 +57,11 @@ GroundResult GroundRansac::Finish(GroundResult result, const std::optional<Pinho
   return result;
 }
 
+std::optional<Eigen::Vector3d> GroundRansac::GroundNormalHint(const Similarity3& T_world_cam) const {
+  if (!latest_) return std::nullopt;
+  return latest_->plane_world.Transformed(T_world_cam.Inverse()).normal;
+}
+
 GroundResult GroundRansac::ProcessKeyframe(const KeyframeView& kf) {
   const StageClock t_start;
   kf.CheckValid();
@@ -65,8 +70,9 @@ GroundResult GroundRansac::ProcessKeyframe(const KeyframeView& kf) {
   result.revision = kf.revision;
 
   StageClock t0;
-  std::vector<Eigen::Vector3f> points =
-      BackProjectKeyframe(kf, options_.backprojection, &result.backprojection);
+  const std::optional<Eigen::Vector3d> normal = GroundNormalHint(kf.T_world_cam);
+  std::vector<Eigen::Vector3f> points = BackProjectKeyframe(
+      kf, options_.backprojection, &result.backprojection, normal ? &*normal : nullptr);
   result.timings.backproject_ms = MsSince(t0);
 
   t0.Restart();
@@ -97,7 +103,9 @@ GroundResult GroundRansac::ProcessKeyframe(const KeyframeView& kf) {
 InsertOutcome GroundRansac::AddKeyframe(const KeyframeView& kf) {
   kf.CheckValid();
   BackProjectionStats stats;
-  std::vector<Eigen::Vector3f> points = BackProjectKeyframe(kf, options_.backprojection, &stats);
+  const std::optional<Eigen::Vector3d> normal = GroundNormalHint(kf.T_world_cam);
+  std::vector<Eigen::Vector3f> points =
+      BackProjectKeyframe(kf, options_.backprojection, &stats, normal ? &*normal : nullptr);
   return accumulator_.Insert(kf.id, kf.revision, kf.T_world_cam, std::move(points));
 }
 

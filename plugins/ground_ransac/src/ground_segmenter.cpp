@@ -32,22 +32,25 @@ namespace {
 double MsSince(const StageClock& clock) { return clock.ElapsedMs(); }
 constexpr double kDegToRad = M_PI / 180.0;
 
-// Covariance normal of a neighbourhood, oriented towards `up` (so both DoN scales agree on the
-// sign). Returns false when the neighbourhood is too small or degenerate.
-bool FitNormal(const std::vector<Eigen::Vector3f>& pts, const std::vector<int>& idx,
-               const Eigen::Vector3f& centre, const Eigen::Vector3f& up, int min_points,
-               Eigen::Vector3f* normal) {
-  const int count = static_cast<int>(idx.size());
-  if (count < min_points) return false;
+// First and second moments of a neighbourhood about its centre point.
+struct Moments {
+  int count = 0;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
-  for (int i : idx) {
-    const Eigen::Vector3d p = (pts[i] - centre).cast<double>();
+  void Add(const Eigen::Vector3d& p) {
+    ++count;
     sum += p;
-    sum_sq += p * p.transpose();
+    sum_sq.noalias() += p * p.transpose();
   }
-  const Eigen::Vector3d mean = sum / count;
-  const Eigen::Matrix3d cov = sum_sq / count - mean * mean.transpose();
+};
+
+// Covariance normal of a neighbourhood, oriented towards `up` (so both DoN scales agree on the
+// sign). Returns false when the neighbourhood is too small or degenerate.
+bool NormalFromMoments(const Moments& m, const Eigen::Vector3f& up, int min_points,
+                       Eigen::Vector3f* normal) {
+  if (m.count < min_points) return false;
+  const Eigen::Vector3d mean = m.sum / m.count;
+  const Eigen::Matrix3d cov = m.sum_sq / m.count - mean * mean.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
   solver.computeDirect(cov);
   const Eigen::Vector3d ev = solver.eigenvalues();  // increasing
@@ -289,6 +292,7 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
   const std::vector<Eigen::Vector3f>& voxel_pts = voxels.centroids;
   const int k = std::min(o.outlier_neighbours, r.after_voxel - 1);
   std::vector<char> is_kept;
+  NeighbourGrid::Neighbourhoods grid_neighbourhoods;  // kGrid: radius r_large, on voxel_pts
   if (o.neighbour_search == NeighbourSearch::kKdTree) {
     pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
     sor.setInputCloud(ToPcl(voxel_pts));
@@ -299,22 +303,65 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
     is_kept.assign(voxel_pts.size(), 0);
     for (int i : kept_idx) is_kept[i] = 1;
   } else {
-    // On voxel output the 40 nearest lie within ~3.6 leaves on a surface (40 ≈ π r²/leaf²), less
-    // in clutter: a cell of kSorCellLeaves certifies nearly every point with small blocks.
-    constexpr double kSorCellLeaves = 4.0;
-    const NeighbourGrid grid(voxel_pts, std::min(r_large, kSorCellLeaves * leaf));
+    // One radius search at the large DoN radius serves the outlier filter and both normal scales
+    // (on voxel output the 40 nearest lie within ~3.6 leaves on a surface, inside r_large = 4.5
+    // leaves, so nearly every k-nearest answer is certified by it).
+    grid_neighbourhoods = NeighbourGrid(voxel_pts, r_large).RadiusNeighbourhoods(r_large);
+    const NeighbourGrid::Neighbourhoods& nb = grid_neighbourhoods;
+    std::vector<double> mean_distances(voxel_pts.size(), std::numeric_limits<double>::quiet_NaN());
     std::vector<int> uncertified;
-    std::vector<double> mean_distances = grid.MeanKnnDistances(k, &uncertified);
+    std::vector<float> sq;
+    for (size_t i = 0; i < voxel_pts.size(); ++i) {
+      sq.clear();
+      for (int j = nb.begin[i]; j < nb.begin[i + 1]; ++j)
+        if (nb.index[j] != static_cast<int>(i)) sq.push_back(nb.sq[j]);
+      if (static_cast<int>(sq.size()) < k) {
+        uncertified.push_back(static_cast<int>(i));
+        continue;
+      }
+      std::nth_element(sq.begin(), sq.begin() + (k - 1), sq.end());
+      double sum = 0.0;  // the k nearest, in no particular order
+      for (int j = 0; j < k; ++j) sum += std::sqrt(static_cast<double>(sq[j]));
+      mean_distances[i] = sum / k;
+    }
+    if (!uncertified.empty()) {
+      // Points with fewer than k others within r_large: a grid of cells kSorFallbackCells times
+      // larger certifies nearly all of them; the last few ask the kd-tree, as PCL's filter would.
+      constexpr double kSorFallbackCells = 2.0;
+      const NeighbourGrid coarse(voxel_pts, kSorFallbackCells * r_large);
+      std::vector<int> still;
+      const std::vector<double> m = coarse.MeanKnnDistancesOf(uncertified, k, &still);
+      for (size_t w = 0; w < uncertified.size(); ++w) mean_distances[uncertified[w]] = m[w];
+      uncertified.swap(still);
+    }
+    // A few left (the most isolated points): exhaustive search is cheaper than building a tree.
+    constexpr size_t kMaxExhaustive = 256;
+    if (!uncertified.empty() && uncertified.size() <= kMaxExhaustive) {
+      std::vector<float> all;
+      for (int i : uncertified) {
+        all.clear();
+        for (size_t j = 0; j < voxel_pts.size(); ++j) {
+          if (static_cast<int>(j) == i) continue;
+          const Eigen::Vector3f dv = voxel_pts[i] - voxel_pts[j];
+          all.push_back(dv.x() * dv.x() + dv.y() * dv.y() + dv.z() * dv.z());
+        }
+        std::nth_element(all.begin(), all.begin() + (k - 1), all.end());
+        double sum = 0.0;
+        for (int j = 0; j < k; ++j) sum += std::sqrt(static_cast<double>(all[j]));
+        mean_distances[i] = sum / k;
+      }
+      uncertified.clear();
+    }
     if (!uncertified.empty()) {  // isolated points: ask the kd-tree, as PCL's filter would
       pcl::KdTreeFLANN<pcl::PointXYZ> tree;
       const auto cloud = ToPcl(voxel_pts);
       tree.setInputCloud(cloud);
       pcl::Indices idx;
-      std::vector<float> sq;
+      std::vector<float> sq_kd;
       for (int i : uncertified) {
-        if (tree.nearestKSearch((*cloud)[i], k + 1, idx, sq) < k + 1) continue;
+        if (tree.nearestKSearch((*cloud)[i], k + 1, idx, sq_kd) < k + 1) continue;
         double sum = 0.0;
-        for (int j = 1; j <= k; ++j) sum += std::sqrt(static_cast<double>(sq[j]));
+        for (int j = 1; j <= k; ++j) sum += std::sqrt(static_cast<double>(sq_kd[j]));
         mean_distances[i] = sum / k;
       }
     }
@@ -349,16 +396,19 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
   if (use_normals) {
     const float r_small_sq = static_cast<float>(r_small * r_small);
     const float cos_max = static_cast<float>(std::cos(o.max_normal_angle_deg * kDegToRad));
-    std::vector<int> small_idx;
     auto visit = [&](int i, const std::vector<int>& idx, const std::vector<float>& sq) {
       const Eigen::Vector3f& c = kept_pts[i];
+      // Both scales in one pass: the small neighbourhood is the part within r_small.
+      Moments large, small;
+      for (size_t j = 0; j < idx.size(); ++j) {
+        const Eigen::Vector3d p = (kept_pts[idx[j]] - c).cast<double>();
+        large.Add(p);
+        if (sq[j] <= r_small_sq) small.Add(p);
+      }
       Eigen::Vector3f n_large, n_small;
-      if (!FitNormal(kept_pts, idx, c, up, o.min_normal_neighbours, &n_large)) return;
+      if (!NormalFromMoments(large, up, o.min_normal_neighbours, &n_large)) return;
       (*normals)[i].getNormalVector3fMap() = n_large;
-      small_idx.clear();
-      for (size_t j = 0; j < idx.size(); ++j)
-        if (sq[j] <= r_small_sq) small_idx.push_back(idx[j]);
-      if (!FitNormal(kept_pts, small_idx, c, up, o.min_normal_neighbours, &n_small)) return;
+      if (!NormalFromMoments(small, up, o.min_normal_neighbours, &n_small)) return;
       const float don = 0.5f * (n_small - n_large).norm();  // Ioannou et al.: Δn = (n_s − n_l)/2
       if (don < o.max_don && n_large.dot(up) >= cos_max) is_candidate[i] = 1;
     };
@@ -372,7 +422,25 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
         visit(static_cast<int>(i), idx, sq);
       }
     } else {
-      NeighbourGrid(kept_pts, r_large).ForEachRadiusNeighbourhood(r_large, visit);
+      // The neighbourhoods of the outlier stage, restricted to the points it kept (the same sets
+      // a radius search on the filtered cloud returns).
+      const NeighbourGrid::Neighbourhoods& nb = grid_neighbourhoods;
+      std::vector<int> kept_index(voxel_pts.size(), -1);
+      for (size_t i = 0, c = 0; i < voxel_pts.size(); ++i)
+        if (is_kept[i]) kept_index[i] = static_cast<int>(c++);
+      std::vector<int> idx;
+      std::vector<float> sq;
+      for (size_t i = 0; i < voxel_pts.size(); ++i) {
+        if (kept_index[i] < 0) continue;
+        idx.clear(), sq.clear();
+        for (int j = nb.begin[i]; j < nb.begin[i + 1]; ++j) {
+          const int q = kept_index[nb.index[j]];
+          if (q < 0) continue;
+          idx.push_back(q);
+          sq.push_back(nb.sq[j]);
+        }
+        visit(kept_index[i], idx, sq);
+      }
     }
   } else {
     std::fill(is_candidate.begin(), is_candidate.end(), 1);

@@ -51,7 +51,8 @@ bool BackProjectionOptions::IsValid(std::string* error) const {
 
 std::vector<Eigen::Vector3f> BackProjectKeyframe(const KeyframeView& kf,
                                                  const BackProjectionOptions& options,
-                                                 BackProjectionStats* stats_out) {
+                                                 BackProjectionStats* stats_out,
+                                                 const Eigen::Vector3d* ground_normal) {
   kf.CheckValid();
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("BackProjectionOptions: " + error);
@@ -84,6 +85,10 @@ std::vector<Eigen::Vector3f> BackProjectKeyframe(const KeyframeView& kf,
   const int half = options.support_window / 2;
   points.reserve(stats.pixels_with_depth);
   const double inv_fx = 1.0 / kf.camera.fx, inv_fy = 1.0 / kf.camera.fy;
+  const bool height_rule = options.confidence_rule == BackProjectionOptions::ConfidenceRule::kHeight &&
+                           ground_normal != nullptr && ground_normal->allFinite() &&
+                           ground_normal->squaredNorm() > 0.0;
+  const Eigen::Vector3d n = height_rule ? ground_normal->normalized() : Eigen::Vector3d::UnitZ();
   for (int v = 0; v < rows; ++v) {
     const float* rho_row = kf.inverse_depth.ptr<float>(v);
     const float* var_row = has_variance ? kf.variance.ptr<float>(v) : nullptr;
@@ -98,7 +103,14 @@ std::vector<Eigen::Vector3f> BackProjectKeyframe(const KeyframeView& kf,
           continue;
         }
         const double d = 1.0 / rho;
-        if (options.max_relative_depth_variance > 0.0 && var * d * d * d * d > max_var_d4) {
+        // kHeight: the height error is the depth error times the cosine of ray and normal.
+        double cos2 = 1.0;
+        if (height_rule) {
+          const Eigen::Vector3d ray((u - kf.camera.cx) * inv_fx, (v - kf.camera.cy) * inv_fy, 1.0);
+          const double c = n.dot(ray);
+          cos2 = c * c / ray.squaredNorm();
+        }
+        if (options.max_relative_depth_variance > 0.0 && var * d * d * d * d * cos2 > max_var_d4) {
           ++stats.rejected_variance;
           continue;
         }

@@ -36,13 +36,7 @@ NeighbourGrid::NeighbourGrid(const std::vector<Eigen::Vector3f>& points, double 
   // One empty ring of cells below the minimum keeps block lookups non-negative.
   origin_ -= Eigen::Vector3d::Constant(cell);
   std::vector<uint64_t> keys(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    int64_t c[3];
-    for (int a = 0; a < 3; ++a)
-      c[a] = std::min<int64_t>(
-          kMaxCell - 1, static_cast<int64_t>(std::floor((points[i][a] - origin_[a]) / cell)));
-    keys[i] = Pack(c[0], c[1], c[2]);
-  }
+  for (size_t i = 0; i < points.size(); ++i) keys[i] = KeyOf(points[i]);
   order_.resize(points.size());
   std::iota(order_.begin(), order_.end(), 0);
   std::sort(order_.begin(), order_.end(), [&](int a, int b) {
@@ -56,6 +50,55 @@ NeighbourGrid::NeighbourGrid(const std::vector<Eigen::Vector3f>& points, double 
     }
   }
   cell_begin_.push_back(static_cast<int>(order_.size()));
+}
+
+uint64_t NeighbourGrid::KeyOf(const Eigen::Vector3f& p) const {
+  int64_t c[3];
+  for (int a = 0; a < 3; ++a)
+    c[a] = std::min<int64_t>(kMaxCell - 1,
+                             static_cast<int64_t>(std::floor((p[a] - origin_[a]) / cell_)));
+  return Pack(c[0], c[1], c[2]);
+}
+
+std::vector<double> NeighbourGrid::MeanKnnDistancesOf(const std::vector<int>& which, int k,
+                                                      std::vector<int>* uncertified) const {
+  std::vector<double> mean(which.size(), std::numeric_limits<double>::quiet_NaN());
+  const uint64_t mask = (uint64_t{1} << kBits) - 1;
+  std::vector<float> sq;
+  for (size_t w = 0; w < which.size(); ++w) {
+    const int i = which[w];
+    const Eigen::Vector3f& p = points_[i];
+    const uint64_t key = KeyOf(p);
+    const int64_t x = static_cast<int64_t>(key & mask);
+    const int64_t y = static_cast<int64_t>((key >> kBits) & mask);
+    const int64_t z = static_cast<int64_t>((key >> (2 * kBits)) & mask);
+    const float margin = BlockMargin(p);
+    const float margin_sq = margin * margin;
+    sq.clear();
+    for (int64_t dz = -1; dz <= 1; ++dz)
+      for (int64_t dy = -1; dy <= 1; ++dy)
+        for (int64_t dx = -1; dx <= 1; ++dx) {
+          const uint64_t kk = Pack(x + dx, y + dy, z + dz);
+          const auto it = std::lower_bound(cell_keys_.begin(), cell_keys_.end(), kk);
+          if (it == cell_keys_.end() || *it != kk) continue;
+          const size_t c = static_cast<size_t>(it - cell_keys_.begin());
+          for (int s = cell_begin_[c]; s < cell_begin_[c + 1]; ++s) {
+            const int j = order_[s];
+            if (j == i) continue;
+            const float d = SquaredDistance(p, points_[j]);
+            if (d <= margin_sq) sq.push_back(d);
+          }
+        }
+    if (static_cast<int>(sq.size()) < k) {
+      if (uncertified) uncertified->push_back(i);
+      continue;
+    }
+    std::nth_element(sq.begin(), sq.begin() + (k - 1), sq.end());
+    double sum = 0.0;
+    for (int j = 0; j < k; ++j) sum += std::sqrt(static_cast<double>(sq[j]));
+    mean[w] = sum / k;
+  }
+  return mean;
 }
 
 void NeighbourGrid::ForEachCell(
@@ -149,6 +192,61 @@ void NeighbourGrid::ForEachRadiusNeighbourhood(
       visit(i, idx, sq);
     }
   });
+}
+
+NeighbourGrid::Neighbourhoods NeighbourGrid::RadiusNeighbourhoods(double radius) const {
+  if (!(radius > 0.0) || radius > cell_)
+    throw std::invalid_argument("NeighbourGrid: radius must be in (0, cell]");
+  const float r2 = static_cast<float>(radius * radius);
+  const int n = static_cast<int>(points_.size());
+  // Pass 1 collects each cell's answers per point, indexed by the point's sorted position s so
+  // the CSR can be laid out in point order afterwards.
+  std::vector<int> count(n, 0);
+  std::vector<std::vector<int>> cell_index(cell_keys_.size());
+  std::vector<std::vector<float>> cell_sq(cell_keys_.size());
+  std::vector<float> cx, cy, cz;  // the block's candidates, contiguous (cache friendly)
+  int cell_no = 0;
+  ForEachCell([&](int begin, int end, const std::vector<int>& candidates) {
+    const size_t m = candidates.size();
+    cx.resize(m), cy.resize(m), cz.resize(m);
+    for (size_t j = 0; j < m; ++j) {
+      const Eigen::Vector3f& q = points_[candidates[j]];
+      cx[j] = q.x(), cy[j] = q.y(), cz[j] = q.z();
+    }
+    std::vector<int>& out_i = cell_index[cell_no];
+    std::vector<float>& out_d = cell_sq[cell_no];
+    ++cell_no;
+    for (int s = begin; s < end; ++s) {
+      const int i = order_[s];
+      const float px = points_[i].x(), py = points_[i].y(), pz = points_[i].z();
+      int c = 0;
+      for (size_t j = 0; j < m; ++j) {
+        const float dx = px - cx[j], dy = py - cy[j], dz = pz - cz[j];
+        const float d = dx * dx + dy * dy + dz * dz;  // FLANN's L2_Simple order
+        if (d <= r2) {
+          out_i.push_back(candidates[j]);
+          out_d.push_back(d);
+          ++c;
+        }
+      }
+      count[i] = c;
+    }
+  });
+  Neighbourhoods nb;
+  nb.begin.assign(n + 1, 0);
+  for (int i = 0; i < n; ++i) nb.begin[i + 1] = nb.begin[i] + count[i];
+  nb.index.resize(nb.begin[n]);
+  nb.sq.resize(nb.begin[n]);
+  for (size_t c = 0; c < cell_keys_.size(); ++c) {
+    size_t k = 0;
+    for (int s = cell_begin_[c]; s < cell_begin_[c + 1]; ++s) {
+      const int i = order_[s];
+      std::copy_n(cell_index[c].begin() + k, count[i], nb.index.begin() + nb.begin[i]);
+      std::copy_n(cell_sq[c].begin() + k, count[i], nb.sq.begin() + nb.begin[i]);
+      k += count[i];
+    }
+  }
+  return nb;
 }
 
 }  // namespace trailscope::ground

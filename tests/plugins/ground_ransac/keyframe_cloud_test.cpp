@@ -114,5 +114,36 @@ TEST(BackProjectTest, RenderedKeyframeLandsOnTheScene) {
   EXPECT_GT(on_ground, static_cast<int>(pts.size()) / 2);
 }
 
+// Regression (issue 5): the paper's rule bounds the depth error σ²·d⁴ and so threw away every far
+// pixel however well it was known (depth_oracle's exact depth reports σ = 1e-3 1/m: nothing beyond
+// ~12 m survived on trailsim, half of the obstacles). The default rule bounds the height error,
+// σ²·d⁴·cos²(ray, ground normal), with the same threshold; without a normal it is the paper's.
+TEST(BackProjectTest, HeightRuleKeepsFarPixelsTheDepthRuleDrops) {
+  // A 1x3 keyframe, principal point at the middle pixel, fx = fy = 100. Camera looking straight
+  // along the horizon: ground normal = −y (up), rays of row v = cy are parallel to the ground.
+  KeyframeView kf;
+  kf.density = DepthDensity::kDense;
+  kf.camera = PinholeCamera{100.0, 100.0, 1.0, 0.0, 3, 1};
+  kf.inverse_depth = (cv::Mat_<float>(1, 3) << 0.2f, 1.0f / 40.0f, 0.2f);  // 5 m, 40 m, 5 m
+  kf.variance = cv::Mat(1, 3, CV_32F, cv::Scalar(1e-6f));
+  // D = 1/mean ρ = 1/0.141667 = 7.06 m; depth rule: σ²d⁴ <= 1e-3·D² ⇔ d <= 15.9 m.
+  BackProjectionOptions depth_rule;
+  depth_rule.confidence_rule = BackProjectionOptions::ConfidenceRule::kDepth;
+  BackProjectionStats st;
+  EXPECT_EQ(BackProjectKeyframe(kf, depth_rule, &st).size(), 2u);
+  EXPECT_EQ(st.rejected_variance, 1);  // the 40 m pixel
+  // Height rule with the normal: the 40 m pixel's ray is parallel to the ground (cos ≈ 0): kept.
+  const Eigen::Vector3d up(0, -1, 0);
+  EXPECT_EQ(BackProjectKeyframe(kf, BackProjectionOptions{}, &st, &up).size(), 3u);
+  EXPECT_EQ(st.rejected_variance, 0);
+  // No normal: the default falls back to the paper's rule.
+  EXPECT_EQ(BackProjectKeyframe(kf, BackProjectionOptions{}, &st).size(), 2u);
+  // A ray along the normal (cos = 1) is judged exactly like the depth rule: normal = optical axis.
+  const Eigen::Vector3d along(0, 0, -1);
+  EXPECT_EQ(BackProjectKeyframe(kf, BackProjectionOptions{}, &st, &along).size(), 2u);
+  // Side pixels (u = 0, 2) have rays at atan(1/100) off the axis: still equal to the depth rule.
+  EXPECT_EQ(st.rejected_variance, 1);
+}
+
 }  // namespace
 }  // namespace trailscope::ground

@@ -97,6 +97,9 @@ class GroundRansac {
   const GroundRansacOptions& options() const { return options_; }
 
  private:
+  // The latest valid ground normal moved into a keyframe's camera (for the kHeight confidence
+  // rule of the back-projection); empty before the first plane.
+  std::optional<Eigen::Vector3d> GroundNormalHint(const Similarity3& T_world_cam) const;
   GroundResult Finish(GroundResult result, const std::optional<PinholeCamera>& camera);
 
   GroundRansacOptions options_;

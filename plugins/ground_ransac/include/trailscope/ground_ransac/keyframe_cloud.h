@@ -20,6 +20,20 @@ struct BackProjectionOptions {
   // any other source it is scale invariant (depth ×k, σ² ×1/k² leave σ²·d⁴/D² unchanged).
   // A pixel is kept when σ²·d⁴ / D² <= max_relative_depth_variance. <= 0 disables the test.
   double max_relative_depth_variance = 1e-3;
+  // What the confidence test bounds. kDepth: the depth variance σ²·d⁴ (algorithms.md, LSD-SLAM's
+  // point-cloud viewer). kHeight (default): the variance of the point's height above the ground,
+  // σ²·d⁴·(n·r̂)², with r̂ the unit ray and n the ground normal in the keyframe's camera — with the
+  // same threshold. Why not the paper's: ground_ransac uses a depth only (a) to place the point
+  // along its ray, which is all the obstacle mask needs (a depth error does not move the pixel),
+  // and (b) for its height above the ground, whose error is the depth error times |n·r̂|. Bounding
+  // the depth error instead rejects every far point however well it is known: with a floor of
+  // σ = 1e-3 1/m (depth_oracle's exact depth) the paper's rule keeps nothing beyond ~12 m on
+  // trailsim, where half of the ground-truth obstacle pixels lie (tree trunks and crowns out to
+  // 60 m; measured in tests/integration/ground_diagnose.cpp). Looking straight down (n·r̂ = 1) the
+  // two rules are the same, so kHeight never rejects a point the paper keeps. Without a ground
+  // normal (no plane yet) kHeight falls back to kDepth.
+  enum class ConfidenceRule { kDepth, kHeight };
+  ConfidenceRule confidence_rule = ConfidenceRule::kHeight;
 
   // LSD-style neighbour support, applied to semi-dense keyframes only (algorithms.md): a pixel is
   // kept if at least `min_neighbour_support` of the `support_window` x `support_window` pixels
@@ -46,8 +60,11 @@ struct BackProjectionStats {
 
 // X = ((u − cx)/fx, (v − cy)/fy, 1) / ρ for every confident pixel, in the keyframe's camera frame.
 // Throws std::invalid_argument on malformed input (see KeyframeView::CheckValid).
+// `ground_normal` (optional, unit, in the keyframe's camera frame): the normal the kHeight
+// confidence rule uses; without it the rule is kDepth.
 std::vector<Eigen::Vector3f> BackProjectKeyframe(const KeyframeView& keyframe,
                                                  const BackProjectionOptions& options,
-                                                 BackProjectionStats* stats = nullptr);
+                                                 BackProjectionStats* stats = nullptr,
+                                                 const Eigen::Vector3d* ground_normal = nullptr);
 
 }  // namespace trailscope::ground

@@ -24,12 +24,29 @@ class NeighbourGrid {
   // indices are appended to `uncertified`.
   std::vector<double> MeanKnnDistances(int k, std::vector<int>* uncertified) const;
 
+  // The same for the points `which` only (NaN where not certified; those are appended to
+  // `uncertified`): the exact answer for the few points a finer search could not certify.
+  std::vector<double> MeanKnnDistancesOf(const std::vector<int>& which, int k,
+                                         std::vector<int>* uncertified) const;
+
   // Calls visit(i, neighbours, squared_distances) for each point with every point (itself
   // included) within `radius` (<= cell), in no particular order.
   void ForEachRadiusNeighbourhood(
       double radius,
       const std::function<void(int, const std::vector<int>&, const std::vector<float>&)>& visit)
       const;
+
+  // Every point's neighbourhood within `radius` (<= cell), itself included, stored once (CSR):
+  // neighbours of point i are index[begin[i] .. begin[i+1]) with squared distances sq (same
+  // range), in no particular order. One search serves the outlier filter (the k nearest are
+  // certified when at least k others lie within the radius) and both normal scales, which is
+  // what keeps the segmentation within its time budget.
+  struct Neighbourhoods {
+    std::vector<int> begin;
+    std::vector<int> index;
+    std::vector<float> sq;
+  };
+  Neighbourhoods RadiusNeighbourhoods(double radius) const;
 
   double cell() const { return cell_; }
 
@@ -39,6 +56,7 @@ class NeighbourGrid {
   void ForEachCell(const std::function<void(int, int, const std::vector<int>&)>& f) const;
   // Distance from p to the boundary of the 3x3x3 block around its cell.
   float BlockMargin(const Eigen::Vector3f& p) const;
+  uint64_t KeyOf(const Eigen::Vector3f& p) const;
 
   const std::vector<Eigen::Vector3f>& points_;
   double cell_;
