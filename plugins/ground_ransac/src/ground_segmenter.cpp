@@ -268,7 +268,11 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
     constexpr double kGrowthMargin = 1.05;
     leaf *= kGrowthMargin *
             std::sqrt(static_cast<double>(voxels.centroids.size()) / o.max_points_after_voxel);
-    voxels = VoxelGridDownsample(pts, leaf);
+    // Re-grid the centroids with their point counts, not the raw union (10x fewer points; each
+    // coarse voxel gets the weighted mean of the fine centroids inside it).
+    const std::vector<Eigen::Vector3f> fine = std::move(voxels.centroids);
+    const std::vector<double> weights = std::move(voxels.weights);
+    voxels = VoxelGridDownsampleWeighted(fine, weights, leaf);
   }
   r.timings.voxel_ms = MsSince(t0);
   r.effective_leaf = leaf * r.unit;
@@ -337,17 +341,25 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
     // A few left (the most isolated points): exhaustive search is cheaper than building a tree.
     constexpr size_t kMaxExhaustive = 256;
     if (!uncertified.empty() && uncertified.size() <= kMaxExhaustive) {
-      std::vector<float> all;
+      std::vector<float> heap;  // max-heap of the k smallest squared distances so far
       for (int i : uncertified) {
-        all.clear();
+        heap.clear();
+        const Eigen::Vector3f p = voxel_pts[i];
         for (size_t j = 0; j < voxel_pts.size(); ++j) {
           if (static_cast<int>(j) == i) continue;
-          const Eigen::Vector3f dv = voxel_pts[i] - voxel_pts[j];
-          all.push_back(dv.x() * dv.x() + dv.y() * dv.y() + dv.z() * dv.z());
+          const Eigen::Vector3f dv = p - voxel_pts[j];
+          const float d = dv.x() * dv.x() + dv.y() * dv.y() + dv.z() * dv.z();
+          if (static_cast<int>(heap.size()) < k) {
+            heap.push_back(d);
+            std::push_heap(heap.begin(), heap.end());
+          } else if (d < heap.front()) {
+            std::pop_heap(heap.begin(), heap.end());
+            heap.back() = d;
+            std::push_heap(heap.begin(), heap.end());
+          }
         }
-        std::nth_element(all.begin(), all.begin() + (k - 1), all.end());
         double sum = 0.0;
-        for (int j = 0; j < k; ++j) sum += std::sqrt(static_cast<double>(all[j]));
+        for (float d : heap) sum += std::sqrt(static_cast<double>(d));
         mean_distances[i] = sum / k;
       }
       uncertified.clear();

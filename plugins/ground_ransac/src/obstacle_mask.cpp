@@ -41,20 +41,27 @@ ObstacleMask RenderObstacleMask(const std::vector<Eigen::Vector3f>& points_cam, 
     if (!(z > min_z) || !p.allFinite()) continue;
     const double u = camera.fx * p.x() / z + camera.cx;
     const double v = camera.fy * p.y() / z + camera.cy;
-    int ru = 0, rv = 0;
-    if (options.splat_footprint) {
-      ru = std::min(options.max_splat_half_side_px, static_cast<int>(std::floor(half_fx / z)));
-      rv = std::min(options.max_splat_half_side_px, static_cast<int>(std::floor(half_fy / z)));
-    }
     // Pixel (0,0) is centred at (0,0): the pixel containing u is round(u).
     const int cu = static_cast<int>(std::lround(u)), cv_ = static_cast<int>(std::lround(v));
-    if (cu + ru < 0 || cu - ru >= w || cv_ + rv < 0 || cv_ - rv >= h) continue;
+    // The footprint [u − a, u + a] (a = f·footprint/2z, capped): every pixel whose centre lies in
+    // it, and at least the pixel containing u. (Rounding the half-side down instead left a hole
+    // between neighbouring voxels wherever a voxel covers 1–2 pixels: far trunks and crowns.)
+    int x0 = cu, x1 = cu, y0 = cv_, y1 = cv_;
+    if (options.splat_footprint) {
+      const double cap = options.max_splat_half_side_px;
+      const double au = std::min(cap, half_fx / z), av = std::min(cap, half_fy / z);
+      x0 = std::min(cu, static_cast<int>(std::ceil(u - au)));
+      x1 = std::max(cu, static_cast<int>(std::floor(u + au)));
+      y0 = std::min(cv_, static_cast<int>(std::ceil(v - av)));
+      y1 = std::max(cv_, static_cast<int>(std::floor(v + av)));
+    }
+    if (x1 < 0 || x0 >= w || y1 < 0 || y0 >= h) continue;
     if (cu >= 0 && cu < w && cv_ >= 0 && cv_ < h) ++m.points_projected;
     const float zf = static_cast<float>(z);
     z_near = std::min(z_near, z);
-    for (int y = std::max(0, cv_ - rv); y <= std::min(h - 1, cv_ + rv); ++y) {
+    for (int y = std::max(0, y0); y <= std::min(h - 1, y1); ++y) {
       float* row = m.depth.ptr<float>(y);
-      for (int x = std::max(0, cu - ru); x <= std::min(w - 1, cu + ru); ++x)
+      for (int x = std::max(0, x0); x <= std::min(w - 1, x1); ++x)
         if (row[x] == 0.0f || zf < row[x]) row[x] = zf;  // z-buffer: nearest obstacle wins
     }
   }

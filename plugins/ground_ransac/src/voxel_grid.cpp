@@ -44,8 +44,9 @@ int BitsFor(uint64_t max_value) {
 
 }  // namespace
 
-VoxelGridResult VoxelGridDownsample(const std::vector<Eigen::Vector3f>& points, double leaf,
-                                    bool want_point_to_voxel) {
+static VoxelGridResult Downsample(const std::vector<Eigen::Vector3f>& points,
+                           const std::vector<double>* weights, double leaf,
+                           bool want_point_to_voxel) {
   if (!(leaf > 0.0) || !std::isfinite(leaf))
     throw std::invalid_argument("VoxelGridDownsample: leaf must be > 0 and finite");
   VoxelGridResult result;
@@ -93,17 +94,36 @@ VoxelGridResult VoxelGridDownsample(const std::vector<Eigen::Vector3f>& points, 
   for (size_t begin = 0; begin < keys.size();) {
     size_t end = begin;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double weight = 0.0;
     while (end < keys.size() && keys[end] == keys[begin]) {
-      sum += points[index[end]].cast<double>();
+      const double w = weights ? (*weights)[index[end]] : 1.0;
+      sum += w * points[index[end]].cast<double>();
+      weight += w;
       ++end;
     }
     const int32_t voxel = static_cast<int32_t>(result.centroids.size());
-    result.centroids.push_back((sum / static_cast<double>(end - begin)).cast<float>());
+    result.centroids.push_back((sum / weight).cast<float>());
+    result.weights.push_back(weight);
     if (want_point_to_voxel)
       for (size_t j = begin; j < end; ++j) result.point_to_voxel[index[j]] = voxel;
     begin = end;
   }
   return result;
+}
+
+VoxelGridResult VoxelGridDownsample(const std::vector<Eigen::Vector3f>& points, double leaf,
+                                    bool want_point_to_voxel) {
+  return Downsample(points, nullptr, leaf, want_point_to_voxel);
+}
+
+VoxelGridResult VoxelGridDownsampleWeighted(const std::vector<Eigen::Vector3f>& points,
+                                            const std::vector<double>& weights, double leaf) {
+  if (weights.size() != points.size())
+    throw std::invalid_argument("VoxelGridDownsampleWeighted: one weight per point");
+  for (double w : weights)
+    if (!(w > 0.0) || !std::isfinite(w))
+      throw std::invalid_argument("VoxelGridDownsampleWeighted: weights must be > 0");
+  return Downsample(points, &weights, leaf, false);
 }
 
 }  // namespace trailscope::ground

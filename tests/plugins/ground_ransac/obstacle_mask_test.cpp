@@ -34,9 +34,28 @@ TEST(ObstacleMaskTest, NearestWinsAndGradingFollowsDistance) {
 }
 
 TEST(ObstacleMaskTest, FootprintSplatCoversTheVoxel) {
-  // A voxel of side 0.1 at depth 5 covers 500·0.1/5 = 10 px: half-side floor(5) → an 11x11 square.
+  // A voxel of side 0.1 at depth 5 covers 500·0.1/5 = 10 px: u = 319.5 ± 5 holds the centres of
+  // pixels 315..324, a 10x10 square.
   const ObstacleMask m = RenderObstacleMask({{0.f, 0.f, 5.0f}}, 0.1, kCam, MaskOptions{});
-  EXPECT_EQ(cv::countNonZero(m.binary), 121);
+  EXPECT_EQ(cv::countNonZero(m.binary), 100);
+}
+
+// Regression (issue 5): the half-side was rounded down, so a voxel covering 1–2 pixels was drawn
+// as one and a row of neighbouring voxels (a far trunk) became a dotted line.
+TEST(ObstacleMaskTest, NeighbouringFarVoxelsLeaveNoHoles) {
+  // Voxel centroids 0.095 apart at depth 30 (a leaf of 0.1): 1.58 px apart, each covering
+  // u ± 0.83 and v ± 0.83 (v = 239.5: rows 239 and 240).
+  std::vector<Eigen::Vector3f> row;
+  for (int i = 0; i < 10; ++i) row.emplace_back(0.095f * i, 0.f, 30.f);
+  const ObstacleMask m = RenderObstacleMask(row, 0.1, kCam, MaskOptions{});
+  // From ceil(319.5 − 0.83) = 319 to floor(319.5 + 9·1.583 + 0.83) = 334, every pixel.
+  for (int y : {239, 240}) {
+    const cv::Mat line = m.binary.row(y);
+    EXPECT_EQ(cv::countNonZero(line), 334 - 319 + 1) << "row " << y;
+    EXPECT_EQ(line.at<uint8_t>(0, 319), 255);
+    EXPECT_EQ(line.at<uint8_t>(0, 334), 255);
+  }
+  EXPECT_EQ(cv::countNonZero(m.binary), 2 * (334 - 319 + 1));
 }
 
 TEST(ObstacleMaskTest, PointsBehindOrOutsideAreIgnored) {

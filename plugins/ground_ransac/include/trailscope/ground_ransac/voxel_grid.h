@@ -17,6 +17,7 @@ struct VoxelGridResult {
   // For each input point, the index of its centroid (or -1 for a non-finite point). Empty unless
   // requested.
   std::vector<int32_t> point_to_voxel;
+  std::vector<double> weights;  // points (or summed input weights) behind each centroid
   bool ok = true;  // false only when the extent exceeds 2^21 leaves on an axis (see reason)
   const char* reason = "";
 };
@@ -24,5 +25,11 @@ struct VoxelGridResult {
 // Throws std::invalid_argument unless leaf > 0 and finite. Non-finite points are skipped.
 VoxelGridResult VoxelGridDownsample(const std::vector<Eigen::Vector3f>& points, double leaf,
                                     bool want_point_to_voxel = false);
+// The same with a weight per point (weighted centroids; `weights` as long as `points`, > 0).
+// Re-gridding a voxel grid's centroids with their weights at a larger leaf gives each coarse
+// voxel the weighted mean of the fine centroids it contains: the point-budget step of the
+// segmenter uses it instead of a second pass over the ~10⁶ raw points.
+VoxelGridResult VoxelGridDownsampleWeighted(const std::vector<Eigen::Vector3f>& points,
+                                            const std::vector<double>& weights, double leaf);
 
 }  // namespace trailscope::ground
