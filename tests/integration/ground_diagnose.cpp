@@ -6,7 +6,7 @@
 // explained: hit at full resolution, no depth, below the obstacle threshold (with its true height
 // above the terrain), or above it but not drawn (lost in the filters), binned by depth.
 // Options: density=dense|semi_dense|sparse noise=SIGMA every=N median=K max_depth=M
-//   var=MAX_REL_VAR rule=depth|height base_var=V margin=υ leaf=L units=relative|absolute budget=N union=N verbose=0|1
+//   var=MAX_REL_VAR rule=depth|height support=0|1 base_var=V margin=υ leaf=L units=relative|absolute budget=N union=N verbose=0|1
 #include <opencv2/imgproc.hpp>
 
 #include <array>
@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
   if (kv.count("var")) go.backprojection.max_relative_depth_variance = num("var", 1e-3);
   if (kv.count("rule") && kv["rule"] == "depth")
     go.backprojection.confidence_rule = g::BackProjectionOptions::ConfidenceRule::kDepth;
+  if (kv.count("support")) go.backprojection.neighbour_support_for_semi_dense = num("support", 1) != 0;
   if (kv.count("base_var")) oo.base_variance = num("base_var", 1e-6);
   if (kv.count("max_depth")) go.segmenter.max_depth = num("max_depth", 0);
   if (kv.count("units") && kv["units"] == "absolute") go.segmenter.units = g::DistanceUnits::kAbsolute;

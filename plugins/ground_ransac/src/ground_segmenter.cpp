@@ -310,7 +310,10 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
     // One radius search at the large DoN radius serves the outlier filter and both normal scales
     // (on voxel output the 40 nearest lie within ~3.6 leaves on a surface, inside r_large = 4.5
     // leaves, so nearly every k-nearest answer is certified by it).
-    grid_neighbourhoods = NeighbourGrid(voxel_pts, r_large).RadiusNeighbourhoods(r_large);
+    // Cells of r_large / kSearchRing, blocks of (2·kSearchRing + 1)³ cells.
+    constexpr int kSearchRing = 2;
+    const NeighbourGrid grid(voxel_pts, r_large / kSearchRing, kSearchRing);
+    grid_neighbourhoods = grid.RadiusNeighbourhoods(r_large);
     const NeighbourGrid::Neighbourhoods& nb = grid_neighbourhoods;
     std::vector<double> mean_distances(voxel_pts.size(), std::numeric_limits<double>::quiet_NaN());
     std::vector<int> uncertified;
@@ -329,12 +332,12 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
       mean_distances[i] = sum / k;
     }
     if (!uncertified.empty()) {
-      // Points with fewer than k others within r_large: a grid of cells kSorFallbackCells times
-      // larger certifies nearly all of them; the last few ask the kd-tree, as PCL's filter would.
-      constexpr double kSorFallbackCells = 2.0;
-      const NeighbourGrid coarse(voxel_pts, kSorFallbackCells * r_large);
+      // Points with fewer than k others within r_large: a block twice as wide (margin >= 2
+      // r_large) certifies nearly all of them; the last few are searched exhaustively or, when
+      // many, ask the kd-tree, as PCL's filter would.
       std::vector<int> still;
-      const std::vector<double> m = coarse.MeanKnnDistancesOf(uncertified, k, &still);
+      const NeighbourGrid coarse(voxel_pts, 2.0 * r_large);
+      const std::vector<double> m = coarse.MeanKnnDistancesOf(uncertified, k, 1, &still);
       for (size_t w = 0; w < uncertified.size(); ++w) mean_distances[uncertified[w]] = m[w];
       uncertified.swap(still);
     }

@@ -27,14 +27,15 @@ inline float SquaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b)
 
 }  // namespace
 
-NeighbourGrid::NeighbourGrid(const std::vector<Eigen::Vector3f>& points, double cell)
-    : points_(points), cell_(cell) {
+NeighbourGrid::NeighbourGrid(const std::vector<Eigen::Vector3f>& points, double cell, int ring)
+    : points_(points), cell_(cell), ring_(ring) {
   if (!(cell > 0.0) || !std::isfinite(cell))
     throw std::invalid_argument("NeighbourGrid: cell must be > 0");
+  if (ring < 1 || ring > 8) throw std::invalid_argument("NeighbourGrid: ring must be in [1, 8]");
   origin_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
   for (const auto& p : points) origin_ = origin_.cwiseMin(p.cast<double>());
-  // One empty ring of cells below the minimum keeps block lookups non-negative.
-  origin_ -= Eigen::Vector3d::Constant(cell);
+  // Empty cells below the minimum keep block lookups non-negative (up to a ring of 8).
+  origin_ -= Eigen::Vector3d::Constant(8.0 * cell);
   std::vector<uint64_t> keys(points.size());
   for (size_t i = 0; i < points.size(); ++i) keys[i] = KeyOf(points[i]);
   order_.resize(points.size());
@@ -61,7 +62,8 @@ uint64_t NeighbourGrid::KeyOf(const Eigen::Vector3f& p) const {
 }
 
 std::vector<double> NeighbourGrid::MeanKnnDistancesOf(const std::vector<int>& which, int k,
-                                                      std::vector<int>* uncertified) const {
+                                                      int ring, std::vector<int>* uncertified) const {
+  if (ring < 1 || ring > 8) throw std::invalid_argument("NeighbourGrid: ring must be in [1, 8]");
   std::vector<double> mean(which.size(), std::numeric_limits<double>::quiet_NaN());
   const uint64_t mask = (uint64_t{1} << kBits) - 1;
   std::vector<float> sq;
@@ -72,12 +74,12 @@ std::vector<double> NeighbourGrid::MeanKnnDistancesOf(const std::vector<int>& wh
     const int64_t x = static_cast<int64_t>(key & mask);
     const int64_t y = static_cast<int64_t>((key >> kBits) & mask);
     const int64_t z = static_cast<int64_t>((key >> (2 * kBits)) & mask);
-    const float margin = BlockMargin(p);
+    const float margin = BlockMargin(p, ring);
     const float margin_sq = margin * margin;
     sq.clear();
-    for (int64_t dz = -1; dz <= 1; ++dz)
-      for (int64_t dy = -1; dy <= 1; ++dy)
-        for (int64_t dx = -1; dx <= 1; ++dx) {
+    for (int64_t dz = -ring; dz <= ring; ++dz)
+      for (int64_t dy = -ring; dy <= ring; ++dy)
+        for (int64_t dx = -ring; dx <= ring; ++dx) {
           const uint64_t kk = Pack(x + dx, y + dy, z + dz);
           const auto it = std::lower_bound(cell_keys_.begin(), cell_keys_.end(), kk);
           if (it == cell_keys_.end() || *it != kk) continue;
@@ -113,9 +115,10 @@ void NeighbourGrid::ForEachCell(
     const int64_t y = static_cast<int64_t>((cell_keys_[c] >> kBits) & mask);
     const int64_t z = static_cast<int64_t>((cell_keys_[c] >> (2 * kBits)) & mask);
     candidates.clear();
-    for (int64_t dz = -1; dz <= 1; ++dz)
-      for (int64_t dy = -1; dy <= 1; ++dy)
-        for (int64_t dx = -1; dx <= 1; ++dx) {
+    const int64_t R = ring_;
+    for (int64_t dz = -R; dz <= R; ++dz)
+      for (int64_t dy = -R; dy <= R; ++dy)
+        for (int64_t dx = -R; dx <= R; ++dx) {
           auto it = lookup.find(Pack(x + dx, y + dy, z + dz));
           if (it == lookup.end()) continue;
           for (int j = cell_begin_[it->second]; j < cell_begin_[it->second + 1]; ++j)
@@ -125,11 +128,11 @@ void NeighbourGrid::ForEachCell(
   }
 }
 
-float NeighbourGrid::BlockMargin(const Eigen::Vector3f& p) const {
+float NeighbourGrid::BlockMargin(const Eigen::Vector3f& p, int ring) const {
   double margin = std::numeric_limits<double>::max();
   for (int a = 0; a < 3; ++a) {
     const double u = (p[a] - origin_[a]) / cell_;
-    const double lo = std::floor(u) - 1.0, hi = std::floor(u) + 2.0;  // block in cell units
+    const double lo = std::floor(u) - ring, hi = std::floor(u) + ring + 1.0;  // block, cell units
     margin = std::min(margin, std::min(u - lo, hi - u) * cell_);
   }
   // Shave a relative epsilon so float rounding can never certify a neighbour outside the block.
@@ -144,7 +147,7 @@ std::vector<double> NeighbourGrid::MeanKnnDistances(int k, std::vector<int>* unc
       const int i = order_[s];
       const Eigen::Vector3f& p = points_[i];
       // Only neighbours within the block margin can certify an answer: keep just those.
-      const float margin = BlockMargin(p);
+      const float margin = BlockMargin(p, ring_);
       const float margin_sq = margin * margin;
       sq.clear();
       for (int j : candidates) {
@@ -171,8 +174,8 @@ void NeighbourGrid::ForEachRadiusNeighbourhood(
     double radius,
     const std::function<void(int, const std::vector<int>&, const std::vector<float>&)>& visit)
     const {
-  if (!(radius > 0.0) || radius > cell_)
-    throw std::invalid_argument("NeighbourGrid: radius must be in (0, cell]");
+  if (!(radius > 0.0) || radius > ring_ * cell_)
+    throw std::invalid_argument("NeighbourGrid: radius must be in (0, ring·cell]");
   const float r2 = static_cast<float>(radius * radius);
   std::vector<int> idx;
   std::vector<float> sq;
@@ -195,8 +198,8 @@ void NeighbourGrid::ForEachRadiusNeighbourhood(
 }
 
 NeighbourGrid::Neighbourhoods NeighbourGrid::RadiusNeighbourhoods(double radius) const {
-  if (!(radius > 0.0) || radius > cell_)
-    throw std::invalid_argument("NeighbourGrid: radius must be in (0, cell]");
+  if (!(radius > 0.0) || radius > ring_ * cell_)
+    throw std::invalid_argument("NeighbourGrid: radius must be in (0, ring·cell]");
   const float r2 = static_cast<float>(radius * radius);
   const int n = static_cast<int>(points_.size());
   // Pass 1 collects each cell's answers per point, indexed by the point's sorted position s so

@@ -17,7 +17,10 @@ namespace trailscope::ground {
 class NeighbourGrid {
  public:
   // Throws std::invalid_argument unless cell > 0. Non-finite points must not be passed.
-  NeighbourGrid(const std::vector<Eigen::Vector3f>& points, double cell);
+  // `ring`: queries look at the (2·ring + 1)³ block of cells around a point's cell, so radius
+  // queries are exact up to ring·cell. Smaller cells with a larger ring examine fewer candidates
+  // (ring 2 with cell r/2: 15.6 r³ of volume instead of 27 r³).
+  NeighbourGrid(const std::vector<Eigen::Vector3f>& points, double cell, int ring = 1);
 
   // Mean distance from each point to its k nearest other points (as PCL's statistical outlier
   // removal defines it). Entries of points whose answer is not certified are NaN and their
@@ -26,7 +29,8 @@ class NeighbourGrid {
 
   // The same for the points `which` only (NaN where not certified; those are appended to
   // `uncertified`): the exact answer for the few points a finer search could not certify.
-  std::vector<double> MeanKnnDistancesOf(const std::vector<int>& which, int k,
+  // `ring` (>= the grid's) widens the block for these points only.
+  std::vector<double> MeanKnnDistancesOf(const std::vector<int>& which, int k, int ring,
                                          std::vector<int>* uncertified) const;
 
   // Calls visit(i, neighbours, squared_distances) for each point with every point (itself
@@ -36,7 +40,7 @@ class NeighbourGrid {
       const std::function<void(int, const std::vector<int>&, const std::vector<float>&)>& visit)
       const;
 
-  // Every point's neighbourhood within `radius` (<= cell), itself included, stored once (CSR):
+  // Every point's neighbourhood within `radius` (<= ring·cell), itself included, stored once (CSR):
   // neighbours of point i are index[begin[i] .. begin[i+1]) with squared distances sq (same
   // range), in no particular order. One search serves the outlier filter (the k nearest are
   // certified when at least k others lie within the radius) and both normal scales, which is
@@ -55,11 +59,12 @@ class NeighbourGrid {
   // [begin, end) of the cell and the indices of all points in its 3x3x3 block.
   void ForEachCell(const std::function<void(int, int, const std::vector<int>&)>& f) const;
   // Distance from p to the boundary of the 3x3x3 block around its cell.
-  float BlockMargin(const Eigen::Vector3f& p) const;
+  float BlockMargin(const Eigen::Vector3f& p, int ring) const;
   uint64_t KeyOf(const Eigen::Vector3f& p) const;
 
   const std::vector<Eigen::Vector3f>& points_;
   double cell_;
+  int ring_ = 1;
   Eigen::Vector3d origin_;
   std::vector<int> order_;                    // point indices sorted by cell key
   std::vector<uint64_t> cell_keys_;           // sorted unique keys
