@@ -130,12 +130,14 @@ TEST(OraclePipeline, GroundPlaneAndObstacleMasksMatchGroundTruth) {
   EXPECT_LE(g.median_abs_pitch_deg, 1.0);
   ASSERT_GE(o.keyframes, 5);
   ASSERT_GE(o.between, 40);
-  // Measured: IoU 0.49 / 0.49, precision 0.89, recall 0.52 (issue 5 targets 0.7 / 0.6: short).
-  EXPECT_GE(o.keyframe_iou, 0.4);
+  // Measured (100 frames): IoU 0.71 / 0.71, precision 0.82, recall 0.86 (issue 5 targets 0.7 /
+  // 0.6). Before the height-error confidence rule: 0.49 / 0.49, recall 0.52 (nothing beyond ~12 m).
+  EXPECT_GE(o.keyframe_iou, 0.65);
   EXPECT_GE(o.keyframe_precision, 0.75);
-  EXPECT_GE(o.between_iou, 0.4);
+  EXPECT_GE(o.keyframe_recall, 0.75);
+  EXPECT_GE(o.between_iou, 0.6);
   // The re-projected masks in between keyframes are about as good as the keyframes' own.
-  EXPECT_GE(o.between_iou, o.keyframe_iou - 0.1);
+  EXPECT_GE(o.between_iou, o.keyframe_iou - 0.05);
 }
 
 // Degraded oracle depth (semi-dense selection, unknown monocular scale, world at the first camera)

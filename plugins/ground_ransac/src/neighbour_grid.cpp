@@ -208,6 +208,7 @@ NeighbourGrid::Neighbourhoods NeighbourGrid::RadiusNeighbourhoods(double radius)
   std::vector<std::vector<int>> cell_index(cell_keys_.size());
   std::vector<std::vector<float>> cell_sq(cell_keys_.size());
   std::vector<float> cx, cy, cz;  // the block's candidates, contiguous (cache friendly)
+  std::vector<float> dist;
   int cell_no = 0;
   ForEachCell([&](int begin, int end, const std::vector<int>& candidates) {
     const size_t m = candidates.size();
@@ -219,16 +220,21 @@ NeighbourGrid::Neighbourhoods NeighbourGrid::RadiusNeighbourhoods(double radius)
     std::vector<int>& out_i = cell_index[cell_no];
     std::vector<float>& out_d = cell_sq[cell_no];
     ++cell_no;
+    dist.resize(m);
     for (int s = begin; s < end; ++s) {
       const int i = order_[s];
       const float px = points_[i].x(), py = points_[i].y(), pz = points_[i].z();
-      int c = 0;
+      // Distances first (a branch-free loop the compiler vectorises), then the ones within r.
+      float* d = dist.data();
       for (size_t j = 0; j < m; ++j) {
         const float dx = px - cx[j], dy = py - cy[j], dz = pz - cz[j];
-        const float d = dx * dx + dy * dy + dz * dz;  // FLANN's L2_Simple order
-        if (d <= r2) {
+        d[j] = dx * dx + dy * dy + dz * dz;  // FLANN's L2_Simple order
+      }
+      int c = 0;
+      for (size_t j = 0; j < m; ++j) {
+        if (d[j] <= r2) {
           out_i.push_back(candidates[j]);
-          out_d.push_back(d);
+          out_d.push_back(d[j]);
           ++c;
         }
       }

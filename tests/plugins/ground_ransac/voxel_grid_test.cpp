@@ -39,5 +39,25 @@ TEST(VoxelGridTest, EmptyAndHugeExtent) {
   EXPECT_THROW(VoxelGridDownsample({}, 0.0), std::invalid_argument);
 }
 
+// The point-budget step re-grids centroids with their point counts: weighted means and summed
+// weights, and the weights of a first pass are its point counts.
+TEST(VoxelGridTest, WeightedCentroidsAndCounts) {
+  const VoxelGridResult first =
+      VoxelGridDownsample({{0.1f, 0.1f, 0.1f}, {0.3f, 0.1f, 0.1f}, {0.2f, 0.4f, 0.1f}, {2.1f, 0.1f, 0.1f}}, 1.0);
+  ASSERT_EQ(first.centroids.size(), 2u);
+  EXPECT_EQ(first.weights, (std::vector<double>{3.0, 1.0}));
+  const VoxelGridResult w = VoxelGridDownsampleWeighted({{0.f, 0.f, 0.f}, {0.5f, 0.f, 0.f}}, {1.0, 3.0}, 1.0);
+  ASSERT_EQ(w.centroids.size(), 1u);
+  EXPECT_NEAR(w.centroids[0].x(), 0.375f, 1e-6f);
+  EXPECT_EQ(w.weights[0], 4.0);
+  // Re-gridding the first pass at a leaf holding everything gives the centroid of all raw points.
+  const VoxelGridResult all = VoxelGridDownsampleWeighted(first.centroids, first.weights, 10.0);
+  ASSERT_EQ(all.centroids.size(), 1u);
+  EXPECT_NEAR(all.centroids[0].x(), (0.1f + 0.3f + 0.2f + 2.1f) / 4, 1e-6f);
+  EXPECT_NEAR(all.centroids[0].y(), (0.1f + 0.1f + 0.4f + 0.1f) / 4, 1e-6f);
+  EXPECT_THROW(VoxelGridDownsampleWeighted({{0.f, 0.f, 0.f}}, {}, 1.0), std::invalid_argument);
+  EXPECT_THROW(VoxelGridDownsampleWeighted({{0.f, 0.f, 0.f}}, {0.0}, 1.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace trailscope::ground
