@@ -20,3 +20,8 @@ add_dependencies(trailscope_integration_measure ${integration_plugins})
 # Developer diagnostics of the detector core on cached sequences (issue 4; not a test).
 add_executable(trailscope_swarm_diag swarm_diag.cpp)
 target_link_libraries(trailscope_swarm_diag PRIVATE trailscope_integration_util trailscope_detector_swarm_core)
+
+# Diagnosis of ground_ransac's obstacle masks on a trailsim sequence (issue 5; built, not registered).
+add_executable(trailscope_ground_diagnose ground_diagnose.cpp)
+target_link_libraries(trailscope_ground_diagnose PRIVATE trailscope_ground_ransac_core
+                      trailscope_depth_oracle_core trailscope_sim trailscope_eval)
