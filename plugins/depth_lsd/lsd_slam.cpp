@@ -112,14 +112,50 @@ bool LsdSlam::TryTwoViewInit(const cv::Mat& grey8, std::shared_ptr<ImagePyramid>
     return false;
   }
   // Keyframe 0 is the first frame; its depth comes from epipolar stereo with the estimated pose.
+  // The motion is chosen photometrically among the well-supported candidates (planar ambiguity,
+  // see TwoViewOptions): the one under which the largest fraction of searched keyframe pixels
+  // finds its epipolar match.
+  const TwoViewOptions& tvo = o_.two_view;
+  int best = -1;
+  std::vector<double> score(tv.candidates.size(), -1.0);
+  std::vector<StereoStats> cand_stats(tv.candidates.size());
+  std::vector<DepthMap> cand_maps(tv.candidates.size());
+  for (size_t c = 0; c < tv.candidates.size(); ++c) {
+    if (tv.candidate_support[c] < tvo.candidate_min_support * tv.inliers) continue;
+    cand_maps[c] = DepthMap(K_, o_);
+    cand_maps[c].SetKeyframeImage(*first_pyr_);
+    const StereoStats& st = cand_stats[c] =
+        cand_maps[c].Update(*first_pyr_, *pyr, tv.candidates[c], o_.stereo.init_max_epl_length);
+    if (st.created + st.failed_match == 0) continue;
+    score[c] = static_cast<double>(st.created) / (st.created + st.failed_match);
+    if (best < 0 || score[c] > score[best]) best = static_cast<int>(c);
+  }
+  if (best < 0) {
+    r->reason = "two-view: no candidate motion gave stereo matches";
+    return false;
+  }
+  const double cos_amb = std::cos(tvo.ambiguity_angle_deg * M_PI / 180.0);
+  for (size_t c = 0; c < tv.candidates.size(); ++c) {
+    if (static_cast<int>(c) == best || score[c] < 0) continue;
+    if (tv.candidates[c].translation().dot(tv.candidates[best].translation()) > cos_amb) continue;
+    if (score[c] > score[best] - tvo.ambiguity_margin) {
+      r->reason = "two-view: ambiguous motion (stereo match ratio " + std::to_string(score[best]) + " vs " +
+                  std::to_string(score[c]) + "), waiting for parallax";
+      return false;
+    }
+  }
+  // The essential matrix is the general model (a homography is exact only for a plane): when its
+  // motion agrees with the photometric winner, use it.
+  if (best != 0 && score[0] >= 0 && tv.candidates[0].translation().dot(tv.candidates[best].translation()) > cos_amb)
+    best = 0;
+  const SE3 T_frame_first = tv.candidates[best];
   auto k = std::make_unique<Keyframe>();
   k->id = next_kf_id_++;
   k->seq = first_seq_, k->t_ns = first_t_ns_;
   k->grey = two_view_->first_frame().clone();
   k->pyramid = *first_pyr_;
-  k->depth = DepthMap(K_, o_);
-  k->depth.SetKeyframeImage(k->pyramid);
-  const StereoStats st = k->depth.Update(k->pyramid, *pyr, tv.T_frame_first, o_.stereo.init_max_epl_length);
+  k->depth = std::move(cand_maps[best]);
+  const StereoStats st = cand_stats[best];
   k->depth.Regularize();
   k->depth.FillHoles(k->pyramid);
   k->depth.Regularize();
@@ -138,7 +174,7 @@ bool LsdSlam::TryTwoViewInit(const cv::Mat& grey8, std::shared_ptr<ImagePyramid>
   kf(id).revision = -1;
   MarkChanged(id, r);
   // Refine the frame's pose against the new depth (units: mean depth 1).
-  SE3 T = ScaleTranslation(tv.T_frame_first, mean);  // coordinates scale by mean (idepth / mean)
+  SE3 T = ScaleTranslation(T_frame_first, mean);  // coordinates scale by mean (idepth / mean)
   const SE3AlignmentResult a = AlignSE3(*ref_, *pyr, T, o_.tracker, o_.stereo.camera_pixel_noise);
   if (a.good) T = a.T_frame_ref;
   last_T_frame_kf_ = T;

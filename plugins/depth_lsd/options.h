@@ -157,6 +157,20 @@ struct TwoViewOptions {
   double min_parallax_px = 12.0;      // median KLT displacement before trying the essential matrix
   double ransac_threshold_px = 1.0;
   double min_inlier_ratio = 0.6;
+  // Planar-scene ambiguity (essential matrix vs the homography's twin solutions, see
+  // two_view_init.cpp): candidates with at least candidate_min_support of the best correspondence
+  // support each run the semi-dense epipolar stereo of the first frame; the motion under which the
+  // largest fraction of searched pixels finds a match (SSD and uniqueness tests) wins. A wrong
+  // motion's epipolar lines miss the true match of every pixel off the dominant plane. When a
+  // motion whose translation direction differs by more than ambiguity_angle_deg comes within
+  // ambiguity_margin of the winner's fraction, wait for more parallax; a homography candidate
+  // within that angle of the essential matrix's motion defers to it. (Values chosen here from
+  // trailsim curved/slope, the synthetic corridor and the castle/tsukuba sequences: correct vs
+  // twin fractions differed by 0.012–0.06; ORB-SLAM uses a similar "clearly best" rule for its
+  // homography solutions, Mur-Artal et al. 2015.)
+  double candidate_min_support = 0.8;
+  double ambiguity_margin = 0.005;
+  double ambiguity_angle_deg = 25.0;
   int max_wait_frames = 60;           // fall back to random initialisation after this many frames
 };
 

@@ -6,6 +6,7 @@
 #include <opencv2/video/tracking.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace trailscope::lsd {
 
@@ -65,20 +66,87 @@ TwoViewResult TwoViewInitializer::AddFrame(const cv::Mat& grey8) {
     return r;
   }
   cv::Mat R, t;
-  const int good = cv::recoverPose(E, f0, f1, K, R, t, inl);
-  r.inliers = good;
-  if (good < o_.min_inlier_ratio * static_cast<double>(f0.size())) {
+  const int e_good = cv::recoverPose(E, f0, f1, K, R, t, inl);
+  // Candidate poses: the essential matrix's, and the decompositions of the homography. On a
+  // dominant plane (trailsim's ground) the essential matrix is ill-conditioned and RANSAC often
+  // returns the plane's twin solution (translation along the plane normal, ~90° off); the
+  // homography decomposition contains both twins (Faugeras & Lustman 1988; ORB-SLAM's H/E model
+  // selection, Mur-Artal et al. 2015, addresses the same ambiguity). Every candidate is scored on
+  // all correspondences here; the caller decides between the well-supported ones photometrically.
+  std::vector<SE3> cands;
+  {
+    Eigen::Matrix3d Re;
+    Eigen::Vector3d te;
+    cv::cv2eigen(R, Re);
+    cv::cv2eigen(t, te);
+    cands.emplace_back(Re, te.normalized());
+  }
+  cv::theRNG().state = seed_ ^ 0x51ED270B27E3A5C1ULL;
+  cv::Mat h_inl;
+  const cv::Mat H = cv::findHomography(f0, f1, cv::RANSAC, o_.ransac_threshold_px, h_inl);
+  r.essential_inliers = cv::countNonZero(inl);
+  r.homography_inliers = h_inl.empty() ? 0 : cv::countNonZero(h_inl);
+  if (!H.empty()) {
+    std::vector<cv::Mat> Rs, ts, ns;
+    cv::decomposeHomographyMat(H, K, Rs, ts, ns);
+    for (size_t i = 0; i < Rs.size(); ++i) {
+      Eigen::Matrix3d Re;
+      Eigen::Vector3d te;
+      cv::cv2eigen(Rs[i], Re);
+      cv::cv2eigen(ts[i], te);
+      if (te.norm() < 1e-9) continue;  // pure rotation: no depth from it
+      cands.emplace_back(Re, te.normalized());
+    }
+  }
+  std::vector<Eigen::Vector2d> n0(f0.size()), n1(f0.size());
+  for (size_t i = 0; i < f0.size(); ++i) {
+    n0[i] = Eigen::Vector2d((f0[i].x - K_.cx) / K_.fx, (f0[i].y - K_.cy) / K_.fy);
+    n1[i] = Eigen::Vector2d((f1[i].x - K_.cx) / K_.fx, (f1[i].y - K_.cy) / K_.fy);
+  }
+  const double focal = std::sqrt(K_.fx * K_.fy);
+  int best = -1;
+  for (size_t c = 0; c < cands.size(); ++c) {
+    const int sc = TwoViewSupport(cands[c], n0, n1, o_.ransac_threshold_px / focal);
+    r.candidate_support.push_back(sc);
+    if (best < 0 || sc > r.candidate_support[best]) best = static_cast<int>(c);
+  }
+  r.candidates = cands;
+  r.inliers = r.candidate_support[best];
+  r.T_frame_first = cands[best];
+  // The essential matrix must explain the correspondences (the homography alone cannot decide a
+  // non-planar scene).
+  if (e_good < o_.min_inlier_ratio * static_cast<double>(f0.size())) {
     r.reason = "too few inliers after recoverPose";
     return r;
   }
-  Eigen::Matrix3d Re;
-  Eigen::Vector3d te;
-  cv::cv2eigen(R, Re);
-  cv::cv2eigen(t, te);
-  r.T_frame_first = SE3(Re, te.normalized());
   r.success = true;
   r.reason = "initialised";
   return r;
+}
+
+int TwoViewSupport(const SE3& T_1_0, const std::vector<Eigen::Vector2d>& x0, const std::vector<Eigen::Vector2d>& x1,
+                   double threshold) {
+  const Eigen::Matrix3d Rm = T_1_0.rotation();
+  const Eigen::Vector3d tv = T_1_0.translation();
+  Eigen::Matrix3d tx;
+  tx << 0, -tv.z(), tv.y(), tv.z(), 0, -tv.x(), -tv.y(), tv.x(), 0;
+  const Eigen::Matrix3d Em = tx * Rm;
+  const double thr2 = threshold * threshold;
+  int n = 0;
+  for (size_t i = 0; i < x0.size(); ++i) {
+    const Eigen::Vector3d a(x0[i].x(), x0[i].y(), 1.0), b(x1[i].x(), x1[i].y(), 1.0);
+    const Eigen::Vector3d Ea = Em * a, Etb = Em.transpose() * b;
+    const double e = b.dot(Ea);
+    const double den = Ea.x() * Ea.x() + Ea.y() * Ea.y() + Etb.x() * Etb.x() + Etb.y() * Etb.y();
+    if (!(den > 0) || e * e / den > thr2) continue;  // Sampson distance (normalised units)
+    // Cheirality: λ0·R·a − λ1·b = −t in least squares; both depths must be positive.
+    const Eigen::Vector3d ra = Rm * a;
+    Eigen::Matrix<double, 3, 2> A;
+    A.col(0) = ra, A.col(1) = -b;
+    const Eigen::Vector2d lam = (A.transpose() * A).ldlt().solve(-A.transpose() * tv);
+    if (lam.x() > 0 && lam.y() > 0) ++n;
+  }
+  return n;
 }
 
 }  // namespace trailscope::lsd
