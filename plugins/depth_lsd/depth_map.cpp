@@ -415,6 +415,7 @@ DepthMap DepthMap::Propagate(const DepthMap& old_map, const cv::Mat& old_image,
   const float fx = static_cast<float>(K.fx), fy = static_cast<float>(K.fy);
   const float cx = static_cast<float>(K.cx), cy = static_cast<float>(K.cy);
   const float k2 = static_cast<float>(ko.propagation_occlusion_sigmas * ko.propagation_occlusion_sigmas);
+  const float min_grad2 = static_cast<float>(ko.propagation_min_grad * ko.propagation_min_grad);
   const int W = K.width, H = K.height;
   for (int y = 0; y < H; ++y) {
     for (int x = 0; x < W; ++x) {
@@ -430,6 +431,14 @@ DepthMap DepthMap::Propagate(const DepthMap& old_map, const cv::Mat& old_image,
       const int v = static_cast<int>(std::lround(fy * q.y() / q.z() + cy));
       if (u < 1 || v < 1 || u >= W - 1 || v >= H - 1) {
         ++st.outside;
+        continue;
+      }
+      // A hypothesis that lands on a pixel too flat for stereo in the new keyframe could never be
+      // observed (hence never corrected or dropped) again: it would be carried through every later
+      // keyframe, and such stale depths piled up (trailsim slope 640x480: pixels > 30% off grew
+      // from 6% to 42% over 600 frames). Hole filling re-creates flat pixels from their neighbours.
+      if (new_kf.igg[0].at<cv::Vec4f>(v, u)[3] < min_grad2) {
+        ++st.flat;
         continue;
       }
       const float i_old = old_image.at<float>(y, x);

@@ -40,6 +40,7 @@ struct StereoStats {
 
 struct PropagationStats {
   int carried = 0, occluded = 0, fused = 0, rejected_photometric = 0, outside = 0;
+  int flat = 0;  // landed on a pixel below propagation_min_grad: dropped
 };
 
 class DepthMap {

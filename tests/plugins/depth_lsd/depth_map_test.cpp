@@ -123,3 +123,43 @@ TEST(DepthMapTest, RandomInitIsDeterministicGivenTheSeed) {
 
 }  // namespace
 }  // namespace trailscope::lsd
+
+namespace trailscope::lsd {
+namespace {
+
+// Regression: depths carried onto pixels too flat for stereo were never observed again and piled
+// up over keyframes (stale, uncorrectable). Propagation drops them; 0 keeps the old behaviour.
+TEST(DepthMapTest, PropagationDropsDepthsLandingOnFlatPixels) {
+  const int W = 64, H = 48;
+  Intrinsics K{50, 50, 31.5, 23.5, W, H};
+  cv::Mat img(H, W, CV_8U, cv::Scalar(128));
+  cv::Mat right = img(cv::Rect(W / 2, 0, W / 2, H));
+  cv::RNG rng(3);
+  rng.fill(right, cv::RNG::UNIFORM, 0, 255);
+  const ImagePyramid pyr = BuildPyramid(img, K);
+  for (double min_grad : {5.0, 0.0}) {
+    LsdOptions o;
+    o.keyframe.propagation_min_grad = min_grad;
+    cv::Mat id(H, W, CV_32F, cv::Scalar(1.f)), var(H, W, CV_32F, cv::Scalar(0.01f));
+    const DepthMap old_map = DepthMap::FromImages(K, o, id, var);
+    PropagationStats st;
+    const DepthMap m = DepthMap::Propagate(old_map, pyr.image[0], pyr, SE3(), &st);
+    int left_valid = 0, right_valid = 0;
+    for (int y = 2; y < H - 2; ++y)
+      for (int x = 2; x < W - 2; ++x) {
+        if (x > W / 2 - 3 && x < W / 2 + 3) continue;  // the edge between the halves has gradient
+        (x < W / 2 ? left_valid : right_valid) += m.hypotheses()[y * W + x].valid;
+      }
+    if (min_grad > 0) {
+      EXPECT_EQ(left_valid, 0);
+      EXPECT_GT(st.flat, 0);
+    } else {
+      EXPECT_GT(left_valid, 500);
+      EXPECT_EQ(st.flat, 0);
+    }
+    EXPECT_GT(right_valid, 500);
+  }
+}
+
+}  // namespace
+}  // namespace trailscope::lsd
