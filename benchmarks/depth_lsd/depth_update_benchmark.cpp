@@ -64,6 +64,22 @@ void BM_Regularize640(benchmark::State& state) {
 }
 BENCHMARK(BM_Regularize640)->Unit(benchmark::kMillisecond);
 
+// A trailsim-like sparse map: every 10th hypothesis of the exact map (~7% of the pixels valid).
+void BM_RegularizeSparse640(benchmark::State& state) {
+  const Scene& s = GetScene();
+  DepthMap sparse = s.exact;
+  auto& h = sparse.mutable_hypotheses();
+  for (size_t i = 0; i < h.size(); ++i)
+    if (i % 10 != 0) h[i].valid = false;
+  for (auto _ : state) {
+    state.PauseTiming();
+    DepthMap d = sparse;
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(d.Regularize());
+  }
+}
+BENCHMARK(BM_RegularizeSparse640)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 }  // namespace trailscope::lsd::bench
 

@@ -296,6 +296,50 @@ int DepthMap::Regularize() {
     id[i] = h_[i].idepth;
     var[i] = h_[i].valid ? h_[i].var : -1.f;
   }
+  int n_in = 0;
+  for (const float v : var) n_in += v >= 0.f;
+  if (n_in < ro.sparse_below_fraction * static_cast<double>(h_.size())) {
+    // Sparse maps (trailsim: ~6% of the pixels): visit only valid centres and their valid
+    // neighbours, in the dense pass's (dy, dx) order with the same float operations, so both
+    // paths give bit-identical results (a skipped neighbour adds exactly 0 there).
+    int n_valid = 0;
+    for (int y = 0; y < H; ++y) {
+      for (int x = 0; x < W; ++x) {
+        const int i = y * W + x;
+        const float cv = var[i];
+        if (cv < 0.f) continue;
+        const float ci = id[i];
+        float a = 0.f, b = 0.f, c = 0.f;
+        for (int dy = -r; dy <= r; ++dy) {
+          const int yy = y + dy;
+          if (yy < 0 || yy >= H) continue;
+          for (int dx = -r; dx <= r; ++dx) {
+            const int xx = x + dx;
+            if (xx < 0 || xx >= W) continue;
+            const float v = var[yy * W + xx];
+            if (v < 0.f) continue;
+            const float in = id[yy * W + xx];
+            const float diff = in - ci;
+            if (!(diff * diff <= out2 * (v + cv))) continue;
+            const float dvar = reg_dist_var * static_cast<float>(dx * dx + dy * dy);
+            const float w = 1.f / (std::max(v, 0.f) + dvar + 1e-12f);
+            a += w;
+            b += w * in;
+            c += 1.f;
+          }
+        }
+        DepthHypothesis& h = h_[i];
+        if (c - 1.f < static_cast<float>(ro.min_valid_neighbours)) {
+          h.valid = false;
+          continue;
+        }
+        h.idepth_smoothed = b / a;
+        h.var_smoothed = h.var;
+        ++n_valid;
+      }
+    }
+    return n_valid;
+  }
   // Row-wise accumulation: for each window offset, one contiguous, branch-free pass over the row
   // (vectorises); then the per-pixel decision.
   std::vector<float> sw(W), sv(W), cnt(W);

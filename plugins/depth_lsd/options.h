@@ -104,6 +104,10 @@ struct RegularizationOptions {
   int radius = 2;                       // 5x5 window (algorithms.md)
   double outlier_sigmas = 2.0;          // neighbours further than this (in σ) are not averaged
   int min_valid_neighbours = 2;         // isolated hypotheses (fewer neighbours) are dropped
+  // Implementation switch, same results: below this fraction of valid pixels the 5x5 pass visits
+  // only valid pixels (cost ∝ hypotheses), above it the branch-free whole-image pass is faster.
+  // 0.2 from BM_Regularize640-style timings (dense pass ~8 ms at 640x480 whatever the density).
+  double sparse_below_fraction = 0.2;
   // Hole filling: an empty high-gradient pixel with at least this many valid neighbours in the
   // window gets their weighted mean, with random_init_var and validity 0.
   int hole_fill_min_neighbours = 6;

@@ -163,3 +163,39 @@ TEST(DepthMapTest, PropagationDropsDepthsLandingOnFlatPixels) {
 
 }  // namespace
 }  // namespace trailscope::lsd
+
+namespace trailscope::lsd {
+namespace {
+
+// The sparse regularisation pass (used below regularization.sparse_below_fraction) must give
+// exactly the dense pass's result.
+TEST(DepthMapTest, SparseAndDenseRegularisationAgreeExactly) {
+  const int W = 96, H = 64;
+  Intrinsics K{80, 80, 47.5, 31.5, W, H};
+  for (double density : {0.05, 0.3, 0.9}) {
+    cv::Mat id(H, W, CV_32F, cv::Scalar(NAN)), var(H, W, CV_32F, cv::Scalar(NAN));
+    cv::RNG rng(11);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        if (rng.uniform(0.0, 1.0) < density) {
+          id.at<float>(y, x) = static_cast<float>(0.5 + 0.01 * x + rng.gaussian(0.05) + (x > 60 ? 1.0 : 0.0));
+          var.at<float>(y, x) = static_cast<float>(rng.uniform(0.0005, 0.02));
+        }
+    LsdOptions dense_o, sparse_o;
+    dense_o.regularization.sparse_below_fraction = 0.0;
+    sparse_o.regularization.sparse_below_fraction = 1.01;
+    DepthMap dense = DepthMap::FromImages(K, dense_o, id, var), sparse = DepthMap::FromImages(K, sparse_o, id, var);
+    const int nd = dense.Regularize(), ns = sparse.Regularize();
+    EXPECT_EQ(nd, ns);
+    EXPECT_GT(nd, 0);
+    int differ = 0;
+    for (size_t i = 0; i < dense.hypotheses().size(); ++i) {
+      const DepthHypothesis &a = dense.hypotheses()[i], &b = sparse.hypotheses()[i];
+      if (a.valid != b.valid || (a.valid && (a.idepth_smoothed != b.idepth_smoothed || a.var_smoothed != b.var_smoothed))) ++differ;
+    }
+    EXPECT_EQ(differ, 0) << "density " << density;
+  }
+}
+
+}  // namespace
+}  // namespace trailscope::lsd
