@@ -56,6 +56,8 @@ const OptionBinder<O>& binder() {
     b.integer("final_after_keyframes", [](O& o) -> int& { return o.graph.final_after_keyframes; }, 1, 1000, "a keyframe can become final this many keyframes after it");
     b.integer("relocalization_candidates", [](O& o) -> int& { return o.relocalization.max_candidates_per_frame; }, 0, 100, "keyframes tried per lost frame");
     b.integer("two_view_max_wait", [](O& o) -> int& { return o.two_view.max_wait_frames; }, 1, 100000, "two_view: fall back to random after this many frames");
+    b.real("two_view_ambiguity_margin", [](O& o) -> double& { return o.two_view.ambiguity_margin; }, 0, 0.999, "two_view: wait while a different motion's stereo match ratio is within this of the best (0.005)");
+    b.real("propagation_min_grad", [](O& o) -> double& { return o.keyframe.propagation_min_grad; }, 0, 255, "drop propagated depths on new-keyframe pixels with a gradient below this (5; 0 keeps all)");
     return b;
   }();
   return b;
