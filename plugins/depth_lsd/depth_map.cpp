@@ -29,10 +29,16 @@ void DepthMap::SetKeyframeImage(const ImagePyramid& keyframe) {
   const float g2min = static_cast<float>(o_.stereo.min_use_grad * o_.stereo.min_use_grad);
   const int b = static_cast<int>(kStereoBorder) + 1;
   const cv::Mat& igg = keyframe.igg[0];
+  const int r = o_.stereo.candidate_grad_radius;
   for (int y = b; y < K_.height - b; ++y) {
-    const float* row = igg.ptr<float>(y);
-    for (int x = b; x < K_.width - b; ++x)
-      if (row[4 * x + 3] >= g2min) candidates_.push_back(y * K_.width + x);
+    for (int x = b; x < K_.width - b; ++x) {
+      float g2 = 0.f;
+      for (int dy = -r; dy <= r; ++dy) {
+        const float* row = igg.ptr<float>(y + dy);
+        for (int dx = -r; dx <= r; ++dx) g2 = std::max(g2, row[4 * (x + dx) + 3]);
+      }
+      if (g2 >= g2min) candidates_.push_back(y * K_.width + x);
+    }
   }
 }
 

@@ -23,6 +23,8 @@ bool LsdOptions::IsValid(std::string* error) const {
   if (t.border < 1) return Fail(error, "tracker.border must be >= 1");
   const StereoOptions& s = stereo;
   if (!(s.min_use_grad > 0)) return Fail(error, "stereo.min_use_grad must be > 0");
+  if (s.candidate_grad_radius < 0 || s.candidate_grad_radius > 3)
+    return Fail(error, "stereo.candidate_grad_radius must be in [0, 3]");
   if (!(s.camera_pixel_noise > 0)) return Fail(error, "stereo.camera_pixel_noise must be > 0");
   if (!(s.min_idepth > 0 && s.max_idepth > s.min_idepth)) return Fail(error, "stereo: 0 < min_idepth < max_idepth");
   if (!(s.max_epl_length >= s.min_epl_length && s.min_epl_length > 0))

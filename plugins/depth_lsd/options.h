@@ -52,6 +52,11 @@ struct TrackerOptions {
 
 struct StereoOptions {
   double min_use_grad = 10.0;        // paper: 10 (LSD: 5). Level-0 gradient magnitude to get depth.
+  // The gradient test uses the maximum over a (2r+1)² window around the pixel (LSD-SLAM tests the
+  // 3x3 maximum, r = 1; 0 = the pixel's own gradient, the default before 14 Dec 2026). Trailsim
+  // seed 1 two-view, 640x480/600f: coverage 10% -> 16% (curved) and 6% -> 16% (slope) at equal
+  // or better depth error and the same depth-update time (`depth_lsd_diag slam`).
+  int candidate_grad_radius = 1;
   double camera_pixel_noise = 5.0;   // paper: 5 (LSD: 4). σ_I, intensity noise (grey levels).
   double search_sigmas = 2.0;        // search idepth ± 2σ (algorithms.md)
   double max_ssd = 1300.0;           // reject if SSD > max_ssd + ssd_grad_factor·sqrt(grad along line)

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
@@ -229,6 +230,7 @@ int Slam(const std::string& dir, int frames, const std::string& init, const std:
   const lsd::Intrinsics k = K(s);
   lsd::LsdOptions o;
   o.initialization = init == "two_view" ? lsd::Initialization::kTwoView : lsd::Initialization::kRandom;
+  if (const char* e = std::getenv("LSD_DIAG_GRAD_RADIUS")) o.stereo.candidate_grad_radius = std::atoi(e);
   lsd::LsdSlam slam(o, k, 1);
   std::map<int, lsd::KeyframeSnapshot> first, last;
   std::map<int, int> revisions;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "synthetic_sequence.h"
 
 namespace trailscope::lsd {
@@ -194,6 +196,31 @@ TEST(DepthMapTest, SparseAndDenseRegularisationAgreeExactly) {
       if (a.valid != b.valid || (a.valid && (a.idepth_smoothed != b.idepth_smoothed || a.var_smoothed != b.var_smoothed))) ++differ;
     }
     EXPECT_EQ(differ, 0) << "density " << density;
+  }
+}
+
+}  // namespace
+}  // namespace trailscope::lsd
+
+namespace trailscope::lsd {
+namespace {
+
+// Candidate pixels: own gradient (radius 0) or LSD-SLAM's 3x3 maximum (radius 1, the default).
+TEST(DepthMapTest, CandidateGradientRadiusSelectsTheEdgeNeighbourhood) {
+  const int W = 64, H = 48;
+  Intrinsics K{50, 50, 31.5, 23.5, W, H};
+  cv::Mat img(H, W, CV_8U, cv::Scalar(0));
+  img(cv::Rect(32, 0, 32, H)).setTo(100);  // step edge: |g| = 50 at x = 31, 32; 0 elsewhere
+  const ImagePyramid pyr = BuildPyramid(img, K);
+  for (int r : {0, 1}) {
+    LsdOptions o;
+    o.stereo.candidate_grad_radius = r;
+    DepthMap d(K, o);
+    d.SetKeyframeImage(pyr);
+    std::set<int> cols;
+    for (int idx : d.candidates()) cols.insert(idx % W);
+    if (r == 0) EXPECT_EQ(cols, (std::set<int>{31, 32}));
+    else EXPECT_EQ(cols, (std::set<int>{30, 31, 32, 33}));
   }
 }
 
