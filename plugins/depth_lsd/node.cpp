@@ -57,6 +57,7 @@ const OptionBinder<O>& binder() {
     b.integer("relocalization_candidates", [](O& o) -> int& { return o.relocalization.max_candidates_per_frame; }, 0, 100, "keyframes tried per lost frame");
     b.integer("two_view_max_wait", [](O& o) -> int& { return o.two_view.max_wait_frames; }, 1, 100000, "two_view: fall back to random after this many frames");
     b.real("two_view_ambiguity_margin", [](O& o) -> double& { return o.two_view.ambiguity_margin; }, 0, 0.999, "two_view: wait while a different motion's stereo match ratio is within this of the best (0.005)");
+    b.integer("candidate_grad_radius", [](O& o) -> int& { return o.stereo.candidate_grad_radius; }, 0, 3, "stereo candidates: gradient test on the max over a (2r+1)^2 window (1, LSD's 3x3; 0 = own gradient)");
     b.real("propagation_min_grad", [](O& o) -> double& { return o.keyframe.propagation_min_grad; }, 0, 255, "drop propagated depths on new-keyframe pixels with a gradient below this (5; 0 keeps all)");
     return b;
   }();
