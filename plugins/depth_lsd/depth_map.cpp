@@ -29,10 +29,16 @@ void DepthMap::SetKeyframeImage(const ImagePyramid& keyframe) {
   const float g2min = static_cast<float>(o_.stereo.min_use_grad * o_.stereo.min_use_grad);
   const int b = static_cast<int>(kStereoBorder) + 1;
   const cv::Mat& igg = keyframe.igg[0];
+  const int r = o_.stereo.candidate_grad_radius;
   for (int y = b; y < K_.height - b; ++y) {
-    const float* row = igg.ptr<float>(y);
-    for (int x = b; x < K_.width - b; ++x)
-      if (row[4 * x + 3] >= g2min) candidates_.push_back(y * K_.width + x);
+    for (int x = b; x < K_.width - b; ++x) {
+      float g2 = 0.f;
+      for (int dy = -r; dy <= r; ++dy) {
+        const float* row = igg.ptr<float>(y + dy);
+        for (int dx = -r; dx <= r; ++dx) g2 = std::max(g2, row[4 * (x + dx) + 3]);
+      }
+      if (g2 >= g2min) candidates_.push_back(y * K_.width + x);
+    }
   }
 }
 
@@ -296,6 +302,50 @@ int DepthMap::Regularize() {
     id[i] = h_[i].idepth;
     var[i] = h_[i].valid ? h_[i].var : -1.f;
   }
+  int n_in = 0;
+  for (const float v : var) n_in += v >= 0.f;
+  if (n_in < ro.sparse_below_fraction * static_cast<double>(h_.size())) {
+    // Sparse maps (trailsim: ~6% of the pixels): visit only valid centres and their valid
+    // neighbours, in the dense pass's (dy, dx) order with the same float operations, so both
+    // paths give bit-identical results (a skipped neighbour adds exactly 0 there).
+    int n_valid = 0;
+    for (int y = 0; y < H; ++y) {
+      for (int x = 0; x < W; ++x) {
+        const int i = y * W + x;
+        const float cv = var[i];
+        if (cv < 0.f) continue;
+        const float ci = id[i];
+        float a = 0.f, b = 0.f, c = 0.f;
+        for (int dy = -r; dy <= r; ++dy) {
+          const int yy = y + dy;
+          if (yy < 0 || yy >= H) continue;
+          for (int dx = -r; dx <= r; ++dx) {
+            const int xx = x + dx;
+            if (xx < 0 || xx >= W) continue;
+            const float v = var[yy * W + xx];
+            if (v < 0.f) continue;
+            const float in = id[yy * W + xx];
+            const float diff = in - ci;
+            if (!(diff * diff <= out2 * (v + cv))) continue;
+            const float dvar = reg_dist_var * static_cast<float>(dx * dx + dy * dy);
+            const float w = 1.f / (std::max(v, 0.f) + dvar + 1e-12f);
+            a += w;
+            b += w * in;
+            c += 1.f;
+          }
+        }
+        DepthHypothesis& h = h_[i];
+        if (c - 1.f < static_cast<float>(ro.min_valid_neighbours)) {
+          h.valid = false;
+          continue;
+        }
+        h.idepth_smoothed = b / a;
+        h.var_smoothed = h.var;
+        ++n_valid;
+      }
+    }
+    return n_valid;
+  }
   // Row-wise accumulation: for each window offset, one contiguous, branch-free pass over the row
   // (vectorises); then the per-pixel decision.
   std::vector<float> sw(W), sv(W), cnt(W);
@@ -415,6 +465,7 @@ DepthMap DepthMap::Propagate(const DepthMap& old_map, const cv::Mat& old_image,
   const float fx = static_cast<float>(K.fx), fy = static_cast<float>(K.fy);
   const float cx = static_cast<float>(K.cx), cy = static_cast<float>(K.cy);
   const float k2 = static_cast<float>(ko.propagation_occlusion_sigmas * ko.propagation_occlusion_sigmas);
+  const float min_grad2 = static_cast<float>(ko.propagation_min_grad * ko.propagation_min_grad);
   const int W = K.width, H = K.height;
   for (int y = 0; y < H; ++y) {
     for (int x = 0; x < W; ++x) {
@@ -430,6 +481,14 @@ DepthMap DepthMap::Propagate(const DepthMap& old_map, const cv::Mat& old_image,
       const int v = static_cast<int>(std::lround(fy * q.y() / q.z() + cy));
       if (u < 1 || v < 1 || u >= W - 1 || v >= H - 1) {
         ++st.outside;
+        continue;
+      }
+      // A hypothesis that lands on a pixel too flat for stereo in the new keyframe could never be
+      // observed (hence never corrected or dropped) again: it would be carried through every later
+      // keyframe, and such stale depths piled up (trailsim slope 640x480: pixels > 30% off grew
+      // from 6% to 42% over 600 frames). Hole filling re-creates flat pixels from their neighbours.
+      if (new_kf.igg[0].at<cv::Vec4f>(v, u)[3] < min_grad2) {
+        ++st.flat;
         continue;
       }
       const float i_old = old_image.at<float>(y, x);

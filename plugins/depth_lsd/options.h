@@ -52,6 +52,11 @@ struct TrackerOptions {
 
 struct StereoOptions {
   double min_use_grad = 10.0;        // paper: 10 (LSD: 5). Level-0 gradient magnitude to get depth.
+  // The gradient test uses the maximum over a (2r+1)² window around the pixel (LSD-SLAM tests the
+  // 3x3 maximum, r = 1; 0 = the pixel's own gradient, the default before 14 Dec 2026). Trailsim
+  // seed 1 two-view, 640x480/600f: coverage 10% -> 16% (curved) and 6% -> 16% (slope) at equal
+  // or better depth error and the same depth-update time (`depth_lsd_diag slam`).
+  int candidate_grad_radius = 1;
   double camera_pixel_noise = 5.0;   // paper: 5 (LSD: 4). σ_I, intensity noise (grey levels).
   double search_sigmas = 2.0;        // search idepth ± 2σ (algorithms.md)
   double max_ssd = 1300.0;           // reject if SSD > max_ssd + ssd_grad_factor·sqrt(grad along line)
@@ -104,6 +109,10 @@ struct RegularizationOptions {
   int radius = 2;                       // 5x5 window (algorithms.md)
   double outlier_sigmas = 2.0;          // neighbours further than this (in σ) are not averaged
   int min_valid_neighbours = 2;         // isolated hypotheses (fewer neighbours) are dropped
+  // Implementation switch, same results: below this fraction of valid pixels the 5x5 pass visits
+  // only valid pixels (cost ∝ hypotheses), above it the branch-free whole-image pass is faster.
+  // 0.2 from BM_Regularize640-style timings (dense pass ~8 ms at 640x480 whatever the density).
+  double sparse_below_fraction = 0.2;
   // Hole filling: an empty high-gradient pixel with at least this many valid neighbours in the
   // window gets their weighted mean, with random_init_var and validity 0.
   int hole_fill_min_neighbours = 6;
@@ -118,6 +127,12 @@ struct KeyframeOptions {
   double threshold_base = 0.2;
   // Propagation to the new keyframe.
   double propagation_max_intensity_diff = 40.0;  // reject a carried depth whose pixel changed more
+  // Drop a carried depth that lands on a new-keyframe pixel with a level-0 gradient below this
+  // (LSD's own minimum gradient 5, = hole_fill_min_grad). 0 keeps them all (the behaviour before:
+  // depths on flat pixels are never observed again and stale ones accumulated). Measured on
+  // trailsim seed 1 two-view, 320x240/300f: 10 (= min_use_grad) gave curved 13% error at 4%
+  // coverage, 5 gives 8.7% at 8%, 0 gave 15% at 15%.
+  double propagation_min_grad = 5.0;
   double propagation_occlusion_sigmas = 2.0;     // two hypotheses on one pixel differ by > k·σ → keep nearer
   double min_mean_idepth_pixels = 100;           // need this many depths to rescale; else keep scale
   int min_frames_between_keyframes = 1;          // frames tracked on a keyframe before it can be replaced
@@ -157,6 +172,20 @@ struct TwoViewOptions {
   double min_parallax_px = 12.0;      // median KLT displacement before trying the essential matrix
   double ransac_threshold_px = 1.0;
   double min_inlier_ratio = 0.6;
+  // Planar-scene ambiguity (essential matrix vs the homography's twin solutions, see
+  // two_view_init.cpp): candidates with at least candidate_min_support of the best correspondence
+  // support each run the semi-dense epipolar stereo of the first frame; the motion under which the
+  // largest fraction of searched pixels finds a match (SSD and uniqueness tests) wins. A wrong
+  // motion's epipolar lines miss the true match of every pixel off the dominant plane. When a
+  // motion whose translation direction differs by more than ambiguity_angle_deg comes within
+  // ambiguity_margin of the winner's fraction, wait for more parallax; a homography candidate
+  // within that angle of the essential matrix's motion defers to it. (Values chosen here from
+  // trailsim curved/slope, the synthetic corridor and the castle/tsukuba sequences: correct vs
+  // twin fractions differed by 0.012–0.06; ORB-SLAM uses a similar "clearly best" rule for its
+  // homography solutions, Mur-Artal et al. 2015.)
+  double candidate_min_support = 0.8;
+  double ambiguity_margin = 0.005;
+  double ambiguity_angle_deg = 25.0;
   int max_wait_frames = 60;           // fall back to random initialisation after this many frames
 };
 

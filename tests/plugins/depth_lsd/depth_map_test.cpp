@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "synthetic_sequence.h"
 
 namespace trailscope::lsd {
@@ -119,6 +121,107 @@ TEST(DepthMapTest, RandomInitIsDeterministicGivenTheSeed) {
   a.InitializeRandom(&r1), b.InitializeRandom(&r2), c.InitializeRandom(&r3);
   EXPECT_EQ(cv::norm(a.IdepthImage(), b.IdepthImage(), cv::NORM_INF), 0.0);
   EXPECT_GT(cv::norm(a.IdepthImage() - c.IdepthImage(), cv::NORM_L1, a.IdepthImage() == a.IdepthImage()), 0.0);
+}
+
+}  // namespace
+}  // namespace trailscope::lsd
+
+namespace trailscope::lsd {
+namespace {
+
+// Regression: depths carried onto pixels too flat for stereo were never observed again and piled
+// up over keyframes (stale, uncorrectable). Propagation drops them; 0 keeps the old behaviour.
+TEST(DepthMapTest, PropagationDropsDepthsLandingOnFlatPixels) {
+  const int W = 64, H = 48;
+  Intrinsics K{50, 50, 31.5, 23.5, W, H};
+  cv::Mat img(H, W, CV_8U, cv::Scalar(128));
+  cv::Mat right = img(cv::Rect(W / 2, 0, W / 2, H));
+  cv::RNG rng(3);
+  rng.fill(right, cv::RNG::UNIFORM, 0, 255);
+  const ImagePyramid pyr = BuildPyramid(img, K);
+  for (double min_grad : {5.0, 0.0}) {
+    LsdOptions o;
+    o.keyframe.propagation_min_grad = min_grad;
+    cv::Mat id(H, W, CV_32F, cv::Scalar(1.f)), var(H, W, CV_32F, cv::Scalar(0.01f));
+    const DepthMap old_map = DepthMap::FromImages(K, o, id, var);
+    PropagationStats st;
+    const DepthMap m = DepthMap::Propagate(old_map, pyr.image[0], pyr, SE3(), &st);
+    int left_valid = 0, right_valid = 0;
+    for (int y = 2; y < H - 2; ++y)
+      for (int x = 2; x < W - 2; ++x) {
+        if (x > W / 2 - 3 && x < W / 2 + 3) continue;  // the edge between the halves has gradient
+        (x < W / 2 ? left_valid : right_valid) += m.hypotheses()[y * W + x].valid;
+      }
+    if (min_grad > 0) {
+      EXPECT_EQ(left_valid, 0);
+      EXPECT_GT(st.flat, 0);
+    } else {
+      EXPECT_GT(left_valid, 500);
+      EXPECT_EQ(st.flat, 0);
+    }
+    EXPECT_GT(right_valid, 500);
+  }
+}
+
+}  // namespace
+}  // namespace trailscope::lsd
+
+namespace trailscope::lsd {
+namespace {
+
+// The sparse regularisation pass (used below regularization.sparse_below_fraction) must give
+// exactly the dense pass's result.
+TEST(DepthMapTest, SparseAndDenseRegularisationAgreeExactly) {
+  const int W = 96, H = 64;
+  Intrinsics K{80, 80, 47.5, 31.5, W, H};
+  for (double density : {0.05, 0.3, 0.9}) {
+    cv::Mat id(H, W, CV_32F, cv::Scalar(NAN)), var(H, W, CV_32F, cv::Scalar(NAN));
+    cv::RNG rng(11);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        if (rng.uniform(0.0, 1.0) < density) {
+          id.at<float>(y, x) = static_cast<float>(0.5 + 0.01 * x + rng.gaussian(0.05) + (x > 60 ? 1.0 : 0.0));
+          var.at<float>(y, x) = static_cast<float>(rng.uniform(0.0005, 0.02));
+        }
+    LsdOptions dense_o, sparse_o;
+    dense_o.regularization.sparse_below_fraction = 0.0;
+    sparse_o.regularization.sparse_below_fraction = 1.01;
+    DepthMap dense = DepthMap::FromImages(K, dense_o, id, var), sparse = DepthMap::FromImages(K, sparse_o, id, var);
+    const int nd = dense.Regularize(), ns = sparse.Regularize();
+    EXPECT_EQ(nd, ns);
+    EXPECT_GT(nd, 0);
+    int differ = 0;
+    for (size_t i = 0; i < dense.hypotheses().size(); ++i) {
+      const DepthHypothesis &a = dense.hypotheses()[i], &b = sparse.hypotheses()[i];
+      if (a.valid != b.valid || (a.valid && (a.idepth_smoothed != b.idepth_smoothed || a.var_smoothed != b.var_smoothed))) ++differ;
+    }
+    EXPECT_EQ(differ, 0) << "density " << density;
+  }
+}
+
+}  // namespace
+}  // namespace trailscope::lsd
+
+namespace trailscope::lsd {
+namespace {
+
+// Candidate pixels: own gradient (radius 0) or LSD-SLAM's 3x3 maximum (radius 1, the default).
+TEST(DepthMapTest, CandidateGradientRadiusSelectsTheEdgeNeighbourhood) {
+  const int W = 64, H = 48;
+  Intrinsics K{50, 50, 31.5, 23.5, W, H};
+  cv::Mat img(H, W, CV_8U, cv::Scalar(0));
+  img(cv::Rect(32, 0, 32, H)).setTo(100);  // step edge: |g| = 50 at x = 31, 32; 0 elsewhere
+  const ImagePyramid pyr = BuildPyramid(img, K);
+  for (int r : {0, 1}) {
+    LsdOptions o;
+    o.stereo.candidate_grad_radius = r;
+    DepthMap d(K, o);
+    d.SetKeyframeImage(pyr);
+    std::set<int> cols;
+    for (int idx : d.candidates()) cols.insert(idx % W);
+    if (r == 0) EXPECT_EQ(cols, (std::set<int>{31, 32}));
+    else EXPECT_EQ(cols, (std::set<int>{30, 31, 32, 33}));
+  }
 }
 
 }  // namespace
