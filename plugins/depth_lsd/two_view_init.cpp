@@ -73,14 +73,17 @@ TwoViewResult TwoViewInitializer::AddFrame(const cv::Mat& grey8) {
   // homography decomposition contains both twins (Faugeras & Lustman 1988; ORB-SLAM's H/E model
   // selection, Mur-Artal et al. 2015, addresses the same ambiguity). Every candidate is scored on
   // all correspondences here; the caller decides between the well-supported ones photometrically.
+  // A candidate from OpenCV's (R, t), translation normalised. Candidate 0 is the essential
+  // matrix's (the caller relies on that order).
   std::vector<SE3> cands;
-  {
+  auto add_candidate = [&cands](const cv::Mat& Rc, const cv::Mat& tc) {
     Eigen::Matrix3d Re;
     Eigen::Vector3d te;
-    cv::cv2eigen(R, Re);
-    cv::cv2eigen(t, te);
+    cv::cv2eigen(Rc, Re);
+    cv::cv2eigen(tc, te);
     cands.emplace_back(Re, te.normalized());
-  }
+  };
+  add_candidate(R, t);  // recoverPose returns a unit translation
   cv::theRNG().state = seed_ ^ 0x51ED270B27E3A5C1ULL;
   cv::Mat h_inl;
   const cv::Mat H = cv::findHomography(f0, f1, cv::RANSAC, o_.ransac_threshold_px, h_inl);
@@ -89,14 +92,8 @@ TwoViewResult TwoViewInitializer::AddFrame(const cv::Mat& grey8) {
   if (!H.empty()) {
     std::vector<cv::Mat> Rs, ts, ns;
     cv::decomposeHomographyMat(H, K, Rs, ts, ns);
-    for (size_t i = 0; i < Rs.size(); ++i) {
-      Eigen::Matrix3d Re;
-      Eigen::Vector3d te;
-      cv::cv2eigen(Rs[i], Re);
-      cv::cv2eigen(ts[i], te);
-      if (te.norm() < 1e-9) continue;  // pure rotation: no depth from it
-      cands.emplace_back(Re, te.normalized());
-    }
+    for (size_t i = 0; i < Rs.size(); ++i)
+      if (cv::norm(ts[i]) >= 1e-9) add_candidate(Rs[i], ts[i]);  // pure rotation: no depth from it
   }
   std::vector<Eigen::Vector2d> n0(f0.size()), n1(f0.size());
   for (size_t i = 0; i < f0.size(); ++i) {
@@ -128,9 +125,7 @@ int TwoViewSupport(const SE3& T_1_0, const std::vector<Eigen::Vector2d>& x0, con
                    double threshold) {
   const Eigen::Matrix3d Rm = T_1_0.rotation();
   const Eigen::Vector3d tv = T_1_0.translation();
-  Eigen::Matrix3d tx;
-  tx << 0, -tv.z(), tv.y(), tv.z(), 0, -tv.x(), -tv.y(), tv.x(), 0;
-  const Eigen::Matrix3d Em = tx * Rm;
+  const Eigen::Matrix3d Em = Hat(tv) * Rm;  // essential matrix [t]x·R
   const double thr2 = threshold * threshold;
   int n = 0;
   for (size_t i = 0; i < x0.size(); ++i) {
