@@ -5,6 +5,7 @@
 
 #include <trailscope/eval/frames_jsonl.h>
 #include <trailscope/eval/keyframes_jsonl.h>
+#include <trailscope/eval/tracking_loss.h>
 #include <trailscope/packets.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -37,20 +38,12 @@ eval::PoseRecord pose_record(const Sim3& p) {
   return r;
 }
 
-eval::TrackingState tracking_record(TrackingState s) {
-  switch (s) {
-    case TrackingState::kOk: return eval::TrackingState::kOk;
-    case TrackingState::kLost: return eval::TrackingState::kLost;
-    default: return eval::TrackingState::kInitializing;
-  }
-}
-
 eval::FrameRecord frame_record(const Frame& frame, bool new_keyframe, const CameraPose* pose,
                                const GroundEstimate* ground, const TrailEstimate* trail,
                                const Validation* validation) {
   eval::FrameRecord f;
   f.seq = frame.seq, f.t_ns = frame.t_ns, f.keyframe = new_keyframe;
-  if (pose) f.tracking = tracking_record(pose->tracking);
+  if (pose) f.tracking = eval::ParseTrackingState(to_string(pose->tracking));  // by its one name
   if (pose && pose->tracking == TrackingState::kOk) f.pose = pose_record(pose->T_world_cam);
   if (ground) {
     eval::GroundRecord g;
