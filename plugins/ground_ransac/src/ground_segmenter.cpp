@@ -326,10 +326,7 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
         uncertified.push_back(static_cast<int>(i));
         continue;
       }
-      std::nth_element(sq.begin(), sq.begin() + (k - 1), sq.end());
-      double sum = 0.0;  // the k nearest, in no particular order
-      for (int j = 0; j < k; ++j) sum += std::sqrt(static_cast<double>(sq[j]));
-      mean_distances[i] = sum / k;
+      mean_distances[i] = MeanOfKSmallestDistances(&sq, k);
     }
     if (!uncertified.empty()) {
       // Points with fewer than k others within r_large: a block twice as wide (margin >= 2

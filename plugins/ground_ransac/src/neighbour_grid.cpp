@@ -61,6 +61,15 @@ uint64_t NeighbourGrid::KeyOf(const Eigen::Vector3f& p) const {
   return Pack(c[0], c[1], c[2]);
 }
 
+double MeanOfKSmallestDistances(std::vector<float>* squared, int k) {
+  if (k < 1 || static_cast<int>(squared->size()) < k)
+    throw std::invalid_argument("MeanOfKSmallestDistances: need 1 <= k <= the number of distances");
+  std::nth_element(squared->begin(), squared->begin() + (k - 1), squared->end());
+  double sum = 0.0;  // the k nearest, in no particular order
+  for (int j = 0; j < k; ++j) sum += std::sqrt(static_cast<double>((*squared)[j]));
+  return sum / k;
+}
+
 std::vector<double> NeighbourGrid::MeanKnnDistancesOf(const std::vector<int>& which, int k,
                                                       int ring, std::vector<int>* uncertified) const {
   if (ring < 1 || ring > 8) throw std::invalid_argument("NeighbourGrid: ring must be in [1, 8]");
@@ -95,10 +104,7 @@ std::vector<double> NeighbourGrid::MeanKnnDistancesOf(const std::vector<int>& wh
       if (uncertified) uncertified->push_back(i);
       continue;
     }
-    std::nth_element(sq.begin(), sq.begin() + (k - 1), sq.end());
-    double sum = 0.0;
-    for (int j = 0; j < k; ++j) sum += std::sqrt(static_cast<double>(sq[j]));
-    mean[w] = sum / k;
+    mean[w] = MeanOfKSmallestDistances(&sq, k);
   }
   return mean;
 }
@@ -137,64 +143,6 @@ float NeighbourGrid::BlockMargin(const Eigen::Vector3f& p, int ring) const {
   }
   // Shave a relative epsilon so float rounding can never certify a neighbour outside the block.
   return static_cast<float>(margin * (1.0 - 1e-5));
-}
-
-std::vector<double> NeighbourGrid::MeanKnnDistances(int k, std::vector<int>* uncertified) const {
-  std::vector<double> mean(points_.size(), std::numeric_limits<double>::quiet_NaN());
-  std::vector<float> sq;
-  ForEachCell([&](int begin, int end, const std::vector<int>& candidates) {
-    for (int s = begin; s < end; ++s) {
-      const int i = order_[s];
-      const Eigen::Vector3f& p = points_[i];
-      // Only neighbours within the block margin can certify an answer: keep just those.
-      const float margin = BlockMargin(p, ring_);
-      const float margin_sq = margin * margin;
-      sq.clear();
-      for (int j : candidates) {
-        if (j == i) continue;
-        const float d = SquaredDistance(p, points_[j]);
-        if (d <= margin_sq) sq.push_back(d);
-      }
-      const bool certified = static_cast<int>(sq.size()) >= k;
-      if (certified) std::nth_element(sq.begin(), sq.begin() + (k - 1), sq.end());
-      if (!certified) {
-        if (uncertified) uncertified->push_back(i);
-        continue;
-      }
-      double sum = 0.0;  // the k nearest, in no particular order
-      for (int j = 0; j < k; ++j) sum += std::sqrt(static_cast<double>(sq[j]));
-      mean[i] = sum / k;
-    }
-  });
-  if (uncertified) std::sort(uncertified->begin(), uncertified->end());
-  return mean;
-}
-
-void NeighbourGrid::ForEachRadiusNeighbourhood(
-    double radius,
-    const std::function<void(int, const std::vector<int>&, const std::vector<float>&)>& visit)
-    const {
-  if (!(radius > 0.0) || radius > ring_ * cell_)
-    throw std::invalid_argument("NeighbourGrid: radius must be in (0, ring·cell]");
-  const float r2 = static_cast<float>(radius * radius);
-  std::vector<int> idx;
-  std::vector<float> sq;
-  ForEachCell([&](int begin, int end, const std::vector<int>& candidates) {
-    for (int s = begin; s < end; ++s) {
-      const int i = order_[s];
-      const Eigen::Vector3f& p = points_[i];
-      idx.clear();
-      sq.clear();
-      for (int j : candidates) {
-        const float d = SquaredDistance(p, points_[j]);
-        if (d <= r2) {
-          idx.push_back(j);
-          sq.push_back(d);
-        }
-      }
-      visit(i, idx, sq);
-    }
-  });
 }
 
 NeighbourGrid::Neighbourhoods NeighbourGrid::RadiusNeighbourhoods(double radius) const {

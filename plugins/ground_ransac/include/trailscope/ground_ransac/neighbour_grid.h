@@ -14,6 +14,11 @@
 
 namespace trailscope::ground {
 
+// Mean of the square roots of the k smallest entries of `squared` (squared distances), the
+// statistical outlier filter's per-point statistic. Reorders `squared`. Throws
+// std::invalid_argument unless 1 <= k <= squared->size().
+double MeanOfKSmallestDistances(std::vector<float>* squared, int k);
+
 class NeighbourGrid {
  public:
   // Throws std::invalid_argument unless cell > 0. Non-finite points must not be passed.
@@ -22,23 +27,12 @@ class NeighbourGrid {
   // (ring 2 with cell r/2: 15.6 r³ of volume instead of 27 r³).
   NeighbourGrid(const std::vector<Eigen::Vector3f>& points, double cell, int ring = 1);
 
-  // Mean distance from each point to its k nearest other points (as PCL's statistical outlier
-  // removal defines it). Entries of points whose answer is not certified are NaN and their
-  // indices are appended to `uncertified`.
-  std::vector<double> MeanKnnDistances(int k, std::vector<int>* uncertified) const;
-
-  // The same for the points `which` only (NaN where not certified; those are appended to
-  // `uncertified`): the exact answer for the few points a finer search could not certify.
+  // Mean distance from each point of `which` to its k nearest other points (as PCL's statistical
+  // outlier removal defines it); NaN where not certified, and those indices are appended to
+  // `uncertified`: the exact answer for the few points a finer search could not certify.
   // `ring` (>= the grid's) widens the block for these points only.
   std::vector<double> MeanKnnDistancesOf(const std::vector<int>& which, int k, int ring,
                                          std::vector<int>* uncertified) const;
-
-  // Calls visit(i, neighbours, squared_distances) for each point with every point (itself
-  // included) within `radius` (<= cell), in no particular order.
-  void ForEachRadiusNeighbourhood(
-      double radius,
-      const std::function<void(int, const std::vector<int>&, const std::vector<float>&)>& visit)
-      const;
 
   // Every point's neighbourhood within `radius` (<= ring·cell), itself included, stored once (CSR):
   // neighbours of point i are index[begin[i] .. begin[i+1]) with squared distances sq (same
