@@ -1,7 +1,9 @@
 #include "trailscope/eval/csv_table_writer.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <string>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -32,7 +34,7 @@ TEST(CsvTableWriterTest, FileHoldsTheNumbersGiven) {
   for (size_t i = 0; i < values.size(); ++i) {
     t.AddRow({TableCell::Integer(static_cast<int64_t>(i)), TableCell::Number(values[i], 1)});
   }
-  const auto path = std::filesystem::temp_directory_path() / "trailscope_eval_table.csv";
+  const auto path = std::filesystem::temp_directory_path() / ("trailscope_eval_table_" + std::to_string(::getpid()) + ".csv");
   WriteCsvTableFile(path.string(), t);
   std::ifstream in(path);
   std::string line;

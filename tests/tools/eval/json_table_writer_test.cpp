@@ -1,6 +1,9 @@
 #include "trailscope/eval/json_table_writer.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <string>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -33,7 +36,7 @@ TEST(JsonTableWriterTest, FileIsValidJson) {
   Table t;
   t.columns = {"x"};
   t.AddRow({TableCell::Number(0.1)});
-  const auto path = std::filesystem::temp_directory_path() / "trailscope_eval_table.json";
+  const auto path = std::filesystem::temp_directory_path() / ("trailscope_eval_table_" + std::to_string(::getpid()) + ".json");
   WriteJsonTableFile(path.string(), t);
   std::ifstream in(path);
   std::stringstream text;

@@ -3,7 +3,9 @@
 #include "trailscope/eval/run_outputs.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <string>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -27,7 +29,7 @@ namespace fs = std::filesystem;
 class RunOutputsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / "trailscope_eval_run_test";
+    dir_ = fs::temp_directory_path() / ("trailscope_eval_run_test_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "masks");
   }

@@ -1,7 +1,9 @@
 #include "trailscope/eval/tum_trajectory.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <string>
 #include <filesystem>
 #include <sstream>
 
@@ -62,7 +64,7 @@ TEST(TumTrajectoryTest, WriteReadRoundTripIsExact) {
         Eigen::AngleAxisd(0.1 * i + 0.01, Eigen::Vector3d(1, 2, 3).normalized()));
     t.push_back(p);
   }
-  const auto path = std::filesystem::temp_directory_path() / "trailscope_eval_tum_test.txt";
+  const auto path = std::filesystem::temp_directory_path() / ("trailscope_eval_tum_test_" + std::to_string(::getpid()) + ".txt");
   WriteTumTrajectory(path.string(), t);
   const Trajectory back = ReadTumTrajectory(path.string());
   std::filesystem::remove(path);
