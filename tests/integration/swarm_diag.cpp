@@ -176,6 +176,21 @@ int main(int argc, char** argv) {
                   r.appearance.sampled ? 1 : 0, r.appearance.seed.x, r.appearance.seed.y,
                   r.appearance.sample_pixels);
     }
+    if (verbose && !r.maps.intensity.empty()) {
+      // What the agents see: mean of each map inside the ground-truth trail vs outside, over the
+      // rows the agents walk (below the image's upper third).
+      cv::Mat t80;
+      cv::resize(gt, t80, r.maps.intensity.size(), 0, 0, cv::INTER_AREA);
+      cv::Mat in = t80 > 127, out = t80 <= 127;
+      in.rowRange(0, in.rows / 3).setTo(0);
+      out.rowRange(0, out.rows / 3).setTo(0);
+      auto ratio = [&](const cv::Mat& m) {
+        return cv::mean(m, in)[0] / std::max(1e-6, cv::mean(m, out)[0]);
+      };
+      std::printf("     trail/other  bu_int %.2f bu_col %.2f walk_int %.2f walk_col %.2f P %.2f\n",
+                  ratio(r.maps.intensity), ratio(r.maps.colour), ratio(r.maps.agent_intensity),
+                  ratio(r.maps.agent_colour), ratio(r.maps.pheromone));
+    }
     if (verbose && !r.maps.features[0].empty()) {
       std::printf("     fmax");
       for (int f = 0; f < 6; ++f) {
