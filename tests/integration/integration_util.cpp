@@ -154,6 +154,7 @@ HitRates ScoreTrail(const std::string& run_dir, const std::string& seq_dir, int 
     base_hits += b.hit;
     h.wrong.push_back(!s.hit);
     h.compromised.push_back(f.validation && f.validation->status == "compromised");
+    if (f.validation) ++h.validated_frames;
   }
   h.detector = eval::RatioOrNaN(hits, h.positive_frames);
   h.baseline = eval::RatioOrNaN(base_hits, h.positive_frames);

@@ -49,6 +49,7 @@ struct HitRates {
   double baseline = 0.0;  // hit rate of the fixed bottom-centre ellipse
   std::vector<bool> wrong;        // per scored positive frame: not a hit
   std::vector<bool> compromised;  // per scored positive frame: validation.status == compromised
+  int validated_frames = 0;       // scored positive frames with a validation record
 };
 HitRates ScoreTrail(const std::string& run_dir, const std::string& seq_dir, int first, int last = -1);
 

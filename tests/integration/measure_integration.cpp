@@ -1,7 +1,9 @@
 // The long acceptance measurements of issues 4-7 (not a test: scripts/measure_integration.sh).
 //   trailscope_integration_measure detector SCENARIO FRAMES SEEDS W H
 //   trailscope_integration_measure oracle SCENARIO FRAMES W H [NODE.PARAM=VALUE ...]
-//   trailscope_integration_measure distractors FRAMES SEEDS W H [CONFIG ...]
+//   trailscope_integration_measure distractors FRAMES SEEDS W H [CONFIG[,NODE.PARAM=VALUE...] ...]
+//     (e.g. configs/oracle.yaml,detector.use_3d=false: the original detector inside a 3-D graph, so
+//     the validator judges the 2-D answer)
 //   trailscope_integration_measure slam CONFIG SCENARIO FRAMES W H
 //   trailscope_integration_measure photos
 // Prints one line per run and mean ± std (sample std) over seeds.
@@ -21,6 +23,26 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int kLearningFrames = 50;
+
+// A distractors config argument: "configs/x.yaml" or "configs/x.yaml,node.param=value,...".
+struct ConfigArg {
+  std::string path, tag;
+  std::vector<std::string> sets;
+};
+ConfigArg ParseConfigArg(const std::string& arg) {
+  ConfigArg c;
+  size_t start = 0;
+  for (size_t comma; (comma = arg.find(',', start)) != std::string::npos; start = comma + 1) {
+    (c.path.empty() ? c.path : c.sets.emplace_back()) = arg.substr(start, comma - start);
+  }
+  (c.path.empty() ? c.path : c.sets.emplace_back()) = arg.substr(start);
+  c.tag = fs::path(c.path).stem().string();
+  for (const std::string& s : c.sets) {
+    c.tag += "+" + s;
+    std::replace(c.tag.begin(), c.tag.end(), '=', '-');
+  }
+  return c;
+}
 
 std::string Tag(const std::string& config) { return fs::path(config).stem().string(); }
 
@@ -74,35 +96,42 @@ int Oracle(const std::string& scenario, int frames, int w, int h, const std::vec
   return 0;
 }
 
-int Distractors(int frames, int seeds, int w, int h, std::vector<std::string> configs) {
-  if (configs.empty()) configs = {"configs/original_detector.yaml", "configs/oracle.yaml"};
+int Distractors(int frames, int seeds, int w, int h, std::vector<std::string> args) {
+  if (args.empty()) args = {"configs/original_detector.yaml", "configs/oracle.yaml"};
+  std::vector<ConfigArg> configs;
+  for (const std::string& a : args) configs.push_back(ParseConfigArg(a));
   std::vector<std::vector<double>> hit(configs.size());
-  std::vector<double> base, prec, rec;
+  std::vector<std::vector<double>> prec(configs.size()), rec(configs.size());
+  std::vector<double> base;
   for (int s = 1; s <= seeds; ++s) {
     const std::string seq = ti::CachedSequence("distractors", s, frames, w, h);
     for (size_t c = 0; c < configs.size(); ++c) {
-      const std::string name = "m_dist_" + Tag(configs[c]) + "_" + std::to_string(s);
-      if (!Run(configs[c], seq, name)) continue;
+      const std::string name = "m_dist_" + configs[c].tag + "_" + std::to_string(s);
+      if (!Run(configs[c].path, seq, name, configs[c].sets)) continue;
       const ti::HitRates r = ti::ScoreTrail(ti::RunDir(name), seq, kLearningFrames);
       std::vector<ev::ValidatorFrame> vf;
       for (size_t i = 0; i < r.wrong.size(); ++i) vf.push_back({r.compromised[i], r.wrong[i]});
       const ev::ValidatorScores v = ev::ScoreValidator(vf);
-      std::cout << "distractors seed " << s << " " << Tag(configs[c]) << ": hit " << r.detector
+      std::cout << "distractors seed " << s << " " << configs[c].tag << ": hit " << r.detector
                 << " baseline " << r.baseline << " validator compromised " << v.compromised
                 << " wrong " << v.wrong << " both " << v.compromised_and_wrong << " precision "
                 << v.precision << " recall " << v.recall << "\n";
       hit[c].push_back(r.detector);
       if (c == 0) base.push_back(r.baseline);
-      if (v.compromised > 0 || v.wrong > 0) {
-        if (Tag(configs[c]) != "original_detector") prec.push_back(v.precision), rec.push_back(v.recall);
+      if (r.validated_frames > 0 && (v.compromised > 0 || v.wrong > 0)) {
+        prec[c].push_back(v.precision), rec[c].push_back(v.recall);
       }
     }
   }
-  for (size_t c = 0; c < configs.size(); ++c)
-    std::cout << "distractors " << frames << "f " << w << "x" << h << " " << Tag(configs[c])
-              << ": hit " << MS(hit[c]) << "\n";
-  std::cout << "distractors baseline: " << MS(base) << "\nvalidator (3-D configs) precision "
-            << MS(prec) << " recall " << MS(rec) << "\n";
+  for (size_t c = 0; c < configs.size(); ++c) {
+    std::cout << "distractors " << frames << "f " << w << "x" << h << " " << configs[c].tag
+              << ": hit " << MS(hit[c]);
+    // Validator precision/recall over the seeds where it said compromised or the hypothesis was
+    // wrong, in graphs that have a validator.
+    if (!prec[c].empty()) std::cout << "; validator precision " << MS(prec[c]) << " recall " << MS(rec[c]);
+    std::cout << "\n";
+  }
+  std::cout << "distractors baseline: " << MS(base) << "\n";
   return 0;
 }
 
