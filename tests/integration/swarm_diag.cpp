@@ -63,6 +63,7 @@ void Apply(ds::SwarmOptions* o, const std::string& kv) {
   else if (k == "sample_td") o->appearance.sample_on_topdown = v != 0;
   else if (k == "launch_max") o->agents.launch_pheromone_max = v != 0;
   else if (k == "agents") o->agents.agents_per_map = static_cast<int>(v);
+  else if (k == "yellow_half") o->conspicuity.yellow_half_abs_rg = v != 0;
   else throw std::invalid_argument("unknown key " + k);
 }
 
