@@ -21,6 +21,10 @@ target_link_libraries(trailscope_ground_ransac_core
 target_include_directories(trailscope_ground_ransac_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(trailscope_ground_ransac_core PRIVATE ${PCL_DEFINITIONS})
 target_compile_options(trailscope_ground_ransac_core PRIVATE -Wall -Wextra)
+# The neighbour search's inner loops take square roots of squared distances (never negative):
+# without errno semantics std::sqrt is one instruction and those loops vectorise. No other effect
+# on the results.
+set_source_files_properties(src/neighbour_grid.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/plugins/ground_ransac ${CMAKE_CURRENT_BINARY_DIR}/tests)

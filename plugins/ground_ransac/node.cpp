@@ -9,6 +9,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <memory>
@@ -97,6 +98,7 @@ class GroundRansacNode final : public Node {
     std::string err;
     if (!o.IsValid(&err)) return Status::Error(err);
     core_ = std::make_unique<GroundRansac>(o, ctx.seed());
+    ctx_ = &ctx;
     reproject_ = p.get_bool("reproject_every_frame");
     segment_every_revisions_ = static_cast<int>(p.get_int("segment_every_revisions"));
     return Status::Ok();
@@ -126,6 +128,7 @@ class GroundRansacNode final : public Node {
       }
       segmented_revision_[id] = kf->revision;
       const GroundResult g = core_->ProcessKeyframe(view);
+      log_timings(*kf, g);
       emit_ground(out, *kf, g.valid, g.reason, g.plane, g.attitude, static_cast<int>(g.segmentation.ransac_inliers));
       if (g.valid && !g.mask.binary.empty()) emit_mask(out, kf->seq, kf->t_ns, kf->seq, kf->t_ns, g.mask, false, frame->bgr.size());
       auto cloud = std::make_shared<PointCloud>();
@@ -155,6 +158,26 @@ class GroundRansacNode final : public Node {
   }
 
  private:
+  // One debug line per segmented keyframe (`trailscope run --verbose`): points and thread CPU ms
+  // of every stage, to see where a slow keyframe spends its time.
+  void log_timings(const trailscope::Keyframe& kf, const GroundResult& g) {
+    if (ctx_ == nullptr) return;
+    const auto& t = g.timings;
+    const auto& s = g.segmentation;
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "keyframe %lld rev %d: %d points accumulated, %d after voxel (leaf %.4g), %d after "
+                  "outliers, %d candidates; ms backproject %.2f accumulate %.2f voxel %.2f outliers "
+                  "%.2f normals %.2f ransac %.2f classify %.2f mask %.2f total %.2f",
+                  static_cast<long long>(kf.id), static_cast<int>(kf.revision), g.accumulated_points,
+                  s.after_voxel, s.effective_leaf, s.after_outliers, s.ground_candidates,
+                  t.backproject_ms, t.accumulate_ms, t.segmentation.voxel_ms,
+                  t.segmentation.outliers_ms, t.segmentation.normals_ms, t.segmentation.plane_ms,
+                  t.segmentation.classify_ms, t.mask_ms, t.total_ms);
+    ctx_->log(LogLevel::kDebug, line);
+  }
+
+  NodeContext* ctx_ = nullptr;
   static void fill_plane(GroundEstimate* g, const Plane& plane, const CameraAttitude& a) {
     g->n = plane.normal, g->d = plane.d, g->pitch_rad = a.pitch_rad, g->roll_rad = a.roll_rad;
     g->horizon_row = a.horizon_row ? *a.horizon_row : std::numeric_limits<double>::quiet_NaN();

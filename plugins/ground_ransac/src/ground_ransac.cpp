@@ -77,12 +77,11 @@ GroundResult GroundRansac::ProcessKeyframe(const KeyframeView& kf) {
 
   t0.Restart();
   result.insert_outcome = accumulator_.Insert(kf.id, kf.revision, kf.T_world_cam, std::move(points));
-  const std::vector<Eigen::Vector3f> cloud =
-      accumulator_.UnionInCamera(kf.T_world_cam, &result.keyframes_used);
-  result.accumulated_points = static_cast<int>(cloud.size());
+  accumulator_.UnionInCamera(kf.T_world_cam, &union_, &result.keyframes_used);
+  result.accumulated_points = static_cast<int>(union_.size());
   result.timings.accumulate_ms = MsSince(t0);
 
-  result.segmentation = segmenter_.Segment(cloud, kf.density, &rng_);
+  result.segmentation = segmenter_.Segment(union_, kf.density, &rng_);
   result = Finish(std::move(result), kf.camera);
   if (result.valid) {
     WorldObstacles w;

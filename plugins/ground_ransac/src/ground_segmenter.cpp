@@ -19,6 +19,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -32,15 +33,17 @@ namespace {
 double MsSince(const StageClock& clock) { return clock.ElapsedMs(); }
 constexpr double kDegToRad = M_PI / 180.0;
 
-// First and second moments of a neighbourhood about its centre point.
+// First and second moments of a neighbourhood about its centre point (the six distinct entries of
+// Σ p pᵀ, each the same sum of the same products as the full outer product's).
 struct Moments {
   int count = 0;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
-  void Add(const Eigen::Vector3d& p) {
+  double sx = 0, sy = 0, sz = 0;
+  double sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+  void Add(double x, double y, double z) {
     ++count;
-    sum += p;
-    sum_sq.noalias() += p * p.transpose();
+    sx += x, sy += y, sz += z;
+    sxx += x * x, sxy += x * y, sxz += x * z;
+    syy += y * y, syz += y * z, szz += z * z;
   }
 };
 
@@ -49,8 +52,10 @@ struct Moments {
 bool NormalFromMoments(const Moments& m, const Eigen::Vector3f& up, int min_points,
                        Eigen::Vector3f* normal) {
   if (m.count < min_points) return false;
-  const Eigen::Vector3d mean = m.sum / m.count;
-  const Eigen::Matrix3d cov = m.sum_sq / m.count - mean * mean.transpose();
+  const Eigen::Vector3d mean = Eigen::Vector3d(m.sx, m.sy, m.sz) / m.count;
+  Eigen::Matrix3d sum_sq;
+  sum_sq << m.sxx, m.sxy, m.sxz, m.sxy, m.syy, m.syz, m.sxz, m.syz, m.szz;
+  const Eigen::Matrix3d cov = sum_sq / m.count - mean * mean.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
   solver.computeDirect(cov);
   const Eigen::Vector3d ev = solver.eigenvalues();  // increasing
@@ -183,7 +188,7 @@ GroundSegmenter::GroundSegmenter(const SegmenterOptions& options) : options_(opt
 }
 
 SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& points,
-                                            DepthDensity density, std::mt19937_64* rng) const {
+                                            DepthDensity density, std::mt19937_64* rng) {
   if (rng == nullptr) throw std::invalid_argument("GroundSegmenter::Segment: rng is null");
   const SegmenterOptions& o = options_;
   const StageClock t_start;
@@ -198,7 +203,8 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
   };
 
   // --- Finite points, unit of length ----------------------------------------------------------
-  std::vector<Eigen::Vector3f> pts;
+  std::vector<Eigen::Vector3f>& pts = buffers_.points;
+  pts.clear();
   pts.reserve(points.size());
   for (const Eigen::Vector3f& p : points)
     if (p.allFinite()) pts.push_back(p);
@@ -210,7 +216,8 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
     return finish(GroundStatus::kTooFewPoints, os.str());
   }
   if (o.units == DistanceUnits::kRelativeToMedianDepth) {
-    std::vector<float> z(pts.size());
+    std::vector<float>& z = buffers_.z;
+    z.resize(pts.size());
     for (size_t i = 0; i < pts.size(); ++i) z[i] = pts[i].z();
     std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
     r.unit = z[z.size() / 2];
@@ -237,14 +244,18 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
   }
   {
     // Collinearity: the scatter's second eigenvalue vanishes for points on a line.
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3f& p : pts) mean += p.cast<double>();
-    mean /= static_cast<double>(pts.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    // (Scalar sums: the same additions as Eigen's mean and Σ q qᵀ, without a 3x3 temporary per
+    // point.)
+    double mx = 0.0, my = 0.0, mz = 0.0;
+    for (const Eigen::Vector3f& p : pts) mx += p.x(), my += p.y(), mz += p.z();
+    const Eigen::Vector3d mean = Eigen::Vector3d(mx, my, mz) / static_cast<double>(pts.size());
+    double cxx = 0, cxy = 0, cxz = 0, cyy = 0, cyz = 0, czz = 0;
     for (const Eigen::Vector3f& p : pts) {
-      const Eigen::Vector3d q = p.cast<double>() - mean;
-      cov += q * q.transpose();
+      const double x = p.x() - mean.x(), y = p.y() - mean.y(), z = p.z() - mean.z();
+      cxx += x * x, cxy += x * y, cxz += x * z, cyy += y * y, cyz += y * z, czz += z * z;
     }
+    Eigen::Matrix3d cov;
+    cov << cxx, cxy, cxz, cxy, cyy, cyz, cxz, cyz, czz;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
     solver.computeDirect(cov / static_cast<double>(pts.size()));
     const Eigen::Vector3d ev = solver.eigenvalues();
@@ -259,7 +270,7 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
   // --- Voxel grid, with the point budget ------------------------------------------------------
   StageClock t0;
   double leaf = o.voxel_leaf;
-  VoxelGridResult voxels = VoxelGridDownsample(pts, leaf);
+  VoxelGridResult voxels = VoxelGridDownsample(pts, leaf, false, &buffers_.voxel);
   for (int step = 0; voxels.ok && o.max_points_after_voxel > 0 && step < o.max_leaf_growth_steps &&
                      static_cast<int>(voxels.centroids.size()) > o.max_points_after_voxel;
        ++step) {
@@ -272,7 +283,7 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
     // coarse voxel gets the weighted mean of the fine centroids inside it).
     const std::vector<Eigen::Vector3f> fine = std::move(voxels.centroids);
     const std::vector<double> weights = std::move(voxels.weights);
-    voxels = VoxelGridDownsampleWeighted(fine, weights, leaf);
+    voxels = VoxelGridDownsampleWeighted(fine, weights, leaf, &buffers_.voxel);
   }
   r.timings.voxel_ms = MsSince(t0);
   r.effective_leaf = leaf * r.unit;
@@ -296,7 +307,8 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
   const std::vector<Eigen::Vector3f>& voxel_pts = voxels.centroids;
   const int k = std::min(o.outlier_neighbours, r.after_voxel - 1);
   std::vector<char> is_kept;
-  NeighbourGrid::Neighbourhoods grid_neighbourhoods;  // kGrid: radius r_large, on voxel_pts
+  constexpr int kSearchRing = 2;
+  std::optional<NeighbourGrid> grid;  // kGrid: cells of r_large / kSearchRing, on voxel_pts
   if (o.neighbour_search == NeighbourSearch::kKdTree) {
     pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
     sor.setInputCloud(ToPcl(voxel_pts));
@@ -307,76 +319,13 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
     is_kept.assign(voxel_pts.size(), 0);
     for (int i : kept_idx) is_kept[i] = 1;
   } else {
-    // One radius search at the large DoN radius serves the outlier filter and both normal scales
-    // (on voxel output the 40 nearest lie within ~3.6 leaves on a surface, inside r_large = 4.5
-    // leaves, so nearly every k-nearest answer is certified by it).
-    // Cells of r_large / kSearchRing, blocks of (2·kSearchRing + 1)³ cells.
-    constexpr int kSearchRing = 2;
-    const NeighbourGrid grid(voxel_pts, r_large / kSearchRing, kSearchRing);
-    grid_neighbourhoods = grid.RadiusNeighbourhoods(r_large);
-    const NeighbourGrid::Neighbourhoods& nb = grid_neighbourhoods;
-    std::vector<double> mean_distances(voxel_pts.size(), std::numeric_limits<double>::quiet_NaN());
-    std::vector<int> uncertified;
-    std::vector<float> sq;
-    for (size_t i = 0; i < voxel_pts.size(); ++i) {
-      sq.clear();
-      for (int j = nb.begin[i]; j < nb.begin[i + 1]; ++j)
-        if (nb.index[j] != static_cast<int>(i)) sq.push_back(nb.sq[j]);
-      if (static_cast<int>(sq.size()) < k) {
-        uncertified.push_back(static_cast<int>(i));
-        continue;
-      }
-      mean_distances[i] = MeanOfKSmallestDistances(&sq, k);
-    }
-    if (!uncertified.empty()) {
-      // Points with fewer than k others within r_large: a block twice as wide (margin >= 2
-      // r_large) certifies nearly all of them; the last few are searched exhaustively or, when
-      // many, ask the kd-tree, as PCL's filter would.
-      std::vector<int> still;
-      const NeighbourGrid coarse(voxel_pts, 2.0 * r_large);
-      const std::vector<double> m = coarse.MeanKnnDistancesOf(uncertified, k, 1, &still);
-      for (size_t w = 0; w < uncertified.size(); ++w) mean_distances[uncertified[w]] = m[w];
-      uncertified.swap(still);
-    }
-    // A few left (the most isolated points): exhaustive search is cheaper than building a tree.
-    constexpr size_t kMaxExhaustive = 256;
-    if (!uncertified.empty() && uncertified.size() <= kMaxExhaustive) {
-      std::vector<float> heap;  // max-heap of the k smallest squared distances so far
-      for (int i : uncertified) {
-        heap.clear();
-        const Eigen::Vector3f p = voxel_pts[i];
-        for (size_t j = 0; j < voxel_pts.size(); ++j) {
-          if (static_cast<int>(j) == i) continue;
-          const Eigen::Vector3f dv = p - voxel_pts[j];
-          const float d = dv.x() * dv.x() + dv.y() * dv.y() + dv.z() * dv.z();
-          if (static_cast<int>(heap.size()) < k) {
-            heap.push_back(d);
-            std::push_heap(heap.begin(), heap.end());
-          } else if (d < heap.front()) {
-            std::pop_heap(heap.begin(), heap.end());
-            heap.back() = d;
-            std::push_heap(heap.begin(), heap.end());
-          }
-        }
-        double sum = 0.0;
-        for (float d : heap) sum += std::sqrt(static_cast<double>(d));
-        mean_distances[i] = sum / k;
-      }
-      uncertified.clear();
-    }
-    if (!uncertified.empty()) {  // isolated points: ask the kd-tree, as PCL's filter would
-      pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-      const auto cloud = ToPcl(voxel_pts);
-      tree.setInputCloud(cloud);
-      pcl::Indices idx;
-      std::vector<float> sq_kd;
-      for (int i : uncertified) {
-        if (tree.nearestKSearch((*cloud)[i], k + 1, idx, sq_kd) < k + 1) continue;
-        double sum = 0.0;
-        for (int j = 1; j <= k; ++j) sum += std::sqrt(static_cast<double>(sq_kd[j]));
-        mean_distances[i] = sum / k;
-      }
-    }
+    // One grid at the large DoN radius serves the outlier filter and both normal scales (on voxel
+    // output the 40 nearest lie within ~3.6 leaves on a surface, inside r_large = 4.5 leaves, so
+    // nearly every k-nearest answer comes from a point's own block; the grid answers the rest
+    // exactly with wider blocks). Cells of r_large / kSearchRing, blocks of (2·kSearchRing + 1)³.
+    grid.emplace(voxel_pts, r_large / kSearchRing, kSearchRing);
+    const std::vector<double> mean_distances =
+        grid->MeanKnnDistances(k, &buffers_.neighbourhoods);
     is_kept = StatisticalInliers(mean_distances, o.outlier_stddev_mult);
   }
   std::vector<Eigen::Vector3f> kept_pts;
@@ -408,21 +357,25 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
   if (use_normals) {
     const float r_small_sq = static_cast<float>(r_small * r_small);
     const float cos_max = static_cast<float>(std::cos(o.max_normal_angle_deg * kDegToRad));
-    auto visit = [&](int i, const std::vector<int>& idx, const std::vector<float>& sq) {
+    // i indexes kept_pts; for_each_neighbour(f) calls f(point, squared distance) for each
+    // neighbour within r_large among the kept points (itself included).
+    auto visit = [&](int i, const auto& for_each_neighbour) {
       const Eigen::Vector3f& c = kept_pts[i];
       // Both scales in one pass: the small neighbourhood is the part within r_small.
       Moments large, small;
-      for (size_t j = 0; j < idx.size(); ++j) {
-        const Eigen::Vector3d p = (kept_pts[idx[j]] - c).cast<double>();
-        large.Add(p);
-        if (sq[j] <= r_small_sq) small.Add(p);
-      }
+      for_each_neighbour([&](const Eigen::Vector3f& p, float sq) {
+        const Eigen::Vector3f q = p - c;
+        const double x = q.x(), y = q.y(), z = q.z();
+        large.Add(x, y, z);
+        if (sq <= r_small_sq) small.Add(x, y, z);
+      });
       Eigen::Vector3f n_large, n_small;
       if (!NormalFromMoments(large, up, o.min_normal_neighbours, &n_large)) return;
       (*normals)[i].getNormalVector3fMap() = n_large;
+      if (n_large.dot(up) < cos_max) return;  // not facing up: no candidate, whatever its DoN
       if (!NormalFromMoments(small, up, o.min_normal_neighbours, &n_small)) return;
       const float don = 0.5f * (n_small - n_large).norm();  // Ioannou et al.: Δn = (n_s − n_l)/2
-      if (don < o.max_don && n_large.dot(up) >= cos_max) is_candidate[i] = 1;
+      if (don < o.max_don) is_candidate[i] = 1;
     };
     if (o.neighbour_search == NeighbourSearch::kKdTree) {
       pcl::KdTreeFLANN<pcl::PointXYZ> tree(/*sorted=*/false);
@@ -431,27 +384,23 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
       std::vector<float> sq;
       for (size_t i = 0; i < cloud->size(); ++i) {
         tree.radiusSearch((*cloud)[i], r_large, idx, sq);
-        visit(static_cast<int>(i), idx, sq);
+        visit(static_cast<int>(i), [&](const auto& f) {
+          for (size_t j = 0; j < idx.size(); ++j) f(kept_pts[idx[j]], sq[j]);
+        });
       }
     } else {
-      // The neighbourhoods of the outlier stage, restricted to the points it kept (the same sets
-      // a radius search on the filtered cloud returns).
-      const NeighbourGrid::Neighbourhoods& nb = grid_neighbourhoods;
+      // The grid of the outlier stage, restricted to the points it kept (the same sets a radius
+      // search on the filtered cloud returns).
       std::vector<int> kept_index(voxel_pts.size(), -1);
       for (size_t i = 0, c = 0; i < voxel_pts.size(); ++i)
         if (is_kept[i]) kept_index[i] = static_cast<int>(c++);
-      std::vector<int> idx;
-      std::vector<float> sq;
+      const NeighbourGrid::Neighbourhoods& nb = buffers_.neighbourhoods;
       for (size_t i = 0; i < voxel_pts.size(); ++i) {
         if (kept_index[i] < 0) continue;
-        idx.clear(), sq.clear();
-        for (int j = nb.begin[i]; j < nb.begin[i + 1]; ++j) {
-          const int q = kept_index[nb.index[j]];
-          if (q < 0) continue;
-          idx.push_back(q);
-          sq.push_back(nb.sq[j]);
-        }
-        visit(kept_index[i], idx, sq);
+        visit(kept_index[i], [&](const auto& f) {
+          for (int j = nb.begin[i]; j < nb.end[i]; ++j)
+            if (is_kept[nb.index[j]]) f(voxel_pts[nb.index[j]], nb.sq[j]);
+        });
       }
     }
   } else {

@@ -59,6 +59,14 @@ InsertOutcome KeyframeAccumulator::Insert(int64_t id, int revision, const Simila
 
 std::vector<Eigen::Vector3f> KeyframeAccumulator::UnionInCamera(
     const Similarity3& T_world_cam, std::vector<int64_t>* ids_used) const {
+  std::vector<Eigen::Vector3f> out;
+  UnionInCamera(T_world_cam, &out, ids_used);
+  return out;
+}
+
+void KeyframeAccumulator::UnionInCamera(const Similarity3& T_world_cam,
+                                        std::vector<Eigen::Vector3f>* out,
+                                        std::vector<int64_t>* ids_used) const {
   T_world_cam.CheckValid("KeyframeAccumulator::UnionInCamera");
   const Similarity3 T_cam_world = T_world_cam.Inverse();
   const size_t first =
@@ -67,8 +75,8 @@ std::vector<Eigen::Vector3f> KeyframeAccumulator::UnionInCamera(
           : 0;
   size_t total = 0;
   for (size_t i = first; i < entries_.size(); ++i) total += entries_[i].points_cam.size();
-  std::vector<Eigen::Vector3f> out;
-  out.reserve(total);
+  out->clear();
+  out->reserve(total);
   if (ids_used) ids_used->clear();
   for (size_t i = first; i < entries_.size(); ++i) {
     const Entry& e = entries_[i];
@@ -76,9 +84,8 @@ std::vector<Eigen::Vector3f> KeyframeAccumulator::UnionInCamera(
     const Similarity3 T = T_cam_world * e.T_world_cam;
     const Eigen::Matrix3f sR = (T.scale * T.rotation).cast<float>();
     const Eigen::Vector3f t = T.translation.cast<float>();
-    for (const Eigen::Vector3f& p : e.points_cam) out.push_back(sR * p + t);
+    for (const Eigen::Vector3f& p : e.points_cam) out->push_back(sR * p + t);
   }
-  return out;
 }
 
 }  // namespace trailscope::ground

@@ -5,133 +5,138 @@
 #include <limits>
 #include <numeric>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace trailscope::ground {
 namespace {
 
 constexpr int kBits = 21;
 constexpr int64_t kMaxCell = (int64_t{1} << kBits) - 1;
+constexpr uint64_t kMask = (uint64_t{1} << kBits) - 1;
+// Widest block of the ring-by-ring search; the grid's origin keeps this many empty cells below
+// the cloud so that block lookups never go negative.
+constexpr int kMaxRing = 8;
 
 uint64_t Pack(int64_t x, int64_t y, int64_t z) {
   return static_cast<uint64_t>(x) | (static_cast<uint64_t>(y) << kBits) |
          (static_cast<uint64_t>(z) << (2 * kBits));
 }
 
-// Squared distance in float with FLANN's L2_Simple summation order, so the answers equal a
-// kd-tree's bit for bit.
-inline float SquaredDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-  const float dx = a.x() - b.x(), dy = a.y() - b.y(), dz = a.z() - b.z();
-  return dx * dx + dy * dy + dz * dz;
+void Unpack(uint64_t key, int64_t* x, int64_t* y, int64_t* z) {
+  *x = static_cast<int64_t>(key & kMask);
+  *y = static_cast<int64_t>((key >> kBits) & kMask);
+  *z = static_cast<int64_t>((key >> (2 * kBits)) & kMask);
+}
+
+// Sum of the square roots of the k smallest of d[0, n) (all in [0, bound], bound > 0, 1 <= k <=
+// n). Bucket b(d) = min(B − 1, ⌊d·B/bound⌋) is monotonic in d, so the k smallest are every entry
+// of the buckets below the "pivot" bucket, where the running count reaches k, plus the few
+// smallest of the pivot bucket, which alone is ordered (the 41 smallest of ~64 in four linear
+// passes; 3-4x faster than nth_element over all of them). The passes avoid data-dependent
+// branches except the rare pivot-bucket test, and the sum runs in four independent chains.
+double SumSqrtOfKSmallest(const float* d, int n, int k, float bound, SelectScratch* scratch) {
+  if (k == n) {
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) sum += std::sqrt(static_cast<double>(d[j]));
+    return sum;
+  }
+  constexpr int kBuckets = 32;
+  const float scale = static_cast<float>(kBuckets) / bound;
+  if (static_cast<int>(scratch->bucket.size()) < n) {
+    scratch->bucket.resize(n);
+    scratch->pivot.resize(n);
+    scratch->below.resize(n);
+  }
+  uint8_t* bucket = scratch->bucket.data();
+  for (int j = 0; j < n; ++j)
+    bucket[j] = static_cast<uint8_t>(std::min(kBuckets - 1, static_cast<int>(d[j] * scale)));
+  int count0[kBuckets] = {}, count1[kBuckets] = {};  // two histograms: no store-load chains
+  int j = 0;
+  for (; j + 1 < n; j += 2) ++count0[bucket[j]], ++count1[bucket[j + 1]];
+  if (j < n) ++count0[bucket[j]];
+  int pivot = 0, below = 0;
+  while (below + count0[pivot] + count1[pivot] < k) below += count0[pivot] + count1[pivot], ++pivot;
+  float* in_pivot = scratch->pivot.data();
+  int m = 0;
+  for (j = 0; j < n; ++j)
+    if (bucket[j] == pivot) in_pivot[m++] = d[j];
+  const int need = k - below;  // 1 <= need <= m
+  std::nth_element(in_pivot, in_pivot + (need - 1), in_pivot + m);
+  float* small = scratch->below.data();
+  int s = 0;
+  for (j = 0; j < n; ++j) {
+    small[s] = d[j];
+    s += bucket[j] < pivot;
+  }
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  for (j = 0; j + 3 < s; j += 4) {
+    s0 += std::sqrt(static_cast<double>(small[j]));
+    s1 += std::sqrt(static_cast<double>(small[j + 1]));
+    s2 += std::sqrt(static_cast<double>(small[j + 2]));
+    s3 += std::sqrt(static_cast<double>(small[j + 3]));
+  }
+  for (; j < s; ++j) s0 += std::sqrt(static_cast<double>(small[j]));
+  for (j = 0; j < need; ++j) s1 += std::sqrt(static_cast<double>(in_pivot[j]));
+  return (s0 + s1) + (s2 + s3);
 }
 
 }  // namespace
 
+double MeanOfKSmallestBounded(const float* squared, int n, int k, float bound,
+                              SelectScratch* scratch) {
+  if (k < 1 || n < k)
+    throw std::invalid_argument("MeanOfKSmallestBounded: need 1 <= k <= n");
+  if (!(bound > 0.0f)) {  // every entry is 0
+    return 0.0;
+  }
+  return SumSqrtOfKSmallest(squared, n, k, bound, scratch) / k;
+}
+
 NeighbourGrid::NeighbourGrid(const std::vector<Eigen::Vector3f>& points, double cell, int ring)
-    : points_(points), cell_(cell), ring_(ring) {
+    : cell_(cell), ring_(ring) {
   if (!(cell > 0.0) || !std::isfinite(cell))
     throw std::invalid_argument("NeighbourGrid: cell must be > 0");
-  if (ring < 1 || ring > 8) throw std::invalid_argument("NeighbourGrid: ring must be in [1, 8]");
+  if (ring < 1 || ring > kMaxRing)
+    throw std::invalid_argument("NeighbourGrid: ring must be in [1, 8]");
   origin_ = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
-  for (const auto& p : points) origin_ = origin_.cwiseMin(p.cast<double>());
-  // Empty cells below the minimum keep block lookups non-negative (up to a ring of 8).
-  origin_ -= Eigen::Vector3d::Constant(8.0 * cell);
-  std::vector<uint64_t> keys(points.size());
-  for (size_t i = 0; i < points.size(); ++i) keys[i] = KeyOf(points[i]);
-  order_.resize(points.size());
+  Eigen::Vector3d hi = -origin_;
+  for (const auto& p : points) {
+    origin_ = origin_.cwiseMin(p.cast<double>());
+    hi = hi.cwiseMax(p.cast<double>());
+  }
+  origin_ -= Eigen::Vector3d::Constant(kMaxRing * cell);
+  if (!points.empty() && ((hi - origin_) / cell).maxCoeff() > kMaxCell - 2 * kMaxRing - 4)
+    throw std::invalid_argument("NeighbourGrid: the cloud spans too many cells");
+  const size_t n = points.size();
+  std::vector<uint64_t> keys(n);
+  for (size_t i = 0; i < n; ++i) keys[i] = KeyOf(points[i]);
+  order_.resize(n);
   std::iota(order_.begin(), order_.end(), 0);
   std::sort(order_.begin(), order_.end(), [&](int a, int b) {
     return keys[a] != keys[b] ? keys[a] < keys[b] : a < b;
   });
-  for (size_t i = 0; i < order_.size(); ++i) {
-    const uint64_t k = keys[order_[i]];
+  xs_.resize(n), ys_.resize(n), zs_.resize(n), position_.resize(n);
+  for (size_t s = 0; s < n; ++s) {
+    const int i = order_[s];
+    xs_[s] = points[i].x(), ys_[s] = points[i].y(), zs_[s] = points[i].z();
+    position_[i] = static_cast<int>(s);
+    const uint64_t k = keys[i];
     if (cell_keys_.empty() || cell_keys_.back() != k) {
       cell_keys_.push_back(k);
-      cell_begin_.push_back(static_cast<int>(i));
+      cell_begin_.push_back(static_cast<int>(s));
     }
   }
-  cell_begin_.push_back(static_cast<int>(order_.size()));
+  cell_begin_.push_back(static_cast<int>(n));
+}
+
+int NeighbourGrid::CellOf(int s) const {
+  return static_cast<int>(std::upper_bound(cell_begin_.begin(), cell_begin_.end(), s) -
+                          cell_begin_.begin()) - 1;
 }
 
 uint64_t NeighbourGrid::KeyOf(const Eigen::Vector3f& p) const {
   int64_t c[3];
-  for (int a = 0; a < 3; ++a)
-    c[a] = std::min<int64_t>(kMaxCell - 1,
-                             static_cast<int64_t>(std::floor((p[a] - origin_[a]) / cell_)));
+  for (int a = 0; a < 3; ++a) c[a] = static_cast<int64_t>(std::floor((p[a] - origin_[a]) / cell_));
   return Pack(c[0], c[1], c[2]);
-}
-
-double MeanOfKSmallestDistances(std::vector<float>* squared, int k) {
-  if (k < 1 || static_cast<int>(squared->size()) < k)
-    throw std::invalid_argument("MeanOfKSmallestDistances: need 1 <= k <= the number of distances");
-  std::nth_element(squared->begin(), squared->begin() + (k - 1), squared->end());
-  double sum = 0.0;  // the k nearest, in no particular order
-  for (int j = 0; j < k; ++j) sum += std::sqrt(static_cast<double>((*squared)[j]));
-  return sum / k;
-}
-
-std::vector<double> NeighbourGrid::MeanKnnDistancesOf(const std::vector<int>& which, int k,
-                                                      int ring, std::vector<int>* uncertified) const {
-  if (ring < 1 || ring > 8) throw std::invalid_argument("NeighbourGrid: ring must be in [1, 8]");
-  std::vector<double> mean(which.size(), std::numeric_limits<double>::quiet_NaN());
-  const uint64_t mask = (uint64_t{1} << kBits) - 1;
-  std::vector<float> sq;
-  for (size_t w = 0; w < which.size(); ++w) {
-    const int i = which[w];
-    const Eigen::Vector3f& p = points_[i];
-    const uint64_t key = KeyOf(p);
-    const int64_t x = static_cast<int64_t>(key & mask);
-    const int64_t y = static_cast<int64_t>((key >> kBits) & mask);
-    const int64_t z = static_cast<int64_t>((key >> (2 * kBits)) & mask);
-    const float margin = BlockMargin(p, ring);
-    const float margin_sq = margin * margin;
-    sq.clear();
-    for (int64_t dz = -ring; dz <= ring; ++dz)
-      for (int64_t dy = -ring; dy <= ring; ++dy)
-        for (int64_t dx = -ring; dx <= ring; ++dx) {
-          const uint64_t kk = Pack(x + dx, y + dy, z + dz);
-          const auto it = std::lower_bound(cell_keys_.begin(), cell_keys_.end(), kk);
-          if (it == cell_keys_.end() || *it != kk) continue;
-          const size_t c = static_cast<size_t>(it - cell_keys_.begin());
-          for (int s = cell_begin_[c]; s < cell_begin_[c + 1]; ++s) {
-            const int j = order_[s];
-            if (j == i) continue;
-            const float d = SquaredDistance(p, points_[j]);
-            if (d <= margin_sq) sq.push_back(d);
-          }
-        }
-    if (static_cast<int>(sq.size()) < k) {
-      if (uncertified) uncertified->push_back(i);
-      continue;
-    }
-    mean[w] = MeanOfKSmallestDistances(&sq, k);
-  }
-  return mean;
-}
-
-void NeighbourGrid::ForEachCell(
-    const std::function<void(int, int, const std::vector<int>&)>& f) const {
-  std::unordered_map<uint64_t, int> lookup;
-  lookup.reserve(cell_keys_.size() * 2);
-  for (size_t i = 0; i < cell_keys_.size(); ++i) lookup.emplace(cell_keys_[i], static_cast<int>(i));
-  const uint64_t mask = (uint64_t{1} << kBits) - 1;
-  std::vector<int> candidates;
-  for (size_t c = 0; c < cell_keys_.size(); ++c) {
-    const int64_t x = static_cast<int64_t>(cell_keys_[c] & mask);
-    const int64_t y = static_cast<int64_t>((cell_keys_[c] >> kBits) & mask);
-    const int64_t z = static_cast<int64_t>((cell_keys_[c] >> (2 * kBits)) & mask);
-    candidates.clear();
-    const int64_t R = ring_;
-    for (int64_t dz = -R; dz <= R; ++dz)
-      for (int64_t dy = -R; dy <= R; ++dy)
-        for (int64_t dx = -R; dx <= R; ++dx) {
-          auto it = lookup.find(Pack(x + dx, y + dy, z + dz));
-          if (it == lookup.end()) continue;
-          for (int j = cell_begin_[it->second]; j < cell_begin_[it->second + 1]; ++j)
-            candidates.push_back(order_[j]);
-        }
-    f(cell_begin_[c], cell_begin_[c + 1], candidates);
-  }
 }
 
 float NeighbourGrid::BlockMargin(const Eigen::Vector3f& p, int ring) const {
@@ -145,65 +150,331 @@ float NeighbourGrid::BlockMargin(const Eigen::Vector3f& p, int ring) const {
   return static_cast<float>(margin * (1.0 - 1e-5));
 }
 
-NeighbourGrid::Neighbourhoods NeighbourGrid::RadiusNeighbourhoods(double radius) const {
-  if (!(radius > 0.0) || radius > ring_ * cell_)
-    throw std::invalid_argument("NeighbourGrid: radius must be in (0, ring·cell]");
-  const float r2 = static_cast<float>(radius * radius);
-  const int n = static_cast<int>(points_.size());
-  // Pass 1 collects each cell's answers per point, indexed by the point's sorted position s so
-  // the CSR can be laid out in point order afterwards.
-  std::vector<int> count(n, 0);
-  std::vector<std::vector<int>> cell_index(cell_keys_.size());
-  std::vector<std::vector<float>> cell_sq(cell_keys_.size());
-  std::vector<float> cx, cy, cz;  // the block's candidates, contiguous (cache friendly)
-  std::vector<float> dist;
-  int cell_no = 0;
-  ForEachCell([&](int begin, int end, const std::vector<int>& candidates) {
-    const size_t m = candidates.size();
-    cx.resize(m), cy.resize(m), cz.resize(m);
-    for (size_t j = 0; j < m; ++j) {
-      const Eigen::Vector3f& q = points_[candidates[j]];
-      cx[j] = q.x(), cy[j] = q.y(), cz[j] = q.z();
-    }
-    std::vector<int>& out_i = cell_index[cell_no];
-    std::vector<float>& out_d = cell_sq[cell_no];
-    ++cell_no;
-    dist.resize(m);
-    for (int s = begin; s < end; ++s) {
-      const int i = order_[s];
-      const float px = points_[i].x(), py = points_[i].y(), pz = points_[i].z();
-      // Distances first (a branch-free loop the compiler vectorises), then the ones within r.
-      float* d = dist.data();
-      for (size_t j = 0; j < m; ++j) {
-        const float dx = px - cx[j], dy = py - cy[j], dz = pz - cz[j];
-        d[j] = dx * dx + dy * dy + dz * dz;  // FLANN's L2_Simple order
-      }
-      int c = 0;
-      for (size_t j = 0; j < m; ++j) {
-        if (d[j] <= r2) {
-          out_i.push_back(candidates[j]);
-          out_d.push_back(d[j]);
-          ++c;
+void NeighbourGrid::BlockSpans(uint64_t key, int r, std::vector<std::pair<int, int>>* spans,
+                               std::vector<size_t>* cursors) const {
+  int64_t x, y, z;
+  Unpack(key, &x, &y, &z);
+  spans->clear();
+  const size_t cells = cell_keys_.size();
+  const size_t rows = static_cast<size_t>((2 * r + 1) * (2 * r + 1));
+  if (cursors->size() != rows) cursors->assign(rows, 0);
+  size_t row = 0;
+  for (int64_t dz = -r; dz <= r; ++dz)
+    for (int64_t dy = -r; dy <= r; ++dy, ++row) {
+      // Cells (x − r .. x + r, y + dy, z + dz) are consecutive keys, so consecutive cells.
+      const uint64_t lo = Pack(x - r, y + dy, z + dz), hi = Pack(x + r, y + dy, z + dz);
+      // First cell with key >= lo, galloping forward from where this row's search ended for the
+      // previous (smaller) key; a binary search of everything when the keys came out of order.
+      size_t a = (*cursors)[row];
+      if (a > 0 && cell_keys_[a - 1] >= lo) {
+        a = static_cast<size_t>(std::lower_bound(cell_keys_.begin(), cell_keys_.end(), lo) -
+                                cell_keys_.begin());
+      } else {
+        size_t step = 1, prev = a;
+        while (a < cells && cell_keys_[a] < lo) {
+          prev = a + 1;
+          a = std::min(cells, a + step);
+          step *= 2;
         }
+        a = static_cast<size_t>(std::lower_bound(cell_keys_.begin() + prev, cell_keys_.begin() + a, lo) -
+                                cell_keys_.begin());
       }
-      count[i] = c;
+      (*cursors)[row] = a;
+      size_t b = a;
+      while (b < cells && cell_keys_[b] <= hi) ++b;  // at most 2r + 1 cells
+      if (a == b) continue;
+      spans->emplace_back(cell_begin_[a], cell_begin_[b]);
     }
-  });
-  Neighbourhoods nb;
-  nb.begin.assign(n + 1, 0);
-  for (int i = 0; i < n; ++i) nb.begin[i + 1] = nb.begin[i] + count[i];
-  nb.index.resize(nb.begin[n]);
-  nb.sq.resize(nb.begin[n]);
-  for (size_t c = 0; c < cell_keys_.size(); ++c) {
-    size_t k = 0;
-    for (int s = cell_begin_[c]; s < cell_begin_[c + 1]; ++s) {
-      const int i = order_[s];
-      std::copy_n(cell_index[c].begin() + k, count[i], nb.index.begin() + nb.begin[i]);
-      std::copy_n(cell_sq[c].begin() + k, count[i], nb.sq.begin() + nb.begin[i]);
-      k += count[i];
+}
+
+void NeighbourGrid::MeanKnnByRings(const int* positions, int count, int k, int first_ring,
+                                   double* mean, float* upper, std::vector<float>* d,
+                                   SelectScratch* scratch,
+                                   std::vector<std::vector<size_t>>* ring_cursors) const {
+  const int n = static_cast<int>(order_.size());
+  // All positions lie in one cell, so one block per ring serves them all.
+  const uint64_t key = KeyOf(Eigen::Vector3f(xs_[positions[0]], ys_[positions[0]], zs_[positions[0]]));
+  std::vector<std::pair<int, int>> spans;
+  std::vector<char> done(count, 0);
+  std::vector<std::vector<size_t>>& cursors = *ring_cursors;
+  int left = count;
+  for (int w = 0; w < count; ++w) {
+    mean[w] = std::numeric_limits<double>::quiet_NaN();
+    upper[w] = std::numeric_limits<float>::infinity();
+  }
+  // The k nearest others are the k + 1 nearest including the point itself (distance 0).
+  for (int r = first_ring; r <= kMaxRing && left > 0; ++r) {
+    BlockSpans(key, r, &spans, &cursors[r]);
+    int in_block = 0;
+    for (const auto& [a, b] : spans) in_block += b - a;
+    for (int w = 0; w < count; ++w) {
+      if (done[w]) continue;
+      const int s = positions[w];
+      const float px = xs_[s], py = ys_[s], pz = zs_[s];
+      const float margin = BlockMargin(Eigen::Vector3f(px, py, pz), r);
+      // The block holds the whole cloud: every distance is known, whatever the margin.
+      const float m2 = in_block == n ? std::numeric_limits<float>::max() : margin * margin;
+      if (static_cast<int>(d->size()) < in_block) d->resize(in_block);
+      float* out = d->data();
+      int within = 0;
+      float farthest = 0.0f;
+      for (const auto& [a, b] : spans)
+        for (int j = a; j < b; ++j) {  // branch-free compaction of the ones within the margin
+          const float dx = px - xs_[j], dy = py - ys_[j], dz = pz - zs_[j];
+          const float q = dx * dx + dy * dy + dz * dz;  // FLANN's L2_Simple order
+          out[within] = q;
+          const bool in = q <= m2;
+          within += in;
+          farthest = std::max(farthest, in ? q : 0.0f);
+        }
+      if (within < k + 1) {
+        if (r == kMaxRing && in_block >= k + 1) {
+          // Not certified even by the widest block, but its k + 1 nearest bound the true ones:
+          // the exhaustive search need only select among the points nearer than that.
+          int t = 0;
+          for (const auto& [a, b] : spans)
+            for (int j = a; j < b; ++j) {
+              const float dx = px - xs_[j], dy = py - ys_[j], dz = pz - zs_[j];
+              out[t++] = dx * dx + dy * dy + dz * dz;
+            }
+          std::nth_element(out, out + k, out + t);
+          upper[w] = out[k];
+        }
+        continue;
+      }
+      mean[w] = farthest > 0.0f ? SumSqrtOfKSmallest(out, within, k + 1, farthest, scratch) / k : 0.0;
+      done[w] = 1;
+      --left;
     }
   }
-  return nb;
+}
+
+void NeighbourGrid::MeanKnnOfPositions(const std::vector<int>& positions, int k, int first_ring,
+                                       std::vector<double>* mean,
+                                       const std::vector<int>* first_rings) const {
+  const int n = static_cast<int>(order_.size());
+  mean->assign(positions.size(), std::numeric_limits<double>::quiet_NaN());
+  if (n < k + 1) return;
+  std::vector<float> d;
+  SelectScratch scratch;
+  std::vector<int> left;  // indices into `positions` more isolated than 8 rings
+  std::vector<std::vector<size_t>> ring_cursors(kMaxRing + 1);  // per ring, per row
+  std::vector<float> upper(positions.size());  // bound on the (k + 1)-th distance, or inf
+  // Groups of positions in one cell share their blocks (the grid's callers pass them sorted).
+  for (size_t w = 0; w < positions.size();) {
+    size_t e = w + 1;
+    const int c = CellOf(positions[w]);
+    while (e < positions.size() && CellOf(positions[e]) == c) ++e;
+    int ring = first_ring;
+    if (first_rings != nullptr)
+      ring = *std::min_element(first_rings->begin() + w, first_rings->begin() + e);
+    MeanKnnByRings(positions.data() + w, static_cast<int>(e - w), k, ring, mean->data() + w,
+                   upper.data() + w, &d, &scratch, &ring_cursors);
+    for (size_t v = w; v < e; ++v)
+      if (std::isnan((*mean)[v])) left.push_back(static_cast<int>(v));
+    w = e;
+  }
+  // Bounded by the widest block: all points, keeping only the ones within the bound.
+  {
+    size_t unbounded = 0;
+    for (int w : left) {
+      const float u = upper[w];
+      if (!std::isfinite(u)) {
+        left[unbounded++] = w;
+        continue;
+      }
+      const int s = positions[w];
+      d.resize(n);
+      int c = 0;
+      for (int j = 0; j < n; ++j) {  // branch-free compaction
+        const float dx = xs_[s] - xs_[j], dy = ys_[s] - ys_[j], dz = zs_[s] - zs_[j];
+        const float q = dx * dx + dy * dy + dz * dz;  // FLANN's L2_Simple order
+        d[c] = q;
+        c += q <= u;
+      }
+      (*mean)[w] = u > 0.0f ? SumSqrtOfKSmallest(d.data(), c, k + 1, u, &scratch) / k : 0.0;
+    }
+    left.resize(unbounded);
+  }
+  if (left.empty()) return;
+  constexpr size_t kMaxExhaustive = 64;  // below this, all points are cheaper than a grid
+  if (left.size() <= kMaxExhaustive) {
+    for (int w : left) {
+      const int s = positions[w];
+      d.resize(n);
+      float farthest = 0.0f;
+      for (int j = 0; j < n; ++j) {
+        const float dx = xs_[s] - xs_[j], dy = ys_[s] - ys_[j], dz = zs_[s] - zs_[j];
+        d[j] = dx * dx + dy * dy + dz * dz;
+        farthest = std::max(farthest, d[j]);
+      }
+      (*mean)[w] = farthest > 0.0f ? SumSqrtOfKSmallest(d.data(), n, k + 1, farthest, &scratch) / k
+                                   : 0.0;
+    }
+    return;
+  }
+  // Many isolated points: the same search on a grid of cells 8x as wide (each level exact; the
+  // cells grow until one block holds the whole cloud).
+  std::vector<Eigen::Vector3f> pts(n);
+  for (int s = 0; s < n; ++s) pts[order_[s]] = Eigen::Vector3f(xs_[s], ys_[s], zs_[s]);
+  const NeighbourGrid coarse(pts, kMaxRing * cell_, 1);
+  // In the coarse grid's order, so the points of one coarse cell come together.
+  std::vector<std::pair<int, int>> by_position(left.size());  // (coarse position, w)
+  for (size_t v = 0; v < left.size(); ++v)
+    by_position[v] = {coarse.position_[order_[positions[left[v]]]], left[v]};
+  std::sort(by_position.begin(), by_position.end());
+  std::vector<int> coarse_positions(left.size());
+  for (size_t v = 0; v < left.size(); ++v) coarse_positions[v] = by_position[v].first;
+  std::vector<double> m;
+  coarse.MeanKnnOfPositions(coarse_positions, k, 1, &m);
+  for (size_t v = 0; v < left.size(); ++v) (*mean)[by_position[v].second] = m[v];
+}
+
+std::vector<double> NeighbourGrid::MeanKnnDistancesOf(const std::vector<int>& which, int k,
+                                                      int first_ring) const {
+  if (first_ring < 1 || first_ring > kMaxRing)
+    throw std::invalid_argument("NeighbourGrid: ring must be in [1, 8]");
+  if (k < 1) throw std::invalid_argument("NeighbourGrid: k must be >= 1");
+  std::vector<int> positions(which.size());
+  for (size_t w = 0; w < which.size(); ++w) positions[w] = position_.at(which[w]);
+  std::vector<double> mean;
+  MeanKnnOfPositions(positions, k, first_ring, &mean);
+  return mean;
+}
+
+template <typename PerCell>
+void NeighbourGrid::SweepBlocks(PerCell per_cell) const {
+  // Rows of the block: (dy, dz) in [−ring, ring]², each the cells x − ring .. x + ring. Cells are
+  // visited in key order and a row's first key is the cell's key plus a constant, so one cursor
+  // per row only moves forward.
+  const int R = ring_;
+  const int rows = (2 * R + 1) * (2 * R + 1);
+  std::vector<size_t> cursor(rows, 0);
+  BlockCandidates block;
+  const size_t cells = cell_keys_.size();
+  for (size_t c = 0; c < cells; ++c) {
+    int64_t x, y, z;
+    Unpack(cell_keys_[c], &x, &y, &z);
+    block.x.clear(), block.y.clear(), block.z.clear(), block.index.clear();
+    int row = 0;
+    for (int64_t dz = -R; dz <= R; ++dz)
+      for (int64_t dy = -R; dy <= R; ++dy, ++row) {
+        const uint64_t lo = Pack(x - R, y + dy, z + dz), hi = Pack(x + R, y + dy, z + dz);
+        size_t& a = cursor[row];
+        while (a < cells && cell_keys_[a] < lo) ++a;
+        size_t b = a;
+        while (b < cells && cell_keys_[b] <= hi) ++b;
+        const int first = cell_begin_[a], last = cell_begin_[b];
+        block.x.insert(block.x.end(), xs_.begin() + first, xs_.begin() + last);
+        block.y.insert(block.y.end(), ys_.begin() + first, ys_.begin() + last);
+        block.z.insert(block.z.end(), zs_.begin() + first, zs_.begin() + last);
+        block.index.insert(block.index.end(), order_.begin() + first, order_.begin() + last);
+      }
+    block.dist.resize(block.x.size());
+    per_cell(static_cast<int>(c), block);
+  }
+}
+
+// Squared distances from (px, py, pz) to every candidate of the block (a branch-free loop the
+// compiler vectorises).
+void NeighbourGrid::BlockDistances(float px, float py, float pz, BlockCandidates* block) {
+  const size_t m = block->x.size();
+  const float* cx = block->x.data();
+  const float* cy = block->y.data();
+  const float* cz = block->z.data();
+  float* d = block->dist.data();
+  for (size_t j = 0; j < m; ++j) {
+    const float dx = px - cx[j], dy = py - cy[j], dz = pz - cz[j];
+    d[j] = dx * dx + dy * dy + dz * dz;  // FLANN's L2_Simple order
+  }
+}
+
+std::vector<double> NeighbourGrid::MeanKnnDistances(int k, Neighbourhoods* neighbourhoods) const {
+  if (k < 1) throw std::invalid_argument("NeighbourGrid: k must be >= 1");
+  const int n = static_cast<int>(order_.size());
+  std::vector<double> mean(n, std::numeric_limits<double>::quiet_NaN());
+  const bool want_knn = n >= k + 1;
+  // Certified in the block: every candidate nearer than the block's boundary (margin >= ring·cell).
+  // Those within ring·cell first (fewer to select from; they are also the neighbourhoods asked
+  // for), all within the margin when they do not hold k others.
+  const float r = static_cast<float>(ring_ * cell_);
+  const float r2 = r * r;
+  std::vector<float> within, d;
+  SelectScratch scratch;
+  std::vector<int> deferred;  // sorted positions the block could not certify
+  std::vector<int> deferred_ring;  // and the ring to start their wider search at
+  constexpr double kReachMargin = 1.05;
+  Neighbourhoods* nb = neighbourhoods;
+  size_t used = 0;
+  if (nb != nullptr) {
+    nb->begin.assign(n, 0);
+    nb->end.assign(n, 0);
+    // Memory kept by the caller from one cloud to the next; grows when needed (not zero-filled).
+    const size_t guess = static_cast<size_t>(n) * 96;
+    if (nb->index.size() < guess) nb->index.resize(guess), nb->sq.resize(guess);
+  }
+  SweepBlocks([&](int c, BlockCandidates& block) {
+    const size_t m = block.x.size();
+    if (within.size() < m) within.resize(m);
+    for (int s = cell_begin_[c]; s < cell_begin_[c + 1]; ++s) {
+      BlockDistances(xs_[s], ys_[s], zs_[s], &block);
+      const float* dist = block.dist.data();
+      // Branch-free compaction of the ones within r (itself included, at distance 0: the k
+      // nearest others are the k + 1 nearest including the point itself, which adds nothing).
+      float* out = within.data();
+      size_t count = 0;
+      if (nb != nullptr) {
+        if (used + m > nb->index.size()) nb->index.resize(2 * (used + m)), nb->sq.resize(2 * (used + m));
+        int* out_i = nb->index.data() + used;
+        out = nb->sq.data() + used;
+        for (size_t j = 0; j < m; ++j) {
+          out_i[count] = block.index[j];
+          out[count] = dist[j];
+          count += dist[j] <= r2;
+        }
+        nb->begin[order_[s]] = static_cast<int>(used);
+        nb->end[order_[s]] = static_cast<int>(used + count);
+        used += count;
+      } else {
+        for (size_t j = 0; j < m; ++j) {
+          out[count] = dist[j];
+          count += dist[j] <= r2;
+        }
+      }
+      if (!want_knn) continue;
+      if (static_cast<int>(count) >= k + 1) {
+        mean[order_[s]] = SumSqrtOfKSmallest(out, static_cast<int>(count), k + 1, r2, &scratch) / k;
+        continue;
+      }
+      const float margin = BlockMargin(Eigen::Vector3f(xs_[s], ys_[s], zs_[s]), ring_);
+      const float m2 = margin * margin;
+      out = within.data();
+      count = 0;
+      for (size_t j = 0; j < m; ++j) {
+        out[count] = dist[j];
+        count += dist[j] <= m2;
+      }
+      if (static_cast<int>(count) >= k + 1) {
+        mean[order_[s]] = SumSqrtOfKSmallest(out, static_cast<int>(count), k + 1, m2, &scratch) / k;
+        continue;
+      }
+      // Where to start the wider search: on a surface the count grows with the square of the
+      // radius, so k + 1 points need about margin·sqrt((k + 1)/count) (5% more for luck); a
+      // block of ring r certifies at least r cells. Starting too early only costs a ring more,
+      // never the exact answer.
+      const double reach = margin * std::sqrt((k + 1.0) / std::max<size_t>(count, 1)) * kReachMargin;
+      deferred.push_back(s);
+      deferred_ring.push_back(
+          std::clamp(static_cast<int>(std::ceil(reach / cell_)), ring_ + 1, kMaxRing));
+    }
+  });
+  // The isolated points: wider blocks, ring by ring, then coarser grids.
+  if (!deferred.empty()) {
+    std::vector<double> m;
+    MeanKnnOfPositions(deferred, k, std::min(ring_ + 1, kMaxRing), &m, &deferred_ring);
+    for (size_t w = 0; w < deferred.size(); ++w) mean[order_[deferred[w]]] = m[w];
+  }
+  return mean;
 }
 
 }  // namespace trailscope::ground

@@ -11,10 +11,13 @@ constexpr int kBitsPerAxis = 21;  // 3 x 21 bits fit a 64-bit key
 constexpr int kRadixBits = 11;    // 2048 buckets per pass: cache friendly
 
 // Stable LSD radix sort of (key, index) by key, over the lowest `bits` bits.
-void RadixSort(std::vector<uint64_t>* keys, std::vector<uint32_t>* index, int bits) {
+void RadixSort(std::vector<uint64_t>* keys, std::vector<uint32_t>* index, int bits,
+               std::vector<uint64_t>* keys_tmp_buffer, std::vector<uint32_t>* index_tmp_buffer) {
   const size_t n = keys->size();
-  std::vector<uint64_t> keys_tmp(n);
-  std::vector<uint32_t> index_tmp(n);
+  std::vector<uint64_t>& keys_tmp = *keys_tmp_buffer;
+  std::vector<uint32_t>& index_tmp = *index_tmp_buffer;
+  keys_tmp.resize(n);
+  index_tmp.resize(n);
   std::vector<uint32_t> count(1u << kRadixBits);
   for (int shift = 0; shift < bits; shift += kRadixBits) {
     std::fill(count.begin(), count.end(), 0u);
@@ -45,8 +48,10 @@ int BitsFor(uint64_t max_value) {
 }  // namespace
 
 static VoxelGridResult Downsample(const std::vector<Eigen::Vector3f>& points,
-                           const std::vector<double>* weights, double leaf,
-                           bool want_point_to_voxel) {
+                                  const std::vector<double>* weights, double leaf,
+                                  bool want_point_to_voxel, VoxelGridScratch* scratch) {
+  VoxelGridScratch local;
+  if (scratch == nullptr) scratch = &local;
   if (!(leaf > 0.0) || !std::isfinite(leaf))
     throw std::invalid_argument("VoxelGridDownsample: leaf must be > 0 and finite");
   VoxelGridResult result;
@@ -72,8 +77,10 @@ static VoxelGridResult Downsample(const std::vector<Eigen::Vector3f>& points,
       return result;
     }
   }
-  std::vector<uint64_t> keys;
-  std::vector<uint32_t> index;
+  std::vector<uint64_t>& keys = scratch->keys;
+  std::vector<uint32_t>& index = scratch->index;
+  keys.clear();
+  index.clear();
   keys.reserve(finite);
   index.reserve(finite);
   const uint64_t sy = static_cast<uint64_t>(cells[0]);
@@ -89,7 +96,8 @@ static VoxelGridResult Downsample(const std::vector<Eigen::Vector3f>& points,
     keys.push_back(c[0] + c[1] * sy + c[2] * sz);
     index.push_back(static_cast<uint32_t>(i));
   }
-  RadixSort(&keys, &index, BitsFor(sz * static_cast<uint64_t>(cells[2]) - 1));
+  RadixSort(&keys, &index, BitsFor(sz * static_cast<uint64_t>(cells[2]) - 1), &scratch->keys_tmp,
+            &scratch->index_tmp);
 
   for (size_t begin = 0; begin < keys.size();) {
     size_t end = begin;
@@ -112,18 +120,19 @@ static VoxelGridResult Downsample(const std::vector<Eigen::Vector3f>& points,
 }
 
 VoxelGridResult VoxelGridDownsample(const std::vector<Eigen::Vector3f>& points, double leaf,
-                                    bool want_point_to_voxel) {
-  return Downsample(points, nullptr, leaf, want_point_to_voxel);
+                                    bool want_point_to_voxel, VoxelGridScratch* scratch) {
+  return Downsample(points, nullptr, leaf, want_point_to_voxel, scratch);
 }
 
 VoxelGridResult VoxelGridDownsampleWeighted(const std::vector<Eigen::Vector3f>& points,
-                                            const std::vector<double>& weights, double leaf) {
+                                            const std::vector<double>& weights, double leaf,
+                                            VoxelGridScratch* scratch) {
   if (weights.size() != points.size())
     throw std::invalid_argument("VoxelGridDownsampleWeighted: one weight per point");
   for (double w : weights)
     if (!(w > 0.0) || !std::isfinite(w))
       throw std::invalid_argument("VoxelGridDownsampleWeighted: weights must be > 0");
-  return Downsample(points, &weights, leaf, false);
+  return Downsample(points, &weights, leaf, false, scratch);
 }
 
 }  // namespace trailscope::ground

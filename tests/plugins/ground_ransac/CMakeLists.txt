@@ -2,6 +2,7 @@
 set(ground_ransac_tests
     geometry_test
     voxel_grid_test
+    neighbour_grid_test
     keyframe_cloud_test
     keyframe_accumulator_test
     ground_segmenter_test

@@ -274,6 +274,48 @@ TEST(GroundSegmenterTest, GridNeighbourSearchEqualsPclKdTree) {
   }
 }
 
+// Stricter, on the cloud the speed benchmark segments (10 accumulated semi-dense keyframes along
+// a flight): the grid's answers are PCL's, so every point gets the same label and RANSAC the
+// same inliers.
+TEST(GroundSegmenterTest, GridGivesTheKdTreeLabelsOnAnAccumulatedCloud) {
+  const Scene scene = testing::ForestScene();
+  std::vector<Eigen::Vector3f> cloud;
+  const Similarity3 current = testing::CameraPose({0.2 * std::sin(3.6), 3.6, 1.5}, 10 * kDeg, 2 * kDeg, 0.03 * 3.6);
+  for (int k = 0; k < 10; ++k) {
+    const double y = 0.4 * k;
+    const Similarity3 T = testing::CameraPose({0.2 * std::sin(y), y, 1.5}, 10 * kDeg, 2 * kDeg, 0.03 * y);
+    testing::RenderOptions ro;
+    ro.density = DepthDensity::kSemiDense;
+    ro.coverage = 0.25;
+    ro.relative_noise = 0.003;
+    ro.seed = 1 + k;
+    const auto rendered = testing::RenderKeyframe(scene, T, Camera320(), ro, k);
+    const Similarity3 rel = current.Inverse() * T;
+    for (const Eigen::Vector3f& p : BackProjectKeyframe(rendered.view, BackProjectionOptions{}))
+      cloud.push_back((rel.scale * rel.rotation * p.cast<double>() + rel.translation).cast<float>());
+  }
+  SegmenterOptions kd;
+  kd.neighbour_search = NeighbourSearch::kKdTree;
+  const SegmentationResult a = Segment(cloud, kd, DepthDensity::kSemiDense);
+  const SegmentationResult b = Segment(cloud, {}, DepthDensity::kSemiDense);
+  ASSERT_TRUE(a.valid && b.valid) << a.reason << " / " << b.reason;
+  ASSERT_EQ(a.labelled.size(), b.labelled.size());
+  int different = 0;
+  for (size_t i = 0; i < a.labelled.size(); ++i) {
+    EXPECT_EQ(a.labelled[i].position, b.labelled[i].position);
+    different += a.labelled[i].label != b.labelled[i].label;
+  }
+  EXPECT_EQ(different, 0) << "of " << a.labelled.size();
+  EXPECT_EQ(a.after_outliers, b.after_outliers);
+  EXPECT_EQ(a.ground_candidates, b.ground_candidates);
+  EXPECT_EQ(a.ransac_inliers, b.ransac_inliers);
+  EXPECT_EQ(a.obstacle_points_count, b.obstacle_points_count);
+  EXPECT_LT(AngleDeg(a.plane.normal, b.plane.normal), 1e-6);
+  std::printf("[ grid=kd ] %zu points, %d after outliers, %d candidates, %d inliers, %d obstacles\n",
+              cloud.size(), b.after_outliers, b.ground_candidates, b.ransac_inliers,
+              b.obstacle_points_count);
+}
+
 TEST(GroundSegmenterTest, OptionsValidation) {
   SegmenterOptions o;
   std::string error;

@@ -105,6 +105,7 @@ class GroundRansac {
   GroundRansacOptions options_;
   KeyframeAccumulator accumulator_;
   GroundSegmenter segmenter_;
+  std::vector<Eigen::Vector3f> union_;  // the accumulated cloud, its memory reused per keyframe
   std::mt19937_64 rng_;
 
   // Latest valid keyframe result, in world coordinates, for per-frame re-projection.

@@ -13,6 +13,8 @@
 
 #include "trailscope/ground_ransac/geometry.h"
 #include "trailscope/ground_ransac/keyframe_view.h"
+#include "trailscope/ground_ransac/neighbour_grid.h"
+#include "trailscope/ground_ransac/voxel_grid.h"
 
 namespace trailscope::ground {
 
@@ -167,11 +169,23 @@ class GroundSegmenter {
 
   // Segments a cloud in camera coordinates (or any frame with the configured up axis). NaN/Inf
   // points are ignored. `rng` drives RANSAC's sampling (same state + input ⇒ same result).
+  // Not const: the segmenter keeps its working buffers from one call to the next (their memory,
+  // never their contents), so one segmenter must not segment two clouds at once.
   SegmentationResult Segment(const std::vector<Eigen::Vector3f>& points, DepthDensity density,
-                             std::mt19937_64* rng) const;
+                             std::mt19937_64* rng);
 
  private:
   SegmenterOptions options_;
+  // Working memory of the per-keyframe passes over the ~10⁵–10⁶ raw points. Fresh buffers of
+  // this size cost more in page faults than the passes themselves (measured: the voxel stage
+  // took 2-3x as long when its buffers were new each keyframe).
+  struct Buffers {
+    std::vector<Eigen::Vector3f> points;  // finite, in units
+    std::vector<float> z;                 // for the median depth
+    VoxelGridScratch voxel;
+    NeighbourGrid::Neighbourhoods neighbourhoods;  // radius r_large, on the voxel centroids
+  };
+  Buffers buffers_;
 };
 
 }  // namespace trailscope::ground

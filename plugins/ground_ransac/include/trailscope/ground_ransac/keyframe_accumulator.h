@@ -51,6 +51,9 @@ class KeyframeAccumulator {
   // the ids that contributed, oldest first.
   std::vector<Eigen::Vector3f> UnionInCamera(const Similarity3& T_world_cam,
                                              std::vector<int64_t>* ids_used = nullptr) const;
+  // The same into `out` (cleared; its capacity is reused from one keyframe to the next).
+  void UnionInCamera(const Similarity3& T_world_cam, std::vector<Eigen::Vector3f>* out,
+                     std::vector<int64_t>* ids_used = nullptr) const;
 
   // Entries sorted by increasing id.
   const std::deque<Entry>& entries() const { return entries_; }

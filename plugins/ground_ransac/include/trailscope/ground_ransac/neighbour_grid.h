@@ -1,68 +1,132 @@
 // Exact neighbour queries on a voxel-downsampled cloud through a uniform grid of cubic cells
-// (no PCL). Points are processed cell by cell against the 3x3x3 block of cells around them, so a
-// radius query with r <= cell is always exact, and a k-nearest query is exact whenever the k-th
-// neighbour is nearer than the block's boundary ("certified"); the caller answers the others with
-// a kd-tree. On voxel-grid output (at most one point per leaf) this does the work of the
-// statistical outlier filter and the two normal estimations 3–4x faster than FLANN queries.
+// (no PCL). Points are sorted by cell and processed cell by cell against the (2·ring + 1)³ block
+// of cells around them, so a radius query with r <= ring·cell is always exact, and a k-nearest
+// query is exact whenever k other points lie nearer than the block's boundary ("certified"). The
+// points a block cannot certify are searched again with wider blocks, ring by ring, and the last
+// few (more isolated than 8 rings) exhaustively. On voxel-grid output (at most one point per
+// leaf) one pass does the neighbour work of the statistical outlier filter and of both normal
+// estimations, several times faster than FLANN's kd-tree with the same answers.
 #pragma once
 
 #include <Eigen/Core>
 
 #include <cstdint>
-#include <functional>
+#include <memory>
+#include <new>
+#include <utility>
 #include <vector>
 
 namespace trailscope::ground {
 
-// Mean of the square roots of the k smallest entries of `squared` (squared distances), the
-// statistical outlier filter's per-point statistic. Reorders `squared`. Throws
-// std::invalid_argument unless 1 <= k <= squared->size().
-double MeanOfKSmallestDistances(std::vector<float>* squared, int k);
+// std::allocator whose value-less construct leaves the element default-initialised, so resize()
+// does not zero-fill: the neighbour lists are written element by element right after.
+template <typename T>
+struct UninitialisedAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = UninitialisedAllocator<U>;
+  };
+  UninitialisedAllocator() = default;
+  template <typename U>
+  UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+// Mean of the square roots of the k smallest of squared[0, n) (squared distances, every entry
+// known to be <= `bound`, > 0), the statistical outlier filter's per-point statistic: a histogram of the entries over [0, bound] picks the bucket holding the k-th smallest, so
+// only that bucket is ordered (the 41 smallest of ~64 in four linear passes, no nth_element).
+// `scratch` is reused between calls. Throws std::invalid_argument unless 1 <= k <= n.
+struct SelectScratch {
+  std::vector<uint8_t> bucket;
+  std::vector<float> pivot, below;
+};
+double MeanOfKSmallestBounded(const float* squared, int n, int k, float bound,
+                              SelectScratch* scratch);
 
 class NeighbourGrid {
  public:
-  // Throws std::invalid_argument unless cell > 0. Non-finite points must not be passed.
-  // `ring`: queries look at the (2·ring + 1)³ block of cells around a point's cell, so radius
-  // queries are exact up to ring·cell. Smaller cells with a larger ring examine fewer candidates
-  // (ring 2 with cell r/2: 15.6 r³ of volume instead of 27 r³).
-  NeighbourGrid(const std::vector<Eigen::Vector3f>& points, double cell, int ring = 1);
+  // Throws std::invalid_argument unless cell > 0 and 1 <= ring <= 8. Non-finite points must not
+  // be passed, and the cloud must span fewer than 2^21 − 20 cells per axis (voxel-grid output
+  // does: the voxel grid refuses more than 2^21 leaves, and a cell is larger than a leaf).
+  // `ring`: the main pass looks at the (2·ring + 1)³ block of cells around a point's cell, so
+  // radius queries are exact up to ring·cell. Smaller cells with a larger ring examine fewer
+  // candidates (ring 2 with cell r/2: 15.6 r³ of volume instead of 27 r³).
+  NeighbourGrid(const std::vector<Eigen::Vector3f>& points, double cell, int ring = 2);
 
-  // Mean distance from each point of `which` to its k nearest other points (as PCL's statistical
-  // outlier removal defines it); NaN where not certified, and those indices are appended to
-  // `uncertified`: the exact answer for the few points a finer search could not certify.
-  // `ring` (>= the grid's) widens the block for these points only.
-  std::vector<double> MeanKnnDistancesOf(const std::vector<int>& which, int k, int ring,
-                                         std::vector<int>* uncertified) const;
-
-  // Every point's neighbourhood within `radius` (<= ring·cell), itself included, stored once (CSR):
-  // neighbours of point i are index[begin[i] .. begin[i+1]) with squared distances sq (same
-  // range), in no particular order. One search serves the outlier filter (the k nearest are
-  // certified when at least k others lie within the radius) and both normal scales, which is
-  // what keeps the segmentation within its time budget.
+  // Every point's neighbourhood within ring·cell, itself included (rows by point: the neighbours
+  // of point i are index[begin[i] .. end[i]) with squared distances sq in the same range, in no
+  // particular order; rows are laid out in the grid's order, not by i). index and sq are
+  // longer than the rows need: their memory is meant to be kept by the caller from one cloud
+  // to the next (not zero-filled on growth).
   struct Neighbourhoods {
-    std::vector<int> begin;
-    std::vector<int> index;
-    std::vector<float> sq;
+    std::vector<int> begin, end;
+    std::vector<int, UninitialisedAllocator<int>> index;
+    std::vector<float, UninitialisedAllocator<float>> sq;
   };
-  Neighbourhoods RadiusNeighbourhoods(double radius) const;
+
+  // Mean distance from every point to its k nearest other points (PCL's statistical outlier
+  // statistic; exact, NaN only when the cloud has fewer than k + 1 points). The k nearest come
+  // from the point's block (those within ring·cell, else all nearer than the block's boundary),
+  // else from wider blocks ring by ring, else from coarser grids or all points. The same pass
+  // fills `neighbourhoods` (optional) with every point's neighbours within ring·cell.
+  std::vector<double> MeanKnnDistances(int k, Neighbourhoods* neighbourhoods = nullptr) const;
+
+  // Mean k-nearest distance of the points `which` only, ring by ring from `first_ring` (exact).
+  std::vector<double> MeanKnnDistancesOf(const std::vector<int>& which, int k,
+                                         int first_ring = 1) const;
 
   double cell() const { return cell_; }
 
  private:
-  // Calls f(cell_begin, cell_end, candidates) per occupied cell: the sorted point order
-  // [begin, end) of the cell and the indices of all points in its 3x3x3 block.
-  void ForEachCell(const std::function<void(int, int, const std::vector<int>&)>& f) const;
-  // Distance from p to the boundary of the 3x3x3 block around its cell.
+  // The candidates of one cell's block, contiguous (cache friendly), and scratch for distances.
+  struct BlockCandidates {
+    std::vector<float> x, y, z, dist;
+    std::vector<int> index;
+  };
+  // per_cell(c, block) for every occupied cell c in key order, with the points of its
+  // (2·ring + 1)³ block.
+  template <typename PerCell>
+  void SweepBlocks(PerCell per_cell) const;
+  static void BlockDistances(float px, float py, float pz, BlockCandidates* block);
+  // Sorted positions [first, last) of the points whose cells lie in the rows (y + dy, z + dz),
+  // x − r .. x + r of the block of ring r around the cell `key`. `cursors` (one per row, kept
+  // by the caller between calls) make a sweep over cells in key order cost a few steps per row.
+  void BlockSpans(uint64_t key, int r, std::vector<std::pair<int, int>>* spans,
+                  std::vector<size_t>* cursors) const;
+  // Distance from p to the boundary of the (2·ring + 1)³ block around its cell.
   float BlockMargin(const Eigen::Vector3f& p, int ring) const;
   uint64_t KeyOf(const Eigen::Vector3f& p) const;
+  // Exact mean k-nearest distances of the `count` points at sorted positions[0, count), all in one
+  // cell, from blocks of rings first_ring .. 8 (one block per ring for all of them); NaN where even
+  // the widest block cannot certify the answer.
+  // upper[w]: where even ring 8 does not certify the answer, the (k + 1)-th smallest distance
+  // to the points of that block (a bound on the true one), else infinity.
+  void MeanKnnByRings(const int* positions, int count, int k, int first_ring, double* mean,
+                      float* upper, std::vector<float>* d, SelectScratch* scratch,
+                      std::vector<std::vector<size_t>>* ring_cursors) const;
+  int CellOf(int s) const;  // the cell of sorted position s
+  // Exact mean k-nearest distances of the points at sorted `positions`: rings, then (for the
+  // few left) all points or (for many) a grid of 8x wider cells. NaN only when n < k + 1.
+  // `first_rings` (optional, one per position): where to start each point's search instead.
+  void MeanKnnOfPositions(const std::vector<int>& positions, int k, int first_ring,
+                          std::vector<double>* mean,
+                          const std::vector<int>* first_rings = nullptr) const;
 
-  const std::vector<Eigen::Vector3f>& points_;
   double cell_;
-  int ring_ = 1;
+  int ring_ = 2;
   Eigen::Vector3d origin_;
-  std::vector<int> order_;                    // point indices sorted by cell key
-  std::vector<uint64_t> cell_keys_;           // sorted unique keys
-  std::vector<int> cell_begin_;               // cell i = order_[cell_begin_[i], cell_begin_[i+1])
+  std::vector<int> order_;          // point indices sorted by cell key (sorted position → index)
+  std::vector<float> xs_, ys_, zs_;  // coordinates in sorted order (contiguous candidates)
+  std::vector<int> position_;       // index → sorted position
+  std::vector<uint64_t> cell_keys_;  // sorted unique keys
+  std::vector<int> cell_begin_;      // cell c = sorted positions [cell_begin_[c], cell_begin_[c+1])
 };
 
 }  // namespace trailscope::ground

@@ -22,14 +22,25 @@ struct VoxelGridResult {
   const char* reason = "";
 };
 
+// Working memory of the downsampling (keys and their radix sort), kept between calls by a caller
+// that grids a cloud per keyframe: fresh buffers of this size cost more in page faults than the
+// sort itself.
+struct VoxelGridScratch {
+  std::vector<uint64_t> keys, keys_tmp;
+  std::vector<uint32_t> index, index_tmp;
+};
+
 // Throws std::invalid_argument unless leaf > 0 and finite. Non-finite points are skipped.
+// `scratch` (optional) is reused working memory.
 VoxelGridResult VoxelGridDownsample(const std::vector<Eigen::Vector3f>& points, double leaf,
-                                    bool want_point_to_voxel = false);
+                                    bool want_point_to_voxel = false,
+                                    VoxelGridScratch* scratch = nullptr);
 // The same with a weight per point (weighted centroids; `weights` as long as `points`, > 0).
 // Re-gridding a voxel grid's centroids with their weights at a larger leaf gives each coarse
 // voxel the weighted mean of the fine centroids it contains: the point-budget step of the
 // segmenter uses it instead of a second pass over the ~10⁶ raw points.
 VoxelGridResult VoxelGridDownsampleWeighted(const std::vector<Eigen::Vector3f>& points,
-                                            const std::vector<double>& weights, double leaf);
+                                            const std::vector<double>& weights, double leaf,
+                                            VoxelGridScratch* scratch = nullptr);
 
 }  // namespace trailscope::ground
