@@ -15,6 +15,12 @@ constexpr uint64_t kMask = (uint64_t{1} << kBits) - 1;
 // Widest block of the ring-by-ring search; the grid's origin keeps this many empty cells below
 // the cloud so that block lookups never go negative.
 constexpr int kMaxRing = 8;
+// The wider searches: rings up to kLevelRings on one grid, then the same on a grid of cells
+// kCoarsen times as wide (a block of few rows again), and so on until one block holds the whole
+// cloud. (Measured on depth_lsd clouds, where a third of the voxels are too sparse for their own
+// block: 4 and 4 halve the time of rings up to 8 and one 8x coarser grid.)
+constexpr int kLevelRings = 4;
+constexpr int kCoarsen = 4;
 
 uint64_t Pack(int64_t x, int64_t y, int64_t z) {
   return static_cast<uint64_t>(x) | (static_cast<uint64_t>(y) << kBits) |
@@ -203,7 +209,7 @@ void NeighbourGrid::MeanKnnByRings(const int* positions, int count, int k, int f
     upper[w] = std::numeric_limits<float>::infinity();
   }
   // The k nearest others are the k + 1 nearest including the point itself (distance 0).
-  for (int r = first_ring; r <= kMaxRing && left > 0; ++r) {
+  for (int r = first_ring; r <= kLevelRings && left > 0; ++r) {
     BlockSpans(key, r, &spans, &cursors[r]);
     int in_block = 0;
     for (const auto& [a, b] : spans) in_block += b - a;
@@ -228,7 +234,7 @@ void NeighbourGrid::MeanKnnByRings(const int* positions, int count, int k, int f
           farthest = std::max(farthest, in ? q : 0.0f);
         }
       if (within < k + 1) {
-        if (r == kMaxRing && in_block >= k + 1) {
+        if (r == kLevelRings && in_block >= k + 1) {
           // Not certified even by the widest block, but its k + 1 nearest bound the true ones:
           // the exhaustive search need only select among the points nearer than that.
           int t = 0;
@@ -257,9 +263,10 @@ void NeighbourGrid::MeanKnnOfPositions(const std::vector<int>& positions, int k,
   if (n < k + 1) return;
   std::vector<float> d;
   SelectScratch scratch;
-  std::vector<int> left;  // indices into `positions` more isolated than 8 rings
-  std::vector<std::vector<size_t>> ring_cursors(kMaxRing + 1);  // per ring, per row
-  std::vector<float> upper(positions.size());  // bound on the (k + 1)-th distance, or inf
+  std::vector<int> left;  // indices into `positions` more isolated than kLevelRings rings
+  std::vector<int> next_ring;  // for each of `left`: the ring to start at on the coarser grid
+  std::vector<std::vector<size_t>> ring_cursors(kLevelRings + 1);  // per ring, per row
+  std::vector<float> upper(positions.size(), std::numeric_limits<float>::infinity());
   // Groups of positions in one cell share their blocks (the grid's callers pass them sorted).
   for (size_t w = 0; w < positions.size();) {
     size_t e = w + 1;
@@ -268,66 +275,59 @@ void NeighbourGrid::MeanKnnOfPositions(const std::vector<int>& positions, int k,
     int ring = first_ring;
     if (first_rings != nullptr)
       ring = *std::min_element(first_rings->begin() + w, first_rings->begin() + e);
-    MeanKnnByRings(positions.data() + w, static_cast<int>(e - w), k, ring, mean->data() + w,
-                   upper.data() + w, &d, &scratch, &ring_cursors);
+    if (ring <= kLevelRings)
+      MeanKnnByRings(positions.data() + w, static_cast<int>(e - w), k, ring, mean->data() + w,
+                     upper.data() + w, &d, &scratch, &ring_cursors);
     for (size_t v = w; v < e; ++v)
-      if (std::isnan((*mean)[v])) left.push_back(static_cast<int>(v));
+      if (std::isnan((*mean)[v])) {
+        left.push_back(static_cast<int>(v));
+        // Estimated to need ring r here: ring ⌈r / kCoarsen⌉ there.
+        const int r = first_rings != nullptr ? (*first_rings)[v] : first_ring;
+        next_ring.push_back(std::max(1, (r + kCoarsen - 1) / kCoarsen));
+      }
     w = e;
-  }
-  // Bounded by the widest block: all points, keeping only the ones within the bound.
-  {
-    size_t unbounded = 0;
-    for (int w : left) {
-      const float u = upper[w];
-      if (!std::isfinite(u)) {
-        left[unbounded++] = w;
-        continue;
-      }
-      const int s = positions[w];
-      d.resize(n);
-      int c = 0;
-      for (int j = 0; j < n; ++j) {  // branch-free compaction
-        const float dx = xs_[s] - xs_[j], dy = ys_[s] - ys_[j], dz = zs_[s] - zs_[j];
-        const float q = dx * dx + dy * dy + dz * dz;  // FLANN's L2_Simple order
-        d[c] = q;
-        c += q <= u;
-      }
-      (*mean)[w] = u > 0.0f ? SumSqrtOfKSmallest(d.data(), c, k + 1, u, &scratch) / k : 0.0;
-    }
-    left.resize(unbounded);
   }
   if (left.empty()) return;
   constexpr size_t kMaxExhaustive = 64;  // below this, all points are cheaper than a grid
   if (left.size() <= kMaxExhaustive) {
     for (int w : left) {
+      // Bounded when the widest block held k + 1 points: keep only the ones within the bound.
+      const float u = upper[w];
       const int s = positions[w];
       d.resize(n);
+      int c = 0;
       float farthest = 0.0f;
-      for (int j = 0; j < n; ++j) {
+      for (int j = 0; j < n; ++j) {  // branch-free compaction
         const float dx = xs_[s] - xs_[j], dy = ys_[s] - ys_[j], dz = zs_[s] - zs_[j];
-        d[j] = dx * dx + dy * dy + dz * dz;
-        farthest = std::max(farthest, d[j]);
+        const float q = dx * dx + dy * dy + dz * dz;  // FLANN's L2_Simple order
+        d[c] = q;
+        const bool in = q <= u;
+        c += in;
+        farthest = std::max(farthest, in ? q : 0.0f);
       }
-      (*mean)[w] = farthest > 0.0f ? SumSqrtOfKSmallest(d.data(), n, k + 1, farthest, &scratch) / k
+      (*mean)[w] = farthest > 0.0f ? SumSqrtOfKSmallest(d.data(), c, k + 1, farthest, &scratch) / k
                                    : 0.0;
     }
     return;
   }
-  // Many isolated points: the same search on a grid of cells 8x as wide (each level exact; the
-  // cells grow until one block holds the whole cloud).
+  // Many isolated points: the same search on a grid of cells kCoarsen times as wide (each level
+  // exact; the cells grow until one block holds the whole cloud).
   std::vector<Eigen::Vector3f> pts(n);
   for (int s = 0; s < n; ++s) pts[order_[s]] = Eigen::Vector3f(xs_[s], ys_[s], zs_[s]);
-  const NeighbourGrid coarse(pts, kMaxRing * cell_, 1);
+  const NeighbourGrid coarse(pts, kCoarsen * cell_, 1);
   // In the coarse grid's order, so the points of one coarse cell come together.
-  std::vector<std::pair<int, int>> by_position(left.size());  // (coarse position, w)
+  std::vector<std::pair<int, int>> by_position(left.size());  // (coarse position, v)
   for (size_t v = 0; v < left.size(); ++v)
-    by_position[v] = {coarse.position_[order_[positions[left[v]]]], left[v]};
+    by_position[v] = {coarse.position_[order_[positions[left[v]]]], static_cast<int>(v)};
   std::sort(by_position.begin(), by_position.end());
-  std::vector<int> coarse_positions(left.size());
-  for (size_t v = 0; v < left.size(); ++v) coarse_positions[v] = by_position[v].first;
+  std::vector<int> coarse_positions(left.size()), coarse_rings(left.size());
+  for (size_t v = 0; v < left.size(); ++v) {
+    coarse_positions[v] = by_position[v].first;
+    coarse_rings[v] = next_ring[by_position[v].second];
+  }
   std::vector<double> m;
-  coarse.MeanKnnOfPositions(coarse_positions, k, 1, &m);
-  for (size_t v = 0; v < left.size(); ++v) (*mean)[by_position[v].second] = m[v];
+  coarse.MeanKnnOfPositions(coarse_positions, k, 1, &m, &coarse_rings);
+  for (size_t v = 0; v < left.size(); ++v) (*mean)[left[by_position[v].second]] = m[v];
 }
 
 std::vector<double> NeighbourGrid::MeanKnnDistancesOf(const std::vector<int>& which, int k,
@@ -465,13 +465,13 @@ std::vector<double> NeighbourGrid::MeanKnnDistances(int k, Neighbourhoods* neigh
       const double reach = margin * std::sqrt((k + 1.0) / std::max<size_t>(count, 1)) * kReachMargin;
       deferred.push_back(s);
       deferred_ring.push_back(
-          std::clamp(static_cast<int>(std::ceil(reach / cell_)), ring_ + 1, kMaxRing));
+          std::clamp(static_cast<int>(std::ceil(reach / cell_)), ring_ + 1, kLevelRings * kCoarsen));
     }
   });
   // The isolated points: wider blocks, ring by ring, then coarser grids.
   if (!deferred.empty()) {
     std::vector<double> m;
-    MeanKnnOfPositions(deferred, k, std::min(ring_ + 1, kMaxRing), &m, &deferred_ring);
+    MeanKnnOfPositions(deferred, k, ring_ + 1, &m, &deferred_ring);
     for (size_t w = 0; w < deferred.size(); ++w) mean[order_[deferred[w]]] = m[w];
   }
   return mean;
