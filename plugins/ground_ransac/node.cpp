@@ -57,6 +57,9 @@ const OptionBinder<O>& binder() {
     b.real("min_plane_inlier_fraction", [](O& o) -> double& { return o.segmenter.min_plane_inlier_fraction; }, 0, 1, "and this fraction of the candidates");
     b.real("mask_min_fraction", [](O& o) -> double& { return o.mask.detector_min_fraction; }, 0, 1, "an 80x60 cell is an obstacle when more than this fraction of it is (0: any pixel)");
     b.flag("splat_footprint", [](O& o) -> bool& { return o.mask.splat_footprint; }, "draw each obstacle voxel as its projected footprint, not one pixel");
+    b.flag("clear_seen_through", [](O& o) -> bool& { return o.mask.clear_seen_through; }, "on keyframes, leave out footprint pixels where the keyframe's own depth shows a surface behind the obstacle");
+    b.flag("dense_missing_depth_is_free", [](O& o) -> bool& { return o.mask.dense_missing_depth_is_free; }, "with a dense keyframe, also leave out footprint pixels without depth (nothing in range there)");
+    b.real("seen_through_leaves", [](O& o) -> double& { return o.mask.seen_through_leaves; }, 0, 1e3, "how far behind (in voxel leaves, beyond 2 sigma) a seen surface must be to clear a footprint pixel");
     return b;
   }();
   return b;

@@ -41,6 +41,11 @@ struct Tally {
   std::array<double, kBins> below_true_h{};  // sum of true heights above terrain of "below" pixels
   std::array<double, kBins> below_plane_h{};
   std::array<long, kBins> below_under_05{};   // below-threshold pixels with true height < 0.5 m
+  // False positives (drawn, not ground truth) by the depth of the surface seen in the pixel:
+  // drawn over a farther surface (a footprint overhanging an obstacle's silhouette), or over the
+  // surface itself, which lies below the ground truth's 0.25 m above the terrain (terrain above
+  // the fitted plane, low vegetation), or other.
+  std::array<long, kBins> fp{}, fp_overhang{}, fp_low{};
 };
 
 int Bin(double z) {
@@ -210,6 +215,24 @@ int main(int argc, char** argv) {
             if (fm.binary.at<uint8_t>(y, x)) ++t.lost_sor[b];
           }
         }
+      for (int y = 0; y < gt_full.rows; ++y)
+        for (int x = 0; x < gt_full.cols; ++x) {
+          if (gt_full.at<uint8_t>(y, x) || !pred_full.at<uint8_t>(y, x)) continue;
+          const float z = depth.at<float>(y, x);
+          const int b = Bin(z > 0 ? z : 1e8);
+          ++t.fp[b];
+          const float drawn = res.mask.depth.empty() ? 0.0f : res.mask.depth.at<float>(y, x);
+          if (drawn > 0 && z > drawn + 2.0 * res.segmentation.effective_leaf) {
+            ++t.fp_overhang[b];
+            continue;
+          }
+          if (z > oo.min_depth_m && z <= oo.max_depth_m) {
+            const Eigen::Vector3d X((x - cam.cx) / cam.fx * z, (y - cam.cy) / cam.fy * z, z);
+            const Eigen::Vector3d W = Twc * X;
+            const double true_h = W.z() - world.height(static_cast<float>(W.x()), static_cast<float>(W.y()));
+            if (true_h < 0.25) ++t.fp_low[b];
+          }
+        }
     } else {
       if (std::isfinite(s.iou)) bt_iou.add(s.iou);
       if (std::isfinite(sm.iou)) bt_iou_med.add(sm.iou);
@@ -234,6 +257,13 @@ int main(int argc, char** argv) {
                 100 * t.no_depth[b] / n, 100 * t.below[b] / n, 100 * t.lost[b] / n,
                 100 * t.lost_sor[b] / n, t.below_true_h[b] / nb, t.below_plane_h[b] / nb,
                 100.0 * t.below_under_05[b] / nb);
+  }
+  std::printf("false-positive pixels on keyframes by depth of the surface seen (full res):\n");
+  std::printf("%10s %9s %9s %9s\n", "depth m", "fp", "overhang", "low surf");
+  for (int b = 0; b < kBins; ++b) {
+    const double n = std::max<long>(1, t.fp[b]);
+    std::printf("%4.0f-%-5.0f %9ld %8.1f%% %8.1f%%\n", kBinEdges[b], std::min(kBinEdges[b + 1], 99.0),
+                t.fp[b], 100 * t.fp_overhang[b] / n, 100 * t.fp_low[b] / n);
   }
   return 0;
 }

@@ -36,7 +36,8 @@ GroundRansac::GroundRansac(const GroundRansacOptions& options, uint64_t seed)
       segmenter_(options_.segmenter),
       rng_(seed) {}
 
-GroundResult GroundRansac::Finish(GroundResult result, const std::optional<PinholeCamera>& camera) {
+GroundResult GroundRansac::Finish(GroundResult result, const std::optional<PinholeCamera>& camera,
+                                  const KeyframeView* keyframe) {
   const SegmentationResult& s = result.segmentation;
   result.valid = s.valid;
   result.status = s.status;
@@ -46,7 +47,11 @@ GroundResult GroundRansac::Finish(GroundResult result, const std::optional<Pinho
     if (camera) {
       result.attitude = AttitudeFromPlane(s.plane, *camera);
       const StageClock t0;
-      result.mask = RenderObstacleMask(s.obstacle_points, s.effective_leaf, *camera, options_.mask);
+      // On keyframes the mask also sees the keyframe's own depth (pixels seen through are free).
+      result.mask = RenderObstacleMask(s.obstacle_points, s.effective_leaf, *camera, options_.mask,
+                                       keyframe ? &keyframe->inverse_depth : nullptr,
+                                       keyframe ? &keyframe->variance : nullptr,
+                                       keyframe && keyframe->density == DepthDensity::kDense);
       result.timings.mask_ms = MsSince(t0);
     } else {
       result.attitude = AttitudeFromPlane(s.plane, PinholeCamera{1.0, 1.0, 0.0, 0.0, 1, 1});
@@ -82,7 +87,7 @@ GroundResult GroundRansac::ProcessKeyframe(const KeyframeView& kf) {
   result.timings.accumulate_ms = MsSince(t0);
 
   result.segmentation = segmenter_.Segment(union_, kf.density, &rng_);
-  result = Finish(std::move(result), kf.camera);
+  result = Finish(std::move(result), kf.camera, &kf);
   if (result.valid) {
     WorldObstacles w;
     w.keyframe_id = kf.id;

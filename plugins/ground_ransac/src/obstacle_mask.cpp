@@ -19,11 +19,15 @@ bool MaskOptions::IsValid(std::string* error) const {
     return fail("detector_min_fraction must be in [0, 1)");
   if (max_splat_half_side_px < 0) return fail("max_splat_half_side_px must be >= 0");
   if (!(min_depth_in_footprints >= 0.0)) return fail("min_depth_in_footprints must be >= 0");
+  if (!(seen_through_leaves >= 0.0) || !std::isfinite(seen_through_leaves))
+    return fail("seen_through_leaves must be >= 0");
   return true;
 }
 
 ObstacleMask RenderObstacleMask(const std::vector<Eigen::Vector3f>& points_cam, double footprint,
-                                const PinholeCamera& camera, const MaskOptions& options) {
+                                const PinholeCamera& camera, const MaskOptions& options,
+                                const cv::Mat* seen_inverse_depth, const cv::Mat* seen_variance,
+                                bool seen_is_dense) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("MaskOptions: " + error);
   if (!camera.IsValid()) throw std::invalid_argument("RenderObstacleMask: invalid camera");
@@ -32,6 +36,19 @@ ObstacleMask RenderObstacleMask(const std::vector<Eigen::Vector3f>& points_cam, 
 
   ObstacleMask m;
   const int w = camera.width, h = camera.height;
+  const cv::Mat* seen = options.clear_seen_through && seen_inverse_depth != nullptr &&
+                                !seen_inverse_depth->empty()
+                            ? seen_inverse_depth
+                            : nullptr;
+  const cv::Mat* seen_var = seen != nullptr && seen_variance != nullptr && !seen_variance->empty()
+                                ? seen_variance
+                                : nullptr;
+  if (seen != nullptr && (seen->type() != CV_32F || seen->cols != w || seen->rows != h))
+    throw std::invalid_argument("RenderObstacleMask: seen inverse depth must be CV_32F of the camera's size");
+  if (seen_var != nullptr && (seen_var->type() != CV_32F || seen_var->size() != seen->size()))
+    throw std::invalid_argument("RenderObstacleMask: seen variance must be CV_32F like the inverse depth");
+  const double behind = options.seen_through_leaves * footprint;
+  const bool missing_is_free = seen_is_dense && options.dense_missing_depth_is_free;
   m.depth = cv::Mat::zeros(h, w, CV_32F);
   const double min_z = std::max(options.min_depth_in_footprints * footprint, 1e-12);
   const double half_fx = 0.5 * footprint * camera.fx, half_fy = 0.5 * footprint * camera.fy;
@@ -59,10 +76,23 @@ ObstacleMask RenderObstacleMask(const std::vector<Eigen::Vector3f>& points_cam, 
     if (cu >= 0 && cu < w && cv_ >= 0 && cv_ < h) ++m.points_projected;
     const float zf = static_cast<float>(z);
     z_near = std::min(z_near, z);
+    // Inverse depth of a surface clearly behind this voxel.
+    const float rho_behind = static_cast<float>(1.0 / (z + behind));
     for (int y = std::max(0, y0); y <= std::min(h - 1, y1); ++y) {
       float* row = m.depth.ptr<float>(y);
-      for (int x = std::max(0, x0); x <= std::min(w - 1, x1); ++x)
+      const float* seen_row = seen != nullptr ? seen->ptr<float>(y) : nullptr;
+      const float* var_row = seen_var != nullptr ? seen_var->ptr<float>(y) : nullptr;
+      for (int x = std::max(0, x0); x <= std::min(w - 1, x1); ++x) {
+        if (seen_row != nullptr) {
+          if (seen_row[x] > 0.0f) {  // NaN (no depth) fails the test
+            const float sigma = var_row != nullptr && var_row[x] > 0.0f ? std::sqrt(var_row[x]) : 0.0f;
+            if (seen_row[x] + 2.0f * sigma < rho_behind) continue;  // seen through: not drawn
+          } else if (missing_is_free) {
+            continue;  // a dense map saw nothing in range here
+          }
+        }
         if (row[x] == 0.0f || zf < row[x]) row[x] = zf;  // z-buffer: nearest obstacle wins
+      }
     }
   }
   m.binary = m.depth > 0.0f;  // 255 / 0

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 namespace trailscope::ground {
 namespace {
 
@@ -78,6 +81,49 @@ TEST(ObstacleMaskTest, NonMultipleSizesAndThreshold) {
   MaskOptions bad;
   bad.detector_width = 0;
   EXPECT_THROW(RenderObstacleMask({}, 0.0, cam, bad), std::invalid_argument);
+}
+
+// Beyond the paper: on keyframes the image's own depth clears footprint pixels where the camera saw
+// a surface behind the obstacle (the square splat overhanging the silhouette).
+TEST(ObstacleMaskTest, FootprintPixelsSeenThroughAreNotDrawn) {
+  // The 10x10 footprint of FootprintSplatCoversTheVoxel (pixels 315..324, depth 5, leaf 0.1).
+  const std::vector<Eigen::Vector3f> voxel = {{0.f, 0.f, 5.0f}};
+  cv::Mat seen(480, 640, CV_32F, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
+  // Columns 320..324 see a wall 10 m away; column 315 sees the obstacle itself (depth 5.1, within
+  // two leaves); 316..319 have no depth.
+  seen(cv::Rect(320, 0, 5, 480)) = 1.0f / 10.0f;
+  seen(cv::Rect(315, 0, 1, 480)) = 1.0f / 5.1f;
+  const ObstacleMask m = RenderObstacleMask(voxel, 0.1, kCam, MaskOptions{}, &seen);
+  EXPECT_EQ(cv::countNonZero(m.binary), 50);  // columns 315..319
+  EXPECT_EQ(m.binary.at<uint8_t>(240, 315), 255);
+  EXPECT_EQ(m.binary.at<uint8_t>(240, 319), 255);
+  EXPECT_EQ(m.binary.at<uint8_t>(240, 320), 0);
+  // Just inside the tolerance (5 + 2 leaves = 5.2 m): still drawn.
+  seen(cv::Rect(320, 0, 5, 480)) = 1.0f / 5.19f;
+  EXPECT_EQ(cv::countNonZero(RenderObstacleMask(voxel, 0.1, kCam, MaskOptions{}, &seen).binary), 100);
+  // Behind, but not clearly (2σ of the seen inverse depth reaches 1/5.2): drawn.
+  seen(cv::Rect(320, 0, 5, 480)) = 1.0f / 6.0f;
+  cv::Mat var(480, 640, CV_32F, cv::Scalar(0.0f));
+  var(cv::Rect(320, 0, 5, 480)) = std::pow(0.5f * (1.0f / 5.2f - 1.0f / 6.0f) + 1e-4f, 2.0f);
+  EXPECT_EQ(cv::countNonZero(RenderObstacleMask(voxel, 0.1, kCam, MaskOptions{}, &seen, &var).binary), 100);
+  // A farther obstacle seen through the overhang is drawn there (the near footprint does not hide it).
+  seen(cv::Rect(320, 0, 5, 480)) = 1.0f / 10.0f;
+  const ObstacleMask two =
+      RenderObstacleMask({{0.f, 0.f, 5.0f}, {0.05f, 0.f, 10.0f}}, 0.1, kCam, MaskOptions{}, &seen);
+  EXPECT_FLOAT_EQ(two.depth.at<float>(240, 322), 10.0f);
+  EXPECT_FLOAT_EQ(two.depth.at<float>(240, 317), 5.0f);
+  // Off: the paper's splat, every footprint pixel.
+  MaskOptions off;
+  off.clear_seen_through = false;
+  EXPECT_EQ(cv::countNonZero(RenderObstacleMask(voxel, 0.1, kCam, off, &seen).binary), 100);
+  // A dense map saw nothing in range where it has no depth (sky); a semi-dense one says nothing.
+  EXPECT_EQ(cv::countNonZero(RenderObstacleMask(voxel, 0.1, kCam, MaskOptions{}, &seen, nullptr, true).binary), 10);
+  MaskOptions keep_missing;
+  keep_missing.dense_missing_depth_is_free = false;
+  EXPECT_EQ(cv::countNonZero(RenderObstacleMask(voxel, 0.1, kCam, keep_missing, &seen, nullptr, true).binary), 50);
+  // Malformed depth is an error, not a silent mask.
+  const cv::Mat wrong(10, 10, CV_32F, cv::Scalar(0.1f));
+  EXPECT_THROW(RenderObstacleMask(voxel, 0.1, kCam, MaskOptions{}, &wrong), std::invalid_argument);
 }
 
 }  // namespace

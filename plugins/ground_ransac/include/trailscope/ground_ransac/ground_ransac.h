@@ -100,7 +100,9 @@ class GroundRansac {
   // The latest valid ground normal moved into a keyframe's camera (for the kHeight confidence
   // rule of the back-projection); empty before the first plane.
   std::optional<Eigen::Vector3d> GroundNormalHint(const Similarity3& T_world_cam) const;
-  GroundResult Finish(GroundResult result, const std::optional<PinholeCamera>& camera);
+  // `keyframe`: the segmented keyframe (its depth shows where the mask's footprints overhang).
+  GroundResult Finish(GroundResult result, const std::optional<PinholeCamera>& camera,
+                      const KeyframeView* keyframe = nullptr);
 
   GroundRansacOptions options_;
   KeyframeAccumulator accumulator_;

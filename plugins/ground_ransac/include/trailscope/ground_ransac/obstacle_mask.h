@@ -27,6 +27,22 @@ struct MaskOptions {
   int max_splat_half_side_px = 12;  // caps the square of very near points
   // Points nearer than this fraction of `footprint` to the camera plane are not projected.
   double min_depth_in_footprints = 0.5;
+  // Beyond the paper: when the image's own depth is given (keyframes), a footprint pixel where
+  // that depth shows a surface clearly behind the obstacle voxel is not drawn: the camera saw
+  // through there, so the square splat overhangs the obstacle's silhouette. "Clearly behind":
+  // seen inverse depth + 2σ (its standard deviation, when a variance is given; the 2σ of the
+  // paper's neighbour test) below 1/(z + seen_through_leaves·footprint). Two leaves: a voxel
+  // centroid lies within half a leaf of its points and a tilted surface's depth changes by up to a
+  // leaf across one footprint. (Measured with exact depth at 640x480: 99% of the false-positive
+  // pixels of the keyframe masks were such overhangs over a farther surface.)
+  bool clear_seen_through = true;
+  double seen_through_leaves = 2.0;
+  // For a dense depth map (every pixel with a surface in range has a depth) a pixel without depth
+  // saw nothing in range (sky): with this set, it clears footprint pixels too. Semi-dense and
+  // sparse maps leave most pixels without depth for want of texture, which says nothing.
+  // (Measured with exact dense depth at 640x480: after the seen-through test, nearly all of the
+  // remaining false-positive pixels of the keyframe masks were footprints overhanging the sky.)
+  bool dense_missing_depth_is_free = true;
 
   bool IsValid(std::string* error) const;
 };
@@ -40,8 +56,13 @@ struct ObstacleMask {
   int points_projected = 0;   // points that landed inside the image
 };
 
-// Throws std::invalid_argument on an invalid camera or options, or footprint < 0.
+// Throws std::invalid_argument on an invalid camera or options, or footprint < 0, or when
+// seen_inverse_depth (optional: the image's own inverse depth, CV_32F of the camera's size, NaN or
+// <= 0 = none; seen_variance its variance, CV_32F of the same size, or null/empty) is malformed.
+// seen_is_dense: the inverse depth is a dense map (see dense_missing_depth_is_free).
 ObstacleMask RenderObstacleMask(const std::vector<Eigen::Vector3f>& points_cam, double footprint,
-                                const PinholeCamera& camera, const MaskOptions& options);
+                                const PinholeCamera& camera, const MaskOptions& options,
+                                const cv::Mat* seen_inverse_depth = nullptr,
+                                const cv::Mat* seen_variance = nullptr, bool seen_is_dense = false);
 
 }  // namespace trailscope::ground
