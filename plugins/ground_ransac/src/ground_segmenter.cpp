@@ -361,18 +361,22 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
     // neighbour within r_large among the kept points (itself included).
     auto visit = [&](int i, const auto& for_each_neighbour) {
       const Eigen::Vector3f& c = kept_pts[i];
-      // Both scales in one pass: the small neighbourhood is the part within r_small.
+      // Both scales from one neighbourhood: the small one is the part within r_small. Two loops
+      // (ten running sums each fit the registers; twenty in one loop spilled to the stack).
       Moments large, small;
-      for_each_neighbour([&](const Eigen::Vector3f& p, float sq) {
+      for_each_neighbour([&](const Eigen::Vector3f& p, float) {
         const Eigen::Vector3f q = p - c;
-        const double x = q.x(), y = q.y(), z = q.z();
-        large.Add(x, y, z);
-        if (sq <= r_small_sq) small.Add(x, y, z);
+        large.Add(q.x(), q.y(), q.z());
       });
       Eigen::Vector3f n_large, n_small;
       if (!NormalFromMoments(large, up, o.min_normal_neighbours, &n_large)) return;
       (*normals)[i].getNormalVector3fMap() = n_large;
       if (n_large.dot(up) < cos_max) return;  // not facing up: no candidate, whatever its DoN
+      for_each_neighbour([&](const Eigen::Vector3f& p, float sq) {
+        if (sq > r_small_sq) return;
+        const Eigen::Vector3f q = p - c;
+        small.Add(q.x(), q.y(), q.z());
+      });
       if (!NormalFromMoments(small, up, o.min_normal_neighbours, &n_small)) return;
       const float don = 0.5f * (n_small - n_large).norm();  // Ioannou et al.: Δn = (n_s − n_l)/2
       if (don < o.max_don) is_candidate[i] = 1;

@@ -113,19 +113,21 @@ NeighbourGrid::NeighbourGrid(const std::vector<Eigen::Vector3f>& points, double 
   if (!points.empty() && ((hi - origin_) / cell).maxCoeff() > kMaxCell - 2 * kMaxRing - 4)
     throw std::invalid_argument("NeighbourGrid: the cloud spans too many cells");
   const size_t n = points.size();
+  // (key, index) pairs sorted directly: the same order as sorting indices by key then index,
+  // without a cache miss per comparison.
+  std::vector<std::pair<uint64_t, int>> keyed(n);
+  for (size_t i = 0; i < n; ++i) keyed[i] = {KeyOf(points[i]), static_cast<int>(i)};
+  std::sort(keyed.begin(), keyed.end());
   std::vector<uint64_t> keys(n);
-  for (size_t i = 0; i < n; ++i) keys[i] = KeyOf(points[i]);
+  for (size_t i = 0; i < n; ++i) keys[i] = keyed[i].first;
   order_.resize(n);
-  std::iota(order_.begin(), order_.end(), 0);
-  std::sort(order_.begin(), order_.end(), [&](int a, int b) {
-    return keys[a] != keys[b] ? keys[a] < keys[b] : a < b;
-  });
+  for (size_t s = 0; s < n; ++s) order_[s] = keyed[s].second;
   xs_.resize(n), ys_.resize(n), zs_.resize(n), position_.resize(n);
   for (size_t s = 0; s < n; ++s) {
     const int i = order_[s];
     xs_[s] = points[i].x(), ys_[s] = points[i].y(), zs_[s] = points[i].z();
     position_[i] = static_cast<int>(s);
-    const uint64_t k = keys[i];
+    const uint64_t k = keys[s];
     if (cell_keys_.empty() || cell_keys_.back() != k) {
       cell_keys_.push_back(k);
       cell_begin_.push_back(static_cast<int>(s));
