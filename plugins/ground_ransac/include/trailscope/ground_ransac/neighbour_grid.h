@@ -2,8 +2,8 @@
 // (no PCL). Points are sorted by cell and processed cell by cell against the (2·ring + 1)³ block
 // of cells around them, so a radius query with r <= ring·cell is always exact, and a k-nearest
 // query is exact whenever k other points lie nearer than the block's boundary ("certified"). The
-// points a block cannot certify are searched again with wider blocks, ring by ring, and the last
-// few (more isolated than 8 rings) exhaustively. On voxel-grid output (at most one point per
+// points a block cannot certify are searched again with wider blocks, ring by ring, then on
+// coarser grids, and the last few exhaustively. On voxel-grid output (at most one point per
 // leaf) one pass does the neighbour work of the statistical outlier filter and of both normal
 // estimations, several times faster than FLANN's kd-tree with the same answers.
 #pragma once
@@ -78,7 +78,8 @@ class NeighbourGrid {
   // fills `neighbourhoods` (optional) with every point's neighbours within ring·cell.
   std::vector<double> MeanKnnDistances(int k, Neighbourhoods* neighbourhoods = nullptr) const;
 
-  // Mean k-nearest distance of the points `which` only, ring by ring from `first_ring` (exact).
+  // Mean k-nearest distance of the points `which` only, ring by ring from `first_ring` (<= 8;
+  // exact).
   std::vector<double> MeanKnnDistancesOf(const std::vector<int>& which, int k,
                                          int first_ring = 1) const;
 
@@ -104,16 +105,16 @@ class NeighbourGrid {
   float BlockMargin(const Eigen::Vector3f& p, int ring) const;
   uint64_t KeyOf(const Eigen::Vector3f& p) const;
   // Exact mean k-nearest distances of the `count` points at sorted positions[0, count), all in one
-  // cell, from blocks of rings first_ring .. 8 (one block per ring for all of them); NaN where even
-  // the widest block cannot certify the answer.
-  // upper[w]: where even ring 8 does not certify the answer, the (k + 1)-th smallest distance
-  // to the points of that block (a bound on the true one), else infinity.
+  // cell, from blocks of rings first_ring .. 4 (one block per ring for all of them); NaN where even
+  // the widest block cannot certify the answer, and then upper[w] = the (k + 1)-th smallest
+  // distance to the points of that block (a bound on the true one) or infinity.
   void MeanKnnByRings(const int* positions, int count, int k, int first_ring, double* mean,
                       float* upper, std::vector<float>* d, SelectScratch* scratch,
                       std::vector<std::vector<size_t>>* ring_cursors) const;
   int CellOf(int s) const;  // the cell of sorted position s
-  // Exact mean k-nearest distances of the points at sorted `positions`: rings, then (for the
-  // few left) all points or (for many) a grid of 8x wider cells. NaN only when n < k + 1.
+  // Exact mean k-nearest distances of the points at sorted `positions`: rings up to 4, then (for
+  // the few left) all points or (for many) the same on a grid of 4x wider cells, recursively.
+  // NaN only when n < k + 1.
   // `first_rings` (optional, one per position): where to start each point's search instead.
   void MeanKnnOfPositions(const std::vector<int>& positions, int k, int first_ring,
                           std::vector<double>* mean,
