@@ -100,11 +100,14 @@ class GroundRansac {
   // The latest valid ground normal moved into a keyframe's camera (for the kHeight confidence
   // rule of the back-projection); empty before the first plane.
   std::optional<Eigen::Vector3d> GroundNormalHint(const Similarity3& T_world_cam) const;
-  GroundResult Finish(GroundResult result, const std::optional<PinholeCamera>& camera);
+  // `keyframe`: the segmented keyframe (its depth shows where the mask's footprints overhang).
+  GroundResult Finish(GroundResult result, const std::optional<PinholeCamera>& camera,
+                      const KeyframeView* keyframe = nullptr);
 
   GroundRansacOptions options_;
   KeyframeAccumulator accumulator_;
   GroundSegmenter segmenter_;
+  std::vector<Eigen::Vector3f> union_;  // the accumulated cloud, its memory reused per keyframe
   std::mt19937_64 rng_;
 
   // Latest valid keyframe result, in world coordinates, for per-frame re-projection.
