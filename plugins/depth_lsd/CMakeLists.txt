@@ -16,10 +16,12 @@ add_library(trailscope_depth_lsd_core STATIC
 target_include_directories(trailscope_depth_lsd_core PUBLIC ${PROJECT_SOURCE_DIR}/plugins)
 target_link_libraries(trailscope_depth_lsd_core PUBLIC Eigen3::Eigen ${OpenCV_LIBS} PRIVATE Ceres::ceres)
 target_include_directories(trailscope_depth_lsd_core PUBLIC ${OpenCV_INCLUDE_DIRS})
-# The inner loops (tracking, stereo, regularisation) are written to vectorise: -O3, and
-# -fno-trapping-math so comparisons/selects can be if-converted (results unchanged: no fast-math).
+# The inner loops (tracking, stereo, regularisation) are written to vectorise: -O3,
+# -fno-trapping-math so comparisons/selects can be if-converted, and -fno-math-errno so sqrt is an
+# instruction rather than a call that may set errno (nothing here reads errno). Results are IEEE
+# exact as written: no fast-math, no reassociation.
 target_compile_options(trailscope_depth_lsd_core PRIVATE
-  $<$<OR:$<CONFIG:Release>,$<CONFIG:RelWithDebInfo>>:-O3 -fno-trapping-math>)
+  $<$<OR:$<CONFIG:Release>,$<CONFIG:RelWithDebInfo>>:-O3 -fno-trapping-math -fno-math-errno>)
 
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/plugins/depth_lsd ${CMAKE_CURRENT_BINARY_DIR}/tests)

@@ -347,10 +347,35 @@ int DepthMap::Regularize() {
     return n_valid;
   }
   // Row-wise accumulation: for each window offset, one contiguous, branch-free pass over the row
-  // (vectorises); then the per-pixel decision.
+  // (vectorises); then the per-pixel decision. The neighbour weight 1/(σ² + dist_var) takes one of
+  // a few distances (dx² + dy² ∈ {0,1,2,4,5,8} for r = 2), so each image row's reciprocals are
+  // computed once per distance into a ring of 2r+1 rows instead of once per window offset (same
+  // expression, bit-identical results, a sixth of the divisions).
+  std::vector<int> d2_index((2 * r * r) + 1, -1);
+  std::vector<float> d2_var;
+  for (int dy = 0; dy <= r; ++dy)
+    for (int dx = 0; dx <= r; ++dx) {
+      const int d2 = dx * dx + dy * dy;
+      if (d2_index[d2] >= 0) continue;
+      d2_index[d2] = static_cast<int>(d2_var.size());
+      d2_var.push_back(reg_dist_var * static_cast<float>(d2));
+    }
+  const int n_d2 = static_cast<int>(d2_var.size()), ring = 2 * r + 1;
+  std::vector<float> recip(static_cast<size_t>(ring) * n_d2 * W);
+  auto recip_row = [&](int yy, int di) { return &recip[(static_cast<size_t>(yy % ring) * n_d2 + di) * W]; };
+  auto fill_recip = [&](int yy) {
+    const float* __restrict vn = &var[yy * W];
+    for (int di = 0; di < n_d2; ++di) {
+      const float dvar = d2_var[di];
+      float* __restrict o = recip_row(yy, di);
+      for (int x = 0; x < W; ++x) o[x] = 1.f / (std::max(vn[x], 0.f) + dvar + 1e-12f);
+    }
+  };
+  for (int yy = 0; yy < std::min(r, H); ++yy) fill_recip(yy);
   std::vector<float> sw(W), sv(W), cnt(W);
   int n_valid = 0;
   for (int y = 0; y < H; ++y) {
+    if (y + r < H) fill_recip(y + r);
     std::fill(sw.begin(), sw.end(), 0.f);
     std::fill(sv.begin(), sv.end(), 0.f);
     std::fill(cnt.begin(), cnt.end(), 0.f);
@@ -360,7 +385,7 @@ int DepthMap::Regularize() {
       const int yy = y + dy;
       if (yy < 0 || yy >= H) continue;
       for (int dx = -r; dx <= r; ++dx) {
-        const float dvar = reg_dist_var * static_cast<float>(dx * dx + dy * dy);
+        const float* __restrict rw = recip_row(yy, d2_index[dx * dx + dy * dy]) + dx;
         const float* __restrict in = &id[yy * W + dx];
         const float* __restrict vn = &var[yy * W + dx];
         const float* __restrict ci = ic;
@@ -372,12 +397,14 @@ int DepthMap::Regularize() {
         for (int x = x0; x < x1; ++x) {
           const float diff = in[x] - ci[x];
           const float v = vn[x];
-          const float w_all = 1.f / (std::max(v, 0.f) + dvar + 1e-12f);
           const bool m = (v >= 0.f) & (diff * diff <= out2 * (v + cv[x]));
-          const float w = m ? w_all : 0.f;
+          // A product, not a select, so the load is unconditional and the loop if-converts
+          // (w ≥ 0 finite: w·1 = w, w·0 = 0, the same values as the select).
+          const float mf = m ? 1.f : 0.f;
+          const float w = rw[x] * mf;
           a[x] += w;
           b[x] += w * in[x];
-          c[x] += m ? 1.f : 0.f;
+          c[x] += mf;
         }
       }
     }

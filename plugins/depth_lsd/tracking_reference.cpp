@@ -60,6 +60,12 @@ std::shared_ptr<const TrackingReference> BuildTrackingReference(int keyframe_id,
         pts.push_back({(x - cx) * fxi * z, (y - cy) * fyi * z, z, img.at<float>(y, x), id, dv.at<float>(y, x)});
       }
     }
+    auto& a = ref->arrays[l];
+    for (auto* v : {&a.x, &a.y, &a.z, &a.intensity, &a.var}) v->reserve(pts.size());
+    for (const ReferencePoint& p : pts) {
+      a.x.push_back(p.x), a.y.push_back(p.y), a.z.push_back(p.z);
+      a.intensity.push_back(p.intensity), a.var.push_back(p.var);
+    }
   }
   return ref;
 }

@@ -23,10 +23,17 @@ struct ReferencePoint {
   float idepth, var;
 };
 
+// The same points as parallel arrays (structure of arrays), for the tracker's vectorised passes.
+struct ReferencePointArrays {
+  std::vector<float> x, y, z, intensity, var;
+  size_t size() const { return x.size(); }
+};
+
 struct TrackingReference {
   int keyframe_id = -1;
   Intrinsics K;  // level 0
   std::array<std::vector<ReferencePoint>, kPyramidLevels> points;
+  std::array<ReferencePointArrays, kPyramidLevels> arrays;  // = points, as arrays
   std::array<cv::Mat, kPyramidLevels> idepth;  // CV_32F, NaN = none (for Sim(3) depth residuals)
   std::array<cv::Mat, kPyramidLevels> var;
   std::array<cv::Mat, kPyramidLevels> igg;     // keyframe image+gradients (shared, not copied)
