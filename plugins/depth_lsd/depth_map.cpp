@@ -29,17 +29,30 @@ void DepthMap::SetKeyframeImage(const ImagePyramid& keyframe) {
   const float g2min = static_cast<float>(o_.stereo.min_use_grad * o_.stereo.min_use_grad);
   const int b = static_cast<int>(kStereoBorder) + 1;
   const cv::Mat& igg = keyframe.igg[0];
-  const int r = o_.stereo.candidate_grad_radius;
-  for (int y = b; y < K_.height - b; ++y) {
-    for (int x = b; x < K_.width - b; ++x) {
-      float g2 = 0.f;
-      for (int dy = -r; dy <= r; ++dy) {
-        const float* row = igg.ptr<float>(y + dy);
-        for (int dx = -r; dx <= r; ++dx) g2 = std::max(g2, row[4 * (x + dx) + 3]);
-      }
-      if (g2 >= g2min) candidates_.push_back(y * K_.width + x);
+  const int r = o_.stereo.candidate_grad_radius, W = K_.width, H = K_.height;
+  // Squared gradient magnitude, maximum over the (2r+1)² window (separable: rows, then columns;
+  // windows are clipped at the image border).
+  std::vector<float> row_max(static_cast<size_t>(W) * H);
+  for (int y = 0; y < H; ++y) {
+    const float* g = igg.ptr<float>(y);
+    float* o = &row_max[static_cast<size_t>(y) * W];
+    for (int x = 0; x < W; ++x) {
+      float m = 0.f;
+      for (int dx = std::max(-r, -x); dx <= std::min(r, W - 1 - x); ++dx) m = std::max(m, g[4 * (x + dx) + 3]);
+      o[x] = m;
     }
   }
+  max_grad2_.assign(static_cast<size_t>(W) * H, 0.f);
+  for (int y = 0; y < H; ++y) {
+    float* o = &max_grad2_[static_cast<size_t>(y) * W];
+    for (int dy = std::max(-r, -y); dy <= std::min(r, H - 1 - y); ++dy) {
+      const float* in = &row_max[static_cast<size_t>(y + dy) * W];
+      for (int x = 0; x < W; ++x) o[x] = std::max(o[x], in[x]);
+    }
+  }
+  for (int y = b; y < H - b; ++y)
+    for (int x = b; x < W - b; ++x)
+      if (max_grad2_[y * W + x] >= g2min) candidates_.push_back(y * W + x);
 }
 
 void DepthMap::InitializeRandom(std::mt19937_64* rng) {
@@ -55,92 +68,122 @@ void DepthMap::InitializeRandom(std::mt19937_64* rng) {
   }
 }
 
-DepthMap::StereoOutcome DepthMap::LineStereo(const ImagePyramid& keyframe, const ImagePyramid& frame,
-                                             int x, int y, double min_id, double max_id,
-                                             double prior_id, double max_len, float* out_idepth,
-                                             float* out_var) const {
+// Candidates are processed in batches of kStereoBatch: a branch-free geometry stage over the batch
+// (vectorises), then the search of the survivors.
+
+// Stage 1 of the epipolar stereo for a batch of candidates (structure of arrays in `g`): epipolar
+// direction in the keyframe and the gradient tests along it, the search segment in the frame
+// (projections of the inverse-depth range, crop to max_len around the prior, extension to
+// min_epl_length) and the patch rescale test. The same float expressions as the per-pixel code they
+// replace, as selects instead of early returns; g.ok = 0 marks a geometry reject.
+void DepthMap::StereoGeometry(StereoBatch* g, int n, float max_len) const {
+  const StereoOptions& so = o_.stereo;
+  const float fx = static_cast<float>(K_.fx), fy = static_cast<float>(K_.fy);
+  const float cx = static_cast<float>(K_.cx), cy = static_cast<float>(K_.cy);
+  const float Wb = K_.width - 1 - kStereoBorder, Hb = K_.height - 1 - kStereoBorder;
+  const float Cx = C_.x(), Cy = C_.y(), Cz = C_.z(), tx = t_.x(), ty = t_.y(), tz = t_.z();
+  const float r00 = R_(0, 0), r01 = R_(0, 1), r02 = R_(0, 2), r10 = R_(1, 0), r11 = R_(1, 1), r12 = R_(1, 2),
+              r20 = R_(2, 0), r21 = R_(2, 1), r22 = R_(2, 2);
+  const float min_epl2 = static_cast<float>(so.min_epl_length_squared);
+  const float min_grad2 = static_cast<float>(so.min_epl_grad_squared);
+  const float min_angle2 = static_cast<float>(so.min_epl_angle_squared);
+  const float min_z = static_cast<float>(so.min_point_depth);
+  const float min_len = static_cast<float>(so.min_epl_length);
+  const float min_rescale = static_cast<float>(so.min_rescale), max_rescale = static_cast<float>(so.max_rescale);
+  const float ifx = 1.f / fx, ify = 1.f / fy;
+#pragma GCC ivdep
+  for (int i = 0; i < n; ++i) {
+    const float x = g->x[i], y = g->y[i];
+    // Epipolar direction: from the epipole (the frame centre's projection) to the pixel, without
+    // dividing by C_z so sideways motion works.
+    float epx = Cz * (x - cx) - fx * Cx;
+    float epy = Cz * (y - cy) - fy * Cy;
+    const float ep2 = epx * epx + epy * epy;
+    const float inv_ep = 1.f / std::sqrt(ep2);
+    epx *= inv_ep, epy *= inv_ep;
+    const float g_along = g->gx[i] * epx + g->gy[i] * epy;
+    const float g_along2 = g_along * g_along;
+    bool bad = (ep2 < min_epl2) | (g_along2 < min_grad2) | (g_along2 < min_angle2 * g->g2[i]);
+    const float aex = 2.f * std::abs(epx), aey = 2.f * std::abs(epy);  // kHalf = 2 samples each side
+    bad |= (x - aex < kStereoBorder) | (x + aex > Wb) | (y - aey < kStereoBorder) | (y + aey > Hb);
+    // Ray of the pixel in the frame: the point at inverse depth d is A + t·d (homogeneous).
+    const float xnx = g->xn[i], xny = g->yn[i];
+    const float Ax = r00 * xnx + r01 * xny + r02, Ay = r10 * xnx + r11 * xny + r12, Az = r20 * xnx + r21 * xny + r22;
+    float min_id = g->lo[i], max_id = g->hi[i];
+    const float prior = g->prior[i];
+    // Keep the near end in front of the camera: A_z + t_z·d ≥ min_z.
+    const float max_front = (Az - min_z) / (-tz);
+    max_id = tz < 0.f ? std::min(max_id, max_front) : max_id;
+    bad |= (Az + tz * min_id < min_z) | (max_id <= min_id);
+    float qx = Ax + tx * min_id, qy = Ay + ty * min_id, qz = Az + tz * min_id;
+    float iz = 1.f / qz;
+    float u_far = fx * qx * iz + cx, v_far = fy * qy * iz + cy;
+    qx = Ax + tx * max_id, qy = Ay + ty * max_id, qz = Az + tz * max_id;
+    iz = 1.f / qz;
+    const float u_near = fx * qx * iz + cx, v_near = fy * qy * iz + cy;
+    const float dx = u_near - u_far, dy = v_near - v_far;
+    float len = std::sqrt(dx * dx + dy * dy);
+    bad |= !(len > 1e-4f);  // no disparity over the whole range (pure rotation)
+    const float inv_len = 1.f / len;
+    const float incx = dx * inv_len, incy = dy * inv_len;
+    // The prior's projection: crop centre and the patch orientation/scale below.
+    const float q1x = Ax + tx * prior, q1y = Ay + ty * prior, q1z = Az + tz * prior;
+    const float iz1 = 1.f / q1z;
+    const float u_prior = fx * q1x * iz1 + cx, v_prior = fy * q1y * iz1 + cy;
+    // Crop to max_len around the prior (from the far end when the prior is the far end).
+    const bool crop = len > max_len;
+    const float s_prior = (u_prior - u_far) * incx + (v_prior - v_far) * incy;
+    const float s0 = std::min(std::max(s_prior - 0.5f * max_len, 0.f), len - max_len);
+    u_far = crop ? u_far + incx * s0 : u_far;
+    v_far = crop ? v_far + incy * s0 : v_far;
+    len = crop ? max_len : len;
+    // ... and extend to the minimum length.
+    const bool extend = len < min_len;
+    const float ext = 0.5f * (min_len - len);
+    u_far = extend ? u_far - incx * ext : u_far;
+    v_far = extend ? v_far - incy * ext : v_far;
+    len = extend ? min_len : len;
+    // Orientation and scale of the keyframe patch in the frame: project the pixel one step along
+    // the keyframe epipolar direction at the prior; R·x_n(p + e) = A + R·(e_x/fx, e_y/fy, 0).
+    const float ex = epx * ifx, ey = epy * ify;
+    const float q2x = q1x + r00 * ex + r01 * ey, q2y = q1y + r10 * ex + r11 * ey, q2z = q1z + r20 * ex + r21 * ey;
+    const float iz2 = 1.f / q2z;
+    const float du = fx * (q2x * iz2 - q1x * iz1), dv = fy * (q2y * iz2 - q1y * iz1);
+    const float proj = du * incx + dv * incy;
+    const float rescale = std::sqrt(du * du + dv * dv);
+    bad |= (rescale < min_rescale) | (rescale > max_rescale);
+    g->epx[i] = epx, g->epy[i] = epy, g->g_along2[i] = g_along2;
+    g->Ax[i] = Ax, g->Ay[i] = Ay, g->Az[i] = Az;
+    g->u_far[i] = u_far, g->v_far[i] = v_far, g->incx[i] = incx, g->incy[i] = incy, g->len[i] = len;
+    g->reverse[i] = proj < 0.f ? 1.f : 0.f;  // the patch runs the other way along the segment
+    g->ok[i] = bad ? 0.f : 1.f;
+  }
+}
+
+// Stage 2 for candidate i of a batch that passed the geometry: keyframe patch along the epipolar
+// direction, 5-sample SSD along the frame segment, uniqueness, sub-pixel refinement, inverse depth
+// and the ICCV13 observation variance.
+DepthMap::StereoOutcome DepthMap::StereoSearch(const ImagePyramid& keyframe, const ImagePyramid& frame,
+                                               const StereoBatch& g, int c, float* out_idepth,
+                                               float* out_var) const {
   const StereoOptions& so = o_.stereo;
   const float fx = static_cast<float>(K_.fx), fy = static_cast<float>(K_.fy);
   const float cx = static_cast<float>(K_.cx), cy = static_cast<float>(K_.cy);
   const int W = K_.width, H = K_.height;
-
-  // Epipolar direction in the keyframe: from the epipole (the frame centre's projection) to the
-  // pixel, computed without dividing by C_z so sideways motion works.
-  float epx = C_.z() * (x - cx) - fx * C_.x();
-  float epy = C_.z() * (y - cy) - fy * C_.y();
-  const float ep2 = epx * epx + epy * epy;
-  if (ep2 < so.min_epl_length_squared) return StereoOutcome::kGeometry;
-  const float* g = keyframe.igg[0].ptr<float>(y) + 4 * x;
-  const float gx = g[1], gy = g[2], g2 = g[3];
-  const float inv_ep = 1.f / std::sqrt(ep2);
-  epx *= inv_ep, epy *= inv_ep;
-  const float g_along = gx * epx + gy * epy;
-  const float g_along2 = g_along * g_along;
-  if (g_along2 < so.min_epl_grad_squared) return StereoOutcome::kGeometry;
-  if (g_along2 < so.min_epl_angle_squared * g2) return StereoOutcome::kGeometry;
-
+  const float x = g.x[c], y = g.y[c], epx = g.epx[c], epy = g.epy[c];
+  const float g2 = g.g2[c], g_along2 = g.g_along2[c];
+  const Eigen::Vector3f A(g.Ax[c], g.Ay[c], g.Az[c]);
+  float u_far = g.u_far[c], v_far = g.v_far[c];
+  const float incx = g.incx[c], incy = g.incy[c], len = g.len[c];
   // Five keyframe samples along the epipolar direction, and the gradient along the line.
   const float* kimg = keyframe.image[0].ptr<float>();
   const int kstride = static_cast<int>(keyframe.image[0].step1());
-  if (x - kHalf * std::abs(epx) < kStereoBorder || x + kHalf * std::abs(epx) > W - 1 - kStereoBorder ||
-      y - kHalf * std::abs(epy) < kStereoBorder || y + kHalf * std::abs(epy) > H - 1 - kStereoBorder)
-    return StereoOutcome::kGeometry;
   float ks[kWindow];
   for (int j = 0; j < kWindow; ++j)
     ks[j] = SampleBilinear(kimg, kstride, x + (j - kHalf) * epx, y + (j - kHalf) * epy);
   float grad_along_sum = 0.f;
   for (int j = 0; j + 1 < kWindow; ++j) grad_along_sum += (ks[j + 1] - ks[j]) * (ks[j + 1] - ks[j]);
-
-  // Ray of the pixel in the frame: point at inverse depth d is R·x_n + t·d (homogeneous).
-  const Eigen::Vector3f xn((x - cx) / fx, (y - cy) / fy, 1.f);
-  const Eigen::Vector3f A = R_ * xn;
-  const float min_z = static_cast<float>(so.min_point_depth);
-  // Keep the near end in front of the camera: A_z + t_z·d ≥ min_z.
-  if (t_.z() < 0) max_id = std::min<double>(max_id, (A.z() - min_z) / (-t_.z()));
-  if (A.z() + t_.z() * min_id < min_z || max_id <= min_id) return StereoOutcome::kGeometry;
-  auto project = [&](double d, float* u, float* v) {
-    const Eigen::Vector3f q = A + t_ * static_cast<float>(d);
-    *u = fx * q.x() / q.z() + cx;
-    *v = fy * q.y() / q.z() + cy;
-  };
-  float u_far, v_far, u_near, v_near;
-  project(min_id, &u_far, &v_far);
-  project(max_id, &u_near, &v_near);
-  float dx = u_near - u_far, dy = v_near - v_far;
-  float len = std::sqrt(dx * dx + dy * dy);
-  if (!(len > 1e-4f)) {
-    // No disparity over the whole range (pure rotation): direction from the keyframe's epipolar
-    // direction is not defined here; nothing to measure.
-    return StereoOutcome::kGeometry;
-  }
-  const float incx = dx / len, incy = dy / len;
-  // Crop to max_len around the prior (or from the far end when the prior is the far end), extend
-  // to min length.
-  if (len > max_len) {
-    float u_prior, v_prior;
-    project(prior_id, &u_prior, &v_prior);
-    float s_prior = (u_prior - u_far) * incx + (v_prior - v_far) * incy;
-    float s0 = std::clamp(s_prior - 0.5f * static_cast<float>(max_len), 0.f, len - static_cast<float>(max_len));
-    u_far += incx * s0, v_far += incy * s0;
-    len = static_cast<float>(max_len);
-  }
-  if (len < so.min_epl_length) {
-    const float ext = 0.5f * (static_cast<float>(so.min_epl_length) - len);
-    u_far -= incx * ext, v_far -= incy * ext;
-    len = static_cast<float>(so.min_epl_length);
-  }
-  // Orientation and scale of the keyframe patch in the frame: project the pixel one step along the
-  // keyframe epipolar direction at the prior inverse depth.
-  {
-    // R·x_n(p + e) = A + R·(e_x/fx, e_y/fy, 0).
-    const Eigen::Vector3f q1 = A + t_ * static_cast<float>(prior_id);
-    const Eigen::Vector3f q2 = q1 + R_.col(0) * (epx / fx) + R_.col(1) * (epy / fy);
-    const float du = fx * (q2.x() / q2.z() - q1.x() / q1.z()), dv = fy * (q2.y() / q2.z() - q1.y() / q1.z());
-    const float proj = du * incx + dv * incy;
-    const float rescale = std::sqrt(du * du + dv * dv);
-    if (rescale < so.min_rescale || rescale > so.max_rescale) return StereoOutcome::kGeometry;
-    if (proj < 0) std::reverse(ks, ks + kWindow);  // the patch runs the other way along the segment
-  }
+  if (g.reverse[c] != 0.f) std::reverse(ks, ks + kWindow);
 
   // Sample the frame along the segment (with the window's margin on both ends), clipped to the
   // image; then slide the 5-sample SSD.
@@ -150,10 +193,18 @@ DepthMap::StereoOutcome DepthMap::LineStereo(const ImagePyramid& keyframe, const
   bool ok[kMaxSamples];
   const float* fimg = frame.image[0].ptr<float>();
   const int fstride = static_cast<int>(frame.image[0].step1());
-  for (int i = 0; i < n_pos + 2 * kHalf; ++i) {
+  const int n_samples = n_pos + 2 * kHalf;
+  auto inside = [&](float u, float v) {
+    return u >= kStereoBorder && v >= kStereoBorder && u <= W - 1 - kStereoBorder && v <= H - 1 - kStereoBorder;
+  };
+  // The samples lie on a segment: when both ends are inside the (convex) image rectangle, all are.
+  const float s_first = -kHalf * step, s_last = (n_samples - 1 - kHalf) * step;
+  const bool all_inside = inside(u_far + incx * s_first, v_far + incy * s_first) &&
+                          inside(u_far + incx * s_last, v_far + incy * s_last);
+  for (int i = 0; i < n_samples; ++i) {
     const float s = (i - kHalf) * step;
     const float u = u_far + incx * s, v = v_far + incy * s;
-    ok[i] = u >= kStereoBorder && v >= kStereoBorder && u <= W - 1 - kStereoBorder && v <= H - 1 - kStereoBorder;
+    ok[i] = all_inside || inside(u, v);
     vals[i] = ok[i] ? SampleBilinear(fimg, fstride, u, v) : 0.f;
   }
   float ssd[kMaxSamples];
@@ -236,20 +287,43 @@ StereoStats DepthMap::Update(const ImagePyramid& keyframe, const ImagePyramid& f
   }
   const double max_len = max_epl_length > 0 ? max_epl_length : o_.stereo.max_epl_length;
   const FilterOptions& fo = o_.filter;
-  for (int idx : candidates_) {
-    const int x = idx % K_.width, y = idx / K_.width;
-    DepthHypothesis& d = h_[idx];
-    double lo, hi, prior;
-    if (d.valid) {
-      const double sd = std::sqrt(static_cast<double>(d.var));
-      lo = std::max(o_.stereo.min_idepth, d.idepth - o_.stereo.search_sigmas * sd);
-      hi = std::min(o_.stereo.max_idepth, d.idepth + o_.stereo.search_sigmas * sd);
-      prior = d.idepth;
-    } else {
-      lo = o_.stereo.min_idepth, hi = o_.stereo.max_idepth, prior = lo;
+  {
+    const float fx = static_cast<float>(K_.fx), fy = static_cast<float>(K_.fy);
+    const float cx = static_cast<float>(K_.cx), cy = static_cast<float>(K_.cy);
+    xn_x_.resize(K_.width), xn_y_.resize(K_.height);
+    for (int x = 0; x < K_.width; ++x) xn_x_[x] = (x - cx) / fx;
+    for (int y = 0; y < K_.height; ++y) xn_y_[y] = (y - cy) / fy;
+  }
+  const cv::Mat& kigg = keyframe.igg[0];
+  StereoBatch g;
+  const int n_cand = static_cast<int>(candidates_.size());
+  for (int b0 = 0; b0 < n_cand; b0 += kStereoBatch) {
+    const int n = std::min(kStereoBatch, n_cand - b0);
+    for (int i = 0; i < n; ++i) {
+      const int idx = candidates_[b0 + i];
+      const int y = idx / K_.width, x = idx - y * K_.width;
+      const float* gp = kigg.ptr<float>(y) + 4 * x;
+      g.x[i] = static_cast<float>(x), g.y[i] = static_cast<float>(y);
+      g.xn[i] = xn_x_[x], g.yn[i] = xn_y_[y];
+      g.gx[i] = gp[1], g.gy[i] = gp[2], g.g2[i] = gp[3];
+      const DepthHypothesis& d = h_[idx];
+      if (d.valid) {
+        const double sd = std::sqrt(static_cast<double>(d.var));
+        g.lo[i] = static_cast<float>(std::max(o_.stereo.min_idepth, d.idepth - o_.stereo.search_sigmas * sd));
+        g.hi[i] = static_cast<float>(std::min(o_.stereo.max_idepth, d.idepth + o_.stereo.search_sigmas * sd));
+        g.prior[i] = d.idepth;
+      } else {
+        g.lo[i] = static_cast<float>(o_.stereo.min_idepth), g.hi[i] = static_cast<float>(o_.stereo.max_idepth);
+        g.prior[i] = g.lo[i];
+      }
     }
+    StereoGeometry(&g, n, static_cast<float>(max_len));
+    for (int i = 0; i < n; ++i) {
+    const int idx = candidates_[b0 + i];
+    DepthHypothesis& d = h_[idx];
     float z, var_z;
-    const StereoOutcome r = LineStereo(keyframe, frame, x, y, lo, hi, prior, max_len, &z, &var_z);
+    const StereoOutcome r =
+        g.ok[i] != 0.f ? StereoSearch(keyframe, frame, g, i, &z, &var_z) : StereoOutcome::kGeometry;
     if (r == StereoOutcome::kGeometry) {
       ++st.skipped_geometry;
       continue;
@@ -286,6 +360,7 @@ StereoStats DepthMap::Update(const ImagePyramid& keyframe, const ImagePyramid& f
     Fuse(&d.idepth, &d.var, z, var_z);
     d.validity = static_cast<int16_t>(std::min(fo.validity_max, d.validity + fo.validity_increment));
     ++st.fused;
+    }
   }
   return st;
 }
@@ -426,43 +501,57 @@ int DepthMap::Regularize() {
 int DepthMap::FillHoles(const ImagePyramid& keyframe) {
   const RegularizationOptions& ro = o_.regularization;
   const int W = K_.width, H = K_.height, r = ro.radius;
-  // Integral images of count and inverse-variance weighted inverse depth.
-  cv::Mat cnt(H + 1, W + 1, CV_64F, cv::Scalar(0)), sw(H + 1, W + 1, CV_64F, cv::Scalar(0)),
-      swd(H + 1, W + 1, CV_64F, cv::Scalar(0));
-  for (int y = 0; y < H; ++y) {
-    double rc = 0, rw = 0, rwd = 0;
-    for (int x = 0; x < W; ++x) {
-      const DepthHypothesis& d = h_[y * W + x];
-      if (d.valid) {
-        const double w = 1.0 / d.var;
-        rc += 1, rw += w, rwd += w * d.idepth;
-      }
-      cnt.at<double>(y + 1, x + 1) = cnt.at<double>(y, x + 1) + rc;
-      sw.at<double>(y + 1, x + 1) = sw.at<double>(y, x + 1) + rw;
-      swd.at<double>(y + 1, x + 1) = swd.at<double>(y, x + 1) + rwd;
-    }
-  }
-  auto box = [&](const cv::Mat& I, int x0, int y0, int x1, int y1) {
-    return I.at<double>(y1 + 1, x1 + 1) - I.at<double>(y0, x1 + 1) - I.at<double>(y1 + 1, x0) + I.at<double>(y0, x0);
-  };
+  if (max_grad2_.size() != h_.size()) SetKeyframeImage(keyframe);
   const float g2min = static_cast<float>(ro.hole_fill_min_grad * ro.hole_fill_min_grad);
-  int filled = 0;
-  for (int y = r; y < H - r; ++y) {
-    const float* g = keyframe.igg[0].ptr<float>(y);
+  // Validity-counter sums of the window's hypotheses by a separable box sum (cheap); the
+  // inverse-variance weighted mean only where a hole qualifies. Decided on the map before this
+  // pass (fills do not cascade; filled pixels have validity 0, so they let the map grow further
+  // only once stereo has confirmed them).
+  std::vector<int> validity(h_.size());
+  for (size_t i = 0; i < h_.size(); ++i) validity[i] = h_[i].valid ? std::max<int>(h_[i].validity, 0) : 0;
+  std::vector<int> row_sum(h_.size(), 0);
+  for (int y = 0; y < H; ++y) {
+    const int* v = &validity[static_cast<size_t>(y) * W];
+    int* o = &row_sum[static_cast<size_t>(y) * W];
     for (int x = r; x < W - r; ++x) {
-      DepthHypothesis& d = h_[y * W + x];
-      if (d.valid || g[4 * x + 3] < g2min) continue;
-      const double n = box(cnt, x - r, y - r, x + r, y + r);
-      if (n < ro.hole_fill_min_neighbours) continue;
-      const double id = box(swd, x - r, y - r, x + r, y + r) / box(sw, x - r, y - r, x + r, y + r);
-      d.idepth = d.idepth_smoothed = static_cast<float>(id);
-      d.var = d.var_smoothed = static_cast<float>(o_.filter.random_init_var);
-      d.validity = 0;
-      d.valid = true;
-      ++filled;
+      int c = 0;
+      for (int dx = -r; dx <= r; ++dx) c += v[x + dx];
+      o[x] = c;
     }
   }
-  return filled;
+  std::vector<int> fill;
+  std::vector<int> col(W);
+  for (int y = r; y < H - r; ++y) {
+    std::fill(col.begin(), col.end(), 0);
+    for (int dy = -r; dy <= r; ++dy) {
+      const int* rs = &row_sum[static_cast<size_t>(y + dy) * W];
+      for (int x = 0; x < W; ++x) col[x] += rs[x];
+    }
+    const float* g = &max_grad2_[static_cast<size_t>(y) * W];
+    for (int x = r; x < W - r; ++x)
+      if (!h_[y * W + x].valid && g[x] >= g2min && col[x] > ro.hole_fill_min_validity_sum) fill.push_back(y * W + x);
+  }
+  std::vector<float> fill_id(fill.size());
+  for (size_t k = 0; k < fill.size(); ++k) {
+    const int y = fill[k] / W, x = fill[k] - y * W;
+    double sw = 0, swd = 0;
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        const DepthHypothesis& d = h_[(y + dy) * W + x + dx];
+        if (!d.valid) continue;
+        const double w = 1.0 / d.var;
+        sw += w, swd += w * d.idepth;
+      }
+    fill_id[k] = static_cast<float>(swd / sw);
+  }
+  for (size_t k = 0; k < fill.size(); ++k) {
+    DepthHypothesis& d = h_[fill[k]];
+    d.idepth = d.idepth_smoothed = fill_id[k];
+    d.var = d.var_smoothed = static_cast<float>(o_.filter.random_init_var);
+    d.validity = 0;
+    d.valid = true;
+  }
+  return static_cast<int>(fill.size());
 }
 
 DepthMap DepthMap::FromImages(const Intrinsics& K, const LsdOptions& options, const cv::Mat& idepth,
@@ -494,6 +583,7 @@ DepthMap DepthMap::Propagate(const DepthMap& old_map, const cv::Mat& old_image,
   const float k2 = static_cast<float>(ko.propagation_occlusion_sigmas * ko.propagation_occlusion_sigmas);
   const float min_grad2 = static_cast<float>(ko.propagation_min_grad * ko.propagation_min_grad);
   const int W = K.width, H = K.height;
+  out.SetKeyframeImage(new_kf);  // candidates and the window-maximum gradient of the new keyframe
   for (int y = 0; y < H; ++y) {
     for (int x = 0; x < W; ++x) {
       const DepthHypothesis& s = old_map.h_[y * W + x];
@@ -514,7 +604,7 @@ DepthMap DepthMap::Propagate(const DepthMap& old_map, const cv::Mat& old_image,
       // observed (hence never corrected or dropped) again: it would be carried through every later
       // keyframe, and such stale depths piled up (trailsim slope 640x480: pixels > 30% off grew
       // from 6% to 42% over 600 frames). Hole filling re-creates flat pixels from their neighbours.
-      if (new_kf.igg[0].at<cv::Vec4f>(v, u)[3] < min_grad2) {
+      if (out.max_grad2_[v * W + u] < min_grad2) {
         ++st.flat;
         continue;
       }
@@ -548,7 +638,6 @@ DepthMap DepthMap::Propagate(const DepthMap& old_map, const cv::Mat& old_image,
       ++st.carried;
     }
   }
-  out.SetKeyframeImage(new_kf);
   if (stats) *stats = st;
   return out;
 }

@@ -94,20 +94,35 @@ class DepthMap {
   int height() const { return K_.height; }
 
  private:
-  // One epipolar search; returns true with idepth and variance of the observation.
+  // Epipolar stereo of a batch of candidates (see depth_map.cpp): inputs x..prior, outputs of the
+  // geometry stage epx..ok (ok = 1 when the search runs).
   enum class StereoOutcome { kOk, kFailedMatch, kGeometry };
-  StereoOutcome LineStereo(const ImagePyramid& keyframe, const ImagePyramid& frame, int x, int y,
-                           double min_id, double max_id, double prior_id,
-                           double max_len, float* out_idepth, float* out_var) const;
+  static constexpr int kStereoBatch = 128;
+  struct StereoBatch {
+    float x[kStereoBatch], y[kStereoBatch], xn[kStereoBatch], yn[kStereoBatch];
+    float gx[kStereoBatch], gy[kStereoBatch], g2[kStereoBatch];
+    float lo[kStereoBatch], hi[kStereoBatch], prior[kStereoBatch];
+    float epx[kStereoBatch], epy[kStereoBatch], g_along2[kStereoBatch];
+    float Ax[kStereoBatch], Ay[kStereoBatch], Az[kStereoBatch];
+    float u_far[kStereoBatch], v_far[kStereoBatch], incx[kStereoBatch], incy[kStereoBatch], len[kStereoBatch];
+    float reverse[kStereoBatch], ok[kStereoBatch];
+  };
+  void StereoGeometry(StereoBatch* g, int n, float max_len) const;
+  StereoOutcome StereoSearch(const ImagePyramid& keyframe, const ImagePyramid& frame, const StereoBatch& g,
+                             int c, float* out_idepth, float* out_var) const;
 
   Intrinsics K_;
   LsdOptions o_;
   std::vector<DepthHypothesis> h_;
   std::vector<int> candidates_;
+  // Squared level-0 gradient magnitude, maximum over the candidate window (stereo.candidate_grad_
+  // radius; LSD-SLAM's "max gradient"): the candidate, propagation and hole-filling tests use it.
+  std::vector<float> max_grad2_;
   // Per-update constants of the current frame pose (set in Update()).
   Eigen::Matrix3f R_;
   Eigen::Vector3f t_;
   Eigen::Vector3f C_;  // frame camera centre in keyframe coordinates
+  std::vector<float> xn_x_, xn_y_;  // normalised coordinates (x − cx)/fx, (y − cy)/fy per column/row
 };
 
 }  // namespace trailscope::lsd

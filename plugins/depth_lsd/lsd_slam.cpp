@@ -351,6 +351,7 @@ void LsdSlam::Map(TrackResult* r) {
     const auto t0 = Clock::now();
     r->stereo = a.depth.Update(a.pyramid, *job.pyramid, job.T_frame_kf);
     if (!r->stereo.skipped_baseline) {
+      if (o_.regularization.fill_holes_every_update) a.depth.FillHoles(a.pyramid);
       a.depth.Regularize();
       ++a.depth_updates;
       a.mean_idepth = a.depth.MeanIdepth();

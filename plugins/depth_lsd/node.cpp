@@ -58,6 +58,8 @@ const OptionBinder<O>& binder() {
     b.integer("two_view_max_wait", [](O& o) -> int& { return o.two_view.max_wait_frames; }, 1, 100000, "two_view: fall back to random after this many frames");
     b.real("two_view_ambiguity_margin", [](O& o) -> double& { return o.two_view.ambiguity_margin; }, 0, 0.999, "two_view: wait while a different motion's stereo match ratio is within this of the best (0.005)");
     b.integer("candidate_grad_radius", [](O& o) -> int& { return o.stereo.candidate_grad_radius; }, 0, 3, "stereo candidates: gradient test on the max over a (2r+1)^2 window (1, LSD's 3x3; 0 = own gradient)");
+    b.flag("fill_holes_every_update", [](O& o) -> bool& { return o.regularization.fill_holes_every_update; }, "fill holes after every depth update as LSD-SLAM does (true; false = only on a new keyframe)");
+    b.integer("hole_fill_min_validity_sum", [](O& o) -> int& { return o.regularization.hole_fill_min_validity_sum; }, 0, 100000, "a hole is filled when the validity counters in its 5x5 window sum to more than this (30, LSD-SLAM)");
     b.real("propagation_min_grad", [](O& o) -> double& { return o.keyframe.propagation_min_grad; }, 0, 255, "drop propagated depths on new-keyframe pixels with a gradient below this (5; 0 keeps all)");
     return b;
   }();

@@ -113,10 +113,23 @@ struct RegularizationOptions {
   // only valid pixels (cost ∝ hypotheses), above it the branch-free whole-image pass is faster.
   // 0.2 from BM_Regularize640-style timings (dense pass ~8 ms at 640x480 whatever the density).
   double sparse_below_fraction = 0.2;
-  // Hole filling: an empty high-gradient pixel with at least this many valid neighbours in the
-  // window gets their weighted mean, with random_init_var and validity 0.
-  int hole_fill_min_neighbours = 6;
+  // Hole filling: an empty pixel (window-maximum gradient ≥ hole_fill_min_grad) whose window's
+  // hypotheses have validity counters summing to more than this gets their inverse-variance
+  // weighted mean, with random_init_var and validity 0 (LSD-SLAM's VAL_SUM_MIN_FOR_CREATE, 30:
+  // e.g. seven fresh stereo hypotheses at validity 5, or two confirmed ones). Filled pixels add 0,
+  // so the map grows only around what stereo has confirmed. (Before 14 Dec 2026: at least 6 valid
+  // neighbours, filled ones included, only on a new keyframe; counting filled pixels lets the map
+  // grow a ring per update once filling runs after every update.)
+  int hole_fill_min_validity_sum = 30;
   double hole_fill_min_grad = 5.0;       // gradient needed for a hole to be filled (LSD min grad)
+  // (Both gradient tests here and keyframe.propagation_min_grad use the window maximum of the
+  // stereo candidate test, as LSD-SLAM tests its "max gradient" image; before 14 Dec 2026 they used
+  // the pixel's own gradient.)
+  // Fill holes (then regularise) after every depth update, not only on a new keyframe: LSD-SLAM
+  // fills after each stereo update (ECCV14 §3.2 / ICCV13 §2.3: "holes ... are filled"), so a
+  // surface seen by stereo on a few pixels grows into its textured neighbourhood and the filled
+  // pixels that are stereo candidates are confirmed or dropped by the next observations.
+  bool fill_holes_every_update = true;
 };
 
 struct KeyframeOptions {

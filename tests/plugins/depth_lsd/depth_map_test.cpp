@@ -226,3 +226,86 @@ TEST(DepthMapTest, CandidateGradientRadiusSelectsTheEdgeNeighbourhood) {
 
 }  // namespace
 }  // namespace trailscope::lsd
+
+namespace trailscope::lsd {
+namespace {
+
+// Hole filling (LSD-SLAM): an empty pixel whose window maximum gradient reaches hole_fill_min_grad
+// and whose 5x5 window's validity counters sum to more than hole_fill_min_validity_sum (30; the
+// hypotheses here have validity 5) gets their inverse-variance weighted mean, σ² = random_init_var
+// and validity 0; decided on the map before the pass (no cascade), never on flat pixels, and a
+// second pass does not grow the map through filled pixels (validity 0).
+TEST(DepthMapTest, HoleFillingUsesTheWindowAndDoesNotCascade) {
+  const int W = 64, H = 48;
+  Intrinsics K{50, 50, 31.5, 23.5, W, H};
+  cv::Mat img(H, W, CV_8U, cv::Scalar(128));
+  cv::Mat textured = img(cv::Rect(16, 0, W - 16, H));
+  cv::RNG rng(5);
+  rng.fill(textured, cv::RNG::UNIFORM, 0, 255);
+  const ImagePyramid pyr = BuildPyramid(img, K);
+  LsdOptions o;
+  cv::Mat id(H, W, CV_32F, cv::Scalar(NAN)), var(H, W, CV_32F, cv::Scalar(NAN));
+  id(cv::Rect(20, 20, 10, 10)).setTo(0.5f), var(cv::Rect(20, 20, 10, 10)).setTo(0.01f);  // textured block
+  id(cv::Rect(2, 20, 10, 10)).setTo(0.5f), var(cv::Rect(2, 20, 10, 10)).setTo(0.01f);    // flat block
+  id.at<float>(25, 25) = NAN, id.at<float>(25, 7) = NAN;  // a hole in each
+  id.at<float>(10, 50) = 2.f, var.at<float>(10, 50) = 0.01f;  // an isolated hypothesis
+  DepthMap d = DepthMap::FromImages(K, o, id, var);
+  d.SetKeyframeImage(pyr);
+  const auto& h = d.hypotheses();
+  auto at = [&](int x, int y) -> const DepthHypothesis& { return h[y * W + x]; };
+  const int filled = d.FillHoles(pyr);
+  EXPECT_GT(filled, 0);
+  ASSERT_TRUE(at(25, 25).valid);
+  EXPECT_EQ(at(25, 25).idepth, 0.5f);
+  EXPECT_EQ(at(25, 25).var, static_cast<float>(o.filter.random_init_var));
+  EXPECT_EQ(at(25, 25).validity, 0);
+  EXPECT_TRUE(at(30, 25).valid);    // 10 neighbours in its window (columns 28, 29)
+  EXPECT_FALSE(at(31, 25).valid);   // 5 before the pass; would be 10 if fills cascaded
+  EXPECT_FALSE(at(25, 7).valid);    // flat: no gradient to fill on
+  EXPECT_FALSE(at(51, 10).valid);   // one neighbour only
+  // Again: (31, 25) now has the filled column 30 in its window, but those add validity 0.
+  d.FillHoles(pyr);
+  EXPECT_FALSE(at(31, 25).valid);
+  // A confirmed neighbourhood (validity 20) fills from fewer hypotheses: 2 x 20 > 30.
+  cv::Mat id3(H, W, CV_32F, cv::Scalar(NAN)), var3(H, W, CV_32F, cv::Scalar(NAN));
+  id3.at<float>(30, 40) = id3.at<float>(30, 41) = 1.f, var3.at<float>(30, 40) = var3.at<float>(30, 41) = 0.01f;
+  DepthMap d3 = DepthMap::FromImages(K, o, id3, var3);
+  d3.FillHoles(pyr);
+  EXPECT_FALSE(d3.hypotheses()[30 * W + 42].valid);  // 2 x 5 = 10
+  for (auto& hh : d3.mutable_hypotheses())
+    if (hh.valid) hh.validity = 20;
+  d3.FillHoles(pyr);
+  EXPECT_TRUE(d3.hypotheses()[30 * W + 42].valid);   // 2 x 20 = 40
+  // Weighted mean: a hole between idepth 1 (σ² 0.01) and idepth 2 (σ² 0.04) columns.
+  cv::Mat id2(H, W, CV_32F, cv::Scalar(NAN)), var2(H, W, CV_32F, cv::Scalar(NAN));
+  id2(cv::Rect(38, 20, 2, 5)).setTo(1.f), var2(cv::Rect(38, 20, 2, 5)).setTo(0.01f);
+  id2(cv::Rect(41, 20, 2, 5)).setTo(2.f), var2(cv::Rect(41, 20, 2, 5)).setTo(0.04f);
+  DepthMap d2 = DepthMap::FromImages(K, o, id2, var2);
+  d2.FillHoles(pyr);
+  ASSERT_TRUE(d2.hypotheses()[22 * W + 40].valid);
+  EXPECT_NEAR(d2.hypotheses()[22 * W + 40].idepth, (100.0 * 1 + 25.0 * 2) / 125.0, 1e-6);
+}
+
+// Propagation keeps a depth that lands next to an edge (window maximum gradient ≥ 5) even when the
+// pixel's own central-difference gradient is 0, as LSD-SLAM tests its max-gradient image.
+TEST(DepthMapTest, PropagationTestsTheWindowMaximumGradient) {
+  const int W = 64, H = 48;
+  Intrinsics K{50, 50, 31.5, 23.5, W, H};
+  cv::Mat img(H, W, CV_8U, cv::Scalar(0));
+  img(cv::Rect(32, 0, 32, H)).setTo(100);  // |g| = 50 at x = 31, 32 only
+  const ImagePyramid pyr = BuildPyramid(img, K);
+  LsdOptions o;
+  cv::Mat id(H, W, CV_32F, cv::Scalar(1.f)), var(H, W, CV_32F, cv::Scalar(0.01f));
+  const DepthMap old_map = DepthMap::FromImages(K, o, id, var);
+  PropagationStats st;
+  const DepthMap m = DepthMap::Propagate(old_map, pyr.image[0], pyr, SE3(), &st);
+  for (int y = 2; y < H - 2; ++y) {
+    EXPECT_FALSE(m.hypotheses()[y * W + 29].valid);
+    EXPECT_TRUE(m.hypotheses()[y * W + 30].valid);
+    EXPECT_TRUE(m.hypotheses()[y * W + 33].valid);
+    EXPECT_FALSE(m.hypotheses()[y * W + 34].valid);
+  }
+}
+
+}  // namespace
+}  // namespace trailscope::lsd
