@@ -24,6 +24,36 @@ void BM_DepthUpdateConverged640(benchmark::State& state) {
 }
 BENCHMARK(BM_DepthUpdateConverged640)->Unit(benchmark::kMillisecond);
 
+// What LsdSlam::Map runs per tracked frame on the active keyframe: stereo + EKF, hole filling,
+// regularisation and the new tracking reference (the keyframe's depth map is ready after this).
+void BM_DepthUpdateFull640(benchmark::State& state) {
+  const Scene& s = GetScene();
+  const SE3 T = testing::Relative(s.T1, s.T0);
+  int filled = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    DepthMap d = s.exact;
+    state.ResumeTiming();
+    d.Update(s.p0, s.p1, T);
+    filled = d.FillHoles(s.p0);
+    d.Regularize();
+    benchmark::DoNotOptimize(BuildTrackingReference(0, s.K, s.p0, d, 1));
+  }
+  state.counters["filled"] = filled;
+}
+BENCHMARK(BM_DepthUpdateFull640)->Unit(benchmark::kMillisecond);
+
+void BM_FillHoles640(benchmark::State& state) {
+  const Scene& s = GetScene();
+  for (auto _ : state) {
+    state.PauseTiming();
+    DepthMap d = s.exact;
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(d.FillHoles(s.p0));
+  }
+}
+BENCHMARK(BM_FillHoles640)->Unit(benchmark::kMillisecond);
+
 void BM_DepthUpdateEmpty640(benchmark::State& state) {
   const Scene& s = GetScene();
   const SE3 T = testing::Relative(s.T1, s.T0);

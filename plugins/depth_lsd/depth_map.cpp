@@ -588,6 +588,10 @@ DepthMap DepthMap::Propagate(const DepthMap& old_map, const cv::Mat& old_image,
     for (int x = 0; x < W; ++x) {
       const DepthHypothesis& s = old_map.h_[y * W + x];
       if (!s.valid) continue;
+      if (s.validity < ko.propagation_min_validity) {
+        ++st.unconfirmed;
+        continue;
+      }
       const Eigen::Vector3f p((x - cx) / fx / s.idepth, (y - cy) / fy / s.idepth, 1.f / s.idepth);
       const Eigen::Vector3f q = R * p + t;
       if (q.z() <= 0) {

@@ -41,6 +41,7 @@ struct StereoStats {
 struct PropagationStats {
   int carried = 0, occluded = 0, fused = 0, rejected_photometric = 0, outside = 0;
   int flat = 0;  // landed on a pixel below propagation_min_grad: dropped
+  int unconfirmed = 0;  // validity below propagation_min_validity (never-confirmed fills): dropped
 };
 
 class DepthMap {

@@ -59,7 +59,9 @@ const OptionBinder<O>& binder() {
     b.real("two_view_ambiguity_margin", [](O& o) -> double& { return o.two_view.ambiguity_margin; }, 0, 0.999, "two_view: wait while a different motion's stereo match ratio is within this of the best (0.005)");
     b.integer("candidate_grad_radius", [](O& o) -> int& { return o.stereo.candidate_grad_radius; }, 0, 3, "stereo candidates: gradient test on the max over a (2r+1)^2 window (1, LSD's 3x3; 0 = own gradient)");
     b.flag("fill_holes_every_update", [](O& o) -> bool& { return o.regularization.fill_holes_every_update; }, "fill holes after every depth update as LSD-SLAM does (true; false = only on a new keyframe)");
+    b.real("hole_fill_min_grad", [](O& o) -> double& { return o.regularization.hole_fill_min_grad; }, 0, 255, "fill holes only on pixels whose 3x3 max gradient reaches this (5, LSD-SLAM)");
     b.integer("hole_fill_min_validity_sum", [](O& o) -> int& { return o.regularization.hole_fill_min_validity_sum; }, 0, 100000, "a hole is filled when the validity counters in its 5x5 window sum to more than this (30, LSD-SLAM)");
+    b.integer("propagation_min_validity", [](O& o) -> int& { return o.keyframe.propagation_min_validity; }, 0, 1000, "propagate only hypotheses with at least this validity (1: not never-confirmed fills; 0 = all, LSD-SLAM)");
     b.real("propagation_min_grad", [](O& o) -> double& { return o.keyframe.propagation_min_grad; }, 0, 255, "drop propagated depths on new-keyframe pixels with a gradient below this (5; 0 keeps all)");
     return b;
   }();

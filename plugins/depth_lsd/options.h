@@ -146,6 +146,11 @@ struct KeyframeOptions {
   // trailsim seed 1 two-view, 320x240/300f: 10 (= min_use_grad) gave curved 13% error at 4%
   // coverage, 5 gives 8.7% at 8%, 0 gave 15% at 15%.
   double propagation_min_grad = 5.0;
+  // Propagate only hypotheses whose validity counter is at least this: a hole-filled depth that
+  // stereo never confirmed (validity 0) is not carried to the next keyframe, where it would sit on
+  // pixels no later observation corrects (the stale-depth pile-up of root cause 2 in README.md);
+  // the new keyframe fills its holes again from confirmed neighbours. 0 propagates all (LSD-SLAM).
+  int propagation_min_validity = 1;
   double propagation_occlusion_sigmas = 2.0;     // two hypotheses on one pixel differ by > k·σ → keep nearer
   double min_mean_idepth_pixels = 100;           // need this many depths to rescale; else keep scale
   int min_frames_between_keyframes = 1;          // frames tracked on a keyframe before it can be replaced

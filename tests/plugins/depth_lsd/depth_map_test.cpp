@@ -309,3 +309,41 @@ TEST(DepthMapTest, PropagationTestsTheWindowMaximumGradient) {
 
 }  // namespace
 }  // namespace trailscope::lsd
+
+namespace trailscope::lsd {
+namespace {
+
+// A hole-filled depth stereo never confirmed (validity 0) is not carried to the next keyframe
+// (propagation_min_validity 1); with 0 every hypothesis is.
+TEST(DepthMapTest, PropagationDropsNeverConfirmedFills) {
+  const int W = 64, H = 48;
+  Intrinsics K{50, 50, 31.5, 23.5, W, H};
+  cv::Mat img(H, W, CV_8U);
+  cv::RNG rng(9);
+  rng.fill(img, cv::RNG::UNIFORM, 0, 255);
+  const ImagePyramid pyr = BuildPyramid(img, K);
+  for (int min_validity : {1, 0}) {
+    LsdOptions o;
+    o.keyframe.propagation_min_validity = min_validity;
+    cv::Mat id(H, W, CV_32F, cv::Scalar(1.f)), var(H, W, CV_32F, cv::Scalar(0.01f));
+    DepthMap old_map = DepthMap::FromImages(K, o, id, var);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W / 2; ++x) old_map.mutable_hypotheses()[y * W + x].validity = 0;  // "filled"
+    PropagationStats st;
+    const DepthMap m = DepthMap::Propagate(old_map, pyr.image[0], pyr, SE3(), &st);
+    int left = 0, right = 0;
+    for (int y = 2; y < H - 2; ++y)
+      for (int x = 2; x < W - 2; ++x) (x < W / 2 ? left : right) += m.hypotheses()[y * W + x].valid;
+    EXPECT_GT(right, 800);
+    if (min_validity > 0) {
+      EXPECT_EQ(left, 0);
+      EXPECT_EQ(st.unconfirmed, H * W / 2);
+    } else {
+      EXPECT_GT(left, 800);
+      EXPECT_EQ(st.unconfirmed, 0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace trailscope::lsd
