@@ -126,9 +126,13 @@ struct RegularizationOptions {
   // stereo candidate test, as LSD-SLAM tests its "max gradient" image; before 14 Dec 2026 they used
   // the pixel's own gradient.)
   // Fill holes (then regularise) after every depth update, not only on a new keyframe: LSD-SLAM
-  // fills after each stereo update (ECCV14 §3.2 / ICCV13 §2.3: "holes ... are filled"), so a
-  // surface seen by stereo on a few pixels grows into its textured neighbourhood and the filled
-  // pixels that are stereo candidates are confirmed or dropped by the next observations.
+  // fills holes and regularises after each stereo update of its keyframe, so a surface seen by
+  // stereo on a few pixels grows into its textured neighbourhood and the filled pixels that are
+  // stereo candidates are confirmed or dropped by the next observations. (algorithms.md lists hole
+  // filling under "on a new keyframe" only; that is kept too. Trailsim seed 1 two-view 600f
+  // 640x480, with hole_fill_min_validity_sum and propagation_min_validity: coverage 15.6/15.9% ->
+  // 34/35% (curved/slope), median depth error 0.70/3.6% -> 0.77/4.8%, ATE 0.23/0.96% ->
+  // 0.16/1.14%; plugins/depth_lsd/README.md.)
   bool fill_holes_every_update = true;
 };
 
