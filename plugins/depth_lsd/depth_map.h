@@ -49,7 +49,8 @@ class DepthMap {
   DepthMap() = default;
   DepthMap(const Intrinsics& K, const LsdOptions& options);
 
-  // Selects the keyframe's candidate pixels (level-0 gradient ≥ min_use_grad, inside the border).
+  // Selects the keyframe's candidate pixels (level-0 gradient ≥ min_use_grad, maximum over the
+  // candidate window, inside the border) and keeps the window-maximum gradient image.
   void SetKeyframeImage(const ImagePyramid& keyframe);
 
   // Random inverse depth for every candidate pixel (ECCV14 §3.4).

@@ -144,8 +144,9 @@ struct KeyframeOptions {
   double threshold_base = 0.2;
   // Propagation to the new keyframe.
   double propagation_max_intensity_diff = 40.0;  // reject a carried depth whose pixel changed more
-  // Drop a carried depth that lands on a new-keyframe pixel with a level-0 gradient below this
-  // (LSD's own minimum gradient 5, = hole_fill_min_grad). 0 keeps them all (the behaviour before:
+  // Drop a carried depth that lands on a new-keyframe pixel whose level-0 gradient (maximum over
+  // the stereo candidate window, as LSD-SLAM tests it; the pixel's own gradient before the second
+  // session of 14 Dec 2026) is below this (LSD's own minimum gradient 5, = hole_fill_min_grad). 0 keeps them all (the behaviour before:
   // depths on flat pixels are never observed again and stale ones accumulated). Measured on
   // trailsim seed 1 two-view, 320x240/300f: 10 (= min_use_grad) gave curved 13% error at 4%
   // coverage, 5 gives 8.7% at 8%, 0 gave 15% at 15%.
