@@ -113,10 +113,27 @@ struct RegularizationOptions {
   // only valid pixels (cost ∝ hypotheses), above it the branch-free whole-image pass is faster.
   // 0.2 from BM_Regularize640-style timings (dense pass ~8 ms at 640x480 whatever the density).
   double sparse_below_fraction = 0.2;
-  // Hole filling: an empty high-gradient pixel with at least this many valid neighbours in the
-  // window gets their weighted mean, with random_init_var and validity 0.
-  int hole_fill_min_neighbours = 6;
+  // Hole filling: an empty pixel (window-maximum gradient ≥ hole_fill_min_grad) whose window's
+  // hypotheses have validity counters summing to more than this gets their inverse-variance
+  // weighted mean, with random_init_var and validity 0 (LSD-SLAM's VAL_SUM_MIN_FOR_CREATE, 30:
+  // e.g. seven fresh stereo hypotheses at validity 5, or two confirmed ones). Filled pixels add 0,
+  // so the map grows only around what stereo has confirmed. (Before 14 Dec 2026: at least 6 valid
+  // neighbours, filled ones included, only on a new keyframe; counting filled pixels lets the map
+  // grow a ring per update once filling runs after every update.)
+  int hole_fill_min_validity_sum = 30;
   double hole_fill_min_grad = 5.0;       // gradient needed for a hole to be filled (LSD min grad)
+  // (Both gradient tests here and keyframe.propagation_min_grad use the window maximum of the
+  // stereo candidate test, as LSD-SLAM tests its "max gradient" image; before 14 Dec 2026 they used
+  // the pixel's own gradient.)
+  // Fill holes (then regularise) after every depth update, not only on a new keyframe: LSD-SLAM
+  // fills holes and regularises after each stereo update of its keyframe, so a surface seen by
+  // stereo on a few pixels grows into its textured neighbourhood and the filled pixels that are
+  // stereo candidates are confirmed or dropped by the next observations. (algorithms.md lists hole
+  // filling under "on a new keyframe" only; that is kept too. Trailsim seed 1 two-view 600f
+  // 640x480, with hole_fill_min_validity_sum and propagation_min_validity: coverage 15.6/15.9% ->
+  // 34/35% (curved/slope), median depth error 0.70/3.6% -> 0.77/4.8%, ATE 0.23/0.96% ->
+  // 0.16/1.14%; plugins/depth_lsd/README.md.)
+  bool fill_holes_every_update = true;
 };
 
 struct KeyframeOptions {
@@ -127,12 +144,18 @@ struct KeyframeOptions {
   double threshold_base = 0.2;
   // Propagation to the new keyframe.
   double propagation_max_intensity_diff = 40.0;  // reject a carried depth whose pixel changed more
-  // Drop a carried depth that lands on a new-keyframe pixel with a level-0 gradient below this
-  // (LSD's own minimum gradient 5, = hole_fill_min_grad). 0 keeps them all (the behaviour before:
+  // Drop a carried depth that lands on a new-keyframe pixel whose level-0 gradient (maximum over
+  // the stereo candidate window, as LSD-SLAM tests it; the pixel's own gradient before the second
+  // session of 14 Dec 2026) is below this (LSD's own minimum gradient 5, = hole_fill_min_grad). 0 keeps them all (the behaviour before:
   // depths on flat pixels are never observed again and stale ones accumulated). Measured on
   // trailsim seed 1 two-view, 320x240/300f: 10 (= min_use_grad) gave curved 13% error at 4%
   // coverage, 5 gives 8.7% at 8%, 0 gave 15% at 15%.
   double propagation_min_grad = 5.0;
+  // Propagate only hypotheses whose validity counter is at least this: a hole-filled depth that
+  // stereo never confirmed (validity 0) is not carried to the next keyframe, where it would sit on
+  // pixels no later observation corrects (the stale-depth pile-up of root cause 2 in README.md);
+  // the new keyframe fills its holes again from confirmed neighbours. 0 propagates all (LSD-SLAM).
+  int propagation_min_validity = 1;
   double propagation_occlusion_sigmas = 2.0;     // two hypotheses on one pixel differ by > k·σ → keep nearer
   double min_mean_idepth_pixels = 100;           // need this many depths to rescale; else keep scale
   int min_frames_between_keyframes = 1;          // frames tracked on a keyframe before it can be replaced
