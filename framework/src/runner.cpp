@@ -28,17 +28,12 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// splitmix64: node-local seeds from the graph seed and the node id (conventions.md, "Seeds").
+// splitmix64's finaliser, for node_seed below.
 uint64_t mix(uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
   return x ^ (x >> 31);
-}
-uint64_t node_seed(uint64_t graph_seed, const std::string& id) {
-  uint64_t h = 1469598103934665603ull;  // FNV-1a of the id
-  for (unsigned char c : id) h = (h ^ c) * 1099511628211ull;
-  return mix(graph_seed ^ mix(h));
 }
 
 // Runs one node call; an exception becomes an error Status, so nothing a node throws escapes the graph.
@@ -61,6 +56,12 @@ struct Buffer {
 constexpr size_t kHistory = 256;  // packets kept for exact / latest_before lookups
 
 }  // namespace
+
+uint64_t node_seed(uint64_t graph_seed, const std::string& node_id) {
+  uint64_t h = 1469598103934665603ull;  // FNV-1a of the id
+  for (unsigned char c : node_id) h = (h ^ c) * 1099511628211ull;
+  return mix(graph_seed ^ mix(h));
+}
 
 class Context final : public NodeContext {
  public:

@@ -16,6 +16,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <trailscope/detector_swarm/swarm_detector.h>
+#include <trailscope/host/runner.h>
 #include <trailscope/eval/baseline_region.h>
 #include <trailscope/eval/trail_success.h>
 #include <trailscope/sim/sequence_reader.h>
@@ -28,19 +29,6 @@ namespace ds = trailscope::detector_swarm;
 namespace fs = std::filesystem;
 
 namespace {
-
-// The node's seed for id "detector" under graph seed 7 (runner.cpp's node_seed).
-uint64_t mix(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-uint64_t NodeSeed(uint64_t graph_seed, const std::string& id) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : id) h = (h ^ c) * 1099511628211ull;
-  return mix(graph_seed ^ mix(h));
-}
 
 void Apply(ds::SwarmOptions* o, const std::string& kv) {
   const auto eq = kv.find('=');
@@ -156,7 +144,8 @@ int main(int argc, char** argv) {
   }
   if (!dump.empty()) fs::create_directories(dump);
   trailscope::sim::SequenceReader reader(seq);
-  ds::SwarmDetector det(o, NodeSeed(7, "detector"));
+  // The seed the runner gives node "detector" under the configs' graph seed 7.
+  ds::SwarmDetector det(o, trailscope::host::node_seed(7, "detector"));
   int hits = 0, n = 0, base_hits = 0;
   cv::Mat baseline;
   for (int i = 0; i < reader.size(); ++i) {

@@ -53,4 +53,9 @@ class Runner {
 // summary.json (conventions.md, "Run outputs").
 bool write_summary(const std::string& path, const RunResult& result, std::string* error);
 
+// The seed a node gets (NodeContext::seed) from the graph seed and its id (conventions.md,
+// "Seeds"): splitmix64 over the graph seed and the FNV-1a hash of the id. Tools that run an
+// algorithm core outside a graph call this to reproduce a graph run exactly.
+uint64_t node_seed(uint64_t graph_seed, const std::string& node_id);
+
 }  // namespace trailscope::host
