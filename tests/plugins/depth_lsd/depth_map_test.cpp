@@ -19,6 +19,26 @@ double Coverage(const DepthMap& d) {
   return d.candidates().empty() ? 0.0 : static_cast<double>(n) / d.candidates().size();
 }
 
+// The small keyframes of the hand-built tests below: 64x48, f = 50, centred principal point.
+constexpr int kSmallW = 64, kSmallH = 48;
+Intrinsics SmallK() { return Intrinsics{50, 50, 31.5, 23.5, kSmallW, kSmallH}; }
+
+// Flat grey (128, gradient 0) with seeded uniform noise from column `first_textured` to the right edge.
+cv::Mat GreyWithNoiseFrom(int first_textured, uint64_t seed) {
+  cv::Mat img(kSmallH, kSmallW, CV_8U, cv::Scalar(128));
+  cv::Mat textured = img(cv::Rect(first_textured, 0, kSmallW - first_textured, kSmallH));
+  cv::RNG rng(seed);
+  rng.fill(textured, cv::RNG::UNIFORM, 0, 255);
+  return img;
+}
+
+// A vertical step edge, 0 left of x = 32 and 100 from it: |g| = 50 at x = 31, 32, 0 elsewhere.
+cv::Mat StepEdge() {
+  cv::Mat img(kSmallH, kSmallW, CV_8U, cv::Scalar(0));
+  img(cv::Rect(32, 0, 32, kSmallH)).setTo(100);
+  return img;
+}
+
 TEST(DepthMapTest, StereoOnExactViewsConvergesToTrueInverseDepth) {
   const auto scene = ts::make_corridor_scene(21);
   const auto k = MakeK(320, 240);
@@ -132,13 +152,9 @@ namespace {
 // Regression: depths carried onto pixels too flat for stereo were never observed again and piled
 // up over keyframes (stale, uncorrectable). Propagation drops them; 0 keeps the old behaviour.
 TEST(DepthMapTest, PropagationDropsDepthsLandingOnFlatPixels) {
-  const int W = 64, H = 48;
-  Intrinsics K{50, 50, 31.5, 23.5, W, H};
-  cv::Mat img(H, W, CV_8U, cv::Scalar(128));
-  cv::Mat right = img(cv::Rect(W / 2, 0, W / 2, H));
-  cv::RNG rng(3);
-  rng.fill(right, cv::RNG::UNIFORM, 0, 255);
-  const ImagePyramid pyr = BuildPyramid(img, K);
+  const int W = kSmallW, H = kSmallH;
+  const Intrinsics K = SmallK();
+  const ImagePyramid pyr = BuildPyramid(GreyWithNoiseFrom(W / 2, 3), K);
   for (double min_grad : {5.0, 0.0}) {
     LsdOptions o;
     o.keyframe.propagation_min_grad = min_grad;
@@ -207,11 +223,9 @@ namespace {
 
 // Candidate pixels: own gradient (radius 0) or LSD-SLAM's 3x3 maximum (radius 1, the default).
 TEST(DepthMapTest, CandidateGradientRadiusSelectsTheEdgeNeighbourhood) {
-  const int W = 64, H = 48;
-  Intrinsics K{50, 50, 31.5, 23.5, W, H};
-  cv::Mat img(H, W, CV_8U, cv::Scalar(0));
-  img(cv::Rect(32, 0, 32, H)).setTo(100);  // step edge: |g| = 50 at x = 31, 32; 0 elsewhere
-  const ImagePyramid pyr = BuildPyramid(img, K);
+  const int W = kSmallW, H = kSmallH;
+  const Intrinsics K = SmallK();
+  const ImagePyramid pyr = BuildPyramid(StepEdge(), K);
   for (int r : {0, 1}) {
     LsdOptions o;
     o.stereo.candidate_grad_radius = r;
@@ -236,13 +250,9 @@ namespace {
 // and validity 0; decided on the map before the pass (no cascade), never on flat pixels, and a
 // second pass does not grow the map through filled pixels (validity 0).
 TEST(DepthMapTest, HoleFillingUsesTheWindowAndDoesNotCascade) {
-  const int W = 64, H = 48;
-  Intrinsics K{50, 50, 31.5, 23.5, W, H};
-  cv::Mat img(H, W, CV_8U, cv::Scalar(128));
-  cv::Mat textured = img(cv::Rect(16, 0, W - 16, H));
-  cv::RNG rng(5);
-  rng.fill(textured, cv::RNG::UNIFORM, 0, 255);
-  const ImagePyramid pyr = BuildPyramid(img, K);
+  const int W = kSmallW, H = kSmallH;
+  const Intrinsics K = SmallK();
+  const ImagePyramid pyr = BuildPyramid(GreyWithNoiseFrom(16, 5), K);
   LsdOptions o;
   cv::Mat id(H, W, CV_32F, cv::Scalar(NAN)), var(H, W, CV_32F, cv::Scalar(NAN));
   id(cv::Rect(20, 20, 10, 10)).setTo(0.5f), var(cv::Rect(20, 20, 10, 10)).setTo(0.01f);  // textured block
@@ -289,11 +299,9 @@ TEST(DepthMapTest, HoleFillingUsesTheWindowAndDoesNotCascade) {
 // Propagation keeps a depth that lands next to an edge (window maximum gradient ≥ 5) even when the
 // pixel's own central-difference gradient is 0, as LSD-SLAM tests its max-gradient image.
 TEST(DepthMapTest, PropagationTestsTheWindowMaximumGradient) {
-  const int W = 64, H = 48;
-  Intrinsics K{50, 50, 31.5, 23.5, W, H};
-  cv::Mat img(H, W, CV_8U, cv::Scalar(0));
-  img(cv::Rect(32, 0, 32, H)).setTo(100);  // |g| = 50 at x = 31, 32 only
-  const ImagePyramid pyr = BuildPyramid(img, K);
+  const int W = kSmallW, H = kSmallH;
+  const Intrinsics K = SmallK();
+  const ImagePyramid pyr = BuildPyramid(StepEdge(), K);
   LsdOptions o;
   cv::Mat id(H, W, CV_32F, cv::Scalar(1.f)), var(H, W, CV_32F, cv::Scalar(0.01f));
   const DepthMap old_map = DepthMap::FromImages(K, o, id, var);
@@ -316,12 +324,9 @@ namespace {
 // A hole-filled depth stereo never confirmed (validity 0) is not carried to the next keyframe
 // (propagation_min_validity 1); with 0 every hypothesis is.
 TEST(DepthMapTest, PropagationDropsNeverConfirmedFills) {
-  const int W = 64, H = 48;
-  Intrinsics K{50, 50, 31.5, 23.5, W, H};
-  cv::Mat img(H, W, CV_8U);
-  cv::RNG rng(9);
-  rng.fill(img, cv::RNG::UNIFORM, 0, 255);
-  const ImagePyramid pyr = BuildPyramid(img, K);
+  const int W = kSmallW, H = kSmallH;
+  const Intrinsics K = SmallK();
+  const ImagePyramid pyr = BuildPyramid(GreyWithNoiseFrom(0, 9), K);
   for (int min_validity : {1, 0}) {
     LsdOptions o;
     o.keyframe.propagation_min_validity = min_validity;
