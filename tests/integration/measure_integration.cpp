@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,27 +25,27 @@ namespace {
 
 constexpr int kLearningFrames = 50;
 
+std::string Tag(const std::string& config) { return fs::path(config).stem().string(); }
+
 // A distractors config argument: "configs/x.yaml" or "configs/x.yaml,node.param=value,...".
 struct ConfigArg {
   std::string path, tag;
   std::vector<std::string> sets;
 };
 ConfigArg ParseConfigArg(const std::string& arg) {
+  std::vector<std::string> parts;
+  std::stringstream in(arg);
+  for (std::string part; std::getline(in, part, ',');) parts.push_back(part);
   ConfigArg c;
-  size_t start = 0;
-  for (size_t comma; (comma = arg.find(',', start)) != std::string::npos; start = comma + 1) {
-    (c.path.empty() ? c.path : c.sets.emplace_back()) = arg.substr(start, comma - start);
+  c.path = parts.empty() ? arg : parts.front();
+  c.tag = Tag(c.path);
+  for (size_t i = 1; i < parts.size(); ++i) {
+    c.sets.push_back(parts[i]);
+    c.tag += "+" + parts[i];
   }
-  (c.path.empty() ? c.path : c.sets.emplace_back()) = arg.substr(start);
-  c.tag = fs::path(c.path).stem().string();
-  for (const std::string& s : c.sets) {
-    c.tag += "+" + s;
-    std::replace(c.tag.begin(), c.tag.end(), '=', '-');
-  }
+  std::replace(c.tag.begin(), c.tag.end(), '=', '-');
   return c;
 }
-
-std::string Tag(const std::string& config) { return fs::path(config).stem().string(); }
 
 bool Run(const std::string& config, const std::string& seq, const std::string& name,
          const std::vector<std::string>& sets = {}, bool keyframes = false) {
