@@ -93,7 +93,8 @@ void BM_Learning(benchmark::State& state) {
   cv::Mat field = cv::Mat::zeros(60, 80, CV_32F);
   cv::circle(field, cv::Point(40, 45), 10, cv::Scalar(1.0), -1);
   cv::GaussianBlur(field, field, cv::Size(0, 0), 3.0);
-  AppearanceModel model(AppearanceOptions{}, Normaliser::kTrailBiased);
+  AppearanceModel model(AppearanceOptions{}, Normaliser::kTrailBiased,
+                        ConspicuityOptions{}.normaliser_exponent);
   cv::Mat a, b;
   for (auto _ : state) {
     model.Learn(bgr_map, maps, field);

@@ -26,6 +26,7 @@ const OptionBinder<O>& binder() {
     b.choice("normaliser", [](O& o) -> Normaliser& { return o.conspicuity.normaliser; },
              std::vector<std::pair<std::string, Normaliser>>{{"trail_biased", Normaliser::kTrailBiased}, {"itti", Normaliser::kItti}, {"trail_biased_top", Normaliser::kTrailBiasedTop}},
              "N(.): trail-biased mean with sqrt(row/height) weights, or Itti's (M - mean of local maxima)^2");
+    b.real("normaliser_exponent", [](O& o) -> double& { return o.conspicuity.normaliser_exponent; }, 0.1, 64, "exponent p of N(.)'s gain ((255-m)/255)^p (papers: 2; default 8, see conspicuity.h)");
     b.integer("conspicuity_median", [](O& o) -> int& { return o.conspicuity.median_ksize; }, 1, 9, "median filter on conspicuity maps (odd)");
     // Learned appearance.
     b.integer("learning_frames", [](O& o) -> int& { return o.appearance.learning_frames; }, 0, 100000, "frames of the bottom-up learning phase");

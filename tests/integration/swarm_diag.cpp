@@ -38,6 +38,7 @@ void Apply(ds::SwarmOptions* o, const std::string& kv) {
   else if (k == "histogram_blend") o->appearance.histogram_blend = v;
   else if (k == "score_smoothing") o->appearance.score_smoothing = v;
   else if (k == "normaliser") o->conspicuity.normaliser = static_cast<ds::Normaliser>(static_cast<int>(v));
+  else if (k == "normaliser_exponent") o->conspicuity.normaliser_exponent = v;
   else if (k == "field_feedback") o->agents.field_feedback = v;
   else if (k == "vote_share") o->agents.vote_share = v;
   else if (k == "h_max") o->agents.h_max = v;

@@ -44,39 +44,28 @@ RunReport RunGraph(const std::string& config, const std::string& seq, const std:
 
 class OriginalDetector : public ::testing::TestWithParam<const char*> {};
 
-// Mean hit rate over seeds 1-3 (120 frames) that holds, from the measured values less a margin.
-// Measured (seed 1 / 2 / 3): straight 0 / 0 / 0.37 (mean 0.12), curved 1 / 0 / 0.29 (0.43),
-// fork 1 / 0 / 0.56 (0.52); the baseline's means are 0.63 / 0.53 / 0.58 on these short flights.
-double MinMeanHit(const std::string& scenario) {
-  return scenario == "straight" ? 0.05 : scenario == "curved" ? 0.3 : 0.4;
-}
-
-// Measured (scripts/measure_integration.sh, 300 frames, 5 seeds): per flight the detector either
-// locks onto the trail for good (hit rate 0.8-1.0) or onto the grass beside it during the learning
-// phase (~0), so the mean over seeds is far from issue 4's >= 90%. Five seeds per scenario here (the
-// issues' protocol; with three, 120-frame straight seeds 1-3 all lock onto the grass since the
-// frame-pheromone fix of issue 4, mean 0 — measured over 5 seeds: 0.40 / 0.39 / 0.47). The issue's
-// target is the DISABLED_ test below, to be enabled when the detector reaches it.
-constexpr int kDetectorSeeds = 5;
-
+// Per flight the detector either locks onto the trail for good (hit rate ~1) or, during the
+// learning phase, onto something beside it (~0); a scenario's mean is the share of locked flights.
 struct DetectorRuns {
   double mean_hit = 0, mean_baseline = 0;
   int valid_after = 0, frames_after = 0;
 };
 
-DetectorRuns RunOriginalDetector(const std::string& scenario) {
+DetectorRuns RunOriginalDetector(const std::string& scenario, int frames, int first_seed,
+                                 int seeds) {
   DetectorRuns d;
-  for (int seed = 1; seed <= kDetectorSeeds; ++seed) {
-    const std::string seq = Sequence(scenario, 120, seed);
-    const std::string name = "orig_" + scenario + "_" + std::to_string(seed);
+  for (int seed = first_seed; seed < first_seed + seeds; ++seed) {
+    const std::string seq = Sequence(scenario, frames, seed);
+    const std::string name =
+        "orig_" + scenario + "_f" + std::to_string(frames) + "_" + std::to_string(seed);
     EXPECT_TRUE(RunGraph("configs/original_detector.yaml", seq, name).ok);
     const HitRates h = ScoreTrail(RunDir(name), seq, kLearningFrames);
-    std::cout << "[integration] original_detector " << scenario << " seed " << seed
-              << " hit rate after learning " << h.detector << " baseline " << h.baseline << " ("
-              << h.positive_frames << " frames)\n";
-    EXPECT_GE(h.positive_frames, 60);
-    d.mean_hit += h.detector / kDetectorSeeds;
-    d.mean_baseline += h.baseline / kDetectorSeeds;
+    std::cout << "[integration] original_detector " << scenario << " " << frames << " frames seed "
+              << seed << " hit rate after learning " << h.detector << " baseline " << h.baseline
+              << " (" << h.positive_frames << " frames)\n";
+    EXPECT_GE(h.positive_frames, 0.85 * (frames - kLearningFrames));
+    d.mean_hit += h.detector / seeds;
+    d.mean_baseline += h.baseline / seeds;
     const eval::RunOutputs run = eval::ReadRunOutputs(RunDir(name));
     for (const auto& f : run.frames) {
       if (f.seq < kLearningFrames) continue;
@@ -92,21 +81,35 @@ DetectorRuns RunOriginalDetector(const std::string& scenario) {
       }
     }
   }
-  std::cout << "[integration] original_detector " << scenario << " mean over " << kDetectorSeeds
-            << " seeds: hit " << d.mean_hit << " baseline " << d.mean_baseline << "\n";
+  std::cout << "[integration] original_detector " << scenario << " " << frames << " frames, seeds "
+            << first_seed << "-" << first_seed + seeds - 1 << ": hit " << d.mean_hit
+            << " baseline " << d.mean_baseline << "\n";
   return d;
 }
 
-TEST_P(OriginalDetector, HitsTheTrailAfterLearning) {
-  const DetectorRuns d = RunOriginalDetector(GetParam());
-  EXPECT_EQ(d.frames_after, kDetectorSeeds * 70);
-  EXPECT_GE(d.valid_after, 0.9 * d.frames_after);
-  EXPECT_GE(d.mean_hit, MinMeanHit(GetParam()));
+// Seeds 1-5, 120 frames: the development flights. Measured with the default N(·) exponent 8
+// (straight / curved / fork): 0.70 / 0.80 / 0.90 (one flight each of straight and curved locks onto
+// a dark tree trunk near the image centre during learning, a distractor; straight seed 3 and fork
+// seed 3 hold the trail half the time). With the papers' exponent 2: 0.40 / 0.39 / 0.47.
+double MinMeanHitSeeds1To5(const std::string& scenario) {
+  return scenario == "straight" ? 0.6 : scenario == "curved" ? 0.7 : 0.8;
 }
 
-// Issue 4's acceptance target (>= 90% of frames after learning, clearly above the baseline).
-TEST_P(OriginalDetector, DISABLED_HitsOnNinetyPercentAfterLearning) {
-  const DetectorRuns d = RunOriginalDetector(GetParam());
+TEST_P(OriginalDetector, HitsTheTrailAfterLearning) {
+  const DetectorRuns d = RunOriginalDetector(GetParam(), 120, 1, 5);
+  EXPECT_EQ(d.frames_after, 5 * 70);
+  EXPECT_GE(d.valid_after, 0.9 * d.frames_after);
+  EXPECT_GE(d.mean_hit, MinMeanHitSeeds1To5(GetParam()));
+}
+
+// Issue 4's acceptance target: hits on >= 90% of the frames after learning and clearly above the
+// fixed baseline (here: by 0.1), on ten 300-frame flights per scenario. The N(·) exponent was
+// chosen on seeds 6-15 and then checked on these fresh seeds 16-25 (all three scenarios, p = 2 / 4
+// / 6 / 8: 0.93 / 0.94 / 0.97 / 1.00). Measured at p = 8: 1.00 / 1.00 / 1.00, baseline 0.75 / 0.74
+// / 0.73. The other seed sets are in tests/integration/README.md: seeds 6-15 1.00 / 1.00 / 1.00,
+// seeds 1-5 (300 frames) 0.93 / 0.80 / 0.78, below the target.
+TEST_P(OriginalDetector, HitsOnNinetyPercentAfterLearning) {
+  const DetectorRuns d = RunOriginalDetector(GetParam(), 300, 16, 10);
   EXPECT_GE(d.mean_hit, 0.9);
   EXPECT_GE(d.mean_hit, d.mean_baseline + 0.1);
 }

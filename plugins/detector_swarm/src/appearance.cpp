@@ -44,8 +44,9 @@ void Median(const cv::Mat& src, int ksize, cv::Mat* dst) {
 
 }  // namespace
 
-AppearanceModel::AppearanceModel(const AppearanceOptions& options, Normaliser normaliser)
-    : options_(options), normaliser_(normaliser) {
+AppearanceModel::AppearanceModel(const AppearanceOptions& options, Normaliser normaliser,
+                                 double normaliser_exponent)
+    : options_(options), normaliser_(normaliser), normaliser_exponent_(normaliser_exponent) {
   std::string err;
   if (!options_.IsValid(&err)) throw std::invalid_argument(err);
   scores_.fill(1.0);
@@ -190,7 +191,7 @@ bool AppearanceModel::TopDown(const ConspicuityMaps& maps, int first, int last,
   }
   if (!informative) return false;
   cv::Mat n, u8;
-  NormaliseMap(sum, normaliser_, &n);
+  NormaliseMap(sum, normaliser_, normaliser_exponent_, &n);
   StretchTo8U(n, &u8);
   Median(u8, options_.topdown_median_ksize, out);
   return true;

@@ -31,6 +31,8 @@ bool ConspicuityOptions::IsValid(std::string* error) const {
   if (!(intensity_gate >= 0.0 && intensity_gate < 1.0))
     return fail("conspicuity: intensity_gate in [0, 1)");
   if (!(colour_gain > 0.0)) return fail("conspicuity: colour_gain must be > 0");
+  if (!(normaliser_exponent > 0.0 && normaliser_exponent <= 64.0))
+    return fail("conspicuity: normaliser_exponent must be in (0, 64]");
   if (median_ksize != 0 && median_ksize != 1 && median_ksize != 3 && median_ksize != 5)
     return fail("conspicuity: median_ksize must be 0/1 (off), 3 or 5");
   return true;
@@ -153,8 +155,8 @@ void Conspicuity::CentreSurround(const std::vector<cv::Mat>& pyramid, cv::Mat* p
       pm = &pos_m_;
       nm = &neg_m_;
     }
-    AccumulateNormalised(*pm, options_.normaliser, positive);
-    AccumulateNormalised(*nm, options_.normaliser, negative);
+    AccumulateNormalised(*pm, options_.normaliser, options_.normaliser_exponent, positive);
+    AccumulateNormalised(*nm, options_.normaliser, options_.normaliser_exponent, negative);
   }
 }
 
@@ -179,7 +181,7 @@ void Conspicuity::Compute(const cv::Mat& bgr, ConspicuityMaps* out) {
   CentreSurround(pyr_rg_, &sums[kRedGreen], &sums[kGreenRed]);
   CentreSurround(pyr_by_, &sums[kBlueYellow], &sums[kYellowBlue]);
   for (int f = 0; f < kNumFeatures; ++f) {
-    NormaliseMap(sums[f], options_.normaliser, &out->features[f]);
+    NormaliseMap(sums[f], options_.normaliser, options_.normaliser_exponent, &out->features[f]);
   }
   // Intensity conspicuity = mean of on/off; colour = mean of the four opponent maps.
   cv::Mat intensity = 0.5f * (out->features[kIntensityOn] + out->features[kIntensityOff]);
@@ -187,7 +189,7 @@ void Conspicuity::Compute(const cv::Mat& bgr, ConspicuityMaps* out) {
                             out->features[kBlueYellow] + out->features[kYellowBlue]);
   auto finish = [this](const cv::Mat& m, cv::Mat* dst) {
     cv::Mat n;
-    NormaliseMap(m, options_.normaliser, &n);
+    NormaliseMap(m, options_.normaliser, options_.normaliser_exponent, &n);
     cv::Mat u8;
     StretchTo8U(n, &u8);
     if (options_.median_ksize >= 3) {

@@ -81,7 +81,7 @@ double MeanOfOtherLocalMaxima(const cv::Mat& map32f, float min_value, int* count
   return count > 0 ? sum / count : 0.0;
 }
 
-double NormaliserGain(const cv::Mat& stretched32f, Normaliser normaliser) {
+double NormaliserGain(const cv::Mat& stretched32f, Normaliser normaliser, double exponent) {
   constexpr double kMax = 255.0;  // N(·) works on maps stretched to 0..255
   double mean = 0.0;
   if (normaliser == Normaliser::kTrailBiased) {
@@ -89,11 +89,11 @@ double NormaliserGain(const cv::Mat& stretched32f, Normaliser normaliser) {
   } else {
     mean = MeanOfOtherLocalMaxima(stretched32f, 0.0f);
   }
-  const double f = (kMax - mean) / kMax;
-  return f * f;
+  return std::pow((kMax - mean) / kMax, exponent);
 }
 
-AffineNormalisation ComputeNormalisation(const cv::Mat& src, Normaliser normaliser) {
+AffineNormalisation ComputeNormalisation(const cv::Mat& src, Normaliser normaliser,
+                                         double exponent) {
   CV_Assert(src.type() == CV_32F && !src.empty());
   constexpr double kMax = 255.0;  // N(·) works on maps stretched to 0..255
   AffineNormalisation a;
@@ -127,19 +127,19 @@ AffineNormalisation ComputeNormalisation(const cv::Mat& src, Normaliser normalis
         MeanOfOtherLocalMaxima(src, -std::numeric_limits<float>::infinity(), &count);
     mean_stretched = count == 0 ? 0.0 : (m - mn) * scale;
   }
-  const double f = (kMax - mean_stretched) / kMax;
-  a.alpha = scale * f * f;
+  a.alpha = scale * std::pow((kMax - mean_stretched) / kMax, exponent);
   a.beta = -mn * a.alpha;
   return a;
 }
 
-void NormaliseMap(const cv::Mat& src, Normaliser normaliser, cv::Mat* dst) {
-  const AffineNormalisation a = ComputeNormalisation(src, normaliser);
+void NormaliseMap(const cv::Mat& src, Normaliser normaliser, double exponent, cv::Mat* dst) {
+  const AffineNormalisation a = ComputeNormalisation(src, normaliser, exponent);
   src.convertTo(*dst, CV_32F, a.alpha, a.beta);
 }
 
-void AccumulateNormalised(const cv::Mat& src, Normaliser normaliser, cv::Mat* acc) {
-  const AffineNormalisation a = ComputeNormalisation(src, normaliser);
+void AccumulateNormalised(const cv::Mat& src, Normaliser normaliser, double exponent,
+                          cv::Mat* acc) {
+  const AffineNormalisation a = ComputeNormalisation(src, normaliser, exponent);
   if (a.alpha == 0.0) return;
   cv::addWeighted(*acc, 1.0, src, a.alpha, a.beta, *acc);
 }

@@ -52,7 +52,8 @@ SwarmDetector::SwarmDetector(const SwarmOptions& options, uint64_t seed)
       map_size_(options.conspicuity.map_width, options.conspicuity.map_height),
       rng_(seed),
       conspicuity_(options.conspicuity),
-      appearance_(options.appearance, options.conspicuity.normaliser),
+      appearance_(options.appearance, options.conspicuity.normaliser,
+                  options.conspicuity.normaliser_exponent),
       agents_(options.agents),
       neural_field_(options.field),
       motion_(options.motion) {
@@ -61,7 +62,8 @@ SwarmDetector::SwarmDetector(const SwarmOptions& options, uint64_t seed)
 
 void SwarmDetector::Reset(uint64_t seed) {
   rng_.seed(seed);
-  appearance_ = AppearanceModel(options_.appearance, options_.conspicuity.normaliser);
+  appearance_ = AppearanceModel(options_.appearance, options_.conspicuity.normaliser,
+                                options_.conspicuity.normaliser_exponent);
   field_ = cv::Mat::zeros(map_size_, CV_32F);
   prev_track_ = TrackFrame();
   prev_size_ = cv::Size();

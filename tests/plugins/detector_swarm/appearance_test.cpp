@@ -10,7 +10,8 @@ namespace trailscope::detector_swarm {
 namespace {
 
 TEST(AppearanceTest, BinIndicesFollowC1C2C3) {
-  AppearanceModel model(AppearanceOptions{}, Normaliser::kTrailBiased);
+  AppearanceModel model(AppearanceOptions{}, Normaliser::kTrailBiased,
+                        ConspicuityOptions{}.normaliser_exponent);
   cv::Mat px(1, 2, CV_8UC3);
   px.at<cv::Vec3b>(0, 0) = cv::Vec3b(50, 100, 200);  // b, g, r
   px.at<cv::Vec3b>(0, 1) = cv::Vec3b(0, 0, 255);     // pure red
@@ -48,7 +49,8 @@ Scene MakeScene() {
 
 TEST(AppearanceTest, LearnSamplesThePatchAndUpdatesModel) {
   Scene s = MakeScene();
-  AppearanceModel model(AppearanceOptions{}, Normaliser::kTrailBiased);
+  AppearanceModel model(AppearanceOptions{}, Normaliser::kTrailBiased,
+                        ConspicuityOptions{}.normaliser_exponent);
   const AppearanceUpdate u = model.Learn(s.bgr, s.maps, s.field);
   ASSERT_TRUE(u.sampled) << u.reason;
   EXPECT_EQ(u.seed, cv::Point(36, 40));
@@ -81,7 +83,8 @@ TEST(AppearanceTest, FirstSampleInitialisesWhenAsked) {
   Scene s = MakeScene();
   AppearanceOptions o;
   o.first_sample_initialises = true;
-  AppearanceModel model(o, Normaliser::kTrailBiased);
+  AppearanceModel model(o, Normaliser::kTrailBiased,
+                        ConspicuityOptions{}.normaliser_exponent);
   ASSERT_TRUE(model.Learn(s.bgr, s.maps, s.field).sampled);
   cv::Mat bins;
   model.BinIndices(s.bgr, &bins);
@@ -97,7 +100,8 @@ TEST(AppearanceTest, FirstSampleInitialisesWhenAsked) {
 // Top-down: maps with score > 1 add with weight s, maps with score < 1 subtract with weight 1/s.
 TEST(AppearanceTest, TopDownWeightsByScore) {
   Scene s = MakeScene();
-  AppearanceModel model(AppearanceOptions{}, Normaliser::kTrailBiased);
+  AppearanceModel model(AppearanceOptions{}, Normaliser::kTrailBiased,
+                        ConspicuityOptions{}.normaliser_exponent);
   cv::Mat td;
   EXPECT_FALSE(model.TopDown(s.maps, 0, 2, &td));  // all scores 1: no information yet
   ASSERT_TRUE(model.Learn(s.bgr, s.maps, s.field).sampled);
@@ -109,7 +113,8 @@ TEST(AppearanceTest, TopDownWeightsByScore) {
 
 TEST(AppearanceTest, FlatFieldTakesNoSample) {
   Scene s = MakeScene();
-  AppearanceModel model(AppearanceOptions{}, Normaliser::kTrailBiased);
+  AppearanceModel model(AppearanceOptions{}, Normaliser::kTrailBiased,
+                        ConspicuityOptions{}.normaliser_exponent);
   const AppearanceUpdate u = model.Learn(s.bgr, s.maps, cv::Mat::zeros(60, 80, CV_32F));
   EXPECT_FALSE(u.sampled);
   EXPECT_FALSE(u.reason.empty());

@@ -71,8 +71,10 @@ struct AppearanceUpdate {
 
 class AppearanceModel {
  public:
-  // `normaliser` is the N(·) of the conspicuity stage. Throws std::invalid_argument on bad options.
-  AppearanceModel(const AppearanceOptions& options, Normaliser normaliser);
+  // `normaliser` and `normaliser_exponent` are the N(·) of the conspicuity stage. Throws
+  // std::invalid_argument on bad options.
+  AppearanceModel(const AppearanceOptions& options, Normaliser normaliser,
+                  double normaliser_exponent);
 
   // Learns from this frame: samples the trail where the (motion-compensated) previous field is high
   // and updates the colour histogram and the feature scores. `bgr_map`: CV_8UC3 at map size;
@@ -102,6 +104,7 @@ class AppearanceModel {
  private:
   AppearanceOptions options_;
   Normaliser normaliser_;
+  double normaliser_exponent_;
   std::array<double, kNumFeatures> scores_;
   std::vector<float> histogram_;
   bool has_histogram_ = false;

@@ -34,6 +34,16 @@ struct ConspicuityOptions {
   bool yellow_half_abs_rg = false;
   // N(·) used at every normalisation step: trail-biased (default) or Itti's.
   Normaliser normaliser = Normaliser::kTrailBiased;
+  // Exponent p of N(·)'s gain ((255 - m)/255)^p, at every step (scales, features, conspicuity and
+  // the top-down map). Departs from algorithms.md and both papers (p = 2, kPaperNormaliserExponent):
+  // with p = 2 the two polarities of a feature (on/off, RG/GR, BY/YB) get nearly equal weights, so
+  // the intensity and colour conspicuity of a wide trail barely differ from the grass beside it
+  // (trail/other 0.84-1.13), the field forms on the trail's edges and the learned appearance locks
+  // onto grass. A larger p favours the sparser polarity, the trail's. Measured (issue 4, trailsim
+  // 300 frames 320x240, original detector, mean hit rate after learning): seeds 6-15 of
+  // straight/curved/fork p = 2 / 4 / 6 / 8: 0.800 / 0.966 / 0.998 / 1.000; seeds 16-25:
+  // 0.930 / 0.935 / 0.970 / 1.000; seeds 1-5: 0.67 / 0.77 / 0.83 / 0.84; p = 12 is worse (0.77).
+  double normaliser_exponent = 8.0;
   // Median filter applied to the final 0..255 conspicuity maps (algorithms.md: 3x3).
   int median_ksize = 3;
 

@@ -5,12 +5,14 @@
 
 namespace trailscope::detector_swarm {
 
-// Which N(·) map normaliser to use (algorithms.md, "Conspicuity").
+// Which N(·) map normaliser to use (algorithms.md, "Conspicuity"). Each scales a map stretched to
+// 0..255 by ((255 - m)/255)^p; they differ in m. The exponent p is a parameter of every N(·) call
+// (algorithms.md and both papers: p = 2; see ConspicuityOptions::normaliser_exponent).
 enum class Normaliser {
   // Trail-biased (Santana et al. 2013, authors' code): stretch to 0..255, take the mean m weighted by
-  // sqrt(row/height) (rows near the bottom count more), multiply by ((255 - m)/255)^2.
+  // sqrt(row/height) (rows near the bottom count more), multiply by ((255 - m)/255)^p.
   kTrailBiased,
-  // Itti et al. 1998: stretch to 0..255, multiply by ((M - mean of the other local maxima)/M)^2.
+  // Itti et al. 1998: stretch to 0..255, multiply by ((M - mean of the other local maxima)/M)^p.
   kItti,
   // The trail-biased mean with the weights reversed, sqrt(1 − row/height): a map active only near
   // the bottom is then not penalised. Not the authors' code (their Normalizer weights
@@ -34,8 +36,12 @@ double BottomWeightedMean(const cv::Mat& map32f);
 // `count` (optional) receives the number of other maxima.
 double MeanOfOtherLocalMaxima(const cv::Mat& map32f, float min_value, int* count = nullptr);
 
-// N(·): stretch to 0..255 then scale by the normaliser's factor. Output CV_32F.
-void NormaliseMap(const cv::Mat& src, Normaliser normaliser, cv::Mat* dst);
+// The paper's exponent of the N(·) gain ((255 - m)/255)^p: p = 2 (Itti 1998, Santana 2013).
+constexpr double kPaperNormaliserExponent = 2.0;
+
+// N(·): stretch to 0..255 then scale by the normaliser's factor ((255 - m)/255)^exponent.
+// Output CV_32F.
+void NormaliseMap(const cv::Mat& src, Normaliser normaliser, double exponent, cv::Mat* dst);
 
 // N(·) as an affine map of the raw values, N(src) = alpha·src + beta, computed in one pass over
 // `src` (CV_32F): the stretch and both normalisers' means are affine-invariant, so no stretched
@@ -44,12 +50,14 @@ struct AffineNormalisation {
   double alpha = 0.0;
   double beta = 0.0;
 };
-AffineNormalisation ComputeNormalisation(const cv::Mat& src32f, Normaliser normaliser);
+AffineNormalisation ComputeNormalisation(const cv::Mat& src32f, Normaliser normaliser,
+                                         double exponent);
 
 // acc += N(src), both CV_32F of one size.
-void AccumulateNormalised(const cv::Mat& src32f, Normaliser normaliser, cv::Mat* acc);
+void AccumulateNormalised(const cv::Mat& src32f, Normaliser normaliser, double exponent,
+                          cv::Mat* acc);
 
 // The scale factor N(·) applies to an already stretched (0..255) CV_32F map.
-double NormaliserGain(const cv::Mat& stretched32f, Normaliser normaliser);
+double NormaliserGain(const cv::Mat& stretched32f, Normaliser normaliser, double exponent);
 
 }  // namespace trailscope::detector_swarm
