@@ -103,13 +103,14 @@ TEST_P(OriginalDetector, HitsTheTrailAfterLearning) {
 }
 
 // Issue 4's acceptance target: hits on >= 90% of the frames after learning and clearly above the
-// fixed baseline (here: by 0.1), on ten 300-frame flights per scenario. The N(·) exponent was
-// chosen on seeds 6-15 and then checked on these fresh seeds 16-25 (all three scenarios, p = 2 / 4
-// / 6 / 8: 0.93 / 0.94 / 0.97 / 1.00). Measured at p = 8: 1.00 / 1.00 / 1.00, baseline 0.75 / 0.74
-// / 0.73. The other seed sets are in tests/integration/README.md: seeds 6-15 1.00 / 1.00 / 1.00,
-// seeds 1-5 (300 frames) 0.93 / 0.80 / 0.78, below the target.
+// fixed baseline (here: by 0.1), on five 300-frame flights per scenario (seeds 16-20; five, not
+// ten, to keep CI short). The N(·) exponent was chosen on seeds 6-15 and then checked on fresh seeds
+// 16-25 (all three scenarios, p = 2 / 4 / 6 / 8: 0.93 / 0.94 / 0.97 / 1.00). Measured at p = 8 on
+// seeds 16-20: 1.00 / 1.00 / 1.00, baseline 0.88 / 0.90 / 0.88. The other seed sets are in
+// tests/integration/README.md: seeds 6-15 and 21-25 1.00 everywhere, seeds 1-5 (300 frames)
+// 0.93 / 0.80 / 0.78, below the target.
 TEST_P(OriginalDetector, HitsOnNinetyPercentAfterLearning) {
-  const DetectorRuns d = RunOriginalDetector(GetParam(), 300, 16, 10);
+  const DetectorRuns d = RunOriginalDetector(GetParam(), 300, 16, 5);
   EXPECT_GE(d.mean_hit, 0.9);
   EXPECT_GE(d.mean_hit, d.mean_baseline + 0.1);
 }
