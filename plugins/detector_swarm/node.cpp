@@ -25,7 +25,7 @@ const OptionBinder<O>& binder() {
     b.flag("yellow_half_abs_rg", [](O& o) -> bool& { return o.conspicuity.yellow_half_abs_rg; }, "Y uses |r-g|/2 (Itti's paper) instead of |r-g| (authors' code)");
     b.choice("normaliser", [](O& o) -> Normaliser& { return o.conspicuity.normaliser; },
              std::vector<std::pair<std::string, Normaliser>>{{"trail_biased", Normaliser::kTrailBiased}, {"itti", Normaliser::kItti}, {"trail_biased_top", Normaliser::kTrailBiasedTop}},
-             "N(.): trail-biased mean with sqrt(row/height) weights, or Itti's (M - mean of local maxima)^2");
+             "N(.): gain ((255-m)/255)^p with m the trail-biased mean (sqrt(row/height) weights) or Itti's mean of the other local maxima");
     b.real("normaliser_exponent", [](O& o) -> double& { return o.conspicuity.normaliser_exponent; }, 0.1, 64, "exponent p of N(.)'s gain ((255-m)/255)^p (papers: 2; default 8, see conspicuity.h)");
     b.integer("conspicuity_median", [](O& o) -> int& { return o.conspicuity.median_ksize; }, 1, 9, "median filter on conspicuity maps (odd)");
     // Learned appearance.

@@ -81,21 +81,30 @@ double MeanOfOtherLocalMaxima(const cv::Mat& map32f, float min_value, int* count
   return count > 0 ? sum / count : 0.0;
 }
 
+namespace {
+
+constexpr double kMax = 255.0;  // N(·) works on maps stretched to 0..255
+
+// N(·)'s gain from the mean m of a map stretched to 0..255: ((255 - m)/255)^p.
+double GainFromMean(double mean_stretched, double exponent) {
+  return std::pow((kMax - mean_stretched) / kMax, exponent);
+}
+
+}  // namespace
+
 double NormaliserGain(const cv::Mat& stretched32f, Normaliser normaliser, double exponent) {
-  constexpr double kMax = 255.0;  // N(·) works on maps stretched to 0..255
   double mean = 0.0;
   if (normaliser == Normaliser::kTrailBiased) {
     mean = BottomWeightedMean(stretched32f);
   } else {
     mean = MeanOfOtherLocalMaxima(stretched32f, 0.0f);
   }
-  return std::pow((kMax - mean) / kMax, exponent);
+  return GainFromMean(mean, exponent);
 }
 
 AffineNormalisation ComputeNormalisation(const cv::Mat& src, Normaliser normaliser,
                                          double exponent) {
   CV_Assert(src.type() == CV_32F && !src.empty());
-  constexpr double kMax = 255.0;  // N(·) works on maps stretched to 0..255
   AffineNormalisation a;
   float mn = src.ptr<float>(0)[0], mx = mn;
   double wsum = 0.0, wmean_raw = 0.0;
@@ -127,7 +136,7 @@ AffineNormalisation ComputeNormalisation(const cv::Mat& src, Normaliser normalis
         MeanOfOtherLocalMaxima(src, -std::numeric_limits<float>::infinity(), &count);
     mean_stretched = count == 0 ? 0.0 : (m - mn) * scale;
   }
-  a.alpha = scale * std::pow((kMax - mean_stretched) / kMax, exponent);
+  a.alpha = scale * GainFromMean(mean_stretched, exponent);
   a.beta = -mn * a.alpha;
   return a;
 }

@@ -35,7 +35,7 @@ struct ConspicuityOptions {
   // N(·) used at every normalisation step: trail-biased (default) or Itti's.
   Normaliser normaliser = Normaliser::kTrailBiased;
   // Exponent p of N(·)'s gain ((255 - m)/255)^p, at every step (scales, features, conspicuity and
-  // the top-down map). Departs from algorithms.md and both papers (p = 2, kPaperNormaliserExponent):
+  // the top-down map). Departs from algorithms.md and both papers (p = 2):
   // with p = 2 the two polarities of a feature (on/off, RG/GR, BY/YB) get nearly equal weights, so
   // the intensity and colour conspicuity of a wide trail barely differ from the grass beside it
   // (trail/other 0.84-1.13), the field forms on the trail's edges and the learned appearance locks

@@ -36,9 +36,6 @@ double BottomWeightedMean(const cv::Mat& map32f);
 // `count` (optional) receives the number of other maxima.
 double MeanOfOtherLocalMaxima(const cv::Mat& map32f, float min_value, int* count = nullptr);
 
-// The paper's exponent of the N(·) gain ((255 - m)/255)^p: p = 2 (Itti 1998, Santana 2013).
-constexpr double kPaperNormaliserExponent = 2.0;
-
 // N(·): stretch to 0..255 then scale by the normaliser's factor ((255 - m)/255)^exponent.
 // Output CV_32F.
 void NormaliseMap(const cv::Mat& src, Normaliser normaliser, double exponent, cv::Mat* dst);
