@@ -2,8 +2,8 @@
 #include <trailscope/ros/result_messages.h>
 
 #include <charconv>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 
 namespace trailscope::ros1 {

@@ -34,26 +34,26 @@ std::map<std::string, std::function<void(WedgeDetectorOptions&, double)>> Setter
 #define FLAG(name, field) m[name] = [](WedgeDetectorOptions& o, double x) { o.field = x != 0; };
   INT("work_width", features.work_width)
   INT("work_height", features.work_height)
-  REAL("smoothing_sigma", features.smoothing_sigma) INT("texture_scale", features.texture_scale)
-      INT("texture_window", features.texture_window)
-          INT("obstacle_median", features.obstacle_median)
-              FLAG("exclude_obstacles", features.exclude_obstacles)
-                  REAL("flank_width", score.flank_width) REAL("top_skip", score.top_skip)
-                      INT("row_step", score.row_step) INT("bands", score.bands)
-                          m["fisher"] = [](WedgeDetectorOptions& o, double x) {
-                            o.score.measure = x != 0 ? trail_wedge::ContrastMeasure::kFisher
-                                                     : trail_wedge::ContrastMeasure::kBhattacharyya;
-                          };
+  REAL("smoothing_sigma", features.smoothing_sigma)
+  INT("texture_scale", features.texture_scale) INT("texture_window", features.texture_window)
+      INT("obstacle_median", features.obstacle_median)
+          FLAG("exclude_obstacles", features.exclude_obstacles)
+              REAL("flank_width", score.flank_width) REAL("top_skip", score.top_skip)
+                  INT("row_step", score.row_step) INT("bands", score.bands)
+                      m["fisher"] = [](WedgeDetectorOptions& o, double x) {
+                        o.score.measure = x != 0 ? trail_wedge::ContrastMeasure::kFisher
+                                                 : trail_wedge::ContrastMeasure::kBhattacharyya;
+                      };
   REAL("lightness_weight", score.lightness_weight)
   REAL("colour_weight", score.colour_weight)
   REAL("texture_weight", score.texture_weight)
-  REAL("saturation_weight", score.saturation_weight) REAL(
-      "smoothness_weight", score.smoothness_weight) REAL("min_flank_fraction",
-                                                         score.min_flank_fraction)
-      REAL("one_sided_weight", score.one_sided_weight) REAL("min_area", score.min_area) REAL(
-          "obstacle_exponent", score.obstacle_exponent)
-          FLAG("relative_obstacles", score.relative_obstacles) REAL(
-              "memory_weight", score.memory_weight) INT("initial_samples", tracker.initial_samples)
+  REAL("saturation_weight", score.saturation_weight)
+  REAL("smoothness_weight", score.smoothness_weight) REAL(
+      "min_flank_fraction", score.min_flank_fraction) REAL("one_sided_weight",
+                                                           score.one_sided_weight)
+      REAL("min_area", score.min_area) REAL("obstacle_exponent", score.obstacle_exponent) FLAG(
+          "relative_obstacles", score.relative_obstacles) REAL("memory_weight", score.memory_weight)
+          INT("initial_samples", tracker.initial_samples)
               INT("initial_refined", tracker.initial_refined)
                   INT("local_samples", tracker.local_samples)
                       INT("global_samples", tracker.global_samples)
