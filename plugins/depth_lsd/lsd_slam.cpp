@@ -43,7 +43,11 @@ LsdSlam::LsdSlam(const LsdOptions& options, const Intrinsics& intrinsics, uint64
     two_view_ = std::make_unique<TwoViewInitializer>(o_.two_view, K_, seed);
 }
 
+LsdSlam::~LsdSlam() { StopMappingThread(); }
+
 TrackResult LsdSlam::Process(const cv::Mat& grey, int64_t t_ns, int seq) {
+  if (mapping_thread_.joinable())
+    throw std::logic_error("lsd::LsdSlam::Process with a mapping thread: call Track()");
   const auto t0 = Clock::now();
   TrackResult r = Track(grey, t_ns, seq);
   Map(&r);
@@ -54,7 +58,60 @@ TrackResult LsdSlam::Process(const cv::Mat& grey, int64_t t_ns, int seq) {
 void LsdSlam::PublishReference(Keyframe* k) {
   k->ref = BuildTrackingReference(k->id, K_, k->pyramid, k->depth,
                                   std::min(o_.tracker.finest_level, o_.graph.finest_level));
-  if (k->id == active_id_) ref_ = k->ref;
+}
+
+const LsdSlam::TrackingView::Entry& LsdSlam::TrackingView::Find(int id) const {
+  auto it = std::lower_bound(keyframes.begin(), keyframes.end(), id,
+                             [](const Entry& e, int i) { return e.id < i; });
+  if (it == keyframes.end() || it->id != id)
+    throw std::out_of_range("lsd::LsdSlam: no keyframe " + std::to_string(id) + " in the view");
+  return *it;
+}
+
+void LsdSlam::PublishView() {
+  auto v = std::make_shared<TrackingView>();
+  v->keyframes.reserve(keyframes_.size());
+  for (const auto& [id, k] : keyframes_) v->keyframes.push_back({id, k->ref, k->T_world_kf});
+  const Keyframe& a = kf(active_id_);
+  v->active_id = active_id_;
+  v->active_mean_idepth = a.mean_idepth;
+  v->active_depth_updates = a.depth_updates;
+  v->active_src_id = active_src_id_, v->active_seq = active_seq_;
+  v->T_src_active = T_src_active_, v->active_f = active_f_;
+  v->served_seq = served_seq_;
+  std::lock_guard<std::mutex> lock(view_mutex_);
+  view_ = std::move(v);
+}
+
+std::shared_ptr<const LsdSlam::TrackingView> LsdSlam::View() const {
+  std::lock_guard<std::mutex> lock(view_mutex_);
+  return view_;
+}
+
+// Tracking moves onto the keyframe mapping made last. Tracked against that keyframe's source (the
+// usual case) the last poses are re-expressed through the exact relative pose and unit change;
+// otherwise (several keyframes at once, or one made after a relocalisation elsewhere) through the
+// world poses, without a motion model for the next frame.
+void LsdSlam::AdoptActiveKeyframe(const TrackingView& v) {
+  adopted_id_ = v.active_id;
+  frames_on_kf_ = 0;
+  if (have_last_ && v.active_src_id >= 0 && v.active_src_id == last_kf_id_) {
+    const double to_new = 1.0 / v.active_f;
+    if (have_prev_) prev_T_frame_kf_ = ScaleTranslation(prev_T_frame_kf_ * v.T_src_active, to_new);
+    // Inline the new keyframe is the frame tracked last: its own pose, exactly.
+    last_T_frame_kf_ = v.active_seq == last_seq_
+                           ? SE3()
+                           : ScaleTranslation(last_T_frame_kf_ * v.T_src_active, to_new);
+  } else {
+    have_prev_ = false;
+    last_T_frame_kf_ = SE3();
+    if (have_last_world_) {
+      const Sim3 S = v.Find(v.active_id).T_world_kf.Inverse() * last_T_world_cam_;
+      last_T_frame_kf_ = SE3(S.quaternion(), S.translation()).Inverse();
+    }
+  }
+  have_last_ = true;
+  last_kf_id_ = v.active_id;
 }
 
 void LsdSlam::MarkChanged(int id, TrackResult* r) {
@@ -81,6 +138,8 @@ void LsdSlam::InitializeFirstFrame(const cv::Mat& input_grey8, const cv::Mat& gr
   active_id_ = id;
   graph_.AddVertex(id, Sim3(), /*fixed=*/true);  // gauge
   PublishReference(&kf(id));
+  PublishView();
+  adopted_id_ = id, frames_on_kf_ = 0, last_seq_ = seq;
   last_T_frame_kf_ = SE3();
   have_last_ = true, have_prev_ = false;
   last_kf_id_ = id;
@@ -188,12 +247,15 @@ bool LsdSlam::TryTwoViewInit(const cv::Mat& input_grey8, const cv::Mat& grey8,
   active_id_ = id;
   graph_.AddVertex(id, Sim3(), true);
   PublishReference(&kf(id));
+  PublishView();
   kf(id).revision = -1;
   MarkChanged(id, r);
   // Refine the frame's pose against the new depth (units: mean depth 1).
   SE3 T = ScaleTranslation(T_frame_first, mean);  // coordinates scale by mean (idepth / mean)
-  const SE3AlignmentResult a = AlignSE3(*ref_, *pyr, T, o_.tracker, o_.stereo.camera_pixel_noise);
+  const SE3AlignmentResult a =
+      AlignSE3(*kf(id).ref, *pyr, T, o_.tracker, o_.stereo.camera_pixel_noise);
   if (a.good) T = a.T_frame_ref;
+  adopted_id_ = id, frames_on_kf_ = 0, last_seq_ = seq;
   last_T_frame_kf_ = T;
   have_last_ = true, have_prev_ = false;
   last_kf_id_ = id;
@@ -214,22 +276,21 @@ bool LsdSlam::TryTwoViewInit(const cv::Mat& input_grey8, const cv::Mat& grey8,
   return true;
 }
 
-double LsdSlam::KeyframeScore(const SE3& T_frame_kf, double usage) const {
-  const Keyframe& a = kf(active_id_);
-  const Vec3 dist = T_frame_kf.Inverse().translation() * a.mean_idepth;
+double LsdSlam::KeyframeScore(const TrackingView& v, const SE3& T_frame_kf, double usage) const {
+  const Vec3 dist = T_frame_kf.Inverse().translation() * v.active_mean_idepth;
   const double wd = o_.keyframe.kf_dist_weight, wu = o_.keyframe.kf_usage_weight;
   return dist.squaredNorm() * wd * wd + (1.0 - usage) * (1.0 - usage) * wu * wu;
 }
 
-bool LsdSlam::Relocalize(const ImagePyramid& pyr, bool tried_active, TrackResult* r,
-                         SE3* T_frame_kf, int* kf_id) {
-  // Candidates: the active keyframe with the last pose, then the others, most recent first,
+bool LsdSlam::Relocalize(const TrackingView& v, const ImagePyramid& pyr, bool tried_current,
+                         TrackResult* r, SE3* T_frame_kf, int* kf_id) {
+  // Candidates: the keyframe tracked last with the last pose, then the others, most recent first,
   // cycling so that every keyframe is tried within a few frames.
   std::vector<int> ids;
-  for (auto it = keyframes_.rbegin(); it != keyframes_.rend(); ++it)
-    if (it->first != active_id_) ids.push_back(it->first);
+  for (auto it = v.keyframes.rbegin(); it != v.keyframes.rend(); ++it)
+    if (it->id != last_kf_id_) ids.push_back(it->id);
   std::vector<int> order;
-  if (!tried_active) order.push_back(active_id_);
+  if (!tried_current) order.push_back(last_kf_id_);
   const int n_other = static_cast<int>(ids.size());
   for (int k = 0;
        k < n_other && static_cast<int>(order.size()) < o_.relocalization.max_candidates_per_frame;
@@ -240,9 +301,9 @@ bool LsdSlam::Relocalize(const ImagePyramid& pyr, bool tried_active, TrackResult
   TrackerOptions to = o_.tracker;
   to.min_good_ratio = o_.relocalization.min_good_ratio;
   for (int id : order) {
-    const Keyframe& c = kf(id);
+    const TrackingView::Entry& c = v.Find(id);
     std::vector<SE3> guesses;
-    if (id == active_id_ && have_last_) guesses.push_back(last_T_frame_kf_);
+    if (id == last_kf_id_ && have_last_) guesses.push_back(last_T_frame_kf_);
     if (have_last_world_) {
       const Sim3 S = c.T_world_kf.Inverse() * last_T_world_cam_;  // camera → keyframe
       guesses.push_back(SE3(S.quaternion(), S.translation()).Inverse());
@@ -276,7 +337,9 @@ TrackResult LsdSlam::Track(const cv::Mat& grey, int64_t t_ns, int seq) {
   const auto t1 = Clock::now();
   r.timings.pyramid_ms = Ms(t0, t1);
 
-  if (keyframes_.empty()) {
+  const std::shared_ptr<const TrackingView> view = View();
+  if (!view) {
+    // No map yet: the initialising frames build it here (no mapping job exists before).
     if (two_view_)
       TryTwoViewInit(input_grey8, grey8, pyr, t_ns, seq, &r);
     else
@@ -284,25 +347,28 @@ TrackResult LsdSlam::Track(const cv::Mat& grey, int64_t t_ns, int seq) {
     r.timings.tracking_ms = Ms(t1, Clock::now());
     return r;
   }
+  const TrackingView& v = *view;
+  if (v.active_id != adopted_id_) AdoptActiveKeyframe(v);
+  if (pending_kf_seq_ >= 0 && v.served_seq >= pending_kf_seq_) pending_kf_seq_ = -1;
 
-  const Keyframe& active = kf(active_id_);
-  const bool init_phase = active.id == 0 && o_.initialization == Initialization::kRandom &&
-                          active.depth_updates < o_.initialization_phase_updates;
+  const bool init_phase = v.active_id == 0 && o_.initialization == Initialization::kRandom &&
+                          v.active_depth_updates < o_.initialization_phase_updates;
   SE3 T;
-  int kf_id = active_id_;
+  int kf_id = last_kf_id_;
   bool ok = false;
-  bool tried_active = false;
+  bool tried_current = false;
   if (state_ != TrackingState::kLost) {
-    tried_active = true;
+    tried_current = true;
+    const TrackingReference& ref = *v.Find(last_kf_id_).ref;
     SE3 guess = last_T_frame_kf_;
     if (o_.use_motion_model && have_prev_) {
       // Constant velocity: T_k = (T_{k-1}·T_{k-2}⁻¹)·T_{k-1}.
       guess = (last_T_frame_kf_ * prev_T_frame_kf_.Inverse()) * last_T_frame_kf_;
     }
-    SE3AlignmentResult a = AlignSE3(*ref_, *pyr, guess, o_.tracker, o_.stereo.camera_pixel_noise);
+    SE3AlignmentResult a = AlignSE3(ref, *pyr, guess, o_.tracker, o_.stereo.camera_pixel_noise);
     if (!a.good && o_.use_motion_model && have_prev_) {
       const SE3AlignmentResult b =
-          AlignSE3(*ref_, *pyr, last_T_frame_kf_, o_.tracker, o_.stereo.camera_pixel_noise);
+          AlignSE3(ref, *pyr, last_T_frame_kf_, o_.tracker, o_.stereo.camera_pixel_noise);
       if (b.good || b.stats.good_ratio() > a.stats.good_ratio()) a = b;
     }
     r.residuals = a.stats;
@@ -316,9 +382,9 @@ TrackResult LsdSlam::Track(const cv::Mat& grey, int64_t t_ns, int seq) {
   const auto t2 = Clock::now();
   r.timings.tracking_ms = Ms(t1, t2);
   if (!ok) {
-    if (Relocalize(*pyr, tried_active, &r, &T, &kf_id)) {
+    if (Relocalize(v, *pyr, tried_current, &r, &T, &kf_id)) {
       ok = true;
-      r.relocalized = state_ == TrackingState::kLost || kf_id != active_id_;
+      r.relocalized = state_ == TrackingState::kLost || kf_id != last_kf_id_;
       r.reason = "relocalised against keyframe " + std::to_string(kf_id);
     }
     r.timings.relocalization_ms = Ms(t2, Clock::now());
@@ -327,12 +393,12 @@ TrackResult LsdSlam::Track(const cv::Mat& grey, int64_t t_ns, int seq) {
     state_ = TrackingState::kLost;
     r.state = TrackingState::kLost;
     r.pose_valid = false;
-    r.keyframe_id = active_id_;
+    r.keyframe_id = last_kf_id_;
     return r;
   }
 
   // Tracked: pose in the world, motion state, keyframe decision, queue for mapping.
-  const Keyframe& base = kf(kf_id);
+  const TrackingView::Entry& base = v.Find(kf_id);
   r.state = init_phase ? TrackingState::kInitializing : TrackingState::kOk;
   state_ = r.state;
   r.pose_valid = true;
@@ -347,6 +413,7 @@ TrackResult LsdSlam::Track(const cv::Mat& grey, int64_t t_ns, int seq) {
   last_T_frame_kf_ = T;
   have_last_ = true;
   last_kf_id_ = kf_id;
+  last_seq_ = seq;
   last_T_world_cam_ = r.T_world_cam;
   have_last_world_ = true;
 
@@ -355,31 +422,64 @@ TrackResult LsdSlam::Track(const cv::Mat& grey, int64_t t_ns, int seq) {
   job.pyramid = pyr;
   job.T_frame_kf = T;
   job.kf_id = kf_id;
-  job.force_keyframe = kf_id != active_id_;
-  const int n_kf = static_cast<int>(keyframes_.size());
+  // One keyframe request at a time: until mapping has made it, the frames tracked meanwhile (on
+  // the old keyframe, or the one relocalised onto) are mapping's to skip. Inline a request is
+  // always carried out before the next Track.
+  const bool may_ask = pending_kf_seq_ < 0;
+  job.force_keyframe = may_ask && kf_id != v.active_id;
+  const int n_kf = static_cast<int>(v.keyframes.size());
   const KeyframeOptions& ko = o_.keyframe;
   double threshold = std::min(
       ko.threshold_base + (1.0 - ko.threshold_base) * n_kf / ko.initialization_phase_count, 1.0);
   if (n_kf < ko.initialization_phase_count) threshold *= ko.initialization_threshold_factor;
-  job.make_keyframe = !init_phase && kf_id == active_id_ &&
-                      base.frames_tracked + 1 >= ko.min_frames_between_keyframes &&
-                      KeyframeScore(T, r.residuals.usage()) > threshold;
-  queue_.push_back(std::move(job));
+  job.make_keyframe = may_ask && !init_phase && kf_id == v.active_id &&
+                      frames_on_kf_ + 1 >= ko.min_frames_between_keyframes &&
+                      KeyframeScore(v, T, r.residuals.usage()) > threshold;
+  if (job.make_keyframe || job.force_keyframe) {
+    pending_kf_seq_ = seq;
+    r.is_new_keyframe = true;
+  } else if (kf_id == v.active_id) {
+    ++frames_on_kf_;
+  }
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    queue_.push_back(std::move(job));
+  }
+  queue_cv_.notify_all();
   return r;
 }
 
 void LsdSlam::Map(TrackResult* r) {
-  while (!queue_.empty()) {
-    MapJob job = std::move(queue_.front());
-    queue_.pop_front();
-    if (job.make_keyframe || job.force_keyframe || job.kf_id != active_id_) {
-      const auto t0 = Clock::now();
-      CreateKeyframe(job, r);
-      r->timings.keyframe_ms += Ms(t0, Clock::now());
-      continue;
+  if (mapping_thread_.joinable())
+    throw std::logic_error("lsd::LsdSlam::Map with a mapping thread running");
+  for (;;) {
+    MapJob job;
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      if (queue_.empty()) break;
+      job = std::move(queue_.front());
+      queue_.pop_front();
     }
+    MapOne(job, r);
+  }
+}
+
+void LsdSlam::MapOne(const MapJob& job, TrackResult* r) {
+  ++n_jobs_;
+  if (job.make_keyframe || job.force_keyframe) {
+    const auto t0 = Clock::now();
+    CreateKeyframe(job, r);
+    ++n_keyframes_;
+    r->timings.keyframe_ms += Ms(t0, Clock::now());
+  } else if (job.kf_id != active_id_) {
+    // Tracked against a keyframe mapping has moved on from (a mapping thread only): its pose is
+    // out, but a depth update needs the active keyframe's pose.
+    ++n_stale_;
+    return;
+  } else {
     Keyframe& a = kf(active_id_);
     ++a.frames_tracked;
+    ++n_depth_updates_;
     const auto t0 = Clock::now();
     r->stereo = a.depth.Update(a.pyramid, *job.pyramid, job.T_frame_kf);
     if (!r->stereo.skipped_baseline) {
@@ -392,6 +492,70 @@ void LsdSlam::Map(TrackResult* r) {
     }
     r->timings.depth_update_ms += Ms(t0, Clock::now());
   }
+  PublishView();
+}
+
+void LsdSlam::StartMappingThread(std::function<void(MapUpdate)> on_update) {
+  if (mapping_thread_.joinable()) throw std::logic_error("lsd::LsdSlam: mapping thread running");
+  on_update_ = std::move(on_update);
+  stop_mapping_ = false;
+  mapping_thread_ = std::thread([this] { MappingLoop(); });
+}
+
+void LsdSlam::StopMappingThread() {
+  if (!mapping_thread_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    stop_mapping_ = true;
+  }
+  queue_cv_.notify_all();
+  mapping_thread_.join();
+}
+
+void LsdSlam::WaitUntilMapped() {
+  std::unique_lock<std::mutex> lock(queue_mutex_);
+  if (!mapping_thread_.joinable()) return;
+  queue_cv_.wait(lock, [&] { return queue_.empty() && !mapping_busy_; });
+}
+
+void LsdSlam::MappingLoop() {
+  std::unique_lock<std::mutex> lock(queue_mutex_);
+  for (;;) {
+    mapping_busy_ = false;
+    queue_cv_.notify_all();  // WaitUntilMapped
+    queue_cv_.wait(lock, [&] { return stop_mapping_ || !queue_.empty(); });
+    if (queue_.empty()) return;  // asked to stop, and everything queued is mapped
+    mapping_busy_ = true;
+    const MapJob job = std::move(queue_.front());
+    queue_.pop_front();
+    // Behind: a depth update gives way to a newer tracked frame of the same keyframe already
+    // waiting (more baseline, and mapping catches up). Keyframe requests are always carried out.
+    const auto plain = [](const MapJob& j) { return !j.make_keyframe && !j.force_keyframe; };
+    const bool skip =
+        plain(job) && !queue_.empty() && plain(queue_.front()) && queue_.front().kf_id == job.kf_id;
+    lock.unlock();
+    if (skip) {
+      ++n_jobs_, ++n_skipped_;
+    } else {
+      TrackResult r;
+      MapOne(job, &r);
+      if (!r.changed_keyframes.empty() && on_update_) {
+        MapUpdate u;
+        for (int id : r.changed_keyframes) u.changed.push_back(Snapshot(id));
+        u.stereo = r.stereo;
+        u.timings = r.timings;
+        on_update_(std::move(u));
+      }
+    }
+    lock.lock();
+  }
+}
+
+MappingCounts LsdSlam::mapping_counts() const {
+  MappingCounts c;
+  c.jobs = n_jobs_, c.depth_updates = n_depth_updates_, c.keyframes = n_keyframes_;
+  c.skipped_behind = n_skipped_, c.stale = n_stale_;
+  return c;
 }
 
 void LsdSlam::CreateKeyframe(const MapJob& job, TrackResult* r) {
@@ -440,17 +604,9 @@ void LsdSlam::CreateKeyframe(const MapJob& job, TrackResult* r) {
   MarkChanged(new_id, r);
   r->is_new_keyframe = true;
   r->keyframe_id = new_id;
-  // Tracking continues relative to the new keyframe, in its units.
-  const double to_new = 1.0 / f;
-  if (have_prev_ && last_kf_id_ == job.kf_id) {
-    prev_T_frame_kf_ = ScaleTranslation(prev_T_frame_kf_ * T_src_new, to_new);
-    have_prev_ = true;
-  } else {
-    have_prev_ = false;
-  }
-  last_T_frame_kf_ = SE3();
-  have_last_ = true;
-  last_kf_id_ = new_id;
+  // Tracking moves onto the new keyframe when it next reads the view (AdoptActiveKeyframe).
+  active_src_id_ = job.kf_id, active_seq_ = job.seq, served_seq_ = job.seq;
+  T_src_active_ = T_src_new, active_f_ = f;
   if (old_active != new_id && keyframes_.count(old_active)) FinishKeyframe(old_active, r);
 }
 

@@ -4,19 +4,27 @@
 //   for each frame: TrackResult r = slam.Process(grey, t_ns, seq);
 //                   for (int id : r.changed_keyframes) publish(slam.Snapshot(id));
 //
-// Process() = Track() + Map(). Track() only reads the published TrackingReference and queues the
-// frame; Map() consumes the queue (depth update or new keyframe, graph). Inline (the default) the
-// two run back to back; a mapping thread must call Map() between Track()s in replay to give the
-// same results (conventions.md), and would add a mutex around the queue and the reference swap.
+// Process() = Track() + Map(). Track() reads only the map's published TrackingView (immutable: the
+// keyframes' tracking references and poses) and queues the frame; Map() consumes the queue (depth
+// update or new keyframe, graph) and publishes a new view after every job. Inline (replay) the two
+// run back to back. With StartMappingThread() (realtime) Map runs on a thread of its own, as
+// LSD-SLAM runs tracking and mapping (ECCV14 §3): Track() returns as soon as the frame is tracked,
+// tracking moves onto a new keyframe when mapping has made it, and mapping skips depth updates it
+// has fallen behind on.
 #pragma once
 
+#include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <opencv2/core.hpp>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "depth_lsd/depth_map.h"
@@ -59,6 +67,24 @@ struct TrackResult {
   StageTimings timings;
 };
 
+// What the mapping thread hands over after each job: the keyframes it changed, as snapshots taken
+// on that thread.
+struct MapUpdate {
+  std::vector<KeyframeSnapshot> changed;
+  StereoStats stereo;
+  StageTimings timings;
+};
+
+// Mapping's bookkeeping with a mapping thread (all zero inline but `jobs`, `depth_updates` and
+// `keyframes`).
+struct MappingCounts {
+  int64_t jobs = 0;            // tracked frames handed to mapping
+  int64_t depth_updates = 0;   // of them, used for a depth update (baseline long enough or not)
+  int64_t keyframes = 0;       // made into keyframes
+  int64_t skipped_behind = 0;  // left out because a newer tracked frame was already waiting
+  int64_t stale = 0;           // tracked against a keyframe that was no longer the active one
+};
+
 class LsdSlam {
  public:
   // Throws std::invalid_argument for invalid options or intrinsics. Any frame size of at least
@@ -66,15 +92,33 @@ class LsdSlam {
   // images at the intrinsics' size.
   LsdSlam(const LsdOptions& options, const Intrinsics& intrinsics, uint64_t seed);
 
+  ~LsdSlam();  // stops the mapping thread (maps what is queued first)
+  LsdSlam(const LsdSlam&) = delete;
+  LsdSlam& operator=(const LsdSlam&) = delete;
+
   // Tracks and maps one frame (grey CV_8U or CV_32F at the intrinsics' size; std::invalid_argument
-  // otherwise).
+  // otherwise). Not with a mapping thread (std::logic_error).
   TrackResult Process(const cv::Mat& grey, int64_t t_ns, int seq);
 
-  // The two halves of Process() (see the header comment).
+  // The two halves of Process() (see the header comment). With a mapping thread, Track()'s result
+  // holds the tracking half only: `is_new_keyframe` says a keyframe was asked for (mapping always
+  // makes it), `changed_keyframes` is filled only by the frames that initialise the map (no mapping
+  // job exists yet then, so Snapshot() may be called for them).
   TrackResult Track(const cv::Mat& grey, int64_t t_ns, int seq);
-  void Map(TrackResult* result);
+  void Map(TrackResult* result);  // not with a mapping thread (std::logic_error)
 
-  // Snapshot of a keyframe's current revision; throws std::out_of_range for an unknown id.
+  // Realtime: Map() on a thread of its own from now on; on_update is called on that thread after
+  // every job that changed a keyframe. StopMappingThread() maps what is queued, then joins; after
+  // it the map may be read again (Snapshot, KeyframeIds, graph).
+  void StartMappingThread(std::function<void(MapUpdate)> on_update);
+  void StopMappingThread();
+  // Blocks until the mapping thread has mapped everything queued so far (tests, benchmarks: a
+  // mapping thread waited for after every frame gives Process()'s results).
+  void WaitUntilMapped();
+  MappingCounts mapping_counts() const;
+
+  // Snapshot of a keyframe's current revision; throws std::out_of_range for an unknown id. With a
+  // mapping thread, only from on_update (or for the keyframes of the initialising frames).
   KeyframeSnapshot Snapshot(int id) const;
   std::vector<int> KeyframeIds() const;
   int num_keyframes() const { return static_cast<int>(keyframes_.size()); }
@@ -94,14 +138,41 @@ class LsdSlam {
     bool force_keyframe;  // after a relocalisation onto an older keyframe
   };
 
+  // What tracking reads of the map, published by mapping after every job (and by the initialising
+  // frames): immutable, so the two sides share no mutable state but the queue and this pointer.
+  struct TrackingView {
+    struct Entry {
+      int id;
+      std::shared_ptr<const TrackingReference> ref;
+      Sim3 T_world_kf;
+    };
+    std::vector<Entry> keyframes;  // by id
+    int active_id = -1;
+    double active_mean_idepth = 1.0;
+    int active_depth_updates = 0;
+    // How the active keyframe was made: from frame `active_seq`, tracked against keyframe
+    // `active_src_id` (-1: the map's first keyframe), T_src_active = that frame's pose in the
+    // source's units, and f the unit change (idepth·f) of the new keyframe.
+    int active_src_id = -1, active_seq = -1;
+    SE3 T_src_active;
+    double active_f = 1.0;
+    int served_seq = -1;  // the newest frame whose keyframe request mapping has carried out
+    const Entry& Find(int id) const;
+  };
+
   void InitializeFirstFrame(const cv::Mat& input_grey8, const cv::Mat& grey8,
                             std::shared_ptr<ImagePyramid> pyr, int64_t t_ns, int seq,
                             TrackResult* r);
   bool TryTwoViewInit(const cv::Mat& input_grey8, const cv::Mat& grey8,
                       std::shared_ptr<ImagePyramid> pyr, int64_t t_ns, int seq, TrackResult* r);
-  bool Relocalize(const ImagePyramid& pyr, bool tried_active, TrackResult* r, SE3* T_frame_kf,
-                  int* kf_id);
-  double KeyframeScore(const SE3& T_frame_kf, double usage) const;
+  bool Relocalize(const TrackingView& v, const ImagePyramid& pyr, bool tried_current,
+                  TrackResult* r, SE3* T_frame_kf, int* kf_id);
+  double KeyframeScore(const TrackingView& v, const SE3& T_frame_kf, double usage) const;
+  void AdoptActiveKeyframe(const TrackingView& v);
+  void MapOne(const MapJob& job, TrackResult* r);
+  void PublishView();
+  std::shared_ptr<const TrackingView> View() const;
+  void MappingLoop();
   void CreateKeyframe(const MapJob& job, TrackResult* r);
   void FinishKeyframe(int id, TrackResult* r);
   void PublishReference(Keyframe* kf);
@@ -123,9 +194,21 @@ class LsdSlam {
   int first_seq_ = -1;
   int64_t first_t_ns_ = 0;
 
+  // How the active keyframe was made (mapping side; copied into the view).
+  int active_src_id_ = -1, active_seq_ = -1, served_seq_ = -1;
+  SE3 T_src_active_;
+  double active_f_ = 1.0;
+
+  // The map's side of tracking: the published view.
+  mutable std::mutex view_mutex_;
+  std::shared_ptr<const TrackingView> view_;  // null until the map is initialised
+
   // Tracking state (touched by Track only).
-  std::shared_ptr<const TrackingReference> ref_;  // published by Map()
   TrackingState state_ = TrackingState::kInitializing;
+  int adopted_id_ = -1;      // the view's active keyframe when tracking last moved onto one
+  int frames_on_kf_ = 0;     // frames queued for a depth update of the active keyframe
+  int last_seq_ = -1;        // the last tracked frame (the one last_T_frame_kf_ is of)
+  int pending_kf_seq_ = -1;  // a keyframe request mapping has not carried out yet (its frame)
   bool have_last_ = false;
   SE3 last_T_frame_kf_, prev_T_frame_kf_;
   bool have_prev_ = false;
@@ -133,7 +216,16 @@ class LsdSlam {
   Sim3 last_T_world_cam_;
   bool have_last_world_ = false;
   int reloc_cursor_ = 0;
+
+  // The queue between the two, and the mapping thread.
+  std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
   std::deque<MapJob> queue_;
+  bool stop_mapping_ = false;
+  bool mapping_busy_ = false;  // the mapping thread is working on a job it took off the queue
+  std::thread mapping_thread_;
+  std::function<void(MapUpdate)> on_update_;
+  std::atomic<int64_t> n_jobs_{0}, n_depth_updates_{0}, n_keyframes_{0}, n_skipped_{0}, n_stale_{0};
 };
 
 }  // namespace trailscope::lsd

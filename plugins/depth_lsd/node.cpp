@@ -1,11 +1,14 @@
 // depth_lsd node: semi-dense direct monocular SLAM (the paper's 3-D source) on the LsdSlam core. A
 // pose per frame; a Keyframe packet (semi_dense) for every new keyframe revision, `final` once it
-// stops changing.
+// stops changing. With --realtime, mapping runs on a thread of the core's own (LsdSlam::
+// StartMappingThread): process() only tracks, and keyframes go out through emit_async.
 #include <trailscope/option_binder.h>
 #include <trailscope/packets.h>
 #include <trailscope/plugin.h>
 
+#include <map>
 #include <memory>
+#include <mutex>
 #include <opencv2/imgproc.hpp>
 
 #include "depth_lsd/lsd_slam.h"
@@ -173,6 +176,10 @@ trailscope::TrackingState to_packet(lsd::TrackingState s) {
 
 class DepthLsdNode final : public Node {
  public:
+  ~DepthLsdNode() override {
+    if (slam_) slam_->StopMappingThread();  // before the members the callback uses go
+  }
+
   static NodeContract contract() {
     NodeContract c;
     c.name = "depth_lsd";
@@ -198,6 +205,8 @@ class DepthLsdNode final : public Node {
     if ((width_ > 0 && width_ < 16) || (height_ > 0 && height_ < 16))
       return Status::Error("width and height must be 0 (the frames' size) or at least 16");
     seed_ = ctx.seed();
+    ctx_ = &ctx;
+    threaded_ = ctx.realtime();
     if (!ctx.camera())
       return Status::Error(
           "depth_lsd needs a camera: pass --camera, set camera: in the graph, or put camera.yaml "
@@ -219,12 +228,19 @@ class DepthLsdNode final : public Node {
       K.fx = camera_->fx, K.fy = camera_->fy, K.cx = camera_->cx, K.cy = camera_->cy, K.width = w,
       K.height = h;
       slam_ = std::make_unique<LsdSlam>(options_, K, seed_);
+      if (threaded_)
+        slam_->StartMappingThread([this](MapUpdate u) {
+          for (const KeyframeSnapshot& s : u.changed)
+            ctx_->emit_async("keyframes", ToPacket(s, TakeColour(s)));
+        });
     }
     cv::Mat grey = frame->grey;
     if (grey.cols != camera_->width || grey.rows != camera_->height)
       cv::resize(frame->grey, grey, cv::Size(camera_->width, camera_->height), 0, 0,
                  cv::INTER_AREA);
-    const TrackResult r = slam_->Process(grey, frame->t_ns, static_cast<int>(frame->seq));
+    const int seq = static_cast<int>(frame->seq);
+    const TrackResult r =
+        threaded_ ? slam_->Track(grey, frame->t_ns, seq) : slam_->Process(grey, frame->t_ns, seq);
     auto pose = std::make_shared<CameraPose>();
     pose->seq = frame->seq, pose->t_ns = frame->t_ns;
     pose->tracking = to_packet(r.state);
@@ -234,21 +250,61 @@ class DepthLsdNode final : public Node {
     if (r.pose_valid) pose->T_world_cam = to_packet(r.T_world_cam);
     pose->keyframe = r.is_new_keyframe;
     out.emit("poses", pose);
+    // Threaded, the frame's keyframe (if it asked for one) is made later: its colour waits here.
+    if (threaded_ && r.is_new_keyframe && r.changed_keyframes.empty()) {
+      std::lock_guard<std::mutex> lock(colour_mutex_);
+      colour_[frame->seq] = frame->bgr;
+    }
     for (int id : r.changed_keyframes) {
       const KeyframeSnapshot s = slam_->Snapshot(id);
-      auto kf = std::make_shared<trailscope::Keyframe>();
-      kf->seq = s.seq, kf->t_ns = s.t_ns, kf->id = s.id, kf->revision = s.revision,
-      kf->final = s.is_final;
-      kf->T_world_cam = to_packet(s.T_world_cam);  // maps the keyframe's idepth units to the world
-      kf->density = trailscope::DepthDensity::kSemiDense;
-      kf->grey = s.grey, kf->idepth = s.idepth, kf->idepth_var = s.variance, kf->camera = camera_;
-      if (s.seq == frame->seq && frame->bgr.size() == s.grey.size()) kf->bgr = frame->bgr;
-      out.emit("keyframes", kf);
+      cv::Mat bgr;
+      if (s.seq == frame->seq) bgr = frame->bgr;
+      out.emit("keyframes", ToPacket(s, bgr));
     }
     return Status::Ok();
   }
 
+  Status finish(Outputs&) override {
+    if (!slam_ || !threaded_) return Status::Ok();
+    slam_->StopMappingThread();  // what it still maps goes out through emit_async
+    const MappingCounts c = slam_->mapping_counts();
+    ctx_->log(LogLevel::kInfo, "mapping thread: " + std::to_string(c.jobs) + " tracked frames, " +
+                                   std::to_string(c.depth_updates) + " depth updates, " +
+                                   std::to_string(c.keyframes) + " keyframes, " +
+                                   std::to_string(c.skipped_behind) +
+                                   " skipped behind newer frames, " + std::to_string(c.stale) +
+                                   " tracked on a keyframe already replaced");
+    return Status::Ok();
+  }
+
  private:
+  std::shared_ptr<trailscope::Keyframe> ToPacket(const KeyframeSnapshot& s,
+                                                 const cv::Mat& bgr) const {
+    auto kf = std::make_shared<trailscope::Keyframe>();
+    kf->seq = s.seq, kf->t_ns = s.t_ns, kf->id = s.id, kf->revision = s.revision,
+    kf->final = s.is_final;
+    kf->T_world_cam = to_packet(s.T_world_cam);  // maps the keyframe's idepth units to the world
+    kf->density = trailscope::DepthDensity::kSemiDense;
+    kf->grey = s.grey, kf->idepth = s.idepth, kf->idepth_var = s.variance, kf->camera = camera_;
+    if (bgr.size() == s.grey.size()) kf->bgr = bgr;
+    return kf;
+  }
+
+  // The colour image of a new keyframe's frame, kept since its process() call (mapping thread).
+  cv::Mat TakeColour(const KeyframeSnapshot& s) {
+    if (s.revision != 0) return cv::Mat();
+    std::lock_guard<std::mutex> lock(colour_mutex_);
+    auto it = colour_.find(s.seq);
+    if (it == colour_.end()) return cv::Mat();
+    cv::Mat bgr = it->second;
+    colour_.erase(colour_.begin(), std::next(it));  // older requests were carried out before
+    return bgr;
+  }
+
+  NodeContext* ctx_ = nullptr;
+  bool threaded_ = false;
+  std::mutex colour_mutex_;
+  std::map<int64_t, cv::Mat> colour_;
   LsdOptions options_;
   uint64_t seed_ = 0;
   int width_ = 0, height_ = 0;
