@@ -4,13 +4,13 @@
 
 #include <memory>
 
-#include "depth_lsd/depth_map.h"
-#include "depth_lsd/image_pyramid.h"
-#include "depth_lsd/tracking_reference.h"
 #include "planes_scene.h"
 #include "synthetic_sequence.h"
+#include "trailscope/depth_lsd/depth_map.h"
+#include "trailscope/depth_lsd/image_pyramid.h"
+#include "trailscope/depth_lsd/tracking_reference.h"
 
-namespace trailscope::lsd::bench {
+namespace trailscope::depth_lsd::bench {
 
 struct Scene {
   ts::PinholeK k;
@@ -48,4 +48,4 @@ inline const Scene& GetScene() {
   return *s;
 }
 
-}  // namespace trailscope::lsd::bench
+}  // namespace trailscope::depth_lsd::bench

@@ -4,7 +4,7 @@
 
 #include "bench_scene.h"
 
-namespace trailscope::lsd::bench {
+namespace trailscope::depth_lsd::bench {
 namespace {
 
 void BM_DepthUpdateConverged640(benchmark::State& state) {
@@ -111,6 +111,6 @@ void BM_RegularizeSparse640(benchmark::State& state) {
 BENCHMARK(BM_RegularizeSparse640)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-}  // namespace trailscope::lsd::bench
+}  // namespace trailscope::depth_lsd::bench
 
 BENCHMARK_MAIN();

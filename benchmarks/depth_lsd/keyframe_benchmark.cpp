@@ -4,9 +4,9 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_scene.h"
-#include "depth_lsd/direct_alignment.h"
+#include "trailscope/depth_lsd/direct_alignment.h"
 
-namespace trailscope::lsd::bench {
+namespace trailscope::depth_lsd::bench {
 namespace {
 
 void BM_CreateKeyframe640(benchmark::State& state) {
@@ -44,6 +44,6 @@ void BM_Sim3Constraint640(benchmark::State& state) {
 BENCHMARK(BM_Sim3Constraint640)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-}  // namespace trailscope::lsd::bench
+}  // namespace trailscope::depth_lsd::bench
 
 BENCHMARK_MAIN();

@@ -5,10 +5,10 @@
 #include <memory>
 #include <vector>
 
-#include "depth_lsd/lsd_slam.h"
 #include "synthetic_sequence.h"
+#include "trailscope/depth_lsd/lsd_slam.h"
 
-namespace trailscope::lsd::bench {
+namespace trailscope::depth_lsd::bench {
 namespace {
 
 const std::vector<cv::Mat>& Frames(ts::PinholeK* k) {
@@ -54,6 +54,6 @@ void BM_Process640PerFrame(benchmark::State& state) {
 BENCHMARK(BM_Process640PerFrame)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
-}  // namespace trailscope::lsd::bench
+}  // namespace trailscope::depth_lsd::bench
 
 BENCHMARK_MAIN();

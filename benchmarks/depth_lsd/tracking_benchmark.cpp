@@ -2,9 +2,9 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_scene.h"
-#include "depth_lsd/direct_alignment.h"
+#include "trailscope/depth_lsd/direct_alignment.h"
 
-namespace trailscope::lsd::bench {
+namespace trailscope::depth_lsd::bench {
 namespace {
 
 void BM_BuildPyramid640(benchmark::State& state) {
@@ -40,6 +40,6 @@ void BM_TrackFrame640(benchmark::State& state) {
 BENCHMARK(BM_TrackFrame640)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-}  // namespace trailscope::lsd::bench
+}  // namespace trailscope::depth_lsd::bench
 
 BENCHMARK_MAIN();

@@ -11,9 +11,9 @@
 #include <mutex>
 #include <opencv2/imgproc.hpp>
 
-#include "depth_lsd/lsd_slam.h"
+#include "trailscope/depth_lsd/lsd_slam.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 using O = LsdOptions;
@@ -164,14 +164,14 @@ const OptionBinder<O>& binder() {
   return b;
 }
 
-trailscope::Sim3 to_packet(const lsd::Sim3& s) {
+trailscope::Sim3 to_packet(const depth_lsd::Sim3& s) {
   return trailscope::Sim3(s.quaternion(), s.translation(), s.scale());
 }
 
-trailscope::TrackingState to_packet(lsd::TrackingState s) {
-  return s == lsd::TrackingState::kOk     ? trailscope::TrackingState::kOk
-         : s == lsd::TrackingState::kLost ? trailscope::TrackingState::kLost
-                                          : trailscope::TrackingState::kInitializing;
+trailscope::TrackingState to_packet(depth_lsd::TrackingState s) {
+  return s == depth_lsd::TrackingState::kOk     ? trailscope::TrackingState::kOk
+         : s == depth_lsd::TrackingState::kLost ? trailscope::TrackingState::kLost
+                                                : trailscope::TrackingState::kInitializing;
 }
 
 class DepthLsdNode final : public Node {
@@ -244,7 +244,7 @@ class DepthLsdNode final : public Node {
     auto pose = std::make_shared<CameraPose>();
     pose->seq = frame->seq, pose->t_ns = frame->t_ns;
     pose->tracking = to_packet(r.state);
-    if (r.state == lsd::TrackingState::kOk && !r.pose_valid)
+    if (r.state == depth_lsd::TrackingState::kOk && !r.pose_valid)
       pose->tracking = trailscope::TrackingState::kLost;
     pose->reason = r.reason;
     if (r.pose_valid) pose->T_world_cam = to_packet(r.T_world_cam);
@@ -313,6 +313,6 @@ class DepthLsdNode final : public Node {
 };
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd
 
-TRAILSCOPE_PLUGIN("depth_lsd", "0.1.0", TRAILSCOPE_NODE_CLASS(trailscope::lsd::DepthLsdNode))
+TRAILSCOPE_PLUGIN("depth_lsd", "0.1.0", TRAILSCOPE_NODE_CLASS(trailscope::depth_lsd::DepthLsdNode))

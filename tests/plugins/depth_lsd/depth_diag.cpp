@@ -18,13 +18,13 @@
 #include <string>
 #include <vector>
 
-#include "depth_lsd/depth_map.h"
-#include "depth_lsd/evaluation.h"
-#include "depth_lsd/lsd_slam.h"
-#include "depth_lsd/two_view_init.h"
+#include "trailscope/depth_lsd/depth_map.h"
+#include "trailscope/depth_lsd/evaluation.h"
+#include "trailscope/depth_lsd/lsd_slam.h"
+#include "trailscope/depth_lsd/two_view_init.h"
 #include "trailscope/sim/sequence_reader.h"
 
-namespace lsd = trailscope::lsd;
+namespace lsd = trailscope::depth_lsd;
 namespace sim = trailscope::sim;
 
 namespace {

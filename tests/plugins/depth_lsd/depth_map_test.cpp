@@ -1,4 +1,4 @@
-#include "depth_lsd/depth_map.h"
+#include "trailscope/depth_lsd/depth_map.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 
 #include "synthetic_sequence.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 using testing::MakeK;
@@ -148,9 +148,9 @@ TEST(DepthMapTest, RandomInitIsDeterministicGivenTheSeed) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 // Regression: depths carried onto pixels too flat for stereo were never observed again and piled
@@ -184,9 +184,9 @@ TEST(DepthMapTest, PropagationDropsDepthsLandingOnFlatPixels) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 // The sparse regularisation pass (used below regularization.sparse_below_fraction) must give
@@ -224,9 +224,9 @@ TEST(DepthMapTest, SparseAndDenseRegularisationAgreeExactly) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 // Candidate pixels: own gradient (radius 0) or LSD-SLAM's 3x3 maximum (radius 1, the default).
@@ -249,9 +249,9 @@ TEST(DepthMapTest, CandidateGradientRadiusSelectsTheEdgeNeighbourhood) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 // Hole filling (LSD-SLAM): an empty pixel whose window maximum gradient reaches hole_fill_min_grad
@@ -328,9 +328,9 @@ TEST(DepthMapTest, PropagationTestsTheWindowMaximumGradient) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 // A hole-filled depth stereo never confirmed (validity 0) is not carried to the next keyframe
@@ -364,4 +364,4 @@ TEST(DepthMapTest, PropagationDropsNeverConfirmedFills) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

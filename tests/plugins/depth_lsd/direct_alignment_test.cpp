@@ -1,10 +1,10 @@
-#include "depth_lsd/direct_alignment.h"
+#include "trailscope/depth_lsd/direct_alignment.h"
 
 #include <gtest/gtest.h>
 
 #include "synthetic_sequence.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 using testing::MakeK;
@@ -87,4 +87,4 @@ TEST(DirectAlignmentTest, Sim3RecoversScaleBetweenKeyframes) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -1,10 +1,10 @@
-#include "depth_lsd/evaluation.h"
+#include "trailscope/depth_lsd/evaluation.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 TEST(EvaluationTest, UmeyamaRecoversKnownSimilarity) {
@@ -35,4 +35,4 @@ TEST(EvaluationTest, RejectsDegenerateInput) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
-#include "depth_lsd/evaluation.h"
-#include "depth_lsd/lsd_slam.h"
 #include "synthetic_sequence.h"
+#include "trailscope/depth_lsd/evaluation.h"
+#include "trailscope/depth_lsd/lsd_slam.h"
 
-namespace trailscope::lsd::testing {
+namespace trailscope::depth_lsd::testing {
 
 // Frames are rendered on first use (ctest runs every test case in its own process).
 struct Sequence {
@@ -125,4 +125,4 @@ inline DepthAccuracy KeyframeDepthAccuracy(const Sequence& seq, const RunOutput&
   return a;
 }
 
-}  // namespace trailscope::lsd::testing
+}  // namespace trailscope::depth_lsd::testing

@@ -1,8 +1,8 @@
-#include "depth_lsd/image_pyramid.h"
+#include "trailscope/depth_lsd/image_pyramid.h"
 
 #include <gtest/gtest.h>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 Intrinsics K640() {
@@ -48,4 +48,4 @@ TEST(ImagePyramidTest, RefusesSizesThatAreNotMultiplesOf16) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "depth_lsd/lsd_slam.h"
-#include "depth_lsd/work_window.h"
 #include "flight_runner.h"
+#include "trailscope/depth_lsd/lsd_slam.h"
+#include "trailscope/depth_lsd/work_window.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 TEST(WorkWindowTest, CentredMultipleOf16WindowAndShiftedPrincipalPoint) {
@@ -136,4 +136,4 @@ TEST(ImageSizeTest, FrameOfAnotherSizeIsRefused) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -1,11 +1,11 @@
-#include "depth_lsd/lie.h"
+#include "trailscope/depth_lsd/lie.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 Eigen::Matrix4d Sim3Generator(const Vec7& xi) {
@@ -91,4 +91,4 @@ TEST(LieTest, PointJacobiansMatchNumericDerivatives) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -1,4 +1,4 @@
-#include "depth_lsd/lsd_slam.h"
+#include "trailscope/depth_lsd/lsd_slam.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "flight_runner.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 using testing::CorridorSequence;
@@ -176,4 +176,4 @@ TEST(LsdSlamTest, Flight640x480Tracks) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

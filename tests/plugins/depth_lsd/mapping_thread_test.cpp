@@ -10,10 +10,10 @@
 #include <stdexcept>
 #include <vector>
 
-#include "depth_lsd/lsd_slam.h"
 #include "flight_runner.h"
+#include "trailscope/depth_lsd/lsd_slam.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 using testing::CorridorSequence;
@@ -160,4 +160,4 @@ TEST(MappingThreadTest, ProcessAndMapRefuseWhileTheThreadRuns) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

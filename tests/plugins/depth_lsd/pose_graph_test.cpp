@@ -1,8 +1,8 @@
-#include "depth_lsd/pose_graph.h"
+#include "trailscope/depth_lsd/pose_graph.h"
 
 #include <gtest/gtest.h>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 TEST(PoseGraphTest, ConsistentEdgesPullAPerturbedVertexBack) {
@@ -43,4 +43,4 @@ TEST(PoseGraphTest, FixedVerticesDoNotMove) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "depth_lsd/evaluation.h"
-#include "depth_lsd/lsd_slam.h"
+#include "trailscope/depth_lsd/evaluation.h"
+#include "trailscope/depth_lsd/lsd_slam.h"
 #include "tum_sequence.h"
 
-namespace lsd = trailscope::lsd;
+namespace lsd = trailscope::depth_lsd;
 namespace ts = trailscope::testing;
 
 namespace {

@@ -11,14 +11,14 @@
 #include <random>
 #include <string>
 
-#include "depth_lsd/evaluation.h"
-#include "depth_lsd/lsd_slam.h"
-#include "depth_lsd/two_view_init.h"
 #include "real_video_runs.h"
 #include "shared_data.h"
+#include "trailscope/depth_lsd/evaluation.h"
+#include "trailscope/depth_lsd/lsd_slam.h"
+#include "trailscope/depth_lsd/two_view_init.h"
 #include "tum_sequence.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 namespace ts = trailscope::testing;
@@ -148,4 +148,4 @@ TEST(RealVideoTest, EurocStaticNeverOk) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -2,10 +2,10 @@
 // frame, bad input. No crash; `lost` when it is; recovery once the motion is trackable again.
 #include <gtest/gtest.h>
 
-#include "depth_lsd/lsd_slam.h"
 #include "flight_runner.h"
+#include "trailscope/depth_lsd/lsd_slam.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 using testing::CorridorSequence;
@@ -178,4 +178,4 @@ TEST(RobustnessTest, BadInputThrowsInvalidArgument) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -10,10 +10,10 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-#include "depth_lsd/evaluation.h"
-#include "depth_lsd/lsd_slam.h"
+#include "trailscope/depth_lsd/evaluation.h"
+#include "trailscope/depth_lsd/lsd_slam.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 struct TumSequence {
@@ -114,4 +114,4 @@ TEST(SharedDataTest, VispCastle) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

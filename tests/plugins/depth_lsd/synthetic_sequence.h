@@ -7,16 +7,16 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "depth_lsd/depth_map.h"
-#include "depth_lsd/intrinsics.h"
-#include "depth_lsd/lie.h"
 #include "planes_scene.h"
+#include "trailscope/depth_lsd/depth_map.h"
+#include "trailscope/depth_lsd/intrinsics.h"
+#include "trailscope/depth_lsd/lie.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace ts = ::trailscope::testing;
 }
 
-namespace trailscope::lsd::testing {
+namespace trailscope::depth_lsd::testing {
 
 inline ts::PinholeK MakeK(int width, int height) {
   ts::PinholeK K;
@@ -105,4 +105,4 @@ inline double MedianScale(const cv::Mat& est_idepth, const cv::Mat& gt_idepth) {
   return r[r.size() / 2];
 }
 
-}  // namespace trailscope::lsd::testing
+}  // namespace trailscope::depth_lsd::testing

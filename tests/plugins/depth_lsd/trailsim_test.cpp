@@ -4,14 +4,14 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "depth_lsd/lsd_slam.h"
 #include "synthetic_sequence.h"
+#include "trailscope/depth_lsd/lsd_slam.h"
 #include "trailscope/sim/pinhole_camera.h"
 #include "trailscope/sim/renderer.h"
 #include "trailscope/sim/scenario_params.h"
 #include "trailscope/sim/world.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 struct Rendered {
@@ -69,4 +69,4 @@ TEST(TrailsimTest, TwoViewStartOnGroundPlanePicksTheTrueMotion) {
 }
 
 }  // namespace
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

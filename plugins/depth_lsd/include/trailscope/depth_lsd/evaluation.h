@@ -5,9 +5,9 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "depth_lsd/lie.h"
+#include "trailscope/depth_lsd/lie.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 struct TrajectoryAlignment {
   Sim3 S_gt_est;           // maps estimated positions onto ground truth
@@ -24,4 +24,4 @@ bool UmeyamaSim3(const std::vector<Vec3>& src, const std::vector<Vec3>& dst, Sim
 TrajectoryAlignment AlignTrajectory(const std::vector<Vec3>& estimated,
                                     const std::vector<Vec3>& ground_truth);
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -1,4 +1,4 @@
-#include "depth_lsd/two_view_init.h"
+#include "trailscope/depth_lsd/two_view_init.h"
 
 #include <Eigen/SVD>
 #include <algorithm>
@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 void TwoViewInitializer::SetFirstFrame(const cv::Mat& grey8) {
   first_ = grey8.clone();
@@ -202,4 +202,4 @@ int TwoViewSupport(const SE3& T_1_0, const std::vector<Eigen::Vector2d>& x0,
   return n;
 }
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

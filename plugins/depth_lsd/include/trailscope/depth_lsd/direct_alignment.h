@@ -6,12 +6,12 @@
 #include <array>
 #include <string>
 
-#include "depth_lsd/image_pyramid.h"
-#include "depth_lsd/lie.h"
-#include "depth_lsd/options.h"
-#include "depth_lsd/tracking_reference.h"
+#include "trailscope/depth_lsd/image_pyramid.h"
+#include "trailscope/depth_lsd/lie.h"
+#include "trailscope/depth_lsd/options.h"
+#include "trailscope/depth_lsd/tracking_reference.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 struct AlignmentStats {
   int total = 0;  // reference points on the level
@@ -53,4 +53,4 @@ Sim3AlignmentResult AlignSim3(const TrackingReference& source, const TrackingRef
                               const Sim3& init, const TrackerOptions& tracker,
                               const GraphOptions& graph, double camera_pixel_noise);
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -1,11 +1,11 @@
-#include "depth_lsd/lsd_slam.h"
+#include "trailscope/depth_lsd/lsd_slam.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -694,4 +694,4 @@ std::vector<int> LsdSlam::KeyframeIds() const {
   return ids;
 }
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

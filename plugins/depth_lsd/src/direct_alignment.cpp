@@ -1,4 +1,4 @@
-#include "depth_lsd/direct_alignment.h"
+#include "trailscope/depth_lsd/direct_alignment.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 // A level needs at least this many residuals per degree of freedom to be solved.
@@ -441,4 +441,4 @@ Sim3AlignmentResult AlignSim3(const TrackingReference& source, const TrackingRef
   return res;
 }
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

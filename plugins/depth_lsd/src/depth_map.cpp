@@ -1,10 +1,10 @@
-#include "depth_lsd/depth_map.h"
+#include "trailscope/depth_lsd/depth_map.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 constexpr int kWindow = 5;  // 5-sample SSD (algorithms.md)
 constexpr int kHalf = kWindow / 2;
@@ -706,4 +706,4 @@ cv::Mat DepthMap::VarianceImage(bool smoothed) const {
   return m;
 }
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

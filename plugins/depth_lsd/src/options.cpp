@@ -1,6 +1,6 @@
-#include "depth_lsd/options.h"
+#include "trailscope/depth_lsd/options.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 bool Fail(std::string* error, const std::string& msg) {
   if (error) *error = msg;
@@ -73,4 +73,4 @@ bool LsdOptions::IsValid(std::string* error) const {
   return true;
 }
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -1,11 +1,11 @@
-#include "depth_lsd/pose_graph.h"
+#include "trailscope/depth_lsd/pose_graph.h"
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
 #include <cmath>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 // Residual of the relative similarity: E = S_meas⁻¹ · (T_i⁻¹ · T_j) should be the identity.
@@ -26,7 +26,7 @@ struct Sim3EdgeCost {
     using V = Eigen::Matrix<T, 3, 1>;
     const Eigen::Map<const Q> Qi(qi), Qj(qj);
     const Eigen::Map<const V> Ti(ti), Tj(tj);
-    const T si = ceres::exp(lsi[0]), sj = ceres::exp(lsj[0]);
+    const T si = ceres::exp(lsi[0]);
     // Predicted S_ij: rotation Qi⁻¹Qj, translation Qi⁻¹(tj − ti)/si, scale sj/si.
     const Q Qij = Qi.conjugate() * Qj;
     const V tij = (Qi.conjugate() * (Tj - Ti)) / si;
@@ -132,4 +132,4 @@ PoseGraphSummary PoseGraph::Optimize() {
   return sum;
 }
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "depth_lsd/intrinsics.h"
-#include "depth_lsd/lie.h"
-#include "depth_lsd/options.h"
+#include "trailscope/depth_lsd/intrinsics.h"
+#include "trailscope/depth_lsd/lie.h"
+#include "trailscope/depth_lsd/options.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 struct TwoViewResult {
   bool success = false;
@@ -59,4 +59,4 @@ class TwoViewInitializer {
   size_t first_count_ = 0;  // corners found on the first frame
 };
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -9,12 +9,12 @@
 #include <random>
 #include <vector>
 
-#include "depth_lsd/image_pyramid.h"
-#include "depth_lsd/intrinsics.h"
-#include "depth_lsd/lie.h"
-#include "depth_lsd/options.h"
+#include "trailscope/depth_lsd/image_pyramid.h"
+#include "trailscope/depth_lsd/intrinsics.h"
+#include "trailscope/depth_lsd/lie.h"
+#include "trailscope/depth_lsd/options.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 struct DepthHypothesis {
   float idepth = 0.f;  // filter state (keyframe units; mean idepth ≈ 1)
@@ -121,12 +121,13 @@ class DepthMap {
   // Squared level-0 gradient magnitude, maximum over the candidate window (stereo.candidate_grad_
   // radius; LSD-SLAM's "max gradient"): the candidate, propagation and hole-filling tests use it.
   std::vector<float> max_grad2_;
-  // Per-update constants of the current frame pose (set in Update()).
-  Eigen::Matrix3f R_;
-  Eigen::Vector3f t_;
-  Eigen::Vector3f C_;  // frame camera centre in keyframe coordinates
+  // Per-update constants of the current frame pose (set in Update(); initialised so that moving a
+  // map that was never updated copies defined values).
+  Eigen::Matrix3f R_ = Eigen::Matrix3f::Identity();
+  Eigen::Vector3f t_ = Eigen::Vector3f::Zero();
+  Eigen::Vector3f C_ = Eigen::Vector3f::Zero();  // frame camera centre in keyframe coordinates
   std::vector<float> xn_x_,
       xn_y_;  // normalised coordinates (x − cx)/fx, (y − cy)/fy per column/row
 };
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <string>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 inline constexpr int kPyramidLevels = 5;  // levels 0..4 (algorithms.md)
 
@@ -250,4 +250,4 @@ struct LsdOptions {
   bool IsValid(std::string* error) const;
 };
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -1,9 +1,9 @@
-#include "depth_lsd/evaluation.h"
+#include "trailscope/depth_lsd/evaluation.h"
 
 #include <Eigen/SVD>
 #include <cmath>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 bool UmeyamaSim3(const std::vector<Vec3>& src, const std::vector<Vec3>& dst, Sim3* S) {
   const size_t n = src.size();
@@ -42,4 +42,4 @@ TrajectoryAlignment AlignTrajectory(const std::vector<Vec3>& est, const std::vec
   return out;
 }
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

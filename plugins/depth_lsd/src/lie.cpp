@@ -1,8 +1,8 @@
-#include "depth_lsd/lie.h"
+#include "trailscope/depth_lsd/lie.h"
 
 #include <cmath>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 // Below this angle / log-scale the closed forms switch to their Taylor expansions.
 constexpr double kSmall = 1e-6;
@@ -150,4 +150,4 @@ Eigen::Matrix<double, 3, 7> PointJacobianSim3(const Vec3& p) {
   return J;
 }
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 struct Intrinsics {
   double fx = 0, fy = 0, cx = 0, cy = 0;  // pixels; (0, 0) is the centre of the top-left pixel
@@ -34,4 +34,4 @@ struct Intrinsics {
   }
 };
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -5,10 +5,10 @@
 #include <array>
 #include <opencv2/core.hpp>
 
-#include "depth_lsd/intrinsics.h"
-#include "depth_lsd/options.h"
+#include "trailscope/depth_lsd/intrinsics.h"
+#include "trailscope/depth_lsd/options.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 struct ImagePyramid {
   // igg[l]: CV_32FC4 (intensity, d/dx, d/dy, squared gradient magnitude); border gradients are 0.
@@ -63,4 +63,4 @@ inline float SampleBilinear(const cv::Mat& m, float x, float y) {
   return (1 - dy) * ((1 - dx) * p0[0] + dx * p0[1]) + dy * ((1 - dx) * p1[0] + dx * p1[1]);
 }
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

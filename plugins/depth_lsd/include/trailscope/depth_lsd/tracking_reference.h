@@ -9,12 +9,12 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "depth_lsd/depth_map.h"
-#include "depth_lsd/image_pyramid.h"
-#include "depth_lsd/intrinsics.h"
-#include "depth_lsd/options.h"
+#include "trailscope/depth_lsd/depth_map.h"
+#include "trailscope/depth_lsd/image_pyramid.h"
+#include "trailscope/depth_lsd/intrinsics.h"
+#include "trailscope/depth_lsd/options.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 struct ReferencePoint {
   float x, y, z;    // keyframe coordinates, z = 1/idepth
@@ -46,4 +46,4 @@ std::shared_ptr<const TrackingReference> BuildTrackingReference(int keyframe_id,
                                                                 const DepthMap& depth,
                                                                 int finest_level);
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

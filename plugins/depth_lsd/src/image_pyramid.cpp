@@ -1,9 +1,9 @@
-#include "depth_lsd/image_pyramid.h"
+#include "trailscope/depth_lsd/image_pyramid.h"
 
 #include <stdexcept>
 #include <string>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 namespace {
 
 void FillGradients(const cv::Mat& img, cv::Mat* igg) {
@@ -63,4 +63,4 @@ ImagePyramid BuildPyramid(const cv::Mat& grey, const Intrinsics& K) {
   return p;
 }
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -6,12 +6,12 @@
 #include <memory>
 #include <opencv2/core.hpp>
 
-#include "depth_lsd/depth_map.h"
-#include "depth_lsd/image_pyramid.h"
-#include "depth_lsd/lie.h"
-#include "depth_lsd/tracking_reference.h"
+#include "trailscope/depth_lsd/depth_map.h"
+#include "trailscope/depth_lsd/image_pyramid.h"
+#include "trailscope/depth_lsd/lie.h"
+#include "trailscope/depth_lsd/tracking_reference.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 struct Keyframe {
   int id = -1;
@@ -48,4 +48,4 @@ struct KeyframeSnapshot {
   int points = 0;
 };
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -1,9 +1,9 @@
-#include "depth_lsd/tracking_reference.h"
+#include "trailscope/depth_lsd/tracking_reference.h"
 
 #include <cmath>
 #include <limits>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 std::shared_ptr<const TrackingReference> BuildTrackingReference(int keyframe_id,
                                                                 const Intrinsics& K,
@@ -72,4 +72,4 @@ std::shared_ptr<const TrackingReference> BuildTrackingReference(int keyframe_id,
   return ref;
 }
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

@@ -27,18 +27,18 @@
 #include <thread>
 #include <vector>
 
-#include "depth_lsd/depth_map.h"
-#include "depth_lsd/direct_alignment.h"
-#include "depth_lsd/image_pyramid.h"
-#include "depth_lsd/intrinsics.h"
-#include "depth_lsd/keyframe.h"
-#include "depth_lsd/lie.h"
-#include "depth_lsd/options.h"
-#include "depth_lsd/pose_graph.h"
-#include "depth_lsd/two_view_init.h"
-#include "depth_lsd/work_window.h"
+#include "trailscope/depth_lsd/depth_map.h"
+#include "trailscope/depth_lsd/direct_alignment.h"
+#include "trailscope/depth_lsd/image_pyramid.h"
+#include "trailscope/depth_lsd/intrinsics.h"
+#include "trailscope/depth_lsd/keyframe.h"
+#include "trailscope/depth_lsd/lie.h"
+#include "trailscope/depth_lsd/options.h"
+#include "trailscope/depth_lsd/pose_graph.h"
+#include "trailscope/depth_lsd/two_view_init.h"
+#include "trailscope/depth_lsd/work_window.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 enum class TrackingState { kInitializing, kOk, kLost };
 const char* ToString(TrackingState s);
@@ -228,4 +228,4 @@ class LsdSlam {
   std::atomic<int64_t> n_jobs_{0}, n_depth_updates_{0}, n_keyframes_{0}, n_skipped_{0}, n_stale_{0};
 };
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

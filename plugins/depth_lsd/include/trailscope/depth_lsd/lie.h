@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
@@ -90,4 +90,4 @@ Eigen::Matrix<double, 3, 6> PointJacobianSE3(const Vec3& p);
 // d(exp(ξ)·p)/dξ at ξ = 0 for Sim(3): [I, −[p]x, p].
 Eigen::Matrix<double, 3, 7> PointJacobianSim3(const Vec3& p);
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

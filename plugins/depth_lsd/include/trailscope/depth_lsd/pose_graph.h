@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "depth_lsd/lie.h"
-#include "depth_lsd/options.h"
+#include "trailscope/depth_lsd/lie.h"
+#include "trailscope/depth_lsd/options.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 struct PoseGraphSummary {
   bool ran = false;
@@ -53,4 +53,4 @@ class PoseGraph {
   std::vector<Edge> e_;
 };
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd

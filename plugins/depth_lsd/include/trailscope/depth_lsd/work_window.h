@@ -11,9 +11,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "depth_lsd/intrinsics.h"
+#include "trailscope/depth_lsd/intrinsics.h"
 
-namespace trailscope::lsd {
+namespace trailscope::depth_lsd {
 
 struct WorkWindow {
   Intrinsics input;  // the frames' camera and size
@@ -55,4 +55,4 @@ struct WorkWindow {
   }
 };
 
-}  // namespace trailscope::lsd
+}  // namespace trailscope::depth_lsd
