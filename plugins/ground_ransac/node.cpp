@@ -208,17 +208,19 @@ class GroundRansacNode final : public Node {
       if (kf->camera && !kf->idepth.empty() &&
           (!newest.count(kf->id) || newest[kf->id]->revision <= kf->revision))
         newest[kf->id] = kf;
+    // --realtime: at most one segmentation a call, of the newest keyframe that needs one; the
+    // others only refresh their points (a call that segmented every keyframe queued behind a slow
+    // depth source took seconds, and its masks came out late; replay segments them all).
+    int64_t only_id = -1;
+    if (ctx_ != nullptr && ctx_->realtime())
+      for (const auto& [id, kf] : newest)
+        if (NeedsSegmentation(*kf)) only_id = id;
     for (const auto& [id, kf] : newest) {
       KeyframeView view;
       view.id = kf->id, view.revision = kf->revision, view.density = to_core(kf->density);
       view.inverse_depth = kf->idepth, view.variance = kf->idepth_var;
       view.camera = to_core(*kf->camera), view.T_world_cam = to_core(kf->T_world_cam);
-      // Segment a keyframe when it is new, final, or revised enough since it was last segmented;
-      // otherwise only refresh its points in the accumulator.
-      auto last = segmented_revision_.find(id);
-      const bool segment = last == segmented_revision_.end() || kf->final ||
-                           kf->revision - last->second >= segment_every_revisions_;
-      if (!segment) {
+      if (!NeedsSegmentation(*kf) || (only_id >= 0 && id != only_id)) {
         core_->AddKeyframe(view);
         continue;
       }
@@ -264,6 +266,14 @@ class GroundRansacNode final : public Node {
   }
 
  private:
+  // A keyframe is segmented when it is new, final, or revised enough since it was last segmented;
+  // otherwise only its points in the accumulator are refreshed.
+  bool NeedsSegmentation(const trailscope::Keyframe& kf) const {
+    auto last = segmented_revision_.find(kf.id);
+    return last == segmented_revision_.end() || kf.final ||
+           kf.revision - last->second >= segment_every_revisions_;
+  }
+
   // One debug line per segmented keyframe (`trailscope run --verbose`): points and thread CPU ms
   // of every stage, to see where a slow keyframe spends its time.
   void log_timings(const trailscope::Keyframe& kf, const GroundResult& g) {

@@ -31,6 +31,7 @@ struct RunSpec {
   std::vector<std::string> sets;  // NODE.PARAM=VALUE
   int64_t seed = -1;              // -1: the config's seed
   bool save_keyframes = false;
+  bool realtime = false;  // --realtime: paced at the sequence's frame times, a thread per node
 };
 
 struct RunReport {
@@ -39,7 +40,7 @@ struct RunReport {
   host::RunResult result;
 };
 
-// Runs a config in replay mode with --save-masks (and no overlay video).
+// Runs a config (in replay unless spec.realtime) with --save-masks (and no overlay video).
 RunReport RunConfig(const RunSpec& spec);
 
 // Trail success over frames [first, last] (inclusive; last < 0 = to the end) of a run.

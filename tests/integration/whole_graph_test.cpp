@@ -233,6 +233,37 @@ INSTANTIATE_TEST_SUITE_P(Configs, SlamPipeline,
                          ::testing::Values("configs/paper.yaml", "configs/sfm.yaml"),
                          [](const auto& info) { return fs::path(info.param).stem().string(); });
 
+// --realtime: depth_lsd tracks on the frame path and maps on its own thread. What reaches the run
+// outputs is counted, never timed: every frame is tracked or counted as dropped in the depth
+// node, keyframes made by the mapping thread reach the sink, and the poses still hold the path.
+TEST(RealtimePipeline, PaperConfigTracksEveryFrameItTakesAndMapsBehindIt) {
+  const std::string seq = Sequence("curved", 120);
+  RunSpec s;
+  s.config = "configs/paper.yaml";
+  s.input = seq;
+  s.output = RunDir("paper_curved_realtime");
+  s.realtime = true;
+  s.save_keyframes = true;
+  const RunReport r = RunConfig(s);
+  ASSERT_TRUE(r.ok) << r.error;
+  const host::NodeStats* depth = nullptr;
+  for (const auto& n : r.result.nodes)
+    if (n.id == "depth") depth = &n;
+  ASSERT_NE(depth, nullptr);
+  EXPECT_EQ(depth->calls + depth->dropped, r.result.frames);
+  EXPECT_EQ(r.result.frames, 120);
+  const TrajectoryScores t = ScoreTrajectory(s.output, seq);
+  const DepthScores d = ScoreKeyframeDepth(s.output, seq);
+  std::cout << "[integration] paper curved --realtime: depth calls " << depth->calls << " dropped "
+            << depth->dropped << "; ATE " << 100 * t.ate_fraction << "% of path, ok "
+            << t.loss.ok_frames << " lost " << t.loss.lost_frames << "; keyframes " << d.keyframes
+            << "\n";
+  ASSERT_TRUE(t.valid) << t.reason;
+  EXPECT_GE(d.keyframes, 3);  // made on the mapping thread, emitted from it
+  EXPECT_LE(t.ate_fraction, 0.08);
+  EXPECT_EQ(t.loss.loss_events, 0);
+}
+
 // --- 6. Replay determinism of configs/paper.yaml -----------------------------------------------
 
 // frames.jsonl with the timings_ms object removed (wall-clock, not results).
