@@ -62,6 +62,8 @@ options:
   --save-keyframes   write keyframes/<id>_<rev>_idepth.tiff, _var.tiff and _cloud.ply
   --bag FILE         also write the results into a ROS bag (the sink_rosbag plugin, built with ROS)
   --realtime         pace the input like a camera; slow nodes on their own threads; drops counted
+  --threads N        library threads for the nodes' parallel loops (default 1 in replay, the
+                     machine's cores with --realtime); replay outputs are the same for every N
   --quiet            no progress line, warnings and errors only
   --verbose          debug messages (plugin search paths tried, ...)
   -h, --help         this help
@@ -97,6 +99,7 @@ struct Args {
   std::string bag;  // --bag: a sink_rosbag beside the graph's sink_run
   GraphOverrides ov;
   bool realtime = false, quiet = false, verbose = false, help = false;
+  int threads = 0;  // 0: the default (RunOptions::threads)
   std::string error;
 };
 
@@ -141,7 +144,15 @@ Args parse(int argc, char** argv) {
       a.bag = value("--bag");
     else if (s == "--realtime")
       a.realtime = true;
-    else if (s == "--quiet")
+    else if (s == "--threads") {
+      const std::string v = value("--threads");
+      char* end = nullptr;
+      const long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end || n < 1 || n > 256)
+        a.error = "--threads needs an integer from 1 to 256, got '" + v + "'";
+      else
+        a.threads = static_cast<int>(n);
+    } else if (s == "--quiet")
       a.quiet = true;
     else if (s == "--verbose")
       a.verbose = true;
@@ -263,6 +274,7 @@ int cmd_validate_or_run(Args a, bool run) {
   }
   RunOptions opt;
   opt.realtime = a.realtime;
+  opt.threads = a.threads;
   opt.progress = !a.quiet;
   opt.stop = &stop_signal();
   const std::string out_dir = graph.variables["output"];

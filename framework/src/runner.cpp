@@ -561,8 +561,12 @@ bool Runner::configure(std::string* error) {
     }
     m.camera = cam;
   }
-  // Replay pins library threads so results do not depend on scheduling (conventions.md).
-  if (!m.options.realtime) cv::setNumThreads(1);
+  // Replay pins library threads so results do not depend on scheduling (conventions.md); --threads
+  // gives more, to nodes whose parallel loops give the same outputs for every count.
+  const int threads = m.options.threads > 0 ? m.options.threads
+                      : m.options.realtime  ? static_cast<int>(std::thread::hardware_concurrency())
+                                            : 1;
+  cv::setNumThreads(std::max(1, threads));
   m.nodes.resize(m.graph.nodes.size());
   for (size_t i = 0; i < m.graph.nodes.size(); ++i) {
     auto& n = m.nodes[i];

@@ -126,6 +126,7 @@ RunReport RunConfig(const RunSpec& spec) {
   host::RunOptions opt;
   opt.summary_path = (fs::path(spec.output) / "summary.json").string();
   opt.realtime = spec.realtime;
+  opt.threads = spec.threads;
   host::Runner runner(std::move(g), opt);
   if (!runner.configure(&out.error)) return out;
   out.result = runner.run();

@@ -32,6 +32,7 @@ struct RunSpec {
   int64_t seed = -1;              // -1: the config's seed
   bool save_keyframes = false;
   bool realtime = false;  // --realtime: paced at the sequence's frame times, a thread per node
+  int threads = 0;        // --threads (0: the default, 1 in replay)
 };
 
 struct RunReport {

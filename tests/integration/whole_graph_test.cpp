@@ -285,10 +285,18 @@ std::string FileText(const fs::path& p) {
   return ss.str();
 }
 
-TEST(Replay, PaperConfigIsDeterministic) {
+// Run b with two library threads (--threads 2: depth_lsd's stereo batches and ground_ransac's
+// normals in parallel): replay outputs are the same for every thread count (conventions.md).
+TEST(Replay, PaperConfigIsDeterministicForOneAndTwoThreads) {
   const std::string seq = Sequence("curved", 60);
   ASSERT_TRUE(RunGraph("configs/paper.yaml", seq, "replay_a").ok);
-  ASSERT_TRUE(RunGraph("configs/paper.yaml", seq, "replay_b").ok);
+  RunSpec two;
+  two.config = "configs/paper.yaml";
+  two.input = seq;
+  two.output = RunDir("replay_b");
+  two.threads = 2;
+  const RunReport rb = RunConfig(two);
+  ASSERT_TRUE(rb.ok) << rb.error;
   const fs::path a = RunDir("replay_a"), b = RunDir("replay_b");
   EXPECT_EQ(FramesWithoutTimings(a), FramesWithoutTimings(b));
   EXPECT_FALSE(FramesWithoutTimings(a).empty());

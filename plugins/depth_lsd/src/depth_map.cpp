@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <opencv2/core/utility.hpp>
 
 namespace trailscope::depth_lsd {
 namespace {
@@ -305,77 +307,89 @@ StereoStats DepthMap::Update(const ImagePyramid& keyframe, const ImagePyramid& f
     for (int y = 0; y < K_.height; ++y) xn_y_[y] = (y - cy) / fy;
   }
   const cv::Mat& kigg = keyframe.igg[0];
-  StereoBatch g;
+  // Batches of candidates; each writes only its own pixels' hypotheses and counts into its own
+  // stats, so the batches may run in parallel (--threads) with the same result for any count.
   const int n_cand = static_cast<int>(candidates_.size());
-  for (int b0 = 0; b0 < n_cand; b0 += kStereoBatch) {
-    const int n = std::min(kStereoBatch, n_cand - b0);
-    for (int i = 0; i < n; ++i) {
-      const int idx = candidates_[b0 + i];
-      const int y = idx / K_.width, x = idx - y * K_.width;
-      const float* gp = kigg.ptr<float>(y) + 4 * x;
-      g.x[i] = static_cast<float>(x), g.y[i] = static_cast<float>(y);
-      g.xn[i] = xn_x_[x], g.yn[i] = xn_y_[y];
-      g.gx[i] = gp[1], g.gy[i] = gp[2], g.g2[i] = gp[3];
-      const DepthHypothesis& d = h_[idx];
-      if (d.valid) {
-        const double sd = std::sqrt(static_cast<double>(d.var));
-        g.lo[i] = static_cast<float>(
-            std::max(o_.stereo.min_idepth, d.idepth - o_.stereo.search_sigmas * sd));
-        g.hi[i] = static_cast<float>(
-            std::min(o_.stereo.max_idepth, d.idepth + o_.stereo.search_sigmas * sd));
-        g.prior[i] = d.idepth;
-      } else {
-        g.lo[i] = static_cast<float>(o_.stereo.min_idepth),
-        g.hi[i] = static_cast<float>(o_.stereo.max_idepth);
-        g.prior[i] = g.lo[i];
-      }
-    }
-    StereoGeometry(&g, n, static_cast<float>(max_len));
-    for (int i = 0; i < n; ++i) {
-      const int idx = candidates_[b0 + i];
-      DepthHypothesis& d = h_[idx];
-      float z, var_z;
-      const StereoOutcome r = g.ok[i] != 0.f ? StereoSearch(keyframe, frame, g, i, &z, &var_z)
-                                             : StereoOutcome::kGeometry;
-      if (r == StereoOutcome::kGeometry) {
-        ++st.skipped_geometry;
-        continue;
-      }
-      if (r == StereoOutcome::kFailedMatch) {
-        ++st.failed_match;
+  const int n_batches = (n_cand + kStereoBatch - 1) / kStereoBatch;
+  std::mutex st_mutex;
+  cv::parallel_for_(cv::Range(0, n_batches), [&](const cv::Range& batches) {
+    StereoStats part;
+    StereoBatch g;
+    for (int bi = batches.start; bi < batches.end; ++bi) {
+      const int b0 = bi * kStereoBatch;
+      const int n = std::min(kStereoBatch, n_cand - b0);
+      for (int i = 0; i < n; ++i) {
+        const int idx = candidates_[b0 + i];
+        const int y = idx / K_.width, x = idx - y * K_.width;
+        const float* gp = kigg.ptr<float>(y) + 4 * x;
+        g.x[i] = static_cast<float>(x), g.y[i] = static_cast<float>(y);
+        g.xn[i] = xn_x_[x], g.yn[i] = xn_y_[y];
+        g.gx[i] = gp[1], g.gy[i] = gp[2], g.g2[i] = gp[3];
+        const DepthHypothesis& d = h_[idx];
         if (d.valid) {
-          d.validity = static_cast<int16_t>(d.validity - fo.validity_decrement);
-          if (d.validity < 0) d.valid = false, ++st.dropped;
+          const double sd = std::sqrt(static_cast<double>(d.var));
+          g.lo[i] = static_cast<float>(
+              std::max(o_.stereo.min_idepth, d.idepth - o_.stereo.search_sigmas * sd));
+          g.hi[i] = static_cast<float>(
+              std::min(o_.stereo.max_idepth, d.idepth + o_.stereo.search_sigmas * sd));
+          g.prior[i] = d.idepth;
+        } else {
+          g.lo[i] = static_cast<float>(o_.stereo.min_idepth),
+          g.hi[i] = static_cast<float>(o_.stereo.max_idepth);
+          g.prior[i] = g.lo[i];
         }
-        continue;
       }
-      if (!d.valid) {
-        if (var_z > fo.max_var) {
-          ++st.failed_match;
+      StereoGeometry(&g, n, static_cast<float>(max_len));
+      for (int i = 0; i < n; ++i) {
+        const int idx = candidates_[b0 + i];
+        DepthHypothesis& d = h_[idx];
+        float z, var_z;
+        const StereoOutcome r = g.ok[i] != 0.f ? StereoSearch(keyframe, frame, g, i, &z, &var_z)
+                                               : StereoOutcome::kGeometry;
+        if (r == StereoOutcome::kGeometry) {
+          ++part.skipped_geometry;
           continue;
         }
-        d.idepth = z, d.var = var_z;
-        d.validity = static_cast<int16_t>(fo.validity_initial);
-        d.valid = true;
-        ++st.created;
-        continue;
+        if (r == StereoOutcome::kFailedMatch) {
+          ++part.failed_match;
+          if (d.valid) {
+            d.validity = static_cast<int16_t>(d.validity - fo.validity_decrement);
+            if (d.validity < 0) d.valid = false, ++part.dropped;
+          }
+          continue;
+        }
+        if (!d.valid) {
+          if (var_z > fo.max_var) {
+            ++part.failed_match;
+            continue;
+          }
+          d.idepth = z, d.var = var_z;
+          d.validity = static_cast<int16_t>(fo.validity_initial);
+          d.valid = true;
+          ++part.created;
+          continue;
+        }
+        const float diff = z - d.idepth;
+        const double k = fo.consistency_sigmas;
+        if (diff * diff > k * k * (var_z + d.var)) {
+          // Inconsistent: trust the hypothesis less, drop it when it becomes useless.
+          d.var *= static_cast<float>(fo.fail_var_inflation);
+          ++part.inconsistent;
+          if (d.var > fo.max_var) d.valid = false, ++part.dropped;
+          continue;
+        }
+        d.var *= static_cast<float>(fo.succ_var_inflation);  // prediction: σ² inflated by 1%
+        Fuse(&d.idepth, &d.var, z, var_z);
+        d.validity =
+            static_cast<int16_t>(std::min(fo.validity_max, d.validity + fo.validity_increment));
+        ++part.fused;
       }
-      const float diff = z - d.idepth;
-      const double k = fo.consistency_sigmas;
-      if (diff * diff > k * k * (var_z + d.var)) {
-        // Inconsistent: trust the hypothesis less, drop it when it becomes useless.
-        d.var *= static_cast<float>(fo.fail_var_inflation);
-        ++st.inconsistent;
-        if (d.var > fo.max_var) d.valid = false, ++st.dropped;
-        continue;
-      }
-      d.var *= static_cast<float>(fo.succ_var_inflation);  // prediction: σ² inflated by 1%
-      Fuse(&d.idepth, &d.var, z, var_z);
-      d.validity =
-          static_cast<int16_t>(std::min(fo.validity_max, d.validity + fo.validity_increment));
-      ++st.fused;
     }
-  }
+    std::lock_guard<std::mutex> lock(st_mutex);
+    st.created += part.created, st.fused += part.fused, st.inconsistent += part.inconsistent;
+    st.dropped += part.dropped, st.failed_match += part.failed_match;
+    st.skipped_geometry += part.skipped_geometry;
+  });
   return st;
 }
 

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <opencv2/core/utility.hpp>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -408,13 +409,18 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
       for (size_t i = 0, c = 0; i < voxel_pts.size(); ++i)
         if (is_kept[i]) kept_index[i] = static_cast<int>(c++);
       const NeighbourGrid::Neighbourhoods& nb = buffers_.neighbourhoods;
-      for (size_t i = 0; i < voxel_pts.size(); ++i) {
-        if (kept_index[i] < 0) continue;
-        visit(kept_index[i], [&](const auto& f) {
-          for (int j = nb.begin[i]; j < nb.end[i]; ++j)
-            if (is_kept[nb.index[j]]) f(voxel_pts[nb.index[j]], nb.sq[j]);
-        });
-      }
+      // Each point's normals and candidate flag are its own (its neighbours visited in the same
+      // order whatever the split), so the points may run in parallel (--threads): same result
+      // for every thread count (normals_ms, the calling thread's CPU, then counts its share only).
+      cv::parallel_for_(cv::Range(0, static_cast<int>(voxel_pts.size())), [&](const cv::Range& rg) {
+        for (int i = rg.start; i < rg.end; ++i) {
+          if (kept_index[i] < 0) continue;
+          visit(kept_index[i], [&](const auto& f) {
+            for (int j = nb.begin[i]; j < nb.end[i]; ++j)
+              if (is_kept[nb.index[j]]) f(voxel_pts[nb.index[j]], nb.sq[j]);
+          });
+        }
+      });
     }
   } else {
     std::fill(is_candidate.begin(), is_candidate.end(), 1);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <opencv2/core/utility.hpp>
 #include <set>
 
 #include "synthetic_sequence.h"
@@ -78,6 +80,48 @@ TEST(DepthMapTest, StereoOnExactViewsConvergesToTrueInverseDepth) {
   EXPECT_GT(Coverage(dm), 0.3);
   // Smoothed values are as good.
   EXPECT_LT(testing::MedianRelativeError(dm.IdepthImage(true), gt, 1.0), 0.10);
+}
+
+// --threads: the stereo batches run in parallel; every count gives the same hypotheses and counts.
+TEST(DepthMapTest, OneAndTwoLibraryThreadsGiveTheSameUpdate) {
+  const auto scene = ts::make_corridor_scene(21);
+  const auto k = MakeK(320, 240);
+  const Intrinsics K = ToIntrinsics(k);
+  const LsdOptions o;
+  const auto T0 = Pose({0, 0, 0}, 0);
+  const ImagePyramid p0 = BuildPyramid(ts::render_rects(scene, k, T0).grey, K);
+  std::vector<ImagePyramid> views;
+  std::vector<SE3> poses;
+  for (int i = 1; i <= 3; ++i) {
+    const auto Ti = Pose({0.04 * i, -0.01 * i, 0.03 * i}, 0.004 * i);
+    views.push_back(BuildPyramid(ts::render_rects(scene, k, Ti).grey, K));
+    poses.push_back(testing::Relative(Ti, T0));
+  }
+  const int before = cv::getNumThreads();
+  auto run = [&](int threads, std::vector<StereoStats>* stats) {
+    cv::setNumThreads(threads);
+    DepthMap dm(K, o);
+    dm.SetKeyframeImage(p0);
+    for (size_t i = 0; i < views.size(); ++i) stats->push_back(dm.Update(p0, views[i], poses[i]));
+    return dm;
+  };
+  std::vector<StereoStats> sa, sb;
+  const DepthMap a = run(1, &sa), b = run(2, &sb);
+  cv::setNumThreads(before);
+  for (size_t i = 0; i < sa.size(); ++i) {
+    EXPECT_EQ(sa[i].created, sb[i].created) << i;
+    EXPECT_EQ(sa[i].fused, sb[i].fused) << i;
+    EXPECT_EQ(sa[i].inconsistent, sb[i].inconsistent) << i;
+    EXPECT_EQ(sa[i].failed_match, sb[i].failed_match) << i;
+    EXPECT_EQ(sa[i].skipped_geometry, sb[i].skipped_geometry) << i;
+    EXPECT_EQ(sa[i].dropped, sb[i].dropped) << i;
+  }
+  EXPECT_GT(sa[0].created, 1000);
+  ASSERT_EQ(a.hypotheses().size(), b.hypotheses().size());
+  const cv::Mat ia = a.IdepthImage(false), ib = b.IdepthImage(false);
+  const cv::Mat va = a.VarianceImage(false), vb = b.VarianceImage(false);
+  EXPECT_EQ(std::memcmp(ia.data, ib.data, ia.total() * ia.elemSize()), 0);
+  EXPECT_EQ(std::memcmp(va.data, vb.data, va.total() * va.elemSize()), 0);
 }
 
 TEST(DepthMapTest, TinyBaselineSkipsTheUpdate) {

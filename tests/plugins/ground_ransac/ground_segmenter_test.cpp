@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <opencv2/core/utility.hpp>
 #include <random>
 
 #include "synthetic_scene.h"
@@ -255,6 +256,27 @@ TEST(GroundSegmenterTest, SameSeedSameResultDifferentSeedStillFindsGround) {
   EXPECT_EQ(a.plane.d, b.plane.d);
   EXPECT_EQ(a.obstacle_points_count, b.obstacle_points_count);
   EXPECT_LT(AngleDeg(a.plane.normal, c.plane.normal), 0.5);
+}
+
+// --threads: the normals stage runs its points in parallel; every count gives the same result.
+TEST(GroundSegmenterTest, OneAndTwoLibraryThreadsGiveTheSameResult) {
+  const auto pts =
+      SceneCloud(testing::ForestScene(), testing::CameraPose({0, 0, 1.5}, 0.1, 0), 0.003);
+  const int before = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const SegmentationResult a = Segment(pts, {}, DepthDensity::kDense, 11);
+  cv::setNumThreads(2);
+  const SegmentationResult b = Segment(pts, {}, DepthDensity::kDense, 11);
+  cv::setNumThreads(before);
+  ASSERT_TRUE(a.valid && b.valid) << a.reason << " / " << b.reason;
+  EXPECT_EQ(a.ground_candidates, b.ground_candidates);
+  EXPECT_EQ(a.plane.normal, b.plane.normal);
+  EXPECT_EQ(a.plane.d, b.plane.d);
+  ASSERT_EQ(a.labelled.size(), b.labelled.size());
+  for (size_t i = 0; i < a.labelled.size(); ++i) {
+    EXPECT_EQ(a.labelled[i].label, b.labelled[i].label) << i;
+    EXPECT_EQ(a.labelled[i].position, b.labelled[i].position) << i;
+  }
 }
 
 // The grid neighbour search is an exact acceleration of PCL's kd-tree path: same outlier decisions,

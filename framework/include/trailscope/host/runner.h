@@ -22,6 +22,10 @@ struct RunOptions {
   // Realtime: wait for each frame's time and drop the frames that are already late. Off for live
   // sources, which block until a frame arrives and keep only the newest themselves.
   bool pace_sources = true;
+  // Library threads (OpenCV's parallel_for_, which the nodes' parallel loops use): 0 = the default,
+  // 1 in replay (conventions.md) and the machine's cores in realtime. Nodes parallelise only where
+  // their outputs stay bit-identical for every N.
+  int threads = 0;
   bool progress = false;     // a progress line (frames, fps, ETA) on stderr
   std::string summary_path;  // where summary.json goes; empty = none
   // Non-zero (a signal number, stop_signals.h): stop after the current frame, finish every node
