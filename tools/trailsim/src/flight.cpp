@@ -28,10 +28,16 @@ Eigen::Isometry3d camera_pose_at(const World& w, double t) {
   const Eigen::Vector2d xy = c + f.lateral_offset_max_m * lateral * normal;
   const double z = w.height(static_cast<float>(xy.x()), static_cast<float>(xy.y())) + f.height_m +
                    f.height_variation_m * w.signal(World::kHeight, t);
+  return WobbledCameraPose(w, Eigen::Vector3d(xy.x(), xy.y(), z),
+                           trail_heading + f.heading_offset_max_deg * kDeg * heading, t);
+}
+
+Eigen::Isometry3d WobbledCameraPose(const World& w, const Eigen::Vector3d& position, double yaw_rad,
+                                    double t) {
+  const FlightParams& f = w.params.flight;
   // Yaw/pitch/roll of a forward-left-up body frame (gravity-referenced attitude, as a drone holds
   // it), then the fixed body -> OpenCV camera rotation (cam x = -body y, y = -body z, z = body x).
-  const double yaw = trail_heading + f.heading_offset_max_deg * kDeg * heading +
-                     1.5 * kDeg * w.signal(World::kYawWobble, t);
+  const double yaw = yaw_rad + 1.5 * kDeg * w.signal(World::kYawWobble, t);
   const double pitch = (f.pitch_deg + f.pitch_wobble_deg * w.signal(World::kPitch, t)) * kDeg;
   const double roll = f.roll_wobble_deg * kDeg * w.signal(World::kRoll, t);
   const Eigen::Matrix3d R_world_body =
@@ -43,7 +49,7 @@ Eigen::Isometry3d camera_pose_at(const World& w, double t) {
   R_body_cam << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = R_world_body * R_body_cam;
-  T.translation() = Eigen::Vector3d(xy.x(), xy.y(), z);
+  T.translation() = position;
   return T;
 }
 

@@ -13,6 +13,13 @@ bool has_image_effects(const EffectParams& e) {
 
 void apply_image_effects(const Renderer& renderer, const RenderedFrame& frame, cv::Mat* bgr) {
   const World& w = renderer.world();
+  ApplyImageEffects(
+      renderer, frame, [&w](double t) { return camera_pose_at(w, t); }, bgr);
+}
+
+void ApplyImageEffects(const Renderer& renderer, const RenderedFrame& frame,
+                       const std::function<Eigen::Isometry3d(double)>& pose_at, cv::Mat* bgr) {
+  const World& w = renderer.world();
   const EffectParams& e = w.params.effects;
   if (!has_image_effects(e)) return;
   const double t = frame.t_s;
@@ -32,7 +39,7 @@ void apply_image_effects(const Renderer& renderer, const RenderedFrame& frame, c
     const Eigen::Vector3d Xw = frame.T_world_cam * Xc;
     const double half = 0.5 * e.motion_blur / w.params.flight.fps;
     auto project = [&](double tt) {
-      const Eigen::Vector3d c = camera_pose_at(w, tt).inverse() * Xw;
+      const Eigen::Vector3d c = pose_at(tt).inverse() * Xw;
       return cv::Point2d(cam.fx * c.x() / c.z() + cam.cx, cam.fy * c.y() / c.z() + cam.cy);
     };
     const cv::Point2d a = project(t - half), b = project(t + half);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <stdexcept>
@@ -257,6 +258,52 @@ void TrailPath::at(double s, Eigen::Vector2d* p, double* h, double* hw) const {
   if (hw) *hw = (1 - a) * half_width[i] + a * half_width[i + 1];
 }
 
+void TrailPath::Nearest(const Eigen::Vector2d& xy, double s_lo, double s_hi, double* s_out,
+                        double* distance, double* hw_out) const {
+  const int last = static_cast<int>(points.size()) - 1;
+  const int i0 = std::clamp(static_cast<int>(std::floor(s_lo / ds)), 0, std::max(0, last - 1));
+  const int i1 = std::clamp(static_cast<int>(std::ceil(s_hi / ds)), i0 + 1, std::max(1, last));
+  double best = 1e300, best_s = i0 * ds, best_hw = half_width.empty() ? 0 : half_width[i0];
+  for (int i = i0; i < i1 && i < last; ++i) {
+    const Eigen::Vector2d a = points[i], ab = points[i + 1] - a;
+    const double len2 = ab.squaredNorm();
+    const double u = len2 > 0 ? std::clamp((xy - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const double d2 = (xy - (a + u * ab)).squaredNorm();
+    if (d2 < best) {
+      best = d2, best_s = (i + u) * ds;
+      best_hw = (1 - u) * half_width[i] + u * half_width[i + 1];
+    }
+  }
+  *s_out = best_s;
+  *distance = std::sqrt(best);
+  if (hw_out) *hw_out = best_hw;
+}
+
+double DistanceToObjects(const World& w, const Eigen::Vector3d& pd) {
+  const Eigen::Vector3f p = pd.cast<float>();
+  double best = std::numeric_limits<double>::infinity();
+  for (const SceneObject& o : w.objects) {
+    // The box bounds the object: a box farther than the best so far cannot hold a nearer surface.
+    const Eigen::Vector3f out = (o.box_min - p).cwiseMax(p - o.box_max).cwiseMax(0.f);
+    if (out.norm() >= best) continue;
+    double d;
+    if (o.shape == SceneObject::Shape::kCylinder) {
+      const Eigen::Vector3f rel = p - o.p;
+      const float h = rel.dot(o.axis);
+      const float radial = (rel - h * o.axis).norm();
+      const float dh = h < 0 ? -h : (h > o.length ? h - o.length : 0.f);
+      const float dr = std::max(0.f, radial - o.radius);
+      d = std::sqrt(static_cast<double>(dh) * dh + static_cast<double>(dr) * dr);
+    } else {
+      const Eigen::Vector3f rel = p - o.p;
+      const float q = rel.cwiseProduct(o.axis.cwiseInverse()).norm();
+      d = q <= 1.f ? 0.0 : rel.norm() * (1.0 - 1.0 / q);
+    }
+    best = std::min(best, d);
+  }
+  return best;
+}
+
 double World::signal(Signal c, double t_s) const {
   double v = 0;
   for (int k = 0; k < 3; ++k)
@@ -268,9 +315,18 @@ World make_world(const ScenarioParams& params, uint64_t seed, int frames) {
   std::string error;
   if (!params.IsValid(&error)) throw std::invalid_argument("make_world: " + error);
   if (frames < 1) throw std::invalid_argument("make_world: frames must be >= 1");
+  return MakeWorldForLength(params, seed, params.flight.speed_mps * frames / params.flight.fps);
+}
+
+World MakeWorldForLength(const ScenarioParams& params, uint64_t seed, double travel) {
+  std::string error;
+  if (!params.IsValid(&error)) throw std::invalid_argument("make_world: " + error);
+  if (!(travel >= 0 && travel <= 1e5))
+    throw std::invalid_argument("make_world: travel must be in [0, 100 km]");
   World w;
   w.params = params;
   w.seed = seed;
+  w.travel_m = travel;
   // Independent streams so that e.g. changing the vegetation does not move the trail.
   std::mt19937_64 rng_trail(seed * 0x9E3779B97F4A7C15ull + 1),
       rng_terrain(seed * 0x9E3779B97F4A7C15ull + 2), rng_tex(seed * 0x9E3779B97F4A7C15ull + 3),
@@ -279,7 +335,6 @@ World make_world(const ScenarioParams& params, uint64_t seed, int frames) {
   const auto& tp = params.trail;
   const auto& fp = params.flight;
   const double range = params.lighting.max_range_m;
-  const double travel = fp.speed_mps * frames / fp.fps;
   const double trail_len = fp.start_arc_m + travel + range + 10.0;
   w.trail = build_path({0, 0}, 0, trail_len, 0.2, tp.curvature_max_per_m, tp.curvature_wavelength_m,
                        tp.width_m / 2, tp.width_variation_m, rng_trail);

@@ -12,6 +12,13 @@ namespace trailscope::sim {
 // sinusoids whose frequencies and phases come from the world's seed.
 Eigen::Isometry3d camera_pose_at(const World& world, double t_s);
 
+// The camera pose of a drone at `position` (world, metres) heading `yaw_rad` (body x from world +x
+// towards +y) at time t_s, with the scripted flights' attitude: mean pitch, pitch and roll wobble
+// and yaw wobble of the world's signals at t_s. camera_pose_at is this at the scripted position
+// and heading; closed-loop flights give their own.
+Eigen::Isometry3d WobbledCameraPose(const World& world, const Eigen::Vector3d& position,
+                                    double yaw_rad, double t_s);
+
 // Local ground plane in camera coordinates (conventions.md): n·X + d = 0, n unit pointing up.
 struct GroundPlane {
   Eigen::Vector3d n = Eigen::Vector3d(0, -1, 0);

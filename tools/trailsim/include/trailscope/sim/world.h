@@ -55,6 +55,10 @@ struct TrailPath {
   double length() const { return ds * (points.size() > 0 ? points.size() - 1 : 0); }
   // Position, heading and half width at arc length s (clamped, linear interpolation).
   void at(double s, Eigen::Vector2d* p, double* heading, double* half_width = nullptr) const;
+  // The point of the centre line nearest to xy among arc lengths [s_lo, s_hi] (clamped to the
+  // path): its arc length, distance and the local half width there. Exact on the polyline.
+  void Nearest(const Eigen::Vector2d& xy, double s_lo, double s_hi, double* s, double* distance,
+               double* half_width = nullptr) const;
 };
 
 enum class Material : uint8_t { kBark, kSalientBark, kFoliage, kSalientFoliage, kRock, kBranch };
@@ -76,6 +80,9 @@ struct SceneObject {
 struct World {
   ScenarioParams params;
   uint64_t seed = 0;
+  // How far the flight goes from its start (FlightParams::start_arc_m) along the main trail: the
+  // trail and forest extend this far plus the rendering range beyond it.
+  double travel_m = 0;
   TrailPath trail;                  // the main trail (the flight follows it)
   std::vector<TrailPath> branches;  // side branches (fork)
   // Terrain: z = slope_gx * x + slope_gy * y + undulation(x, y).
@@ -123,5 +130,15 @@ struct World {
 // Builds the world for a scenario and seed; `frames` sets how far the trail and forest extend.
 // Throws std::invalid_argument when the parameters are not valid (IsValid's message).
 World make_world(const ScenarioParams& params, uint64_t seed, int frames);
+// The world for a flight of `travel_m` metres along the trail from its start, whatever the speed
+// or frame rate (closed-loop flights). make_world(p, seed, frames) is exactly
+// MakeWorldForLength(p, seed, p.flight.speed_mps * frames / p.flight.fps). Throws
+// std::invalid_argument for bad parameters or travel_m outside [0, 100 km].
+World MakeWorldForLength(const ScenarioParams& params, uint64_t seed, double travel_m);
+
+// Distance from p to the nearest object surface (trunks, branches, bushes, rocks, crowns): exact
+// for cylinders; for an ellipsoid the distance to the surface point on the line to its centre (an
+// upper bound of the true distance, exact for spheres). 0 inside an object; +inf without objects.
+double DistanceToObjects(const World& world, const Eigen::Vector3d& p);
 
 }  // namespace trailscope::sim
