@@ -28,6 +28,10 @@ namespace {
 
 constexpr int kSchemaVersion = 1;
 
+// The only node classes that may consume a gt_* port (issue 21): the oracle depth source, whose
+// point is ground truth, and the closed-loop flight's scorer. No estimator sees ground truth.
+const std::set<std::string> kGroundTruthConsumers = {"depth_oracle", "flight_scorer"};
+
 // A message that quotes a huge value (a 1 MB string in a graph file) keeps its start, which names
 // the key, and its end, which says what was expected; the middle is left out and counted.
 std::string bounded(const std::string& message) {
@@ -493,12 +497,30 @@ bool load_graph(const std::string& file, const GraphOverrides& ov, PluginRegistr
         if (v.IsScalar()) {
           from.reset(v);
         } else if (v.IsMap()) {
-          static const std::set<std::string> kInputKeys = {"from", "sync", "max_age_ms",
-                                                           "queue_size", "drop"};
+          static const std::set<std::string> kInputKeys = {"from",       "sync", "max_age_ms",
+                                                           "queue_size", "drop", "back_edge"};
           for (auto jt = v.begin(); jt != v.end(); ++jt)
             if (!kInputKeys.count(jt->first.Scalar()))
               ck.error(jt->first, "unknown input key '" + jt->first.Scalar() +
-                                      "' (expected from, sync, max_age_ms, queue_size, drop)");
+                                      "' (expected from, sync, max_age_ms, queue_size, drop, "
+                                      "back_edge)");
+          if (YAML::Node be = v["back_edge"]) {
+            bool b = false;
+            if (!be.IsScalar() || !parse_bool(be.Scalar(), &b)) {
+              ck.error(be, "'back_edge' must be true or false");
+            } else if (b) {
+              conn.back_edge = true;
+              // A back edge takes the producer's packet of the previous frame: no sync policy.
+              for (const char* k : {"sync", "max_age_ms", "queue_size", "drop"})
+                if (v[k])
+                  ck.error(v[k], std::string("'") + k + "' does not apply to a back edge (input '" +
+                                     port + "' of node '" + r.id +
+                                     "' gets its producer's packet of the previous frame)");
+              if (spec->sync == SyncPolicy::kTrigger)
+                ck.error(be, "input '" + port + "' of node '" + r.id +
+                                 "' is the node's trigger and cannot be a back edge");
+            }
+          }
           from.reset(v["from"]);
           if (!from) {
             ck.error(v, "input '" + port + "' of node '" + r.id + "' has no 'from'");
@@ -577,6 +599,13 @@ bool load_graph(const std::string& file, const GraphOverrides& ov, PluginRegistr
                              " but " + src + "/" + src_port + " gives " + out->type_key);
           continue;
         }
+        // Ground truth (gt_* ports of a simulated source) is for scoring, never for estimating.
+        if (src_port.compare(0, 3, "gt_") == 0 && !kGroundTruthConsumers.count(c.name)) {
+          ck.error(from, "input '" + port + "' of node '" + r.id + "' (" + c.name + "): " + ref +
+                             " is ground truth; only depth_oracle and flight_scorer may take gt_* "
+                             "ports");
+          continue;
+        }
         conn.from_node = sit->second;
         conn.from_port = src_port;
         connected.insert(port);
@@ -587,12 +616,23 @@ bool load_graph(const std::string& file, const GraphOverrides& ov, PluginRegistr
       if (spec.required && !mentioned.count(spec.name))
         ck.error(r.node, "node '" + r.id + "' (" + c.name + "): required input '" + spec.name +
                              "' (" + spec.type_key + ") is not connected");
-    int triggers = 0;
-    for (const auto& conn : r.planned.inputs) triggers += conn.spec.sync == SyncPolicy::kTrigger;
-    if (!r.planned.inputs.empty() && triggers != 1 && connected.size() == mentioned.size())
+    int triggers = 0, forward = 0;
+    for (const auto& conn : r.planned.inputs) {
+      if (conn.back_edge) continue;
+      ++forward;
+      triggers += conn.spec.sync == SyncPolicy::kTrigger;
+    }
+    if (c.is_source()) {
+      // A source runs without a trigger, once a round: what it takes can only come back to it.
+      for (const auto& conn : r.planned.inputs)
+        if (!conn.back_edge)
+          ck.error(ins[conn.port], "node '" + r.id + "' (" + c.name + ") is a source: its input '" +
+                                       conn.port + "' must be a back edge (back_edge: true)");
+    } else if (forward > 0 && triggers != 1 && connected.size() == mentioned.size()) {
       ck.error(r.node, "node '" + r.id +
                            "': exactly one connected input must have sync 'trigger', found " +
                            std::to_string(triggers));
+    }
   }
 
   // ---- cycles and order (Kahn); nodes left over sit on a cycle.
@@ -601,7 +641,7 @@ bool load_graph(const std::string& file, const GraphOverrides& ov, PluginRegistr
   std::vector<int> indeg(n, 0);
   for (int i = 0; i < n; ++i)
     for (const auto& conn : raw[i].planned.inputs)
-      consumers[conn.from_node].push_back(i), ++indeg[i];
+      if (!conn.back_edge) consumers[conn.from_node].push_back(i), ++indeg[i];
   std::vector<int> order, ready;
   for (int i = 0; i < n; ++i)
     if (indeg[i] == 0) ready.push_back(i);
@@ -619,12 +659,13 @@ bool load_graph(const std::string& file, const GraphOverrides& ov, PluginRegistr
       if (indeg[i] > 0) cyc += (cyc.empty() ? "" : ", ") + raw[i].id;
     for (int i = 0; i < n; ++i)
       if (indeg[i] > 0) {
-        ck.error(raw[i].node, "the graph has a cycle through nodes: " + cyc);
+        ck.error(raw[i].node, "the graph has a cycle through nodes: " + cyc +
+                                  " (a loop needs one input declared back_edge: true)");
         break;
       }
   }
   bool has_source = false;
-  for (const auto& r : raw) has_source |= r.cls && r.cls->contract.inputs.empty();
+  for (const auto& r : raw) has_source |= r.cls && r.cls->contract.is_source();
   if (!raw.empty() && !has_source && diagnostics->size() == errors_before)
     ck.error(nodes,
              "the graph has no source node (a node without inputs, e.g. plugin: source_video)");

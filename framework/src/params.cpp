@@ -194,8 +194,9 @@ std::string NodeContract::check() const {
     if (!seen.insert("in:" + i.name).second) return "input '" + i.name + "' declared twice";
     if (i.sync == SyncPolicy::kTrigger) ++triggers;
   }
-  if (!inputs.empty() && triggers != 1)
-    return "exactly one input must be the trigger, found " + std::to_string(triggers);
+  // None: a source, whose inputs graph files may feed only through back edges.
+  if (triggers > 1)
+    return "at most one input may be the trigger, found " + std::to_string(triggers);
   for (const auto& o : outputs)
     if (!seen.insert("out:" + o.name).second) return "output '" + o.name + "' declared twice";
   for (const auto& p : params) {

@@ -219,7 +219,9 @@ struct Runner::Impl {
         Buffer& buf = nodes[k].buffers[b];
         const InputSpec& s = buf.conn->spec;
         buf.packets.push_back(p);
-        if (s.sync == SyncPolicy::kQueue) {
+        if (buf.conn->back_edge) {  // a history, whatever the contract's sync says
+          if (buf.packets.size() > kHistory) buf.packets.pop_front();
+        } else if (s.sync == SyncPolicy::kQueue) {
           while (static_cast<int>(buf.packets.size()) > s.queue_size) {
             if (s.drop == DropPolicy::kOldest)
               buf.packets.pop_front();
@@ -263,6 +265,10 @@ struct Runner::Impl {
       Buffer& buf = n.buffers[b];
       const InputSpec& s = buf.conn->spec;
       Inputs::Slot& slot = in->slot_mut(buf.conn->port);
+      if (buf.conn->back_edge) {
+        slot.packet = back_edge_packet(buf, in->seq() - 1);
+        continue;
+      }
       switch (s.sync) {
         case SyncPolicy::kTrigger:
           slot.packet = trig;
@@ -294,6 +300,28 @@ struct Runner::Impl {
           break;
       }
     }
+  }
+
+  // What a back edge delivers (conventions.md, "Graph files"): in replay the packet its producer
+  // emitted for frame `previous` (none on frame 0, or when it emitted none for that frame), so the
+  // loop is as deterministic as the rest of replay; in realtime the producer's latest packet,
+  // whatever frame it is of, as a controller's latest command reaches a drone.
+  PacketPtr back_edge_packet(const Buffer& buf, int64_t previous) const {
+    if (options.realtime) return buf.packets.empty() ? nullptr : buf.packets.back();
+    if (previous < 0) return nullptr;
+    for (auto it = buf.packets.rbegin(); it != buf.packets.rend(); ++it)
+      if ((*it)->seq == previous) return *it;
+    return nullptr;
+  }
+
+  // A source's inputs for its next call: only back edges (graph validation), of the frame it
+  // emitted last.
+  void assemble_source(int i, Inputs* in) {
+    NodeState& n = nodes[i];
+    in->reset(-1, 0, nullptr);
+    for (const auto& spec : n.plan->cls->contract.inputs) in->slot_mut(spec.name);
+    for (const Buffer& buf : n.buffers)
+      in->slot_mut(buf.conn->port).packet = back_edge_packet(buf, n.source_seq);
   }
 
   // Calls process on node i with assembled inputs; false when the run must stop.
@@ -361,7 +389,7 @@ struct Runner::Impl {
   bool ready(int i, const PacketPtr& trig) const {
     const NodeState& n = nodes[i];
     for (const Buffer& buf : n.buffers) {
-      if (buf.conn->spec.sync != SyncPolicy::kExact) continue;
+      if (buf.conn->back_edge || buf.conn->spec.sync != SyncPolicy::kExact) continue;
       bool have = false;
       for (auto it = buf.packets.rbegin(); it != buf.packets.rend() && !have; ++it)
         have = (*it)->seq == trig->seq;
@@ -640,7 +668,11 @@ RunResult Runner::run() {
       if (ended[s]) continue;
       auto& n = m.nodes[s];
       Inputs in;
-      in.reset(-1, 0, nullptr);
+      {
+        std::unique_lock<std::mutex> lock(m.graph_mutex, std::defer_lock);
+        if (m.threaded) lock.lock();
+        m.assemble_source(s, &in);
+      }
       Outputs out;
       const auto t0 = Clock::now();
       Status st;

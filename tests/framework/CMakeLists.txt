@@ -26,7 +26,7 @@ target_compile_definitions(trailscope_broken_crash_init PRIVATE BROKEN_KIND=6 PL
 target_link_libraries(trailscope_broken_crash_init PRIVATE trailscope_core)
 list(APPEND broken_plugins trailscope_broken_crash_init)
 
-set(framework_tests camera_test graph_validation_test loader_test replay_test realtime_test bad_input_test cli_test option_binder_test reliability_test)
+set(framework_tests back_edge_test camera_test graph_validation_test loader_test replay_test realtime_test bad_input_test cli_test option_binder_test reliability_test)
 foreach(t ${framework_tests})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE trailscope_core trailscope_eval trailscope_test_common opencv_imgcodecs opencv_videoio opencv_imgproc opencv_calib3d)

@@ -67,6 +67,12 @@ class NodeContract {
   void param_enum(const std::string& n, const std::string& def, std::vector<std::string> choices,
                   const std::string& doc_line);
 
+  // A source: no input is declared as the trigger (inputs it has can only be fed by back edges).
+  bool is_source() const {
+    for (const auto& i : inputs)
+      if (i.sync == SyncPolicy::kTrigger) return false;
+    return true;
+  }
   const InputSpec* find_input(const std::string& port) const;
   const OutputSpec* find_output(const std::string& port) const;
   const ParamSpec* find_param(const std::string& n) const;

@@ -203,9 +203,64 @@ class Thrower : public Node {
   int64_t every_ = 2;
 };
 
+// A source fed back by a back edge (issue 21): checks in process() what the back edge delivers
+// and fails the run when it is not what conventions.md promises: in replay the packet of the
+// previous frame (none on frame 0), in realtime the latest, never older than one seen before.
+// Emits frames whose grey level counts the echoes received, so a loop is observable downstream.
+class FeedbackSource : public Node {
+ public:
+  static NodeContract contract() {
+    NodeContract c;
+    c.name = "feedback_source";
+    c.doc = "a source with a back-edge input";
+    c.input<Frame>("echo", "a downstream node's packet, through a back edge", SyncPolicy::kExact,
+                   false);
+    c.output<Frame>("frames", "frames");
+    c.param_int("frames", 20, 0, {}, "how many");
+    c.param_double("fps", 50, 1, 1000, "rate");
+    c.param_bool("expect_echo", true, "replay: every frame after the first gets one");
+    return c;
+  }
+  Status configure(const Params& p, NodeContext& ctx) override {
+    n_ = p.get_int("frames"), fps_ = p.get_double("fps"), realtime_ = ctx.realtime();
+    expect_ = p.get_bool("expect_echo");
+    return Status::Ok();
+  }
+  Status process(Inputs& in, Outputs& out) override {
+    if (i_ >= n_) return Status::EndOfStream();
+    auto echo = in.get<Frame>("echo");
+    if (i_ == 0 && echo) return Status::Error("an echo on frame 0");
+    if (echo) {
+      if (!realtime_ && echo->seq != i_ - 1)
+        return Status::Error("frame " + std::to_string(i_) + " got the echo of frame " +
+                             std::to_string(echo->seq));
+      if (realtime_ && (echo->seq >= i_ || echo->seq < last_echo_))
+        return Status::Error("frame " + std::to_string(i_) + " got the echo of frame " +
+                             std::to_string(echo->seq) + " after " + std::to_string(last_echo_));
+      last_echo_ = echo->seq;
+      ++echoes_;
+    } else if (!realtime_ && expect_ && i_ > 0) {
+      return Status::Error("frame " + std::to_string(i_) + " got no echo");
+    }
+    auto f = std::make_shared<Frame>();
+    f->seq = i_, f->t_ns = static_cast<int64_t>(i_ * 1e9 / fps_);
+    f->grey = cv::Mat(16, 16, CV_8U, cv::Scalar(static_cast<int>(echoes_ % 256)));
+    cv::cvtColor(f->grey, f->bgr, cv::COLOR_GRAY2BGR);
+    out.emit("frames", f);
+    ++i_;
+    return Status::Ok();
+  }
+
+ private:
+  int64_t n_ = 0, i_ = 0, echoes_ = 0, last_echo_ = -1;
+  double fps_ = 50;
+  bool realtime_ = false, expect_ = true;
+};
+
 }  // namespace
 
 TRAILSCOPE_PLUGIN("test_nodes", "1.2.3", TRAILSCOPE_NODE_CLASS(SyntheticSource),
                   TRAILSCOPE_NODE_CLASS(RandomEstimator), TRAILSCOPE_NODE_CLASS(Sleeper<true>),
                   TRAILSCOPE_NODE_CLASS(Sleeper<false>), TRAILSCOPE_NODE_CLASS(Joiner<false>),
-                  TRAILSCOPE_NODE_CLASS(Joiner<true>), TRAILSCOPE_NODE_CLASS(Thrower))
+                  TRAILSCOPE_NODE_CLASS(Joiner<true>), TRAILSCOPE_NODE_CLASS(Thrower),
+                  TRAILSCOPE_NODE_CLASS(FeedbackSource))

@@ -38,6 +38,10 @@ struct Connection {
   int from_node = -1;  // index into ValidatedGraph::nodes
   std::string from_port;
   InputSpec spec;  // contract spec with the graph's overrides applied
+  // `back_edge: true`: the packet the producer emitted for the previous frame (absent on frame 0;
+  // in realtime its latest packet). Not an edge for the cycle check, so a loop through it is
+  // allowed.
+  bool back_edge = false;
 };
 
 struct PlannedNode {
@@ -50,7 +54,9 @@ struct PlannedNode {
   // Watchdog: a process() call longer than this ends the run with a report naming the node and
   // frame (crash_report.h); 0 = no limit.
   double timeout_ms = 0;
-  bool is_source() const { return cls && cls->contract.inputs.empty(); }
+  // A source runs once per round without a trigger: its contract declares no trigger input (its
+  // inputs, if any, can only be back edges).
+  bool is_source() const { return cls && cls->contract.is_source(); }
 };
 
 struct ValidatedGraph {
