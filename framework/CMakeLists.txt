@@ -5,6 +5,7 @@ file(MAKE_DIRECTORY "${TRAILSCOPE_PLUGIN_BUILD_DIR}")
 add_library(trailscope_core SHARED
   src/camera.cpp
   src/crash_report.cpp
+  src/flight_graph.cpp
   src/graph.cpp
   src/graph_edit.cpp
   src/log.cpp

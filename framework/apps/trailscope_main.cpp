@@ -1,5 +1,7 @@
 // The trailscope command line: run, validate, plugins, inspect (conventions.md, "Graph files").
+#include <trailscope/camera.h>
 #include <trailscope/host/crash_report.h>
+#include <trailscope/host/flight_graph.h>
 #include <trailscope/host/graph.h>
 #include <trailscope/host/graph_edit.h>
 #include <trailscope/host/log.h>
@@ -11,8 +13,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <opencv2/core/utils/logger.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +45,7 @@ commands:
   validate CONFIG   check a graph file (every problem at once, with file:line:column) without running it
   plugins           list the plugins found in the search paths
   inspect PLUGIN    print a plugin's node classes: ports, sync policies and parameters
+  fly CONFIG        closed loop: the drone flies a trailsim trail on the config's own output
   eval EVAL.yaml    evaluation over sequences, configs and seeds: report.md, CSV, JSON, plots
 
 Run 'trailscope <command> --help' for a command's options.
@@ -74,6 +79,40 @@ node past its timeout_ms), 2 for bad usage or an invalid graph, 130 / 143 when s
 named). Every exit but 2 leaves summary.json, with ok: false and the error when the run did not succeed.
 )";
 
+const char* kFlyHelp =
+    R"(usage: trailscope fly CONFIG --scenario S --seed N --length METRES --output D [options]
+
+Closed loop (issue 21): the config runs with its source replaced by source_trailsim_live, which flies
+a simulated drone through trailsim world S (seed N, a trail of METRES after the start) on the
+commands of an added controller_trail node, which steers on the config's trail estimate, ground
+plane and validation (a config without a detector flies straight ahead: the baseline). Simulated
+time advances one frame period (1/25 s) per frame, whatever the pipeline costs. The flight stops
+when the drone leaves the trail (the terrain point below the camera farther than half the local
+trail width + 0.5 m from the main trail's centre line for more than 1 s; a fork's branch is off
+the trail), comes within 0.3 m of an object, reaches the end, or runs past the time limit.
+
+Outputs: those of `run` (frames.jsonl, overlay.mp4 of the flight, summary.json, ...), plus
+flight.json (distance_m along the centre line, end_reason left_trail | collision | end_of_world |
+timeout, time_s, mean_offset_m, ...), flight.jsonl (the ground truth of every frame),
+flight_graph.yaml (the graph that ran) and camera.yaml.
+
+options:
+  --scenario S       trailsim scenario (straight, curved, fork, distractors, slope, dark, wander, litter)
+  --seed N           world seed
+  --length METRES    trail length to fly, after the start (e.g. 100)
+  --output D         output folder
+  --size WxH         image size, default 320x240
+  --seed-graph N     graph seed (default: the config's seed:)
+  --set NODE.PARAM=VALUE   override a node parameter; the source is the config's source id
+                     (e.g. video.time_limit_s=30), the controller 'control'
+  --plugin-path D    search D for plugins first (repeatable)
+  --realtime         the realtime scheduler: the source runs at camera rate and the back edge
+                     carries the controller's latest command
+  --quiet, --verbose as for run
+
+exit status: 0 when the flight ended in any of the four ways, 1 when it failed, 2 for bad usage.
+)";
+
 const char* kValidateHelp =
     R"(usage: trailscope validate CONFIG [--input P] [--camera F] [--output D] [--set NODE.PARAM=VALUE]... [--plugin-path D]...
 
@@ -96,6 +135,11 @@ policy, required), output ports and parameters (type, default, range, documentat
 
 struct Args {
   std::string command, target;
+  // fly
+  std::string scenario;
+  std::optional<uint64_t> world_seed, graph_seed;
+  double length_m = 0;
+  int width = 320, height = 240;
   std::string bag;  // --bag: a sink_rosbag beside the graph's sink_run
   GraphOverrides ov;
   bool realtime = false, quiet = false, verbose = false, help = false;
@@ -124,14 +168,31 @@ Args parse(int argc, char** argv) {
       a.ov.camera = value("--camera");
     else if (s == "--output")
       a.ov.output = value("--output");
-    else if (s == "--seed") {
-      const std::string v = value("--seed");
+    else if (s == "--seed" || s == "--seed-graph") {
+      const std::string v = value(s.c_str());
       char* end = nullptr;
       const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
       if (v.empty() || *end || v[0] == '-')
-        a.error = "--seed needs a non-negative integer, got '" + v + "'";
+        a.error = s + " needs a non-negative integer, got '" + v + "'";
+      else if (s == "--seed-graph")
+        a.graph_seed = n;
+      else if (a.command == "fly")
+        a.world_seed = n;  // fly: --seed is the world's; the graph's is --seed-graph
       else
         a.ov.seed = n;
+    } else if (a.command == "fly" && s == "--scenario")
+      a.scenario = value("--scenario");
+    else if (a.command == "fly" && s == "--length") {
+      const std::string v = value("--length");
+      char* end = nullptr;
+      a.length_m = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end || !(a.length_m > 0 && a.length_m <= 1e5))
+        a.error = "--length needs a number of metres in (0, 100000], got '" + v + "'";
+    } else if (a.command == "fly" && s == "--size") {
+      const std::string v = value("--size");
+      if (std::sscanf(v.c_str(), "%dx%d", &a.width, &a.height) != 2 || a.width < 16 ||
+          a.height < 16 || a.width > 8192 || a.height > 8192)
+        a.error = "--size needs WxH (16..8192 each), got '" + v + "'";
     } else if (s == "--set")
       a.ov.sets.push_back(value("--set"));
     else if (s == "--plugin-path")
@@ -330,6 +391,93 @@ int cmd_validate_or_run(Args a, bool run) {
   return kExitOk;
 }
 
+// trailscope fly: the config as a closed-loop flight graph (flight_graph.h), run in replay (or
+// --realtime) like `run`.
+int cmd_fly(Args a) {
+  if (a.target.empty() || a.scenario.empty() || !a.world_seed || !(a.length_m > 0) ||
+      !a.ov.output) {
+    std::cerr << "trailscope fly: CONFIG, --scenario, --seed, --length and --output are needed\n"
+              << kFlyHelp;
+    return kExitUsage;
+  }
+  const std::string out_dir = fs::absolute(*a.ov.output).lexically_normal().string();
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) {
+    std::cerr << "trailscope fly: cannot create output folder '" << out_dir << "': " << ec.message()
+              << "\n";
+    return kExitFailure;
+  }
+  // The rendered camera: trailsim's camera_for_size (fx = fy = 500 W / 640, principal point at the
+  // image centre); source_trailsim_live refuses a graph camera of another size.
+  CameraModel cam;
+  cam.width = a.width, cam.height = a.height;
+  cam.fx = cam.fy = 500.0 * a.width / 640.0;
+  cam.cx = a.width / 2.0, cam.cy = a.height / 2.0;
+  const std::string cam_path = (fs::path(out_dir) / "camera.yaml").string();
+  std::string err;
+  if (!save_camera_ros(cam_path, cam, &err)) {
+    std::cerr << "trailscope fly: " << err << "\n";
+    return kExitFailure;
+  }
+  // The config as `run` would read it (${input} = the output folder, which holds no sequence: the
+  // source is replaced and depth_oracle reads the source's gt_* ports instead).
+  GraphOverrides ov = a.ov;
+  ov.input = out_dir, ov.camera = cam_path, ov.output = out_dir;
+  if (a.graph_seed) ov.seed = *a.graph_seed;
+  const std::vector<std::string> sets = ov.sets;
+  ov.sets.clear();  // applied to the flight graph, where the controller and scorer exist too
+  PluginRegistry reg({});
+  register_builtins(&reg);
+  ValidatedGraph run_graph;
+  std::vector<Diagnostic> diags;
+  if (!load_graph(a.target, ov, &reg, &run_graph, &diags)) {
+    print_diagnostics(diags);
+    return kExitUsage;
+  }
+  FlightSpec spec;
+  spec.scenario = a.scenario, spec.world_seed = *a.world_seed, spec.length_m = a.length_m;
+  spec.width = a.width, spec.height = a.height, spec.config = a.target;
+  std::string yaml;
+  if (!MakeFlightGraph(run_graph, spec, &yaml, &err)) {
+    std::cerr << "trailscope fly: " << a.target << ": " << err << "\n";
+    return kExitUsage;
+  }
+  const std::string graph_path = (fs::path(out_dir) / "flight_graph.yaml").string();
+  {
+    std::ofstream g(graph_path, std::ios::trunc);
+    g << yaml;
+    if (!g) {
+      std::cerr << "trailscope fly: cannot write " << graph_path << "\n";
+      return kExitFailure;
+    }
+  }
+  a.target = graph_path;
+  a.ov.input.reset();
+  a.ov.camera = cam_path;
+  a.ov.output = out_dir;
+  a.ov.seed.reset();  // the flight graph holds the graph seed
+  a.ov.sets = sets;
+  const int rc = cmd_validate_or_run(a, true);
+  if (rc == kExitOk && !fs::exists(fs::path(out_dir) / "flight.json")) {
+    log_error("the flight ended without flight.json in " + out_dir);
+    return kExitFailure;
+  }
+  if (rc == kExitOk && !a.quiet) {
+    std::ifstream f(fs::path(out_dir) / "flight.json");
+    std::string line, summary;
+    while (std::getline(f, line))
+      for (const char* key : {"\"distance_m\"", "\"end_reason\"", "\"time_s\""})
+        if (line.find(key) != std::string::npos) {
+          std::string item = line.substr(line.find_first_not_of(' '));
+          if (!item.empty() && item.back() == ',') item.pop_back();
+          summary += (summary.empty() ? "" : ", ") + item;
+        }
+    log_info("flight: " + summary + " (flight.json)");
+  }
+  return rc;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -342,6 +490,7 @@ int main(int argc, char** argv) {
     return a.command.empty() ? kExitUsage : kExitOk;
   }
   const char* help = a.command == "run"        ? kRunHelp
+                     : a.command == "fly"      ? kFlyHelp
                      : a.command == "validate" ? kValidateHelp
                      : a.command == "plugins"  ? kPluginsHelp
                      : a.command == "inspect"  ? kInspectHelp
@@ -388,5 +537,6 @@ int main(int argc, char** argv) {
     }
     return cmd_inspect(a);
   }
+  if (a.command == "fly") return cmd_fly(a);
   return cmd_validate_or_run(a, a.command == "run");
 }

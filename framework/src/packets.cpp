@@ -16,6 +16,9 @@ ObstacleMask::~ObstacleMask() = default;
 PointCloud::~PointCloud() = default;
 TrailEstimate::~TrailEstimate() = default;
 Validation::~Validation() = default;
+DroneCommand::~DroneCommand() = default;
+DepthImage::~DepthImage() = default;
+FlightState::~FlightState() = default;
 
 const char* to_string(TrackingState s) {
   switch (s) {

@@ -88,15 +88,24 @@ class DepthOracleNode final : public Node {
         "ground-truth poses and depth as a depth source (needs the ground-truth folder; not "
         "monocular)";
     c.input<Frame>("frames", "frames of the ground-truth sequence", SyncPolicy::kTrigger);
+    c.input<CameraPose>("gt_poses", "with from_ports: the true pose of each frame (a gt_* port)",
+                        SyncPolicy::kExact, false);
+    c.input<DepthImage>("gt_depth", "with from_ports: the true depth of each frame (a gt_* port)",
+                        SyncPolicy::kExact, false);
     c.output<CameraPose>("poses", "the true pose of every frame (scaled when scale != 1)");
     c.output<Keyframe>("keyframes",
                        "true inverse depth every keyframe_every frames, degraded as configured");
     c.param_path("ground_truth", "", "folder with depth/ and groundtruth.txt (default: --input)");
+    c.param_bool("from_ports", false,
+                 "take the ground truth from gt_poses and gt_depth (a closed-loop source) instead "
+                 "of a folder");
     binder().declare(&c);
     return c;
   }
 
   Status configure(const Params& p, NodeContext& ctx) override {
+    from_ports_ = p.get_bool("from_ports");
+    if (from_ports_) return make_oracle(p, ctx);
     std::string dir = p.get_string("ground_truth");
     if (dir.empty()) dir = ctx.variable("input");
     if (dir.empty())
@@ -112,6 +121,10 @@ class DepthOracleNode final : public Node {
       return Status::Error("depth_oracle: '" + dir +
                            "' has no ground truth (depth/ and groundtruth.txt); it cannot "
                            "stand in for a monocular depth source on a sequence without it");
+    return make_oracle(p, ctx);
+  }
+
+  Status make_oracle(const Params& p, NodeContext& ctx) {
     const O o = binder().apply(p);
     std::string err;
     if (!o.IsValid(&err)) return Status::Error(err);
@@ -121,14 +134,27 @@ class DepthOracleNode final : public Node {
 
   Status process(Inputs& in, Outputs& out) override {
     auto frame = in.get<Frame>("frames");
-    if (frame->seq < 0 || frame->seq >= reader_->size())
-      return Status::Error("frame " + std::to_string(frame->seq) +
-                           " is beyond the ground truth's " + std::to_string(reader_->size()) +
-                           " frames");
     OracleInput oi;
     oi.seq = frame->seq, oi.t_ns = frame->t_ns, oi.bgr = frame->bgr;
-    oi.depth_m = reader_->load_depth_m(static_cast<int>(frame->seq));
-    oi.T_world_cam = reader_->pose(static_cast<int>(frame->seq));
+    if (from_ports_) {
+      auto pose = in.get<CameraPose>("gt_poses");
+      auto depth = in.get<DepthImage>("gt_depth");
+      if (!pose || !depth)
+        return Status::Error("frame " + std::to_string(frame->seq) +
+                             ": from_ports needs gt_poses and gt_depth connected and present for "
+                             "every frame");
+      oi.depth_m = depth->depth_m;
+      oi.T_world_cam = Eigen::Isometry3d::Identity();
+      oi.T_world_cam.linear() = pose->T_world_cam.rotation();
+      oi.T_world_cam.translation() = pose->T_world_cam.t;
+    } else {
+      if (frame->seq < 0 || frame->seq >= reader_->size())
+        return Status::Error("frame " + std::to_string(frame->seq) +
+                             " is beyond the ground truth's " + std::to_string(reader_->size()) +
+                             " frames");
+      oi.depth_m = reader_->load_depth_m(static_cast<int>(frame->seq));
+      oi.T_world_cam = reader_->pose(static_cast<int>(frame->seq));
+    }
     if (oi.depth_m.size() != frame->bgr.size())
       return Status::Error("ground-truth depth is " + std::to_string(oi.depth_m.cols) + "x" +
                            std::to_string(oi.depth_m.rows) + " but frames are " +
@@ -156,6 +182,7 @@ class DepthOracleNode final : public Node {
   }
 
  private:
+  bool from_ports_ = false;
   std::unique_ptr<sim::SequenceReader> reader_;
   std::unique_ptr<DepthOracle> oracle_;
 };

@@ -14,6 +14,14 @@ target_link_libraries(trailscope_integration_tests PRIVATE trailscope_integratio
 add_dependencies(trailscope_integration_tests ${integration_plugins})
 gtest_discover_tests(trailscope_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 
+# Closed-loop flights with `trailscope fly` on 20 m worlds (issue 21): mechanics, not distance.
+add_executable(trailscope_closed_loop_test closed_loop_test.cpp)
+target_link_libraries(trailscope_closed_loop_test PRIVATE trailscope_test_common)
+target_compile_definitions(trailscope_closed_loop_test PRIVATE TRAILSCOPE_EXE="$<TARGET_FILE:trailscope>")
+add_dependencies(trailscope_closed_loop_test trailscope ${integration_plugins} trailscope_plugin_controller_trail
+                 trailscope_plugin_source_trailsim_live trailscope_plugin_flight_scorer)
+gtest_discover_tests(trailscope_closed_loop_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
+
 add_executable(trailscope_integration_measure measure_integration.cpp)
 target_link_libraries(trailscope_integration_measure PRIVATE trailscope_integration_util)
 add_dependencies(trailscope_integration_measure ${integration_plugins})

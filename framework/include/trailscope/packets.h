@@ -124,4 +124,42 @@ struct Validation : Packet {
   cv::Size grid_size{80, 60};
 };
 
+// Closed-loop flights (issue 21). The drone's commands for the next frame period, in its
+// forward-left-up body frame (controller_trail -> source_trailsim_live, through a back edge).
+struct DroneCommand : Packet {
+  TRAILSCOPE_PACKET_TYPE("trailscope.DroneCommand/1")
+  ~DroneCommand() override;
+  double forward_mps = 0;   // forward speed
+  double lateral_mps = 0;   // sideways speed, positive to the left
+  double yaw_rate_rps = 0;  // positive: turning left (counter-clockwise seen from above)
+  std::string mode;         // why: "trail", "compromised", "no_trail", "straight"
+};
+
+// A depth image: depth along the optical axis in metres (CV_32F), 0 = no surface. Ground truth of
+// a simulated camera (gt_depth ports).
+struct DepthImage : Packet {
+  TRAILSCOPE_PACKET_TYPE("trailscope.DepthImage/1")
+  ~DepthImage() override;
+  cv::Mat depth_m;
+};
+
+// Where a simulated flight stands at a frame (gt_flight): ground truth, for its scorer only.
+struct FlightState : Packet {
+  TRAILSCOPE_PACKET_TYPE("trailscope.FlightState/1")
+  ~FlightState() override;
+  double t_s = 0;                                             // simulated time of the frame
+  double x_m = 0, y_m = 0, z_m = 0;                           // camera centre, world (z up)
+  double yaw_rad = 0;                                         // heading of the drone's body
+  double forward_mps = 0, lateral_mps = 0, yaw_rate_rps = 0;  // its response so far
+  double distance_m = 0;     // along the main trail's centre line since the start
+  double offset_m = 0;       // from the main trail's centre line
+  double half_width_m = 0;   // of the trail there
+  double clearance_m = 0;    // to the nearest object surface
+  double mean_offset_m = 0;  // over the flight so far
+  double length_m = 0;       // the world's flight length
+  int64_t commands = 0;      // commands received so far
+  std::string end_reason;    // empty while flying; else left_trail, collision,
+                             // end_of_world or timeout
+};
+
 }  // namespace trailscope
