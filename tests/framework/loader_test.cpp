@@ -29,7 +29,8 @@ TEST(Loader, GoodPluginLoadsWithItsNodeClasses) {
   ASSERT_NE(p, nullptr) << err;
   EXPECT_EQ(p->version, "1.2.3");
   EXPECT_EQ(p->fingerprint, host_fingerprint());
-  ASSERT_EQ(p->classes.size(), 7u);
+  ASSERT_EQ(p->classes.size(), 8u);
+  EXPECT_TRUE(p->find_class("feedback_source")->contract.is_source());  // inputs, no trigger
   EXPECT_NE(p->find_class("joiner"), nullptr);
   EXPECT_NE(p->find_class("random_estimator"), nullptr);
   EXPECT_TRUE(p->find_class("slow_node")->contract.slow);
