@@ -67,6 +67,7 @@ options:
   --save-keyframes   write keyframes/<id>_<rev>_idepth.tiff, _var.tiff and _cloud.ply
   --bag FILE         also write the results into a ROS bag (the sink_rosbag plugin, built with ROS)
   --realtime         pace the input like a camera; slow nodes on their own threads; drops counted
+  --profile          add each node's internal stages (calls, mean and total ms) to summary.json
   --threads N        library threads for the nodes' parallel loops (default 1 in replay, the
                      machine's cores with --realtime); replay outputs are the same for every N
   --quiet            no progress line, warnings and errors only
@@ -144,6 +145,7 @@ struct Args {
   GraphOverrides ov;
   bool realtime = false, quiet = false, verbose = false, help = false;
   int threads = 0;  // 0: the default (RunOptions::threads)
+  bool profile = false;
   std::string error;
 };
 
@@ -205,6 +207,8 @@ Args parse(int argc, char** argv) {
       a.bag = value("--bag");
     else if (s == "--realtime")
       a.realtime = true;
+    else if (s == "--profile")
+      a.profile = true;
     else if (s == "--threads") {
       const std::string v = value("--threads");
       char* end = nullptr;
@@ -336,6 +340,7 @@ int cmd_validate_or_run(Args a, bool run) {
   RunOptions opt;
   opt.realtime = a.realtime;
   opt.threads = a.threads;
+  opt.profile = a.profile;
   opt.progress = !a.quiet;
   opt.stop = &stop_signal();
   const std::string out_dir = graph.variables["output"];

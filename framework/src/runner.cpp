@@ -109,6 +109,8 @@ class Context final : public NodeContext {
   void emit_async(const std::string& port, std::shared_ptr<Packet> packet) override;
   void set_expected_frames(int64_t n) override;
   std::map<std::string, double> frame_timings(int64_t seq) const override;
+  bool profiling() const override;
+  void record_stage(const std::string& stage, double ms) override;
   void offer_camera(std::shared_ptr<const CameraModel> camera);  // builtin::OfferGraphCamera
   uint64_t seed_ = 0;
 
@@ -132,6 +134,7 @@ struct Runner::Impl {
     int trigger_buffer = -1;
     std::vector<double> durations;
     std::vector<double> latencies;  // ms from the frame's arrival to the end of the call
+    std::map<std::string, NodeStats::Stage> stages;  // --profile (guarded by timing_mutex)
     int64_t errors = 0, dropped = 0;
     bool failed_once = false;
     // Realtime: every node but the sources runs on its own thread (node_thread) and keeps at most
@@ -566,6 +569,14 @@ void Context::emit_async(const std::string& port, std::shared_ptr<Packet> packet
   impl_->outbox.emplace_back(index_, port, std::move(packet));
 }
 void Context::set_expected_frames(int64_t n) { impl_->expected_frames = n; }
+bool Context::profiling() const { return impl_->options.profile; }
+void Context::record_stage(const std::string& stage, double ms) {
+  if (!impl_->options.profile) return;
+  std::lock_guard<std::mutex> lock(impl_->timing_mutex);
+  NodeStats::Stage& s = impl_->nodes[index_].stages[stage];
+  ++s.calls;
+  s.total_ms += ms;
+}
 std::map<std::string, double> Context::frame_timings(int64_t seq) const {
   std::lock_guard<std::mutex> lock(impl_->timing_mutex);
   auto it = impl_->timings.find(seq);
@@ -849,6 +860,10 @@ RunResult Runner::run() {
       std::sort(d.begin(), d.end());
       s.latency_p50_ms = pct(d, 0.5), s.latency_p95_ms = pct(d, 0.95);
     }
+    {
+      std::lock_guard<std::mutex> lock(m.timing_mutex);  // a node's worker may still report
+      s.stages = n.stages;
+    }
     result.nodes.push_back(s);
   }
   if (!m.options.summary_path.empty()) {
@@ -875,6 +890,12 @@ bool write_summary(const std::string& path, const RunResult& r, std::string* err
     t.node = n.node_class, t.calls = n.calls, t.errors = n.errors, t.dropped = n.dropped;
     t.mean_ms = n.mean_ms, t.p50_ms = n.p50_ms, t.p95_ms = n.p95_ms, t.max_ms = n.max_ms;
     t.latency_p50_ms = n.latency_p50_ms, t.latency_p95_ms = n.latency_p95_ms;
+    for (const auto& [name, st] : n.stages) {
+      eval::StageTimingRecord r;
+      r.calls = st.calls, r.total_ms = st.total_ms;
+      r.mean_ms = st.calls > 0 ? st.total_ms / st.calls : 0.0;
+      t.stages[name] = r;
+    }
     summary.nodes[n.id] = t;
   }
   // Atomic (a temporary renamed into place, synced first): a reader sees the old summary or the

@@ -230,6 +230,7 @@ class DepthLsdNode final : public Node {
       slam_ = std::make_unique<LsdSlam>(options_, K, seed_);
       if (threaded_)
         slam_->StartMappingThread([this](MapUpdate u) {
+          RecordStages(u.timings);
           for (const KeyframeSnapshot& s : u.changed)
             ctx_->emit_async("keyframes", ToPacket(s, TakeColour(s)));
         });
@@ -250,6 +251,7 @@ class DepthLsdNode final : public Node {
     if (r.pose_valid) pose->T_world_cam = to_packet(r.T_world_cam);
     pose->keyframe = r.is_new_keyframe;
     out.emit("poses", pose);
+    RecordStages(r.timings);
     // Threaded, the frame's keyframe (if it asked for one) is made later: its colour waits here.
     if (threaded_ && r.is_new_keyframe && r.changed_keyframes.empty()) {
       std::lock_guard<std::mutex> lock(colour_mutex_);
@@ -299,6 +301,20 @@ class DepthLsdNode final : public Node {
     cv::Mat bgr = it->second;
     colour_.erase(colour_.begin(), std::next(it));  // older requests were carried out before
     return bgr;
+  }
+
+  // --profile: the core's stage times (wall ms, steady clock). Inline a call holds both halves;
+  // threaded, tracking's come from process() and mapping's from the mapping thread.
+  void RecordStages(const StageTimings& t) {
+    if (!ctx_->profiling()) return;
+    const std::pair<const char*, double> stages[] = {{"pyramid", t.pyramid_ms},
+                                                     {"tracking", t.tracking_ms},
+                                                     {"relocalization", t.relocalization_ms},
+                                                     {"depth_update", t.depth_update_ms},
+                                                     {"keyframe", t.keyframe_ms},
+                                                     {"graph", t.graph_ms}};
+    for (const auto& [name, ms] : stages)
+      if (ms > 0) ctx_->record_stage(name, ms);
   }
 
   NodeContext* ctx_ = nullptr;

@@ -292,6 +292,16 @@ class GroundRansacNode final : public Node {
         t.segmentation.normals_ms, t.segmentation.plane_ms, t.segmentation.classify_ms, t.mask_ms,
         t.total_ms);
     ctx_->log(LogLevel::kDebug, line);
+    if (ctx_->profiling()) {
+      // --profile: the same stage times (thread CPU ms), per segmented keyframe.
+      const std::pair<const char*, double> stages[] = {
+          {"backproject", t.backproject_ms},        {"accumulate", t.accumulate_ms},
+          {"voxel", t.segmentation.voxel_ms},       {"outliers", t.segmentation.outliers_ms},
+          {"normals", t.segmentation.normals_ms},   {"ransac", t.segmentation.plane_ms},
+          {"classify", t.segmentation.classify_ms}, {"mask", t.mask_ms},
+          {"segmentation_total", t.total_ms}};
+      for (const auto& [name, ms] : stages) ctx_->record_stage(name, ms);
+    }
   }
 
   NodeContext* ctx_ = nullptr;

@@ -127,6 +127,7 @@ RunReport RunConfig(const RunSpec& spec) {
   opt.summary_path = (fs::path(spec.output) / "summary.json").string();
   opt.realtime = spec.realtime;
   opt.threads = spec.threads;
+  opt.profile = spec.profile;
   host::Runner runner(std::move(g), opt);
   if (!runner.configure(&out.error)) return out;
   out.result = runner.run();

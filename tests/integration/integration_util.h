@@ -33,6 +33,7 @@ struct RunSpec {
   bool save_keyframes = false;
   bool realtime = false;  // --realtime: paced at the sequence's frame times, a thread per node
   int threads = 0;        // --threads (0: the default, 1 in replay)
+  bool profile = false;   // --profile: the nodes' internal stages in summary.json
 };
 
 struct RunReport {

@@ -244,6 +244,7 @@ TEST(RealtimePipeline, PaperConfigTracksEveryFrameItTakesAndMapsBehindIt) {
   s.output = RunDir("paper_curved_realtime");
   s.realtime = true;
   s.save_keyframes = true;
+  s.profile = true;
   const RunReport r = RunConfig(s);
   ASSERT_TRUE(r.ok) << r.error;
   const host::NodeStats* depth = nullptr;
@@ -262,6 +263,21 @@ TEST(RealtimePipeline, PaperConfigTracksEveryFrameItTakesAndMapsBehindIt) {
   EXPECT_GE(d.keyframes, 3);  // made on the mapping thread, emitted from it
   EXPECT_LE(t.ate_fraction, 0.08);
   EXPECT_EQ(t.loss.loss_events, 0);
+  // --profile: tracking's stages from process(), mapping's from the mapping thread, the ground
+  // segmenter's per segmented keyframe.
+  const auto& stages = depth->stages;
+  ASSERT_TRUE(stages.count("tracking"));
+  EXPECT_GE(stages.at("tracking").calls, depth->calls / 2);
+  EXPECT_LE(stages.at("tracking").calls, depth->calls);
+  ASSERT_TRUE(stages.count("keyframe"));
+  EXPECT_GE(stages.at("keyframe").calls, 2);
+  const host::NodeStats* ground = nullptr;
+  for (const auto& n : r.result.nodes)
+    if (n.id == "ground") ground = &n;
+  ASSERT_NE(ground, nullptr);
+  ASSERT_TRUE(ground->stages.count("outliers"));
+  EXPECT_GE(ground->stages.at("outliers").calls, 1);
+  EXPECT_GT(ground->stages.at("outliers").total_ms, 0.0);
 }
 
 // --- 6. Replay determinism of configs/paper.yaml -----------------------------------------------

@@ -117,6 +117,14 @@ class NodeContext {
   virtual void set_expected_frames(int64_t n) = 0;
   // Per-node processing time (ms) spent on frame `seq` so far, for run outputs (`timings_ms`).
   virtual std::map<std::string, double> frame_timings(int64_t seq) const = 0;
+  // `trailscope run --profile`: a node reports the time of one of its internal stages (any clock
+  // the node states in its docs; thread-safe, from worker threads too); summary.json gets each
+  // stage's calls, mean and total. Off, profiling() is false and record_stage does nothing.
+  virtual bool profiling() const { return false; }
+  virtual void record_stage(const std::string& stage, double ms) {
+    (void)stage;
+    (void)ms;
+  }
 };
 
 class Node {

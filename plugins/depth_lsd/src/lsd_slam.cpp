@@ -539,7 +539,7 @@ void LsdSlam::MappingLoop() {
     } else {
       TrackResult r;
       MapOne(job, &r);
-      if (!r.changed_keyframes.empty() && on_update_) {
+      if (on_update_) {
         MapUpdate u;
         for (int id : r.changed_keyframes) u.changed.push_back(Snapshot(id));
         u.stereo = r.stereo;

@@ -59,6 +59,8 @@ TEST(SummaryJsonTest, WriterRoundTrips) {
   s.error = "node 'depth' (depth_lsd) failed at frame 3";
   s.nodes["b"] = {"depth_lsd", 10, 2, 3, 1.5, 1.25, 2.75, 3.125, 40.5, 80.25};
   s.nodes["a"] = {"", 10, 0, 0, 0.25, 0.25, 0.5, 0.75};
+  s.nodes["b"].stages["tracking"] = {7, 2.5, 17.5};
+  s.nodes["b"].stages["keyframe"] = {1, 40.125, 40.125};
   std::ostringstream out;
   WriteSummaryJson(out, s);
   const SummaryRecord back = ParseSummaryJson(out.str(), "written");
@@ -74,8 +76,15 @@ TEST(SummaryJsonTest, WriterRoundTrips) {
   EXPECT_EQ(back.nodes.at("a").p95_ms, 0.5);
   EXPECT_EQ(back.nodes.at("b").latency_p50_ms, 40.5);
   EXPECT_EQ(back.nodes.at("b").latency_p95_ms, 80.25);
-  EXPECT_EQ(out.str().find("\"node\": \"\""), std::string::npos);  // no empty class written
-  EXPECT_LT(out.str().find("\"a\""), out.str().find("\"b\""));     // ids in order
+  ASSERT_EQ(back.nodes.at("b").stages.size(), 2u);
+  EXPECT_EQ(back.nodes.at("b").stages.at("tracking").calls, 7);
+  EXPECT_EQ(back.nodes.at("b").stages.at("tracking").mean_ms, 2.5);
+  EXPECT_EQ(back.nodes.at("b").stages.at("keyframe").total_ms, 40.125);
+  EXPECT_TRUE(back.nodes.at("a").stages.empty());
+  EXPECT_EQ(out.str().find("\"stages\"", out.str().find("\"a\"")),
+            out.str().find("\"stages\"", out.str().find("\"b\"")));  // none written for a
+  EXPECT_EQ(out.str().find("\"node\": \"\""), std::string::npos);    // no empty class written
+  EXPECT_LT(out.str().find("\"a\""), out.str().find("\"b\""));       // ids in order
 }
 
 }  // namespace

@@ -35,6 +35,18 @@ SummaryRecord ParseSummaryJson(const std::string& text, const std::string& name)
     t.max_ms = n.Number("max_ms");
     if (n.HasValue("latency_p50_ms")) t.latency_p50_ms = n.Number("latency_p50_ms");
     if (n.HasValue("latency_p95_ms")) t.latency_p95_ms = n.Number("latency_p95_ms");
+    if (n.HasValue("stages")) {
+      const internal::JsonObject stages = n.Object("stages");
+      for (const auto& st : stages.node()) {
+        const std::string name = st.first.as<std::string>();
+        const internal::JsonObject one = stages.Object(name);
+        StageTimingRecord r;
+        r.calls = one.Int("calls");
+        r.mean_ms = one.Number("mean_ms");
+        r.total_ms = one.Number("total_ms");
+        t.stages[name] = r;
+      }
+    }
     s.nodes[id] = t;
   }
   return s;
@@ -72,6 +84,17 @@ void WriteSummaryJson(std::ostream& out, const SummaryRecord& s) {
     w.Key("max_ms").Double(t.max_ms, 3);
     w.Key("latency_p50_ms").Double(t.latency_p50_ms, 3);
     w.Key("latency_p95_ms").Double(t.latency_p95_ms, 3);
+    if (!t.stages.empty()) {
+      w.Key("stages").BeginObject();
+      for (const auto& [name, r] : t.stages) {
+        w.Key(name).BeginObject();
+        w.Key("calls").Int(r.calls);
+        w.Key("mean_ms").Double(r.mean_ms, 3);
+        w.Key("total_ms").Double(r.total_ms, 3);
+        w.EndObject();
+      }
+      w.EndObject();
+    }
     w.EndObject();
   }
   w.EndObject();

@@ -26,6 +26,7 @@ struct RunOptions {
   // 1 in replay (conventions.md) and the machine's cores in realtime. Nodes parallelise only where
   // their outputs stay bit-identical for every N.
   int threads = 0;
+  bool profile = false;  // --profile: nodes' internal stages (NodeContext::record_stage) in summary
   bool progress = false;     // a progress line (frames, fps, ETA) on stderr
   std::string summary_path;  // where summary.json goes; empty = none
   // Non-zero (a signal number, stop_signals.h): stop after the current frame, finish every node
@@ -40,6 +41,11 @@ struct NodeStats {
   // From the frame's arrival in the graph (the source handing it over) to the end of this node's
   // call on it: what a consumer of the node's output waits in all.
   double latency_p50_ms = 0, latency_p95_ms = 0;
+  struct Stage {
+    int64_t calls = 0;
+    double total_ms = 0;
+  };
+  std::map<std::string, Stage> stages;  // --profile
 };
 
 struct RunResult {

@@ -108,8 +108,9 @@ class LsdSlam {
   void Map(TrackResult* result);  // not with a mapping thread (std::logic_error)
 
   // Realtime: Map() on a thread of its own from now on; on_update is called on that thread after
-  // every job that changed a keyframe. StopMappingThread() maps what is queued, then joins; after
-  // it the map may be read again (Snapshot, KeyframeIds, graph).
+  // every job it mapped (changed may be empty: a depth update with too short a baseline).
+  // StopMappingThread() maps what is queued, then joins; after it the map may be read again
+  // (Snapshot, KeyframeIds, graph).
   void StartMappingThread(std::function<void(MapUpdate)> on_update);
   void StopMappingThread();
   // Blocks until the mapping thread has mapped everything queued so far (tests, benchmarks: a

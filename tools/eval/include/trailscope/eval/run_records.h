@@ -78,6 +78,14 @@ struct KeyframeRecord {
   double coverage = 0.0;  // fraction of pixels with depth
 };
 
+// One internal stage of a node (`trailscope run --profile`): how often the node timed it and how
+// long it took, in the node's own clock (depth_lsd and ground_ransac: thread CPU ms).
+struct StageTimingRecord {
+  int64_t calls = 0;
+  double mean_ms = 0.0;
+  double total_ms = 0.0;
+};
+
 // summary.json's per-node counts and timing.
 struct NodeTimingRecord {
   std::string node;  // the node's class ("depth_lsd"); optional in the file
@@ -91,6 +99,8 @@ struct NodeTimingRecord {
   // From the frame's arrival to the node's output; optional in the file (0 when missing).
   double latency_p50_ms = 0.0;
   double latency_p95_ms = 0.0;
+  // --profile: the node's internal stages by name; optional in the file (written when not empty).
+  std::map<std::string, StageTimingRecord> stages;
 };
 
 struct SummaryRecord {
