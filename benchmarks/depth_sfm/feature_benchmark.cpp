@@ -13,13 +13,13 @@
 #include <opencv2/features2d.hpp>
 
 #include "synthetic_flight.h"
-#include "trailscope/sfm/feature_tracker.h"
+#include "trailscope/depth_sfm/feature_tracker.h"
 
 namespace {
 
-using trailscope::sfm::FeatureOptions;
-using trailscope::sfm::FeatureTracker;
-namespace st = trailscope::sfm::testing;
+using trailscope::depth_sfm::FeatureOptions;
+using trailscope::depth_sfm::FeatureTracker;
+namespace st = trailscope::depth_sfm::testing;
 
 struct Pair {
   st::FlightFrame a, b;

@@ -13,13 +13,13 @@
 #include <random>
 
 #include "synthetic_flight.h"
-#include "trailscope/sfm/bundle_adjustment.h"
-#include "trailscope/sfm/sparse_sfm.h"
+#include "trailscope/depth_sfm/bundle_adjustment.h"
+#include "trailscope/depth_sfm/sparse_sfm.h"
 
 namespace {
 
-using namespace trailscope::sfm;
-namespace st = trailscope::sfm::testing;
+using namespace trailscope::depth_sfm;
+namespace st = trailscope::depth_sfm::testing;
 
 // CPU time of the calling thread: on a shared machine wall time includes other processes' turns.
 double thread_cpu_ms() {

@@ -10,7 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "../../framework/src/builtin/frame_sequence.h"
-#include "trailscope/sim/sequence_writer.h"
+#include "trailscope/trailsim/sequence_writer.h"
 
 namespace {
 
@@ -22,7 +22,7 @@ const std::string& flight_dir() {
     const std::string d =
         (std::filesystem::temp_directory_path() / "trailscope_source_video_benchmark").string();
     std::filesystem::remove_all(d);
-    namespace sim = trailscope::sim;
+    namespace sim = trailscope::trailsim;
     const sim::World world = sim::make_world(sim::scenario_by_name("curved"), 1, kFrames);
     const sim::WriteSummary s =
         sim::write_sequence(world, sim::camera_for_size(640, 480), kFrames, d);
@@ -37,8 +37,8 @@ void BM_PngFrameOpenCvImread(benchmark::State& state) {
   const std::string dir = flight_dir() + "/rgb/";
   int i = 0;
   for (auto _ : state) {
-    cv::Mat bgr =
-        cv::imread(dir + trailscope::sim::frame_file_name(i++ % kFrames), cv::IMREAD_UNCHANGED);
+    cv::Mat bgr = cv::imread(dir + trailscope::trailsim::frame_file_name(i++ % kFrames),
+                             cv::IMREAD_UNCHANGED);
     cv::Mat grey;
     cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
     benchmark::DoNotOptimize(grey.data);

@@ -9,7 +9,7 @@
 #include "trailscope/ground_ransac/ground_ransac.h"
 #include "trailscope/ground_ransac/voxel_grid.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
@@ -135,6 +135,6 @@ void BM_ReprojectForFrame(benchmark::State& state) {
 BENCHMARK(BM_ReprojectForFrame)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac
 
 BENCHMARK_MAIN();

@@ -7,10 +7,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
-#include "trailscope/sim/image_effects.h"
-#include "trailscope/sim/sequence_writer.h"
+#include "trailscope/trailsim/image_effects.h"
+#include "trailscope/trailsim/sequence_writer.h"
 
-namespace sim = trailscope::sim;
+namespace sim = trailscope::trailsim;
 
 namespace {
 

@@ -4,13 +4,13 @@
 #include <trailscope/option_binder.h>
 #include <trailscope/packets.h>
 #include <trailscope/plugin.h>
-#include <trailscope/sim/sequence_reader.h>
+#include <trailscope/trailsim/sequence_reader.h>
 
 #include <memory>
 
-#include "trailscope/oracle/depth_oracle.h"
+#include "trailscope/depth_oracle/depth_oracle.h"
 
-namespace trailscope::oracle {
+namespace trailscope::depth_oracle {
 namespace {
 
 using O = OracleOptions;
@@ -113,7 +113,7 @@ class DepthOracleNode final : public Node {
           "depth_oracle reads ground truth and needs its folder: pass --input of a sequence with "
           "depth/ and groundtruth.txt, or set 'ground_truth'");
     try {
-      reader_ = std::make_unique<sim::SequenceReader>(dir);
+      reader_ = std::make_unique<trailsim::SequenceReader>(dir);
     } catch (const std::exception& e) {
       return Status::Error(std::string("depth_oracle: ") + e.what());
     }
@@ -183,12 +183,12 @@ class DepthOracleNode final : public Node {
 
  private:
   bool from_ports_ = false;
-  std::unique_ptr<sim::SequenceReader> reader_;
+  std::unique_ptr<trailsim::SequenceReader> reader_;
   std::unique_ptr<DepthOracle> oracle_;
 };
 
 }  // namespace
-}  // namespace trailscope::oracle
+}  // namespace trailscope::depth_oracle
 
 TRAILSCOPE_PLUGIN("depth_oracle", "0.1.0",
-                  TRAILSCOPE_NODE_CLASS(trailscope::oracle::DepthOracleNode))
+                  TRAILSCOPE_NODE_CLASS(trailscope::depth_oracle::DepthOracleNode))

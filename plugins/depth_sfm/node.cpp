@@ -9,9 +9,9 @@
 #include <memory>
 #include <opencv2/imgproc.hpp>
 
-#include "trailscope/sfm/sparse_sfm.h"
+#include "trailscope/depth_sfm/sparse_sfm.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 namespace {
 
 using O = SfmOptions;
@@ -184,6 +184,6 @@ class DepthSfmNode final : public Node {
 };
 
 }  // namespace
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm
 
-TRAILSCOPE_PLUGIN("depth_sfm", "0.1.0", TRAILSCOPE_NODE_CLASS(trailscope::sfm::DepthSfmNode))
+TRAILSCOPE_PLUGIN("depth_sfm", "0.1.0", TRAILSCOPE_NODE_CLASS(trailscope::depth_sfm::DepthSfmNode))

@@ -14,7 +14,7 @@
 
 #include "trailscope/ground_ransac/ground_ransac.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 using O = GroundRansacOptions;
@@ -151,10 +151,10 @@ Similarity3 to_core(const Sim3& s) {
   return out;
 }
 PinholeCamera to_core(const CameraModel& c) { return {c.fx, c.fy, c.cx, c.cy, c.width, c.height}; }
-ground::DepthDensity to_core(trailscope::DepthDensity d) {
-  return d == trailscope::DepthDensity::kDense    ? ground::DepthDensity::kDense
-         : d == trailscope::DepthDensity::kSparse ? ground::DepthDensity::kSparse
-                                                  : ground::DepthDensity::kSemiDense;
+ground_ransac::DepthDensity to_core(trailscope::DepthDensity d) {
+  return d == trailscope::DepthDensity::kDense    ? ground_ransac::DepthDensity::kDense
+         : d == trailscope::DepthDensity::kSparse ? ground_ransac::DepthDensity::kSparse
+                                                  : ground_ransac::DepthDensity::kSemiDense;
 }
 
 class GroundRansacNode final : public Node {
@@ -319,7 +319,7 @@ class GroundRansacNode final : public Node {
     out.emit("ground", g);
   }
   static void emit_mask(Outputs& out, int64_t seq, int64_t t_ns, int64_t data_seq,
-                        int64_t data_t_ns, const ground::ObstacleMask& m, bool reprojected,
+                        int64_t data_t_ns, const ground_ransac::ObstacleMask& m, bool reprojected,
                         cv::Size frame_size) {
     auto p = std::make_shared<trailscope::ObstacleMask>();
     p->seq = seq, p->t_ns = t_ns, p->data_seq = data_seq, p->data_t_ns = data_t_ns,
@@ -341,7 +341,7 @@ class GroundRansacNode final : public Node {
 };
 
 }  // namespace
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac
 
 TRAILSCOPE_PLUGIN("ground_ransac", "0.1.0",
-                  TRAILSCOPE_NODE_CLASS(trailscope::ground::GroundRansacNode))
+                  TRAILSCOPE_NODE_CLASS(trailscope::ground_ransac::GroundRansacNode))

@@ -13,8 +13,8 @@
 
 #include "trailscope/live/drone_model.h"
 #include "trailscope/live/flight_monitor.h"
-#include "trailscope/sim/image_effects.h"
-#include "trailscope/sim/renderer.h"
+#include "trailscope/trailsim/image_effects.h"
+#include "trailscope/trailsim/renderer.h"
 
 namespace trailscope::live {
 namespace {
@@ -69,15 +69,15 @@ class SourceTrailsimLiveNode final : public Node {
   Status configure(const Params& p, NodeContext& ctx) override {
     ctx_ = &ctx;
     try {
-      sim::ScenarioParams sp = sim::scenario_by_name(p.get_string("scenario"));
+      trailsim::ScenarioParams sp = trailsim::scenario_by_name(p.get_string("scenario"));
       sp.flight.fps = p.get_double("fps");
       sp.flight.speed_mps = p.get_double("speed_mps");
       if (p.get_double("start_arc_m") >= 0) sp.flight.start_arc_m = p.get_double("start_arc_m");
-      if (!p.get_bool("effects")) sp.effects = sim::EffectParams{};
-      world_ = std::make_unique<sim::World>(sim::MakeWorldForLength(
+      if (!p.get_bool("effects")) sp.effects = trailsim::EffectParams{};
+      world_ = std::make_unique<trailsim::World>(trailsim::MakeWorldForLength(
           sp, static_cast<uint64_t>(p.get_int("seed")), p.get_double("length_m")));
-      camera_ = sim::camera_for_size(static_cast<int>(p.get_int("width")),
-                                     static_cast<int>(p.get_int("height")));
+      camera_ = trailsim::camera_for_size(static_cast<int>(p.get_int("width")),
+                                          static_cast<int>(p.get_int("height")));
     } catch (const std::exception& e) {
       return Status::Error(std::string("source_trailsim_live: ") + e.what());
     }
@@ -96,7 +96,7 @@ class SourceTrailsimLiveNode final : public Node {
     std::string err;
     if (!d.IsValid(&err) || !m.IsValid(&err)) return Status::Error(err);
     fps_ = p.get_double("fps");
-    renderer_ = std::make_unique<sim::Renderer>(*world_, camera_);
+    renderer_ = std::make_unique<trailsim::Renderer>(*world_, camera_);
     drone_ = std::make_unique<DroneModel>(*world_, d);
     drone_->Start(world_->params.flight.start_arc_m);
     monitor_ =
@@ -137,9 +137,9 @@ class SourceTrailsimLiveNode final : public Node {
     }
     const double t = next_ / fps_;
     const Eigen::Isometry3d T = drone_->CameraPose();
-    sim::RenderedFrame f = renderer_->render_pose(T, t, static_cast<int>(next_));
-    if (sim::has_image_effects(world_->params.effects))
-      sim::ApplyImageEffects(
+    trailsim::RenderedFrame f = renderer_->render_pose(T, t, static_cast<int>(next_));
+    if (trailsim::has_image_effects(world_->params.effects))
+      trailsim::ApplyImageEffects(
           *renderer_, f, [this](double tt) { return drone_->CameraPoseAt(tt); }, &f.bgr);
     const FlightStatus& st = monitor_->Update(T.translation(), t);
     ended_ = st.end != EndReason::kNone;
@@ -177,10 +177,10 @@ class SourceTrailsimLiveNode final : public Node {
 
  private:
   NodeContext* ctx_ = nullptr;
-  std::unique_ptr<sim::World> world_;
-  sim::PinholeCamera camera_;
+  std::unique_ptr<trailsim::World> world_;
+  trailsim::PinholeCamera camera_;
   std::shared_ptr<const CameraModel> frame_camera_;
-  std::unique_ptr<sim::Renderer> renderer_;
+  std::unique_ptr<trailsim::Renderer> renderer_;
   std::unique_ptr<DroneModel> drone_;
   std::unique_ptr<FlightMonitor> monitor_;
   VelocityCommand command_;

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "trailscope/sim/image_effects.h"
-#include "trailscope/sim/pinhole_camera.h"
-#include "trailscope/sim/renderer.h"
-#include "trailscope/sim/scenario_params.h"
-#include "trailscope/sim/world.h"
+#include "trailscope/trailsim/image_effects.h"
+#include "trailscope/trailsim/pinhole_camera.h"
+#include "trailscope/trailsim/renderer.h"
+#include "trailscope/trailsim/scenario_params.h"
+#include "trailscope/trailsim/world.h"
 
 namespace trailscope::testing {
 
@@ -29,21 +29,21 @@ struct Flight {
 
 inline Flight RenderRealisticFlight(const std::string& scenario, uint64_t seed, int fed_frames,
                                     int step, int width, int height) {
-  sim::ScenarioParams p = sim::scenario_by_name(scenario);
+  trailsim::ScenarioParams p = trailsim::scenario_by_name(scenario);
   p.effects.motion_blur = 0.5;         // 10 ms exposure
   p.effects.exposure_variation = 0.3;  // +-30% auto-exposure swings
   p.effects.noise_sigma = 3.0;
   p.effects.jpeg_quality = 80;
   const int frames = (fed_frames - 1) * step + 1;
-  const sim::World world = sim::make_world(p, seed, frames);
-  const sim::PinholeCamera cam = sim::camera_for_size(width, height);
-  const sim::Renderer renderer(world, cam);
+  const trailsim::World world = trailsim::make_world(p, seed, frames);
+  const trailsim::PinholeCamera cam = trailsim::camera_for_size(width, height);
+  const trailsim::Renderer renderer(world, cam);
   Flight f;
   f.fx = cam.fx, f.fy = cam.fy, f.cx = cam.cx, f.cy = cam.cy;
   f.width = cam.width, f.height = cam.height;
   for (int i = 0; i < frames; i += step) {
-    sim::RenderedFrame r = renderer.render(i);
-    sim::apply_image_effects(renderer, r, &r.bgr);
+    trailsim::RenderedFrame r = renderer.render(i);
+    trailsim::apply_image_effects(renderer, r, &r.bgr);
     cv::Mat g;
     cv::cvtColor(r.bgr, g, cv::COLOR_BGR2GRAY);
     f.grey.push_back(g);

@@ -17,18 +17,18 @@
 #include <string>
 #include <vector>
 
+#include "trailscope/depth_oracle/depth_oracle.h"
 #include "trailscope/eval/mask_metrics.h"
 #include "trailscope/eval/mask_resize.h"
 #include "trailscope/ground_ransac/ground_ransac.h"
-#include "trailscope/oracle/depth_oracle.h"
-#include "trailscope/sim/scenario_params.h"
-#include "trailscope/sim/sequence_reader.h"
-#include "trailscope/sim/world.h"
+#include "trailscope/trailsim/scenario_params.h"
+#include "trailscope/trailsim/sequence_reader.h"
+#include "trailscope/trailsim/world.h"
 
-namespace g = trailscope::ground;
-namespace sim = trailscope::sim;
+namespace g = trailscope::ground_ransac;
+namespace sim = trailscope::trailsim;
 namespace ev = trailscope::eval;
-namespace oracle = trailscope::oracle;
+namespace oracle = trailscope::depth_oracle;
 
 namespace {
 

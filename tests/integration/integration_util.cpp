@@ -12,12 +12,12 @@
 #include <trailscope/eval/tum_trajectory.h>
 #include <trailscope/host/graph.h>
 #include <trailscope/host/registry.h>
-#include <trailscope/sim/photo_sequence.h>
-#include <trailscope/sim/pinhole_camera.h>
-#include <trailscope/sim/scenario_params.h>
-#include <trailscope/sim/sequence_reader.h>
-#include <trailscope/sim/sequence_writer.h>
-#include <trailscope/sim/world.h>
+#include <trailscope/trailsim/photo_sequence.h>
+#include <trailscope/trailsim/pinhole_camera.h>
+#include <trailscope/trailsim/scenario_params.h>
+#include <trailscope/trailsim/sequence_reader.h>
+#include <trailscope/trailsim/sequence_writer.h>
+#include <trailscope/trailsim/world.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -82,10 +82,11 @@ std::string CachedSequence(const std::string& scenario, uint64_t seed, int frame
       CacheRoot() / (scenario + "_s" + std::to_string(seed) + "_f" + std::to_string(frames) + "_" +
                      std::to_string(width) + "x" + std::to_string(height));
   if (fs::exists(dir / ".complete")) return dir.string();
-  const sim::World world = sim::make_world(sim::scenario_by_name(scenario), seed, frames);
-  const sim::PinholeCamera cam = sim::camera_for_size(width, height);
+  const trailsim::World world =
+      trailsim::make_world(trailsim::scenario_by_name(scenario), seed, frames);
+  const trailsim::PinholeCamera cam = trailsim::camera_for_size(width, height);
   return Publish(dir, [&](const std::string& tmp) {
-    return sim::write_sequence(world, cam, frames, tmp).ok();
+    return trailsim::write_sequence(world, cam, frames, tmp).ok();
   });
 }
 
@@ -94,10 +95,10 @@ std::string CachedPhotoSequence(const std::string& photo, const std::string& mas
   const fs::path dir = CacheRoot() / ("photo_" + fs::path(photo).stem().string() + "_s" +
                                       std::to_string(seed) + "_f" + std::to_string(frames));
   if (fs::exists(dir / ".complete")) return dir.string();
-  sim::PhotoSequenceOptions o;
+  trailsim::PhotoSequenceOptions o;
   o.frames = frames;
   return Publish(dir, [&](const std::string& tmp) {
-    return sim::write_photo_sequence(photo, mask, tmp, seed, o).ok();
+    return trailsim::write_photo_sequence(photo, mask, tmp, seed, o).ok();
   });
 }
 
@@ -139,7 +140,7 @@ RunReport RunConfig(const RunSpec& spec) {
 HitRates ScoreTrail(const std::string& run_dir, const std::string& seq_dir, int first, int last) {
   HitRates h;
   const eval::RunOutputs run = eval::ReadRunOutputs(run_dir);
-  const sim::SequenceReader seq(seq_dir);
+  const trailsim::SequenceReader seq(seq_dir);
   cv::Mat baseline;
   int hits = 0, base_hits = 0;
   for (const eval::FrameRecord& f : run.frames) {
@@ -167,7 +168,7 @@ HitRates ScoreTrail(const std::string& run_dir, const std::string& seq_dir, int 
 GroundScores ScoreGround(const std::string& run_dir, const std::string& seq_dir, int first) {
   GroundScores g;
   const eval::RunOutputs run = eval::ReadRunOutputs(run_dir);
-  const sim::SequenceReader seq(seq_dir);
+  const trailsim::SequenceReader seq(seq_dir);
   std::vector<double> normal, pitch;
   for (const eval::FrameRecord& f : run.frames) {
     if (f.seq < first || !f.ground || !f.ground->valid || f.seq >= seq.size()) continue;
@@ -189,7 +190,7 @@ GroundScores ScoreGround(const std::string& run_dir, const std::string& seq_dir,
 ObstacleScores ScoreObstacles(const std::string& run_dir, const std::string& seq_dir, int first) {
   ObstacleScores o;
   const eval::RunOutputs run = eval::ReadRunOutputs(run_dir);
-  const sim::SequenceReader seq(seq_dir);
+  const trailsim::SequenceReader seq(seq_dir);
   std::vector<double> kf_iou, bt_iou, kf_p, kf_r;
   for (const eval::FrameRecord& f : run.frames) {
     if (f.seq < first || f.seq >= seq.size() || !f.trail) continue;
@@ -237,7 +238,7 @@ TrajectoryScores ScoreTrajectory(const std::string& run_dir, const std::string& 
 DepthScores ScoreKeyframeDepth(const std::string& run_dir, const std::string& seq_dir) {
   DepthScores d;
   const eval::RunOutputs run = eval::ReadRunOutputs(run_dir);
-  const sim::SequenceReader seq(seq_dir);
+  const trailsim::SequenceReader seq(seq_dir);
   if (!run.keyframes) return d;
   std::map<int64_t, eval::KeyframeRecord> last;  // latest revision per keyframe id
   for (const auto& k : *run.keyframes)

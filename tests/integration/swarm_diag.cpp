@@ -9,7 +9,7 @@
 #include <trailscope/eval/baseline_region.h>
 #include <trailscope/eval/trail_success.h>
 #include <trailscope/host/runner.h>
-#include <trailscope/sim/sequence_reader.h>
+#include <trailscope/trailsim/sequence_reader.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
       first_scored = std::stoi(a.at(++k));
   }
   if (!dump.empty()) fs::create_directories(dump);
-  trailscope::sim::SequenceReader reader(seq);
+  trailscope::trailsim::SequenceReader reader(seq);
   // The seed the runner gives node "detector" under the configs' graph seed 7.
   ds::SwarmDetector det(o, trailscope::host::node_seed(7, "detector"));
   int hits = 0, n = 0, base_hits = 0;

@@ -19,8 +19,8 @@
 
 #include "trailscope/eval/baseline_region.h"
 #include "trailscope/eval/trail_success.h"
-#include "trailscope/sim/sequence_reader.h"
 #include "trailscope/trail_wedge/wedge_tracker.h"
+#include "trailscope/trailsim/sequence_reader.h"
 
 using namespace trailscope;
 using trail_wedge::WedgeDetectorOptions;
@@ -155,7 +155,7 @@ int main(int argc, char** argv) {
   double ms_sum = 0;
   long frames_total = 0;
   for (const auto& dir : seqs) {
-    sim::SequenceReader seq(dir);
+    trailsim::SequenceReader seq(dir);
     trail_wedge::WedgeTracker tracker(options, 1);
     trail_wedge::FeatureImage features;
     const int first = photo ? seq.size() - 10 : from;

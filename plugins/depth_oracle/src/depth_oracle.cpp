@@ -1,4 +1,4 @@
-#include "trailscope/oracle/depth_oracle.h"
+#include "trailscope/depth_oracle/depth_oracle.h"
 
 #include <cmath>
 #include <limits>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace trailscope::oracle {
+namespace trailscope::depth_oracle {
 
 const char* density_name(Density d) {
   switch (d) {
@@ -166,4 +166,4 @@ OracleResult DepthOracle::process(const OracleInput& in) {
   return r;
 }
 
-}  // namespace trailscope::oracle
+}  // namespace trailscope::depth_oracle

@@ -1,4 +1,4 @@
-#include "trailscope/sfm/absolute_pose.h"
+#include "trailscope/depth_sfm/absolute_pose.h"
 
 #include <Eigen/Cholesky>
 #include <cmath>
@@ -11,7 +11,7 @@
 
 #include "opengv_seeding.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 namespace {
 using Problem = opengv::sac_problems::absolute_pose::AbsolutePoseSacProblem;
@@ -172,4 +172,4 @@ AbsolutePoseResult estimate_absolute_pose(const std::vector<Eigen::Vector2d>& pi
   return out;
 }
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

@@ -1,4 +1,4 @@
-#include "trailscope/sfm/bundle_adjustment.h"
+#include "trailscope/depth_sfm/bundle_adjustment.h"
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 namespace {
 
@@ -170,4 +170,4 @@ BundleSummary bundle_adjust(BaProblem* problem, const Intrinsics& K, const Bundl
   return out;
 }
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

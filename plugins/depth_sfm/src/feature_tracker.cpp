@@ -1,4 +1,4 @@
-#include "trailscope/sfm/feature_tracker.h"
+#include "trailscope/depth_sfm/feature_tracker.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <opencv2/video/tracking.hpp>
 #include <stdexcept>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 FeatureTracker::FeatureTracker(const FeatureOptions& options) : options_(options) {
   std::string error;
@@ -159,4 +159,4 @@ std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey,
   return out;
 }
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

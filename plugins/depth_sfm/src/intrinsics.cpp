@@ -1,8 +1,8 @@
-#include "trailscope/sfm/intrinsics.h"
+#include "trailscope/depth_sfm/intrinsics.h"
 
 #include <cmath>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 bool Intrinsics::IsValid(std::string* error) const {
   auto fail = [&](const std::string& msg) {
@@ -23,4 +23,4 @@ double Intrinsics::angular_threshold(double pixels) const {
   return 1.0 - std::cos(std::atan(pixels / f));
 }
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

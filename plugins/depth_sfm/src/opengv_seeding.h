@@ -12,7 +12,7 @@
 #include <memory>
 #include <random>
 
-namespace trailscope::sfm::internal {
+namespace trailscope::depth_sfm::internal {
 
 template <typename Problem>
 void seed_opengv_problem(Problem& problem, uint64_t seed) {
@@ -22,4 +22,4 @@ void seed_opengv_problem(Problem& problem, uint64_t seed) {
       std::make_shared<std::function<int()>>([engine, dist]() mutable { return dist(engine); });
 }
 
-}  // namespace trailscope::sfm::internal
+}  // namespace trailscope::depth_sfm::internal

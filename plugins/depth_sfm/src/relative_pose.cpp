@@ -1,4 +1,4 @@
-#include "trailscope/sfm/relative_pose.h"
+#include "trailscope/depth_sfm/relative_pose.h"
 
 #include <algorithm>
 #include <memory>
@@ -8,9 +8,9 @@
 #include <sstream>
 
 #include "opengv_seeding.h"
-#include "trailscope/sfm/triangulation.h"
+#include "trailscope/depth_sfm/triangulation.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 namespace {
 using Problem = opengv::sac_problems::relative_pose::CentralRelativePoseSacProblem;
@@ -121,4 +121,4 @@ TwoViewResult initialize_two_view(const std::vector<Eigen::Vector2d>& px_ref,
   return out;
 }
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

@@ -1,8 +1,8 @@
-#include "trailscope/sfm/sfm_options.h"
+#include "trailscope/depth_sfm/sfm_options.h"
 
 #include <sstream>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 namespace {
 
 // Collects the first violated condition into *error, prefixed with the struct's name.
@@ -124,4 +124,4 @@ bool SfmOptions::IsValid(std::string* error) const {
          map.IsValid(error);
 }
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

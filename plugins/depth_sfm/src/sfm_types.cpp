@@ -1,6 +1,6 @@
-#include "trailscope/sfm/sfm_types.h"
+#include "trailscope/depth_sfm/sfm_types.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 const char* to_string(TrackingState s) {
   switch (s) {
@@ -21,4 +21,4 @@ Eigen::Matrix4d Sim3Pose::matrix() const {
   return T;
 }
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

@@ -1,10 +1,10 @@
-#include "trailscope/sfm/sim3_alignment.h"
+#include "trailscope/depth_sfm/sim3_alignment.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 Sim3Alignment align_sim3(const std::vector<Eigen::Vector3d>& estimated,
                          const std::vector<Eigen::Vector3d>& ground_truth) {
@@ -33,4 +33,4 @@ Sim3Alignment align_sim3(const std::vector<Eigen::Vector3d>& estimated,
   return a;
 }
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

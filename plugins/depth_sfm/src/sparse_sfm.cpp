@@ -1,4 +1,4 @@
-#include "trailscope/sfm/sparse_sfm.h"
+#include "trailscope/depth_sfm/sparse_sfm.h"
 
 #include <algorithm>
 #include <chrono>
@@ -10,13 +10,13 @@
 #include <stdexcept>
 #include <utility>
 
-#include "trailscope/sfm/absolute_pose.h"
-#include "trailscope/sfm/bundle_adjustment.h"
-#include "trailscope/sfm/feature_tracker.h"
-#include "trailscope/sfm/relative_pose.h"
-#include "trailscope/sfm/triangulation.h"
+#include "trailscope/depth_sfm/absolute_pose.h"
+#include "trailscope/depth_sfm/bundle_adjustment.h"
+#include "trailscope/depth_sfm/feature_tracker.h"
+#include "trailscope/depth_sfm/relative_pose.h"
+#include "trailscope/depth_sfm/triangulation.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 namespace {
 
@@ -741,4 +741,4 @@ int SparseSfm::map_id() const { return s_->map_id; }
 const SfmOptions& SparseSfm::options() const { return s_->opt; }
 const Intrinsics& SparseSfm::intrinsics() const { return s_->K; }
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

@@ -1,10 +1,10 @@
-#include "trailscope/sfm/triangulation.h"
+#include "trailscope/depth_sfm/triangulation.h"
 
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 const char* to_string(TriangulationStatus s) {
   switch (s) {
@@ -70,4 +70,4 @@ TriangulationResult triangulate(const std::vector<TriangulationView>& views, con
   return r;
 }
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

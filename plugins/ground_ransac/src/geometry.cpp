@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 
 Similarity3 Similarity3::operator*(const Similarity3& b) const {
   // a(b(x)) = sa·Ra·(sb·Rb·x + tb) + ta.
@@ -60,4 +60,4 @@ Eigen::Vector3d CameraUpDirection(double mount_pitch_deg) {
   return {0.0, -std::cos(a), -std::sin(a)};
 }
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

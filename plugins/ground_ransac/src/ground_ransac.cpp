@@ -4,7 +4,7 @@
 
 #include "stage_clock.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 double MsSince(const StageClock& clock) { return clock.ElapsedMs(); }
@@ -157,4 +157,4 @@ FrameMaskResult GroundRansac::ReprojectForFrame(const Similarity3& T_world_cam,
   return r;
 }
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

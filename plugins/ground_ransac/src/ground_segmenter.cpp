@@ -27,7 +27,7 @@
 #include "trailscope/ground_ransac/neighbour_grid.h"
 #include "trailscope/ground_ransac/voxel_grid.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 double MsSince(const StageClock& clock) { return clock.ElapsedMs(); }
@@ -553,4 +553,4 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
   return finish(GroundStatus::kOk, os.str());
 }
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

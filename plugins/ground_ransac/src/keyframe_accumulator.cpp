@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 
 bool AccumulatorOptions::IsValid(std::string* error) const {
   if (keyframes_in_union < 1) {
@@ -91,4 +91,4 @@ void KeyframeAccumulator::UnionInCamera(const Similarity3& T_world_cam,
   }
 }
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

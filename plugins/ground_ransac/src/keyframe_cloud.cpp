@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 // Inverse-depth fraction used as σ by the support test when the source gives no variance.
@@ -156,4 +156,4 @@ std::vector<Eigen::Vector3f> BackProjectKeyframe(const KeyframeView& kf,
   return points;
 }
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

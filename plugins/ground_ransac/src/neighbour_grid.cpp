@@ -6,7 +6,7 @@
 #include <numeric>
 #include <stdexcept>
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 constexpr int kBits = 21;
@@ -484,4 +484,4 @@ std::vector<double> NeighbourGrid::MeanKnnDistances(int k, Neighbourhoods* neigh
   return mean;
 }
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

@@ -6,7 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 
 bool MaskOptions::IsValid(std::string* error) const {
   auto fail = [&](const char* msg) {
@@ -117,4 +117,4 @@ ObstacleMask RenderObstacleMask(const std::vector<Eigen::Vector3f>& points_cam, 
   return m;
 }
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

@@ -5,7 +5,7 @@
 
 #include <ctime>
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 
 class StageClock {
  public:
@@ -22,4 +22,4 @@ class StageClock {
   double start_;
 };
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

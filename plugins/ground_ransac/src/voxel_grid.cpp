@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 constexpr int kBitsPerAxis = 21;  // 3 x 21 bits fit a 64-bit key
@@ -135,4 +135,4 @@ VoxelGridResult VoxelGridDownsampleWeighted(const std::vector<Eigen::Vector3f>& 
   return Downsample(points, &weights, leaf, false, scratch);
 }
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

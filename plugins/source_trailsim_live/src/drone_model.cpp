@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "trailscope/sim/flight.h"
+#include "trailscope/trailsim/flight.h"
 
 namespace trailscope::live {
 
@@ -21,7 +21,8 @@ bool DroneOptions::IsValid(std::string* error) const {
   return true;
 }
 
-DroneModel::DroneModel(const sim::World& world, DroneOptions options) : w_(world), o_(options) {}
+DroneModel::DroneModel(const trailsim::World& world, DroneOptions options)
+    : w_(world), o_(options) {}
 
 void DroneModel::Start(double arc_m) {
   double heading;
@@ -59,7 +60,7 @@ Eigen::Isometry3d DroneModel::CameraPoseAt(double t_s) const {
   const Eigen::Vector2d left_dir(-fwd_dir.y(), fwd_dir.x());
   const Eigen::Vector2d xy = s_.xy + dt * (s_.forward_mps * fwd_dir + s_.lateral_mps * left_dir);
   const double z = w_.height(static_cast<float>(xy.x()), static_cast<float>(xy.y())) + o_.height_m;
-  return sim::WobbledCameraPose(w_, Eigen::Vector3d(xy.x(), xy.y(), z), yaw, t_s);
+  return trailsim::WobbledCameraPose(w_, Eigen::Vector3d(xy.x(), xy.y(), z), yaw, t_s);
 }
 
 }  // namespace trailscope::live

@@ -32,8 +32,8 @@ bool MonitorOptions::IsValid(std::string* error) const {
   return true;
 }
 
-FlightMonitor::FlightMonitor(const sim::World& world, MonitorOptions options, double start_arc_m,
-                             double initial_speed_mps)
+FlightMonitor::FlightMonitor(const trailsim::World& world, MonitorOptions options,
+                             double start_arc_m, double initial_speed_mps)
     : w_(world), o_(options), start_arc_(start_arc_m), end_arc_(start_arc_m + world.travel_m) {
   time_limit_s_ = o_.time_limit_s > 0
                       ? o_.time_limit_s
@@ -57,7 +57,7 @@ const FlightStatus& FlightMonitor::Update(const Eigen::Vector3d& c, double t_s) 
   double any_arc, hw;
   w_.trail.Nearest(xy, 0, w_.trail.length(), &any_arc, &s_.offset_m, &hw);
   s_.half_width_m = hw;
-  s_.clearance_m = sim::DistanceToObjects(w_, c);
+  s_.clearance_m = trailsim::DistanceToObjects(w_, c);
   ++frames_;
   offset_sum_ += s_.offset_m;
   s_.mean_offset_m = offset_sum_ / frames_;

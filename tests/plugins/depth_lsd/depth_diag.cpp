@@ -22,10 +22,10 @@
 #include "trailscope/depth_lsd/evaluation.h"
 #include "trailscope/depth_lsd/lsd_slam.h"
 #include "trailscope/depth_lsd/two_view_init.h"
-#include "trailscope/sim/sequence_reader.h"
+#include "trailscope/trailsim/sequence_reader.h"
 
 namespace lsd = trailscope::depth_lsd;
-namespace sim = trailscope::sim;
+namespace sim = trailscope::trailsim;
 
 namespace {
 

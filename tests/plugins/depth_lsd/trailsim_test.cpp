@@ -6,10 +6,10 @@
 
 #include "synthetic_sequence.h"
 #include "trailscope/depth_lsd/lsd_slam.h"
-#include "trailscope/sim/pinhole_camera.h"
-#include "trailscope/sim/renderer.h"
-#include "trailscope/sim/scenario_params.h"
-#include "trailscope/sim/world.h"
+#include "trailscope/trailsim/pinhole_camera.h"
+#include "trailscope/trailsim/renderer.h"
+#include "trailscope/trailsim/scenario_params.h"
+#include "trailscope/trailsim/world.h"
 
 namespace trailscope::depth_lsd {
 namespace {
@@ -25,11 +25,12 @@ const Rendered& Render(const std::string& scenario, int frames) {
   auto& slot = cache[scenario + std::to_string(frames)];
   if (slot) return *slot;
   slot = std::make_unique<Rendered>();
-  const sim::World world = sim::make_world(sim::scenario_by_name(scenario), 1, frames);
-  const sim::PinholeCamera cam = sim::camera_for_size(320, 240);
-  const sim::Renderer renderer(world, cam);
+  const trailsim::World world =
+      trailsim::make_world(trailsim::scenario_by_name(scenario), 1, frames);
+  const trailsim::PinholeCamera cam = trailsim::camera_for_size(320, 240);
+  const trailsim::Renderer renderer(world, cam);
   for (int i = 0; i < frames; ++i) {
-    const sim::RenderedFrame f = renderer.render(i);
+    const trailsim::RenderedFrame f = renderer.render(i);
     cv::Mat g;
     cv::cvtColor(f.bgr, g, cv::COLOR_BGR2GRAY);
     slot->grey.push_back(g);

@@ -1,14 +1,14 @@
-#include "trailscope/oracle/depth_oracle.h"
+#include "trailscope/depth_oracle/depth_oracle.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "trailscope/sim/renderer.h"
+#include "trailscope/trailsim/renderer.h"
 
-namespace oracle = trailscope::oracle;
-namespace sim = trailscope::sim;
+namespace oracle = trailscope::depth_oracle;
+namespace sim = trailscope::trailsim;
 
 namespace {
 

@@ -1,10 +1,10 @@
-#include "trailscope/sfm/absolute_pose.h"
+#include "trailscope/depth_sfm/absolute_pose.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 namespace {
 
 struct Scene {
@@ -100,4 +100,4 @@ TEST(AbsolutePose, SameSeedSameResult) {
 }
 
 }  // namespace
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

@@ -1,10 +1,10 @@
-#include "trailscope/sfm/bundle_adjustment.h"
+#include "trailscope/depth_sfm/bundle_adjustment.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 namespace {
 
 // Five cameras moving sideways past 200 points 3..7 m away; the truth and a perturbed copy.
@@ -188,4 +188,4 @@ TEST(BundleAdjustment, InverseDepthVarianceFirstOrder) {
 }
 
 }  // namespace
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

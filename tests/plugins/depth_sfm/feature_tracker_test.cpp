@@ -1,4 +1,4 @@
-#include "trailscope/sfm/feature_tracker.h"
+#include "trailscope/depth_sfm/feature_tracker.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 
 #include "planes_scene.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 namespace {
 
 cv::Mat texture(uint32_t seed) {
@@ -107,4 +107,4 @@ TEST(FeatureTracker, InvalidOptionsThrow) {
 }
 
 }  // namespace
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

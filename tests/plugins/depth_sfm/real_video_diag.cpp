@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "trailscope/sfm/sim3_alignment.h"
-#include "trailscope/sfm/sparse_sfm.h"
+#include "trailscope/depth_sfm/sim3_alignment.h"
+#include "trailscope/depth_sfm/sparse_sfm.h"
 #include "tum_sequence.h"
 
-namespace sfm = trailscope::sfm;
+namespace sfm = trailscope::depth_sfm;
 namespace ts = trailscope::testing;
 
 int main(int argc, char** argv) {

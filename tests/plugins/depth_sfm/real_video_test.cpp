@@ -11,11 +11,11 @@
 
 #include "real_video_runs.h"
 #include "shared_data.h"
-#include "trailscope/sfm/sim3_alignment.h"
-#include "trailscope/sfm/sparse_sfm.h"
+#include "trailscope/depth_sfm/sim3_alignment.h"
+#include "trailscope/depth_sfm/sparse_sfm.h"
 #include "tum_sequence.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 namespace {
 
 namespace ts = trailscope::testing;
@@ -102,4 +102,4 @@ TEST(RealVideoTest, EurocStaticNeverOk) {
 }
 
 }  // namespace
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

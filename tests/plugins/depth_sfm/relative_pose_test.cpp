@@ -1,10 +1,10 @@
-#include "trailscope/sfm/relative_pose.h"
+#include "trailscope/depth_sfm/relative_pose.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 namespace {
 
 struct TwoViews {
@@ -134,4 +134,4 @@ TEST(RelativePose, SameSeedSameResultDifferentSeedStillCorrect) {
 }
 
 }  // namespace
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

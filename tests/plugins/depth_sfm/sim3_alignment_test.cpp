@@ -1,10 +1,10 @@
-#include "trailscope/sfm/sim3_alignment.h"
+#include "trailscope/depth_sfm/sim3_alignment.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 namespace {
 
 TEST(Sim3Alignment, RecoversKnownSimilarity) {
@@ -50,4 +50,4 @@ TEST(Sim3Alignment, TooFewPointsOrMismatch) {
 }
 
 }  // namespace
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

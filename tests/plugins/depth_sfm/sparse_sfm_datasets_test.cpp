@@ -10,10 +10,10 @@
 #include <sstream>
 
 #include "shared_data.h"
-#include "trailscope/sfm/sim3_alignment.h"
-#include "trailscope/sfm/sparse_sfm.h"
+#include "trailscope/depth_sfm/sim3_alignment.h"
+#include "trailscope/depth_sfm/sparse_sfm.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 namespace {
 
 struct Stamped {
@@ -214,4 +214,4 @@ TEST(SparseSfmDatasets, TumDesk9Frames) {
 }
 
 }  // namespace
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

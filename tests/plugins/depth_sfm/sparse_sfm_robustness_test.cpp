@@ -6,10 +6,10 @@
 #include <map>
 
 #include "synthetic_flight.h"
-#include "trailscope/sfm/sim3_alignment.h"
-#include "trailscope/sfm/sparse_sfm.h"
+#include "trailscope/depth_sfm/sim3_alignment.h"
+#include "trailscope/depth_sfm/sparse_sfm.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 namespace {
 
 const std::vector<Eigen::Isometry3d>& flight_poses() {
@@ -228,4 +228,4 @@ TEST(SparseSfmRobustness, TeleportIsNotTrackedAsOk) {
 }
 
 }  // namespace
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

@@ -1,6 +1,6 @@
 // Sequence tests of SparseSfm on a synthetic corridor flight with exact poses and depth:
 // accuracy (ATE after Sim(3), point depth), keyframe output contract, determinism, isolation.
-#include "trailscope/sfm/sparse_sfm.h"
+#include "trailscope/depth_sfm/sparse_sfm.h"
 
 #include <gtest/gtest.h>
 
@@ -10,9 +10,9 @@
 #include <map>
 
 #include "synthetic_flight.h"
-#include "trailscope/sfm/sim3_alignment.h"
+#include "trailscope/depth_sfm/sim3_alignment.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 namespace {
 
 constexpr int kFrames = 150;
@@ -230,4 +230,4 @@ TEST(SparseSfm, RejectsBadInput) {
 }
 
 }  // namespace
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

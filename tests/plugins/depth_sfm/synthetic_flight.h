@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "planes_scene.h"
-#include "trailscope/sfm/intrinsics.h"
+#include "trailscope/depth_sfm/intrinsics.h"
 
-namespace trailscope::sfm::testing {
+namespace trailscope::depth_sfm::testing {
 
 struct FlightFrame {
   Eigen::Isometry3d T_world_cam;
@@ -134,4 +134,4 @@ inline cv::Mat render_depth(const Eigen::Isometry3d& T_world_cam, uint32_t scene
   return trailscope::testing::render_rects(it->second, pinhole(), T_world_cam).depth;
 }
 
-}  // namespace trailscope::sfm::testing
+}  // namespace trailscope::depth_sfm::testing

@@ -1,8 +1,8 @@
-#include "trailscope/sfm/triangulation.h"
+#include "trailscope/depth_sfm/triangulation.h"
 
 #include <gtest/gtest.h>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 namespace {
 
 Intrinsics K() { return Intrinsics(); }
@@ -78,4 +78,4 @@ TEST(Triangulation, RayAngle) {
 }
 
 }  // namespace
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

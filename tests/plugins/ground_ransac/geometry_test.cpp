@@ -6,7 +6,7 @@
 
 #include "synthetic_scene.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 TEST(Similarity3Test, InverseAndComposition) {
@@ -82,4 +82,4 @@ TEST(CameraUpTest, MountPitchGivesThatPitch) {
 }
 
 }  // namespace
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

@@ -8,7 +8,7 @@
 
 #include "synthetic_scene.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 using testing::Scene;
@@ -237,4 +237,4 @@ TEST(GroundRansacTest, InvalidOptionsAndInputThrow) {
 }
 
 }  // namespace
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

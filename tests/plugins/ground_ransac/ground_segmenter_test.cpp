@@ -10,7 +10,7 @@
 #include "synthetic_scene.h"
 #include "trailscope/ground_ransac/keyframe_cloud.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 using testing::Scene;
@@ -356,4 +356,4 @@ TEST(GroundSegmenterTest, OptionsValidation) {
 }
 
 }  // namespace
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

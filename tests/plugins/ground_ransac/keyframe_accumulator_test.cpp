@@ -4,7 +4,7 @@
 
 #include "synthetic_scene.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 // One point per keyframe, at camera (0, 0, id) so each keyframe is recognisable in the union.
@@ -76,4 +76,4 @@ TEST(KeyframeAccumulatorTest, InvalidOptions) {
 }
 
 }  // namespace
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

@@ -7,7 +7,7 @@
 
 #include "synthetic_scene.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
@@ -148,4 +148,4 @@ TEST(BackProjectTest, HeightRuleKeepsFarPixelsTheDepthRuleDrops) {
 }
 
 }  // namespace
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

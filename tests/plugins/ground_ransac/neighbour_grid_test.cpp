@@ -8,7 +8,7 @@
 #include <set>
 #include <utility>
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 // Brute force: the mean distance to the k nearest other points (PCL's statistic).
@@ -130,4 +130,4 @@ TEST(NeighbourGridTest, MeanOfKSmallestBoundedEqualsSorting) {
 }
 
 }  // namespace
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

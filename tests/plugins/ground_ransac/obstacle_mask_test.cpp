@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 const PinholeCamera kCam{500.0, 500.0, 319.5, 239.5, 640, 480};
@@ -135,4 +135,4 @@ TEST(ObstacleMaskTest, FootprintPixelsSeenThroughAreNotDrawn) {
 }
 
 }  // namespace
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

@@ -14,7 +14,7 @@
 #include "shared_data.h"
 #include "trailscope/ground_ransac/ground_ransac.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 struct PrecisionRecall {
@@ -178,4 +178,4 @@ TEST(RealCloudsTest, MosdTableTopPlaneAndObjects) {
 }
 
 }  // namespace
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

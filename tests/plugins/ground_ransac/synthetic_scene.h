@@ -14,7 +14,7 @@
 #include "trailscope/ground_ransac/geometry.h"
 #include "trailscope/ground_ransac/keyframe_view.h"
 
-namespace trailscope::ground::testing {
+namespace trailscope::ground_ransac::testing {
 
 struct Box {
   Eigen::Vector3d lo, hi;  // world, z up; lo.z() = 0 for a box standing on the ground
@@ -197,4 +197,4 @@ inline Scene ForestScene() {
   return s;
 }
 
-}  // namespace trailscope::ground::testing
+}  // namespace trailscope::ground_ransac::testing

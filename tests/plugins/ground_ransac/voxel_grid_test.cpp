@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 namespace {
 
 TEST(VoxelGridTest, CentroidPerOccupiedLeaf) {
@@ -62,4 +62,4 @@ TEST(VoxelGridTest, WeightedCentroidsAndCounts) {
 }
 
 }  // namespace
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

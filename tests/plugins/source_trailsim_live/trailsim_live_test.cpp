@@ -6,10 +6,10 @@
 
 #include "trailscope/live/drone_model.h"
 #include "trailscope/live/flight_monitor.h"
-#include "trailscope/sim/flight.h"
+#include "trailscope/trailsim/flight.h"
 
 namespace live = trailscope::live;
-namespace sim = trailscope::sim;
+namespace sim = trailscope::trailsim;
 
 namespace {
 

@@ -10,10 +10,10 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "trailscope/sim/renderer.h"
-#include "trailscope/sim/world.h"
+#include "trailscope/trailsim/renderer.h"
+#include "trailscope/trailsim/world.h"
 
-namespace trailscope::sim::testing {
+namespace trailscope::trailsim::testing {
 
 // Pixels whose visible surface is the terrain: the 3-D point of their depth lies on the height
 // field (within 1 cm per metre of depth, the renderer's Newton tolerance with margin).
@@ -57,4 +57,4 @@ inline LumaComparison CompareTrailLuma(const World& w, const PinholeCamera& cam,
   return c;
 }
 
-}  // namespace trailscope::sim::testing
+}  // namespace trailscope::trailsim::testing

@@ -10,10 +10,10 @@
 #include "benchmark_measures.h"
 #include "trailscope/detector_brightband/bright_band.h"
 #include "trailscope/eval/trail_success_evaluator.h"
-#include "trailscope/sim/image_effects.h"
-#include "trailscope/sim/scenario_params.h"
+#include "trailscope/trailsim/image_effects.h"
+#include "trailscope/trailsim/scenario_params.h"
 
-namespace sim = trailscope::sim;
+namespace sim = trailscope::trailsim;
 namespace ev = trailscope::eval;
 
 namespace {

@@ -12,11 +12,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "trailscope/sim/image_effects.h"
-#include "trailscope/sim/scenario_params.h"
+#include "trailscope/trailsim/image_effects.h"
+#include "trailscope/trailsim/scenario_params.h"
 #include "world_checksum.h"
 
-namespace sim = trailscope::sim;
+namespace sim = trailscope::trailsim;
 
 namespace {
 

@@ -1,10 +1,10 @@
-#include "trailscope/sim/image_effects.h"
+#include "trailscope/trailsim/image_effects.h"
 
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
 
-namespace sim = trailscope::sim;
+namespace sim = trailscope::trailsim;
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "trailscope/sim/photo_sequence.h"
+#include "trailscope/trailsim/photo_sequence.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -8,9 +8,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "shared_data.h"
-#include "trailscope/sim/sequence_reader.h"
+#include "trailscope/trailsim/sequence_reader.h"
 
-namespace sim = trailscope::sim;
+namespace sim = trailscope::trailsim;
 namespace fs = std::filesystem;
 
 namespace {

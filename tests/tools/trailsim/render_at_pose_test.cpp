@@ -6,11 +6,11 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 
-#include "trailscope/sim/flight.h"
-#include "trailscope/sim/image_effects.h"
-#include "trailscope/sim/renderer.h"
+#include "trailscope/trailsim/flight.h"
+#include "trailscope/trailsim/image_effects.h"
+#include "trailscope/trailsim/renderer.h"
 
-namespace sim = trailscope::sim;
+namespace sim = trailscope::trailsim;
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "trailscope/sim/renderer.h"
+#include "trailscope/trailsim/renderer.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-namespace sim = trailscope::sim;
+namespace sim = trailscope::trailsim;
 
 namespace {
 

@@ -1,11 +1,11 @@
-#include "trailscope/sim/scenario_params.h"
+#include "trailscope/trailsim/scenario_params.h"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
 #include <stdexcept>
 
-namespace sim = trailscope::sim;
+namespace sim = trailscope::trailsim;
 
 TEST(ScenarioParams, EveryNamedScenarioIsValid) {
   ASSERT_EQ(sim::scenario_names().size(), 8u);

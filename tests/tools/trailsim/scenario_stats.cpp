@@ -25,11 +25,11 @@
 #include "trailscope/eval/baseline_region.h"
 #include "trailscope/eval/statistics.h"
 #include "trailscope/eval/trail_success_evaluator.h"
-#include "trailscope/sim/image_effects.h"
-#include "trailscope/sim/renderer.h"
-#include "trailscope/sim/scenario_params.h"
+#include "trailscope/trailsim/image_effects.h"
+#include "trailscope/trailsim/renderer.h"
+#include "trailscope/trailsim/scenario_params.h"
 
-namespace sim = trailscope::sim;
+namespace sim = trailscope::trailsim;
 namespace ev = trailscope::eval;
 
 namespace {

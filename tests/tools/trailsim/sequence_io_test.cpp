@@ -7,10 +7,10 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
-#include "trailscope/sim/sequence_reader.h"
-#include "trailscope/sim/sequence_writer.h"
+#include "trailscope/trailsim/sequence_reader.h"
+#include "trailscope/trailsim/sequence_writer.h"
 
-namespace sim = trailscope::sim;
+namespace sim = trailscope::trailsim;
 namespace fs = std::filesystem;
 
 namespace {

@@ -8,10 +8,10 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "trailscope/sim/renderer.h"
-#include "trailscope/sim/world.h"
+#include "trailscope/trailsim/renderer.h"
+#include "trailscope/trailsim/world.h"
 
-namespace trailscope::sim::testing {
+namespace trailscope::trailsim::testing {
 
 class Checksum {
  public:
@@ -89,4 +89,4 @@ inline uint64_t FrameChecksum(const RenderedFrame& f) {
   return h.value();
 }
 
-}  // namespace trailscope::sim::testing
+}  // namespace trailscope::trailsim::testing

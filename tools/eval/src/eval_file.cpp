@@ -9,7 +9,7 @@
 #include <set>
 #include <sstream>
 
-#include "trailscope/sim/scenario_params.h"
+#include "trailscope/trailsim/scenario_params.h"
 
 namespace trailscope::eval {
 namespace {
@@ -216,7 +216,7 @@ bool LoadEvalFile(const std::string& path, EvalSpec* spec, std::vector<std::stri
   for (const auto& cfg : spec->configs)
     if (cfg.baseline) baseline_names.insert(cfg.name);
 
-  const std::vector<std::string> scenarios = sim::scenario_names();
+  const std::vector<std::string> scenarios = trailsim::scenario_names();
   std::set<std::string> sequence_names;
   const YAML::Node sequences = root["sequences"];
   if (!sequences || !sequences.IsSequence() || sequences.size() == 0) {

@@ -31,7 +31,7 @@
 #include "trailscope/eval/statistics.h"
 #include "trailscope/eval/summary_json.h"
 #include "trailscope/eval/tum_trajectory.h"
-#include "trailscope/sim/sequence_reader.h"
+#include "trailscope/trailsim/sequence_reader.h"
 
 namespace trailscope::eval {
 namespace {
@@ -60,7 +60,7 @@ void ParallelFor(int n, int jobs, const std::function<void(int)>& fn) {
 // Reads a prepared sequence folder: frame count and which ground truth it has.
 void ReadPreparedSequence(PreparedSequence* out) {
   try {
-    sim::SequenceReader reader(out->dir);
+    trailsim::SequenceReader reader(out->dir);
     out->frames = reader.size();
     out->has_trail_gt = reader.has_trail_mask();
     out->has_poses = reader.has_poses();
@@ -141,7 +141,7 @@ RunMetrics EvaluateRun(const std::string& run_dir, const PreparedSequence& seque
                        const EvalSpec& spec, bool has_masks) {
   RunMetrics m;
   const RunOutputs run = ReadRunOutputs(run_dir);
-  const sim::SequenceReader gt(sequence.dir);
+  const trailsim::SequenceReader gt(sequence.dir);
   m.frames = static_cast<int>(run.frames.size());
   if (run.summary) m.summary = *run.summary;
   auto in_sequence = [&](int64_t seq) { return seq >= 0 && seq < gt.size(); };

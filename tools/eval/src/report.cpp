@@ -22,7 +22,7 @@
 #include "trailscope/eval/statistics.h"
 #include "trailscope/eval/timing_plot.h"
 #include "trailscope/eval/trajectory_plot.h"
-#include "trailscope/sim/sequence_reader.h"
+#include "trailscope/trailsim/sequence_reader.h"
 
 namespace trailscope::eval {
 namespace {
@@ -148,7 +148,7 @@ std::string BaselineColumn(const std::string& name, const std::string& unit) {
 
 cv::Mat ExampleTile(const PreparedSequence& seq, const RunResult& run,
                     const TrailFrameEvaluation& e, const std::string& label) {
-  const sim::SequenceReader reader(seq.dir);
+  const trailsim::SequenceReader reader(seq.dir);
   cv::Mat bgr = reader.load_bgr(static_cast<int>(e.seq));
   const cv::Mat gt = reader.load_trail_mask(static_cast<int>(e.seq));
   std::vector<std::vector<cv::Point>> contours;

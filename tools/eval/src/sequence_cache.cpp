@@ -5,10 +5,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "trailscope/sim/photo_sequence.h"
-#include "trailscope/sim/scenario_params.h"
-#include "trailscope/sim/sequence_writer.h"
-#include "trailscope/sim/world.h"
+#include "trailscope/trailsim/photo_sequence.h"
+#include "trailscope/trailsim/scenario_params.h"
+#include "trailscope/trailsim/sequence_writer.h"
+#include "trailscope/trailsim/world.h"
 
 namespace trailscope::eval {
 namespace {
@@ -58,18 +58,19 @@ std::string RenderSequence(const EvalSequence& s, const std::string& cache) {
   std::error_code ec;
   fs::remove_all(tmp, ec);
   fs::create_directories(tmp);
-  sim::WriteSummary w;
+  trailsim::WriteSummary w;
   try {
     if (s.kind == EvalSequence::Kind::kRender) {
-      const sim::World world = sim::make_world(sim::scenario_by_name(s.scenario),
-                                               static_cast<uint64_t>(s.seed), s.frames);
-      w = sim::write_sequence(world, sim::camera_for_size(s.width, s.height), s.frames, tmp);
+      const trailsim::World world = trailsim::make_world(trailsim::scenario_by_name(s.scenario),
+                                                         static_cast<uint64_t>(s.seed), s.frames);
+      w = trailsim::write_sequence(world, trailsim::camera_for_size(s.width, s.height), s.frames,
+                                   tmp);
     } else {
-      sim::PhotoSequenceOptions po;
+      trailsim::PhotoSequenceOptions po;
       po.frames = s.frames;
       po.width = s.width;
       po.height = s.height;
-      w = sim::write_photo_sequence(s.photo, s.mask, tmp, static_cast<uint64_t>(s.seed), po);
+      w = trailsim::write_photo_sequence(s.photo, s.mask, tmp, static_cast<uint64_t>(s.seed), po);
     }
   } catch (const std::exception& e) {
     w.reason = e.what();

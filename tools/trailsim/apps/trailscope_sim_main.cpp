@@ -8,12 +8,12 @@
 #include <stdexcept>
 #include <string>
 
-#include "trailscope/sim/photo_sequence.h"
-#include "trailscope/sim/sequence_writer.h"
+#include "trailscope/trailsim/photo_sequence.h"
+#include "trailscope/trailsim/sequence_writer.h"
 
 namespace {
 
-using trailscope::sim::ScenarioParams;
+using trailscope::trailsim::ScenarioParams;
 
 const char* kUsage =
     "usage: trailscope-sim --scenario NAME --frames N --seed S [--size WxH] --output DIR "
@@ -89,7 +89,7 @@ Args parse(int argc, char** argv) {
       std::exit(0);
     }
     if (f == "--list") {
-      for (const auto& n : trailscope::sim::scenario_names()) std::cout << n << "\n";
+      for (const auto& n : trailscope::trailsim::scenario_names()) std::cout << n << "\n";
       std::exit(0);
     }
     if (f == "--no-effects") {
@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
     if (done == total) std::fprintf(stderr, "\n");
   };
   try {
-    namespace sim = trailscope::sim;
+    namespace sim = trailscope::trailsim;
     if (!a.photo.empty()) {
       sim::PhotoSequenceOptions po;
       po.frames = a.frames;

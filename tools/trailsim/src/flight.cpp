@@ -1,10 +1,10 @@
-#include "trailscope/sim/flight.h"
+#include "trailscope/trailsim/flight.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
@@ -85,4 +85,4 @@ GroundPlane ground_plane_at(const World& w, const Eigen::Isometry3d& T_world_cam
   return g;
 }
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

@@ -1,11 +1,11 @@
-#include "trailscope/sim/image_effects.h"
+#include "trailscope/trailsim/image_effects.h"
 
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 bool has_image_effects(const EffectParams& e) {
   return e.noise_sigma > 0 || e.motion_blur > 0 || e.exposure_variation > 0 || e.jpeg_quality > 0;
@@ -82,4 +82,4 @@ void ApplyImageEffects(const Renderer& renderer, const RenderedFrame& frame,
   }
 }
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

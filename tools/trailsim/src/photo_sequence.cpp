@@ -1,4 +1,4 @@
-#include "trailscope/sim/photo_sequence.h"
+#include "trailscope/trailsim/photo_sequence.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -9,7 +9,7 @@
 #include <random>
 #include <stdexcept>
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 namespace fs = std::filesystem;
 
@@ -159,4 +159,4 @@ WriteSummary write_photo_sequence(const std::string& photo_path, const std::stri
   return sum;
 }
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

@@ -1,11 +1,11 @@
-#include "trailscope/sim/pinhole_camera.h"
+#include "trailscope/trailsim/pinhole_camera.h"
 
 #include <yaml-cpp/yaml.h>
 
 #include <sstream>
 #include <stdexcept>
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 PinholeCamera camera_for_size(int width, int height) {
   if (width < 16 || height < 16 || width > 8192 || height > 8192)
@@ -72,4 +72,4 @@ PinholeCamera read_camera_yaml(const std::string& path, cv::Mat* distortion) {
   return c;
 }
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

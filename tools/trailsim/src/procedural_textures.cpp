@@ -5,7 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
-namespace trailscope::sim::detail {
+namespace trailscope::trailsim::detail {
 
 namespace {
 
@@ -362,4 +362,4 @@ cv::Mat PackedEarthTexture(int size, double texel_m, const Rgb& earth, std::mt19
   return img;
 }
 
-}  // namespace trailscope::sim::detail
+}  // namespace trailscope::trailsim::detail

@@ -4,9 +4,9 @@
 #include <opencv2/core.hpp>
 #include <random>
 
-#include "trailscope/sim/scenario_params.h"
+#include "trailscope/trailsim/scenario_params.h"
 
-namespace trailscope::sim::detail {
+namespace trailscope::trailsim::detail {
 
 // Tiling fractal noise in about [0, 1]: octave o is a random (cells_x·2^o) x (cells_y·2^o) lattice,
 // cubic-interpolated with wrap-around, weighted persistence^o. size, cells_x, cells_y powers of
@@ -28,4 +28,4 @@ cv::Mat LeafLitterTexture(int size, double texel_m, std::mt19937_64& rng);
 // few embedded stones, crossing roots and trampled leaves.
 cv::Mat PackedEarthTexture(int size, double texel_m, const Rgb& earth, std::mt19937_64& rng);
 
-}  // namespace trailscope::sim::detail
+}  // namespace trailscope::trailsim::detail

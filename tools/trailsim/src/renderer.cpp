@@ -1,10 +1,10 @@
-#include "trailscope/sim/renderer.h"
+#include "trailscope/trailsim/renderer.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 namespace {
 
@@ -344,4 +344,4 @@ RenderedFrame Renderer::render_pose(const Eigen::Isometry3d& T_world_cam, double
   return out;
 }
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

@@ -6,9 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "trailscope/sim/scenario_params.h"
+#include "trailscope/trailsim/scenario_params.h"
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 namespace {
 
@@ -247,4 +247,4 @@ std::string scenario_to_yaml(const ScenarioParams& p, int indent) {
   return result;
 }
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

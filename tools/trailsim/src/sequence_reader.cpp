@@ -1,4 +1,4 @@
-#include "trailscope/sim/sequence_reader.h"
+#include "trailscope/trailsim/sequence_reader.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -9,9 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "trailscope/sim/sequence_writer.h"
+#include "trailscope/trailsim/sequence_writer.h"
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 namespace fs = std::filesystem;
 
@@ -148,4 +148,4 @@ const GroundPlane& SequenceReader::ground(int i) const {
   return ground_[static_cast<size_t>(i)];
 }
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

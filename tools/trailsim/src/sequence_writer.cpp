@@ -1,4 +1,4 @@
-#include "trailscope/sim/sequence_writer.h"
+#include "trailscope/trailsim/sequence_writer.h"
 
 #include <chrono>
 #include <condition_variable>
@@ -10,9 +10,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
 
-#include "trailscope/sim/image_effects.h"
+#include "trailscope/trailsim/image_effects.h"
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 namespace fs = std::filesystem;
 
@@ -181,4 +181,4 @@ WriteSummary write_sequence(const World& world, const PinholeCamera& camera, int
   return sum;
 }
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

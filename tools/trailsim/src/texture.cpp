@@ -1,11 +1,11 @@
-#include "trailscope/sim/texture.h"
+#include "trailscope/trailsim/texture.h"
 
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 Texture::Texture(const cv::Mat& rgb, float texel_m)
     : texel_m_(texel_m), inv_texel_m_(1.f / texel_m) {
@@ -48,4 +48,4 @@ void Texture::mean(float out[3]) const {
   out[0] = p[0], out[1] = p[1], out[2] = p[2];
 }
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

@@ -1,5 +1,5 @@
 // make_world: trail, terrain, light fields, textures and objects from the scenario and the seed.
-#include "trailscope/sim/world.h"
+#include "trailscope/trailsim/world.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 
 #include "procedural_textures.h"
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 namespace {
 
@@ -573,4 +573,4 @@ World MakeWorldForLength(const ScenarioParams& params, uint64_t seed, double tra
   return w;
 }
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

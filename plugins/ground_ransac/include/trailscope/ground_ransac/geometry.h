@@ -10,7 +10,7 @@
 #include <Eigen/Geometry>
 #include <optional>
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 
 // A similarity transform X' = scale·rotation·X + translation (Sim(3)).
 struct Similarity3 {
@@ -69,4 +69,4 @@ CameraAttitude AttitudeFromPlane(const Plane& plane, const PinholeCamera& camera
 // which is exactly the plane normal of pitch β = a (conventions.md: β = asin(−n_z)).
 Eigen::Vector3d CameraUpDirection(double mount_pitch_deg);
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

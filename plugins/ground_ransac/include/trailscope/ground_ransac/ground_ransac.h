@@ -18,7 +18,7 @@
 #include "trailscope/ground_ransac/keyframe_view.h"
 #include "trailscope/ground_ransac/obstacle_mask.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 
 struct GroundRansacOptions {
   BackProjectionOptions backprojection;
@@ -120,4 +120,4 @@ class GroundRansac {
   std::optional<WorldObstacles> latest_;
 };
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

@@ -15,7 +15,7 @@
 #include "trailscope/ground_ransac/neighbour_grid.h"
 #include "trailscope/ground_ransac/voxel_grid.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 
 // How the distance options are read.
 enum class DistanceUnits {
@@ -188,4 +188,4 @@ class GroundSegmenter {
   Buffers buffers_;
 };
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

@@ -10,7 +10,7 @@
 
 #include "trailscope/ground_ransac/geometry.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 
 struct AccumulatorOptions {
   // Keyframes whose clouds form the union (algorithms.md: n = 10, the paper's "ten point clouds").
@@ -64,4 +64,4 @@ class KeyframeAccumulator {
   std::deque<Entry> entries_;
 };
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

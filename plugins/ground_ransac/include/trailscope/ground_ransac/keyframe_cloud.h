@@ -8,7 +8,7 @@
 
 #include "trailscope/ground_ransac/keyframe_view.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 
 struct BackProjectionOptions {
   // Confidence test (algorithms.md: skip σ²·d⁴ > 10⁻³ relative to the keyframe's scale). The
@@ -67,4 +67,4 @@ std::vector<Eigen::Vector3f> BackProjectKeyframe(const KeyframeView& keyframe,
                                                  BackProjectionStats* stats = nullptr,
                                                  const Eigen::Vector3d* ground_normal = nullptr);
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

@@ -7,7 +7,7 @@
 
 #include "trailscope/ground_ransac/geometry.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 
 // How dense a depth source's inverse-depth map is (conventions.md); the filters adapt to it.
 enum class DepthDensity { kDense, kSemiDense, kSparse };
@@ -28,4 +28,4 @@ struct KeyframeView {
   void CheckValid() const;
 };
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

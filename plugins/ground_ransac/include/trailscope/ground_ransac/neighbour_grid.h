@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 
 // std::allocator whose value-less construct leaves the element default-initialised, so resize()
 // does not zero-fill: the neighbour lists are written element by element right after.
@@ -130,4 +130,4 @@ class NeighbourGrid {
   std::vector<int> cell_begin_;      // cell c = sorted positions [cell_begin_[c], cell_begin_[c+1])
 };
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

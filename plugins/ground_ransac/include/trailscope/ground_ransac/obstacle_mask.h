@@ -10,7 +10,7 @@
 
 #include "trailscope/ground_ransac/geometry.h"
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 
 struct MaskOptions {
   int detector_width = 80;  // algorithms.md: the detector's maps live at 80x60
@@ -64,4 +64,4 @@ ObstacleMask RenderObstacleMask(const std::vector<Eigen::Vector3f>& points_cam, 
                                 const cv::Mat* seen_inverse_depth = nullptr,
                                 const cv::Mat* seen_variance = nullptr, bool seen_is_dense = false);
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace trailscope::ground {
+namespace trailscope::ground_ransac {
 
 struct VoxelGridResult {
   std::vector<Eigen::Vector3f> centroids;  // ordered by voxel key (deterministic)
@@ -42,4 +42,4 @@ VoxelGridResult VoxelGridDownsampleWeighted(const std::vector<Eigen::Vector3f>& 
                                             const std::vector<double>& weights, double leaf,
                                             VoxelGridScratch* scratch = nullptr);
 
-}  // namespace trailscope::ground
+}  // namespace trailscope::ground_ransac

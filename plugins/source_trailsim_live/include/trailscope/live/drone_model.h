@@ -8,7 +8,7 @@
 #include <Eigen/Geometry>
 #include <string>
 
-#include "trailscope/sim/world.h"
+#include "trailscope/trailsim/world.h"
 
 namespace trailscope::live {
 
@@ -35,7 +35,7 @@ struct DroneState {
 
 class DroneModel {
  public:
-  DroneModel(const sim::World& world, DroneOptions options);
+  DroneModel(const trailsim::World& world, DroneOptions options);
   // Puts the drone on the main trail's centre line at arc length s, heading along it, at the
   // initial speed.
   void Start(double arc_m);
@@ -49,7 +49,7 @@ class DroneModel {
   Eigen::Isometry3d CameraPoseAt(double t_s) const;
 
  private:
-  const sim::World& w_;
+  const trailsim::World& w_;
   DroneOptions o_;
   DroneState s_;
 };

@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "trailscope/sim/world.h"
+#include "trailscope/trailsim/world.h"
 
 namespace trailscope::live {
 
@@ -39,7 +39,7 @@ struct FlightStatus {
 class FlightMonitor {
  public:
   // `start_arc_m`: where the flight starts; it ends at start + world.travel_m.
-  FlightMonitor(const sim::World& world, MonitorOptions options, double start_arc_m,
+  FlightMonitor(const trailsim::World& world, MonitorOptions options, double start_arc_m,
                 double initial_speed_mps);
   // The drone's camera centre at time t_s (one call per rendered frame, in time order).
   const FlightStatus& Update(const Eigen::Vector3d& camera_centre, double t_s);
@@ -47,7 +47,7 @@ class FlightMonitor {
   double time_limit_s() const { return time_limit_s_; }
 
  private:
-  const sim::World& w_;
+  const trailsim::World& w_;
   MonitorOptions o_;
   double start_arc_, end_arc_, time_limit_s_;
   double last_t_ = 0, offset_sum_ = 0;

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "trailscope/sfm/intrinsics.h"
-#include "trailscope/sfm/sfm_options.h"
+#include "trailscope/depth_sfm/intrinsics.h"
+#include "trailscope/depth_sfm/sfm_options.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 struct TwoViewResult {
   bool ok = false;
@@ -34,4 +34,4 @@ TwoViewResult initialize_two_view(const std::vector<Eigen::Vector2d>& px_ref,
                                   const InitOptions& init, const TriangulationOptions& tri,
                                   uint64_t seed);
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

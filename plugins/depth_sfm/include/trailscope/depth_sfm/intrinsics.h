@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 #include <string>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 struct Intrinsics {
   double fx = 500.0;  // focal length in pixels along u
@@ -31,4 +31,4 @@ struct Intrinsics {
   double angular_threshold(double pixels) const;
 };
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

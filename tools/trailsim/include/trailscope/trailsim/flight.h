@@ -3,9 +3,9 @@
 
 #include <Eigen/Geometry>
 
-#include "trailscope/sim/world.h"
+#include "trailscope/trailsim/world.h"
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 // Camera pose T_world_cam (OpenCV camera axes: x right, y down, z forward) at time t seconds.
 // Smooth: wandering (lateral offset, heading offset, altitude) and attitude wobble are sums of
@@ -31,4 +31,4 @@ struct GroundPlane {
 // heading, +-4 m sideways), expressed in the camera frame of T_world_cam.
 GroundPlane ground_plane_at(const World& world, const Eigen::Isometry3d& T_world_cam);
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

@@ -6,9 +6,9 @@
 #include <functional>
 #include <opencv2/core.hpp>
 
-#include "trailscope/sim/renderer.h"
+#include "trailscope/trailsim/renderer.h"
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 // Applies world.params.effects to `bgr` of frame `frame.index` in place. Deterministic: the noise
 // of frame i comes from a stream seeded with (world seed, i). `renderer` supplies the camera for
@@ -23,4 +23,4 @@ void ApplyImageEffects(const Renderer& renderer, const RenderedFrame& frame,
 // True when any effect is switched on.
 bool has_image_effects(const EffectParams& e);
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 enum class TrackingState { kOk, kLost, kInitializing };
 const char* to_string(TrackingState s);
@@ -78,4 +78,4 @@ struct FrameResult {
   StageTimings timings;
 };
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

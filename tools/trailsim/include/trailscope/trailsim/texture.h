@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 class Texture {
  public:
@@ -93,4 +93,4 @@ inline void Texture::sample(float s_m, float t_m, float footprint_m, float out[3
   out[0] = o0[0], out[1] = o0[1], out[2] = o0[2];
 }
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

@@ -7,11 +7,11 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
-#include "trailscope/sim/flight.h"
-#include "trailscope/sim/pinhole_camera.h"
-#include "trailscope/sim/world.h"
+#include "trailscope/trailsim/flight.h"
+#include "trailscope/trailsim/pinhole_camera.h"
+#include "trailscope/trailsim/world.h"
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 struct RenderedFrame {
   int index = 0;
@@ -43,4 +43,4 @@ class Renderer {
   std::vector<uint8_t> gamma_lut_;  // linear intensity -> sRGB-ish 8-bit
 };
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "trailscope/sim/flight.h"
-#include "trailscope/sim/pinhole_camera.h"
+#include "trailscope/trailsim/flight.h"
+#include "trailscope/trailsim/pinhole_camera.h"
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 class SequenceReader {
  public:
@@ -55,4 +55,4 @@ class SequenceReader {
   uint64_t seed_ = 0;
 };
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

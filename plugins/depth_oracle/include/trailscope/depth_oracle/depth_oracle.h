@@ -11,7 +11,7 @@
 #include <random>
 #include <string>
 
-namespace trailscope::oracle {
+namespace trailscope::depth_oracle {
 
 // How much of the image carries depth (conventions.md: a keyframe says how dense its depth is).
 enum class Density { kDense, kSemiDense, kSparse };
@@ -105,4 +105,4 @@ class DepthOracle {
   Eigen::Isometry3d T_origin_inv_ = Eigen::Isometry3d::Identity();
 };
 
-}  // namespace trailscope::oracle
+}  // namespace trailscope::depth_oracle

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "trailscope/sfm/intrinsics.h"
-#include "trailscope/sfm/sfm_options.h"
+#include "trailscope/depth_sfm/intrinsics.h"
+#include "trailscope/depth_sfm/sfm_options.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 // One view of a point: camera pose (camera-from-world, i.e. T_cam_world) and the observed pixel.
 struct TriangulationView {
@@ -44,4 +44,4 @@ TriangulationResult triangulate(const std::vector<TriangulationView>& views, con
 // Angle in degrees between two rays given in world orientation.
 double ray_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

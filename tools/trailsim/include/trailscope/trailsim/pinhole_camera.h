@@ -4,7 +4,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 struct PinholeCamera {
   int width = 640;
@@ -28,4 +28,4 @@ std::string camera_info_yaml(const PinholeCamera& cam, const std::string& camera
 // Throws std::runtime_error naming the file and the missing key when it cannot be read.
 PinholeCamera read_camera_yaml(const std::string& path, cv::Mat* distortion = nullptr);
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

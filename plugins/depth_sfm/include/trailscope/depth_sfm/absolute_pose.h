@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "trailscope/sfm/intrinsics.h"
-#include "trailscope/sfm/sfm_options.h"
+#include "trailscope/depth_sfm/intrinsics.h"
+#include "trailscope/depth_sfm/sfm_options.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 struct AbsolutePoseResult {
   bool ok = false;
@@ -46,4 +46,4 @@ RefinementResult refine_pose(const std::vector<Eigen::Vector2d>& pixels,
                              const Eigen::Isometry3d& T_world_cam, int max_iterations,
                              double huber_delta_px);
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

@@ -6,9 +6,9 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "trailscope/sfm/sfm_options.h"
+#include "trailscope/depth_sfm/sfm_options.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 // The image pyramid KLT works on (built once per frame, reused as "previous" for the next one).
 struct Pyramid {
@@ -41,4 +41,4 @@ class FeatureTracker {
   FeatureOptions options_;
 };
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

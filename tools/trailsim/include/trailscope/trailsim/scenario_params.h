@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 // Linear RGB colour, components in [0, 1] before lighting.
 struct Rgb {
@@ -138,4 +138,4 @@ ScenarioParams scenario_by_name(const std::string& name);
 // YAML text of all parameters (the body of scenario.yaml), indented by `indent` spaces.
 std::string scenario_to_yaml(const ScenarioParams& p, int indent = 0);
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

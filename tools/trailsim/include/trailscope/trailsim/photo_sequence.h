@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "trailscope/sim/pinhole_camera.h"
-#include "trailscope/sim/sequence_writer.h"
+#include "trailscope/trailsim/pinhole_camera.h"
+#include "trailscope/trailsim/sequence_writer.h"
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 struct PhotoSequenceOptions {
   int frames = 100;  // frames to make
@@ -60,4 +60,4 @@ WriteSummary write_photo_sequence(const std::string& photo_path, const std::stri
                                   const PhotoSequenceOptions& options,
                                   const std::function<void(int, int)>& progress = {});
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

@@ -7,7 +7,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 struct Sim3Alignment {
   bool ok = false;
@@ -23,4 +23,4 @@ struct Sim3Alignment {
 Sim3Alignment align_sim3(const std::vector<Eigen::Vector3d>& estimated,
                          const std::vector<Eigen::Vector3d>& ground_truth);
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

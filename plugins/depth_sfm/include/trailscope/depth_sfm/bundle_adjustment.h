@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "trailscope/sfm/intrinsics.h"
-#include "trailscope/sfm/sfm_options.h"
+#include "trailscope/depth_sfm/intrinsics.h"
+#include "trailscope/depth_sfm/sfm_options.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 struct BaCamera {
   Eigen::Quaterniond q_cam_world = Eigen::Quaterniond::Identity();  // rotation world -> camera
@@ -59,4 +59,4 @@ double inverse_depth_variance(const Eigen::Matrix3d& cov_world,
                               const Eigen::Quaterniond& q_cam_world,
                               const Eigen::Vector3d& t_cam_world, const Eigen::Vector3d& X_world);
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

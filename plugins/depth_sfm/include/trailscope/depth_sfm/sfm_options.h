@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 // FAST corners, tracked frame to frame by pyramidal Lucas-Kanade (KLT), detected in a grid of
 // buckets so they spread over the image. Chosen over ORB on measurement
@@ -141,4 +141,4 @@ struct SfmOptions {
   bool IsValid(std::string* error) const;
 };
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

@@ -8,10 +8,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "trailscope/sim/scenario_params.h"
-#include "trailscope/sim/texture.h"
+#include "trailscope/trailsim/scenario_params.h"
+#include "trailscope/trailsim/texture.h"
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 // A regular grid over the world's x-y rectangle, bilinearly interpolated (clamped at the border).
 struct ScalarGrid {
@@ -141,4 +141,4 @@ World MakeWorldForLength(const ScenarioParams& params, uint64_t seed, double tra
 // upper bound of the true distance, exact for spheres). 0 inside an object; +inf without objects.
 double DistanceToObjects(const World& world, const Eigen::Vector3d& p);
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim

@@ -26,11 +26,11 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "trailscope/sfm/intrinsics.h"
-#include "trailscope/sfm/sfm_options.h"
-#include "trailscope/sfm/sfm_types.h"
+#include "trailscope/depth_sfm/intrinsics.h"
+#include "trailscope/depth_sfm/sfm_options.h"
+#include "trailscope/depth_sfm/sfm_types.h"
 
-namespace trailscope::sfm {
+namespace trailscope::depth_sfm {
 
 class SparseSfm {
  public:
@@ -58,4 +58,4 @@ class SparseSfm {
   std::unique_ptr<State> s_;
 };
 
-}  // namespace trailscope::sfm
+}  // namespace trailscope::depth_sfm

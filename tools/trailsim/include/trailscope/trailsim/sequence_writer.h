@@ -5,9 +5,9 @@
 #include <functional>
 #include <string>
 
-#include "trailscope/sim/renderer.h"
+#include "trailscope/trailsim/renderer.h"
 
-namespace trailscope::sim {
+namespace trailscope::trailsim {
 
 struct WriteOptions {
   bool apply_effects = true;  // apply world.params.effects to rgb/ (ground truth is never affected)
@@ -38,4 +38,4 @@ std::string frame_file_name(int index);
 // Writes one pose as a TUM line `t tx ty tz qx qy qz qw`.
 std::string tum_line(double t_s, const Eigen::Isometry3d& T_world_cam);
 
-}  // namespace trailscope::sim
+}  // namespace trailscope::trailsim
