@@ -32,45 +32,50 @@ std::map<std::string, std::function<void(WedgeDetectorOptions&, double)>> Setter
 #define REAL(name, field) m[name] = [](WedgeDetectorOptions& o, double x) { o.field = x; };
 #define INT(name, field) m[name] = [](WedgeDetectorOptions& o, double x) { o.field = int(x); };
 #define FLAG(name, field) m[name] = [](WedgeDetectorOptions& o, double x) { o.field = x != 0; };
-  INT("work_width", features.work_width)
-  INT("work_height", features.work_height)
-  REAL("smoothing_sigma", features.smoothing_sigma)
-  INT("texture_scale", features.texture_scale) INT("texture_window", features.texture_window)
-      INT("obstacle_median", features.obstacle_median)
-          FLAG("exclude_obstacles", features.exclude_obstacles)
-              REAL("flank_width", score.flank_width) REAL("top_skip", score.top_skip)
-                  INT("row_step", score.row_step) INT("bands", score.bands)
-                      m["fisher"] = [](WedgeDetectorOptions& o, double x) {
-                        o.score.measure = x != 0 ? trail_wedge::ContrastMeasure::kFisher
-                                                 : trail_wedge::ContrastMeasure::kBhattacharyya;
-                      };
-  REAL("lightness_weight", score.lightness_weight)
-  REAL("colour_weight", score.colour_weight)
-  REAL("texture_weight", score.texture_weight)
-  REAL("saturation_weight", score.saturation_weight)
-  REAL("smoothness_weight", score.smoothness_weight) REAL(
-      "min_flank_fraction", score.min_flank_fraction) REAL("one_sided_weight",
-                                                           score.one_sided_weight)
-      REAL("min_area", score.min_area) REAL("obstacle_exponent", score.obstacle_exponent) FLAG(
-          "relative_obstacles", score.relative_obstacles) REAL("memory_weight", score.memory_weight)
-          INT("initial_samples", tracker.initial_samples)
-              INT("initial_refined", tracker.initial_refined)
-                  INT("local_samples", tracker.local_samples)
-                      INT("global_samples", tracker.global_samples)
-                          REAL("switch_margin", tracker.switch_margin)
-                              REAL("local_spread_u", tracker.local_spread_u)
-                                  REAL("local_spread_v", tracker.local_spread_v)
-                                      INT("refine_levels", tracker.refine_levels)
-                                          REAL("memory_rate", tracker.memory_rate)
-                                              REAL("max_apex", tracker.max_apex)
-                                                  REAL("centre_outside", tracker.centre_outside)
-                                                      REAL("min_score", tracker.min_score)
-                                                          REAL("region_width", region.width)
-                                                              REAL("region_top", region.top)
+  INT("work_width", features.work_width);
+  INT("work_height", features.work_height);
+  REAL("smoothing_sigma", features.smoothing_sigma);
+  INT("texture_scale", features.texture_scale);
+  INT("texture_window", features.texture_window);
+  INT("obstacle_median", features.obstacle_median);
+  FLAG("exclude_obstacles", features.exclude_obstacles);
+  REAL("flank_width", score.flank_width);
+  REAL("top_skip", score.top_skip);
+  INT("row_step", score.row_step);
+  INT("bands", score.bands);
+  m["fisher"] = [](WedgeDetectorOptions& o, double x) {
+    o.score.measure = x != 0 ? trail_wedge::ContrastMeasure::kFisher
+                             : trail_wedge::ContrastMeasure::kBhattacharyya;
+  };
+  REAL("lightness_weight", score.lightness_weight);
+  REAL("colour_weight", score.colour_weight);
+  REAL("texture_weight", score.texture_weight);
+  REAL("saturation_weight", score.saturation_weight);
+  REAL("smoothness_weight", score.smoothness_weight);
+  REAL("min_flank_fraction", score.min_flank_fraction);
+  REAL("one_sided_weight", score.one_sided_weight);
+  REAL("min_area", score.min_area);
+  REAL("obstacle_exponent", score.obstacle_exponent);
+  FLAG("relative_obstacles", score.relative_obstacles);
+  REAL("memory_weight", score.memory_weight);
+  INT("initial_samples", tracker.initial_samples);
+  INT("initial_refined", tracker.initial_refined);
+  INT("local_samples", tracker.local_samples);
+  INT("global_samples", tracker.global_samples);
+  REAL("switch_margin", tracker.switch_margin);
+  REAL("local_spread_u", tracker.local_spread_u);
+  REAL("local_spread_v", tracker.local_spread_v);
+  INT("refine_levels", tracker.refine_levels);
+  REAL("memory_rate", tracker.memory_rate);
+  REAL("max_apex", tracker.max_apex);
+  REAL("centre_outside", tracker.centre_outside);
+  REAL("min_score", tracker.min_score);
+  REAL("region_width", region.width);
+  REAL("region_top", region.top);
 #undef REAL
 #undef INT
 #undef FLAG
-                                                                  return m;
+  return m;
 }
 
 std::string Base(const std::string& dir) {
