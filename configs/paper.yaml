@@ -36,6 +36,7 @@ nodes:
       trail: detector/trail
       frames: video/frames
       obstacles: { from: ground/obstacles, sync: latest_before, max_age_ms: 2000 }
+      ground: { from: ground/ground, sync: latest_before, max_age_ms: 2000 }
   - id: out
     plugin: sink_run
     inputs:

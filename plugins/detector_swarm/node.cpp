@@ -413,7 +413,13 @@ const OptionBinder<W>& wedge_binder() {
         "coordinate-ascent step halvings");
     b.real(
         "wedge_max_apex", [](W& o) -> double& { return o.tracker.max_apex; }, 0, 0.9,
-        "the apex lies at most this fraction of the height down the image");
+        "the apex lies at most this fraction of the height down the image (without a ground "
+        "plane)");
+    b.real(
+        "wedge_apex_below_horizon", [](W& o) -> double& { return o.tracker.apex_below_horizon; }, 0,
+        1,
+        "with a ground plane: the apex lies at most this fraction of the ground's image height "
+        "below its horizon, instead of wedge_max_apex (0: wedge_max_apex always)");
     b.real(
         "wedge_centre_outside", [](W& o) -> double& { return o.tracker.centre_outside; }, 0, 2,
         "the bottom edge's centre lies at most this fraction of the width outside the image");
@@ -446,7 +452,9 @@ class DetectorSwarmNode final : public Node {
     c.input<ObstacleMask>("obstacles", "obstacle mask; absent or stale = the original 2-D detector",
                           SyncPolicy::kLatestBefore, false)
         .max_age_ms = 2000;
-    c.input<GroundEstimate>("ground", "ground plane, for h_max from the camera pitch",
+    c.input<GroundEstimate>("ground",
+                            "ground plane: h_max from the camera pitch (paper), the horizon that "
+                            "bounds the wedge's apex (wedge)",
                             SyncPolicy::kLatestBefore, false)
         .max_age_ms = 2000;
     c.input<CameraPose>("poses", "the depth source's poses; needed with trigger: keyframes",
@@ -518,8 +526,11 @@ class DetectorSwarmNode final : public Node {
     if (use_3d_)
       if (auto m = in.get<ObstacleMask>("obstacles"); m && !m->detector.empty()) mask = m->detector;
     const W& o = wedge_->options();
+    double horizon = trail_wedge::WedgeTracker::kNoHorizon;
+    if (use_3d_)
+      if (auto g = in.get<GroundEstimate>("ground"); g && g->valid) horizon = g->horizon_row;
     features_.Compute(frame.bgr, mask, o.features);
-    const trail_wedge::WedgeResult r = wedge_->Track(features_);
+    const trail_wedge::WedgeResult r = wedge_->Track(features_, horizon);
     auto t = std::make_shared<TrailEstimate>();
     t->seq = frame.seq, t->t_ns = frame.t_ns;
     t->image_size = frame.bgr.size();

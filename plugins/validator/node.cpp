@@ -57,6 +57,11 @@ class ValidatorNode final : public Node {
         .max_age_ms = 2000;
     c.input<Frame>("frames", "the frames, for the appearance check (absent: obstacle overlap only)",
                    SyncPolicy::kExact, false);
+    c.input<GroundEstimate>("ground",
+                            "ground plane: its horizon bounds the appearance check's wedge as it "
+                            "does the detector's",
+                            SyncPolicy::kLatestBefore, false)
+        .max_age_ms = 2000;
     c.param_bool("appearance_check", true,
                  "with frames connected: compromised also when the hypothesis lies off the trail "
                  "that the validator's own contrast-wedge tracker follows");
@@ -111,8 +116,10 @@ class ValidatorNode final : public Node {
       v->grid_size = trail->field.size();
       auto frame = in.get<Frame>("frames");
       if (appearance_ && frame) {
+        double horizon = trail_wedge::WedgeTracker::kNoHorizon;
+        if (auto g = in.get<GroundEstimate>("ground"); g && g->valid) horizon = g->horizon_row;
         const AppearanceVerdict a = appearance_->Judge(frame->bgr, core_->TrailRegion(trail->field),
-                                                       m ? m->mask : cv::Mat());
+                                                       m ? m->mask : cv::Mat(), horizon);
         if (a.judged) {
           // Off the trail is compromised whatever the obstacle test says; on it, the obstacle
           // test (when it ran) decides.

@@ -2,12 +2,14 @@
 // built, not registered as a test): per sequence the hit rate of the wedge region and of the fixed
 // region over frames [from, end), every `every`-th frame (the tracker still sees every frame).
 //
-//   trailscope_wedge_diag [--from 50] [--every 2] [--obstacles none|gt|RUN_DIR] [--photo]
+//   trailscope_wedge_diag [--from 50] [--every 2] [--seed 1] [--obstacles none|gt|RUN_DIR]
+//                         [--horizon-gt] [--photo]
 //                         [--set key=value ...] [-v] SEQ_DIR...
 // --obstacles gt: the ground-truth obstacle mask area-reduced to 80x60 (a stand-in for exact
 // depth); RUN_DIR: RUN_DIR/masks/<frame>_obstacles.png of a `trailscope run --save-masks` output.
 // --hypotheses RUN_DIR: the validator's appearance check on that run's trail masks.
 // --photo: hovering photo sequences, scored by the last-10 rule (hit when >= 5 of the last 10 hit).
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -70,6 +72,7 @@ std::map<std::string, std::function<void(WedgeDetectorOptions&, double)>> Setter
   REAL("max_apex", tracker.max_apex);
   REAL("centre_outside", tracker.centre_outside);
   REAL("min_score", tracker.min_score);
+  REAL("apex_below_horizon", tracker.apex_below_horizon);
   REAL("region_width", region.width);
   REAL("region_top", region.top);
 #undef REAL
@@ -125,6 +128,8 @@ bool FitGtWedge(const cv::Mat& gt_full, cv::Size work, trail_wedge::Wedge* w) {
 int main(int argc, char** argv) {
   WedgeDetectorOptions options;
   int from = 50, every = 2;
+  unsigned seed = 1;
+  bool gt_horizon = false;
   bool verbose = false, photo = false;
   std::string obstacles = "none", hypotheses;
   std::vector<std::string> seqs;
@@ -137,6 +142,10 @@ int main(int argc, char** argv) {
       every = std::atoi(argv[++i]);
     else if (a == "--obstacles" && i + 1 < argc)
       obstacles = argv[++i];
+    else if (a == "--seed" && i + 1 < argc)
+      seed = static_cast<unsigned>(std::atoi(argv[++i]));
+    else if (a == "--horizon-gt")
+      gt_horizon = true;
     else if (a == "--photo")
       photo = true;
     else if (a == "--hypotheses" && i + 1 < argc)
@@ -161,7 +170,7 @@ int main(int argc, char** argv) {
   long frames_total = 0;
   for (const auto& dir : seqs) {
     trailsim::SequenceReader seq(dir);
-    trail_wedge::WedgeTracker tracker(options, 1);
+    trail_wedge::WedgeTracker tracker(options, seed);
     trail_wedge::FeatureImage features;
     const int first = photo ? seq.size() - 10 : from;
     int hits = 0, fixed_hits = 0, scored = 0;
@@ -181,10 +190,22 @@ int main(int argc, char** argv) {
         char name[64];
         std::snprintf(name, sizeof name, "/masks/%06d_obstacles.png", i);
         mask = cv::imread(obstacles + name, cv::IMREAD_GRAYSCALE);
+        if (!mask.empty()) {  // what the node gets: ground_ransac's 80x60 area-reduced mask
+          cv::resize(mask, mask, cv::Size(80, 60), 0, 0, cv::INTER_AREA);
+          mask = mask > 0;
+        }
       }
       const int64 t0 = cv::getTickCount();
       features.Compute(bgr, mask, options.features);
-      const auto r = tracker.Track(features);
+      // --horizon-gt: the ground-truth plane's horizon at the centre column (a stand-in for
+      // ground_ransac's, as --obstacles gt is for its mask).
+      double horizon = trail_wedge::WedgeTracker::kNoHorizon;
+      if (gt_horizon && seq.has_ground()) {
+        const auto& g = seq.ground(i);
+        if (std::abs(g.n.y()) > 1e-12)
+          horizon = seq.camera().cy - seq.camera().fy * g.n.z() / g.n.y();
+      }
+      const auto r = tracker.Track(features, horizon);
       ms_sum += 1000.0 * (cv::getTickCount() - t0) / cv::getTickFrequency();
       ++frames_total;
       if (i < first || (i - first) % (photo ? 1 : every) != 0) continue;

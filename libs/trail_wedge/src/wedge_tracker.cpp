@@ -22,6 +22,8 @@ bool TrackerOptions::IsValid(std::string* why) const {
   if (min_score < 0) return fail("min_score must be >= 0");
   if (centre_outside < 0 || centre_outside > 2) return fail("centre_outside must be in [0, 2]");
   if (max_apex < 0 || max_apex > 0.9) return fail("max_apex must be in [0, 0.9]");
+  if (!(apex_below_horizon >= 0 && apex_below_horizon <= 1))
+    return fail("apex_below_horizon must be in [0, 1]");
   return true;
 }
 
@@ -54,7 +56,7 @@ double WedgeTracker::Score(const FeatureImage& f, const Wedge& w, WedgeScore* ou
 Wedge WedgeTracker::Clamp(const Wedge& w, int width, int height) const {
   Wedge c = w;
   c.apex_u = std::clamp(c.apex_u, -0.25 * width, 1.25 * width);
-  c.apex_v = std::clamp(c.apex_v, -0.3 * height, options_.tracker.max_apex * height);
+  c.apex_v = std::clamp(c.apex_v, -0.3 * height, apex_limit_);
   const double outside = options_.tracker.centre_outside * width;
   double centre = std::clamp(c.BottomCentre(), -outside, width + outside);
   double bw = std::clamp(c.BottomWidth(), 0.1 * width, 2.0 * width);
@@ -66,7 +68,7 @@ Wedge WedgeTracker::RandomWedge(int width, int height) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   Wedge w;
   w.apex_u = width * (-0.1 + 1.2 * unit(rng_));
-  w.apex_v = height * (-0.2 + (options_.tracker.max_apex + 0.2) * unit(rng_));
+  w.apex_v = -0.2 * height + (apex_limit_ + 0.2 * height) * unit(rng_);
   const double outside = options_.tracker.centre_outside;
   const double centre = width * (-outside + (1 + 2 * outside) * unit(rng_));
   const double bw = width * (0.15 + 1.35 * unit(rng_));
@@ -139,8 +141,17 @@ WedgeTracker::Candidate WedgeTracker::GlobalSearch(const FeatureImage& f, int sa
   return best;
 }
 
-WedgeResult WedgeTracker::Track(const FeatureImage& f) {
+WedgeResult WedgeTracker::Track(const FeatureImage& f, double horizon_row) {
   const TrackerOptions& o = options_.tracker;
+  apex_limit_ = o.max_apex * f.height();
+  if (o.apex_below_horizon > 0 && std::isfinite(horizon_row) && f.image_size().height > 0) {
+    // The horizon in working rows; a horizon below the bottom row is no ground ahead: no limit
+    // from it.
+    const double horizon = horizon_row * f.height() / f.image_size().height;
+    if (horizon < f.height())
+      apex_limit_ =
+          std::max(-0.3 * f.height(), horizon + o.apex_below_horizon * (f.height() - horizon));
+  }
   evaluations_ = 0;
   WedgeResult result;
   Candidate best;

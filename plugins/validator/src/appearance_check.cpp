@@ -28,10 +28,10 @@ AppearanceCheck::AppearanceCheck(const AppearanceCheckOptions& options, uint64_t
     : options_(Checked(options)), tracker_(options.wedge, seed) {}
 
 AppearanceVerdict AppearanceCheck::Judge(const cv::Mat& bgr, const cv::Mat& hypothesis,
-                                         const cv::Mat& obstacles) {
+                                         const cv::Mat& obstacles, double horizon_row) {
   AppearanceVerdict v;
   features_.Compute(bgr, obstacles, options_.wedge.features);
-  const trail_wedge::WedgeResult r = tracker_.Track(features_);
+  const trail_wedge::WedgeResult r = tracker_.Track(features_, horizon_row);
   v.wedge = r.wedge;
   const int pixels = hypothesis.empty() ? 0 : cv::countNonZero(hypothesis);
   if (!r.valid || pixels == 0) return v;

@@ -186,6 +186,29 @@ TEST(WedgeTracker, SameSeedSameWedgesAndNoTrailIsNotValid) {
   EXPECT_FALSE(rc.reason.empty());
 }
 
+TEST(WedgeTracker, AGroundPlaneHorizonBoundsTheApex) {
+  // Bare ground that ends low in the image (apex at row 60 of 120), as a patch of grass between a
+  // trail edge and a bush does: without a horizon the tracker fits it; with the ground plane's
+  // horizon at input row 80 (working row 20) the apex stays within apex_below_horizon of the
+  // ground's height below it: 20 + 0.35 * (120 - 20) = 55.
+  const Wedge patch = MakeWedge(80, 60, 50, 110);
+  WedgeDetectorOptions o;
+  ASSERT_DOUBLE_EQ(o.tracker.apex_below_horizon, 0.35);
+  FeatureImage f;
+  WedgeTracker free(o, 3), bounded(o, 3);
+  for (int k = 0; k < 5; ++k) {
+    f.Compute(Scene(patch, 20 + k), {}, o.features);
+    const WedgeResult a = free.Track(f), b = bounded.Track(f, 80.0);
+    ASSERT_TRUE(a.valid && b.valid) << "frame " << k;
+    EXPECT_NEAR(a.wedge.apex_v, patch.apex_v, 6) << "frame " << k;
+    EXPECT_LE(b.wedge.apex_v, 55.0 + 1e-9) << "frame " << k;
+  }
+  // A horizon below the bottom row is no ground ahead: max_apex alone, as without one.
+  WedgeTracker low(o, 3), none(o, 3);
+  f.Compute(Scene(patch, 30), {}, o.features);
+  EXPECT_EQ(low.Track(f, 500.0).wedge.apex_v, none.Track(f).wedge.apex_v);
+}
+
 TEST(Region, LiesInsideTheWedgeAndMeasuresItsAxis) {
   const Wedge w = MakeWedge(80, 20, 40, 120);
   const cv::Mat r = RasteriseRegion(w, {160, 120}, {}, {640, 480});

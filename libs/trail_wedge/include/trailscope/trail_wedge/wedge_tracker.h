@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <opencv2/core.hpp>
 #include <random>
 #include <string>
@@ -36,6 +37,11 @@ struct TrackerOptions {
   // mostly outside shows one flank only and can pass a verge off as a trail.
   double centre_outside = 0.1;  // coordinate ascent: step halvings
   double memory_rate = 0.05;    // AppearanceMemory blend per frame
+  // With a ground plane (3-D), the apex lies at most this fraction of the ground's image height
+  // (horizon to bottom row) below the horizon, instead of max_apex: the trail on the ground reaches
+  // far ahead, so its wedge rises towards the horizon, and a short wedge low in the image is a
+  // patch of grass between a trail edge and a bush. 0: max_apex alone, with or without a horizon.
+  double apex_below_horizon = 0.35;
   // A wedge scoring below this is no trail (TrackResult::valid false); the search starts afresh
   // on the next frame.
   double min_score = 0.15;
@@ -64,8 +70,10 @@ class WedgeTracker {
   // Throws std::invalid_argument on invalid options.
   WedgeTracker(const WedgeDetectorOptions& options, uint64_t seed);
 
-  // `features` computed with options.features for this frame.
-  WedgeResult Track(const FeatureImage& features);
+  // `features` computed with options.features for this frame. `horizon_row`: the ground plane's
+  // horizon in the input frame's rows (may lie outside it; NaN: no ground plane this frame).
+  WedgeResult Track(const FeatureImage& features, double horizon_row = kNoHorizon);
+  static constexpr double kNoHorizon = std::numeric_limits<double>::quiet_NaN();
   void Reset(uint64_t seed);
 
   const AppearanceMemory& memory() const { return memory_; }
@@ -87,6 +95,7 @@ class WedgeTracker {
   AppearanceMemory memory_;
   bool tracking_ = false;
   Wedge last_;
+  double apex_limit_ = 0;  // this frame's lowest apex row, working pixels
   int evaluations_ = 0;
 };
 

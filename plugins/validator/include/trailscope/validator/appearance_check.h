@@ -35,8 +35,10 @@ class AppearanceCheck {
   AppearanceCheck(const AppearanceCheckOptions& options, uint64_t seed);
 
   // `bgr`: the frame (CV_8UC3); `hypothesis`: CV_8U, any size, nonzero = the detector's trail
-  // region; `obstacles`: CV_8U obstacle mask or empty. Call once per frame, in order.
-  AppearanceVerdict Judge(const cv::Mat& bgr, const cv::Mat& hypothesis, const cv::Mat& obstacles);
+  // region; `obstacles`: CV_8U obstacle mask or empty; `horizon_row`: the ground plane's horizon
+  // in the frame's rows, or NaN (WedgeTracker::Track). Call once per frame, in order.
+  AppearanceVerdict Judge(const cv::Mat& bgr, const cv::Mat& hypothesis, const cv::Mat& obstacles,
+                          double horizon_row = trail_wedge::WedgeTracker::kNoHorizon);
 
  private:
   AppearanceCheckOptions options_;
