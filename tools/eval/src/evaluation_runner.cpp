@@ -104,6 +104,8 @@ std::vector<std::string> RunArguments(const std::string& exe, const EvalConfig& 
   if (save_masks) {  // the evaluated runs; the speed pass writes neither
     args.push_back("--save-masks");
     args.push_back("--save-keyframes");
+  } else {
+    args.push_back("--profile");  // the speed pass: the nodes' stages for the report's plot
   }
   for (const auto& s : cfg.set) {
     args.push_back("--set");

@@ -607,9 +607,13 @@ std::vector<std::string> WriteReport(const EvaluationResult& r, const std::strin
     std::vector<NodeTimingBar> bars;
     for (const auto& run : r.speed) {
       if (!run.ok) continue;
-      for (const auto& [node, timing] : run.metrics.summary.nodes)
-        bars.push_back(
-            {r.spec.configs[run.config].name + ": " + node, timing.mean_ms, timing.p95_ms});
+      for (const auto& [node, timing] : run.metrics.summary.nodes) {
+        const std::string name = r.spec.configs[run.config].name + ": " + node;
+        bars.push_back({name, timing.mean_ms, timing.p95_ms});
+        // --profile's stages under their node (mean per stage call, no p95).
+        for (const auto& [stage, st] : timing.stages)
+          bars.push_back({name + " / " + stage, st.mean_ms, std::nan("")});
+      }
     }
     if (!bars.empty()) {
       TimingPlotOptions po;
