@@ -107,8 +107,10 @@ options:
   --set NODE.PARAM=VALUE   override a node parameter; the source is the config's source id
                      (e.g. video.time_limit_s=30), the controller 'control'
   --plugin-path D    search D for plugins first (repeatable)
-  --realtime         the realtime scheduler: the source runs at camera rate and the back edge
-                     carries the controller's latest command
+  --realtime         simulated realtime: each frame's command reaches the drone after the
+                     pipeline's measured time on that frame (the sum of its nodes' times: no
+                     concurrency), and the camera frames in between are skipped, as a camera
+                     would drop them; flight.json adds skipped and mean_latency_ms
   --quiet, --verbose as for run
 
 exit status: 0 when the flight ended in any of the four ways, 1 when it failed, 2 for bad usage.
@@ -443,6 +445,11 @@ int cmd_fly(Args a) {
   FlightSpec spec;
   spec.scenario = a.scenario, spec.world_seed = *a.world_seed, spec.length_m = a.length_m;
   spec.width = a.width, spec.height = a.height, spec.config = a.target;
+  // --realtime: simulated realtime (the source charges each frame's measured pipeline time as the
+  // delay of its command and skips the frames meanwhile) on the replay scheduler, so that the
+  // renderer's own cost never slows the simulated camera.
+  spec.simulated_realtime = a.realtime;
+  a.realtime = false;
   std::string yaml;
   if (!MakeFlightGraph(run_graph, spec, &yaml, &err)) {
     std::cerr << "trailscope fly: " << a.target << ": " << err << "\n";

@@ -94,6 +94,12 @@ bool MakeFlightGraph(const ValidatedGraph& g, const FlightSpec& spec, std::strin
       out << YAML::Key << "length_m" << YAML::Value << ParamText(spec.length_m);
       out << YAML::Key << "width" << YAML::Value << spec.width;
       out << YAML::Key << "height" << YAML::Value << spec.height;
+      if (spec.simulated_realtime) {
+        std::string ids = "control";
+        for (const auto& m : g.nodes)
+          if (!m.is_source() && m.node_class.compare(0, 5, "sink_") != 0) ids += "," + m.id;
+        out << YAML::Key << "latency_nodes" << YAML::Value << ids;
+      }
       out << YAML::EndMap;
       out << YAML::Key << "inputs" << YAML::Value << YAML::BeginMap;
       out << YAML::Key << "commands" << YAML::Value << YAML::Flow << YAML::BeginMap;

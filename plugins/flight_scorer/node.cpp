@@ -90,6 +90,8 @@ class FlightScorerNode final : public Node {
       << ",\n  \"reached_end\": " << (f && f->end_reason == "end_of_world" ? "true" : "false")
       << ",\n  \"frames\": " << (f ? f->seq + 1 : 0)
       << ",\n  \"commands\": " << (f ? f->commands : 0)
+      << ",\n  \"skipped\": " << (f ? f->skipped : 0)
+      << ",\n  \"mean_latency_ms\": " << (f ? Num(f->mean_latency_ms) : "0")
       << ",\n  \"scenario\": " << Quoted(scenario_)
       << ",\n  \"world_seed\": " << (world_seed_ >= 0 ? std::to_string(world_seed_) : "null")
       << ",\n  \"config\": " << Quoted(config_) << "\n}\n";

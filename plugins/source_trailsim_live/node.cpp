@@ -10,6 +10,8 @@
 #include <cmath>
 #include <memory>
 #include <opencv2/imgproc.hpp>
+#include <set>
+#include <sstream>
 
 #include "trailscope/live/drone_model.h"
 #include "trailscope/live/flight_monitor.h"
@@ -61,6 +63,10 @@ class SourceTrailsimLiveNode final : public Node {
                    "... for longer than this ends the flight (left_trail)");
     c.param_double("collision_m", MonitorOptions().collision_m, 0, 100,
                    "the camera this near an object ends the flight (collision)");
+    c.param_string("latency_nodes", "",
+                   "simulated realtime: comma-separated node ids whose measured time on a frame "
+                   "delays its command and skips the camera frames meanwhile (empty: off, every "
+                   "frame's command acts on the next frame)");
     c.param_double("time_limit_s", 0, 0, 1e7,
                    "ends the flight (timeout); 0: twice the time at speed_mps, plus 30 s");
     return c;
@@ -96,6 +102,11 @@ class SourceTrailsimLiveNode final : public Node {
     std::string err;
     if (!d.IsValid(&err) || !m.IsValid(&err)) return Status::Error(err);
     fps_ = p.get_double("fps");
+    {
+      std::stringstream ids(p.get_string("latency_nodes"));
+      for (std::string id; std::getline(ids, id, ',');)
+        if (!id.empty()) latency_nodes_.insert(id);
+    }
     renderer_ = std::make_unique<trailsim::Renderer>(*world_, camera_);
     drone_ = std::make_unique<DroneModel>(*world_, d);
     drone_->Start(world_->params.flight.start_arc_m);
@@ -127,21 +138,57 @@ class SourceTrailsimLiveNode final : public Node {
     if (ended_) return Status::EndOfStream();
     if (next_ > 0) {
       // The command the controller gave for the previous frame (a back edge), or the last one.
+      VelocityCommand next = command_;
       if (auto c = in.get<trailscope::DroneCommand>("commands")) {
-        command_.forward_mps = c->forward_mps;
-        command_.lateral_mps = c->lateral_mps;
-        command_.yaw_rate_rps = c->yaw_rate_rps;
+        next.forward_mps = c->forward_mps;
+        next.lateral_mps = c->lateral_mps;
+        next.yaw_rate_rps = c->yaw_rate_rps;
         ++commands_;
       }
-      drone_->Step(command_, 1.0 / fps_);
+      if (latency_nodes_.empty()) {
+        command_ = next;
+        drone_->Step(command_, 1.0 / fps_);
+        ++tick_;
+        monitor_->Update(drone_->CameraPose().translation(), tick_ / fps_);
+      } else {
+        // Simulated realtime: the pipeline took L (its nodes' measured time on the last frame)
+        // to answer the frame; the command acts from t + L, and the camera ticks while the
+        // pipeline was busy are frames it could not take (skipped, but flown and monitored).
+        const double t_last = tick_ / fps_;
+        double latency_s = 0;
+        for (const auto& [node, ms] : ctx_->frame_timings(next_ - 1))
+          if (latency_nodes_.count(node)) latency_s += ms / 1000.0;
+        const double t_act = t_last + latency_s;
+        const int64_t first_tick = tick_;
+        do {
+          const double t0 = tick_ / fps_, t1 = (tick_ + 1) / fps_;
+          if (t_act > t0 && t_act < t1) {  // the command switches within this period
+            drone_->Step(command_, t_act - t0);
+            command_ = next;
+            drone_->Step(command_, t1 - t_act);
+          } else {
+            if (t_act <= t0) command_ = next;
+            drone_->Step(command_, t1 - t0);
+          }
+          ++tick_;
+          if (monitor_->Update(drone_->CameraPose().translation(), tick_ / fps_).end !=
+              EndReason::kNone)
+            break;
+        } while (tick_ / fps_ < t_act - 1e-9);
+        command_ = next;
+        skipped_ += tick_ - first_tick - 1;
+        latency_sum_s_ += latency_s;
+      }
+    } else {
+      monitor_->Update(drone_->CameraPose().translation(), 0.0);
     }
-    const double t = next_ / fps_;
+    const double t = tick_ / fps_;
     const Eigen::Isometry3d T = drone_->CameraPose();
     trailsim::RenderedFrame f = renderer_->render_pose(T, t, static_cast<int>(next_));
     if (trailsim::has_image_effects(world_->params.effects))
       trailsim::ApplyImageEffects(
           *renderer_, f, [this](double tt) { return drone_->CameraPoseAt(tt); }, &f.bgr);
-    const FlightStatus& st = monitor_->Update(T.translation(), t);
+    const FlightStatus& st = monitor_->status();
     ended_ = st.end != EndReason::kNone;
 
     const int64_t t_ns = static_cast<int64_t>(std::llround(t * 1e9));
@@ -169,6 +216,8 @@ class SourceTrailsimLiveNode final : public Node {
     fs->distance_m = st.distance_m, fs->offset_m = st.offset_m, fs->half_width_m = st.half_width_m;
     fs->clearance_m = st.clearance_m, fs->mean_offset_m = st.mean_offset_m;
     fs->length_m = world_->travel_m, fs->commands = commands_;
+    fs->skipped = skipped_;
+    fs->mean_latency_ms = next_ > 0 ? 1000.0 * latency_sum_s_ / next_ : 0.0;
     fs->end_reason = EndReasonName(st.end);
     out.emit("gt_flight", fs);
     ++next_;
@@ -185,7 +234,9 @@ class SourceTrailsimLiveNode final : public Node {
   std::unique_ptr<FlightMonitor> monitor_;
   VelocityCommand command_;
   double fps_ = 25;
-  int64_t next_ = 0, commands_ = 0;
+  int64_t next_ = 0, commands_ = 0, tick_ = 0, skipped_ = 0;  // tick_: camera periods flown
+  double latency_sum_s_ = 0;
+  std::set<std::string> latency_nodes_;
   bool ended_ = false;
 };
 

@@ -117,3 +117,17 @@ TEST_F(ClosedLoop, TheOracleTakesGroundTruthFromTheGtPortsAndNoEstimatorMay) {
             std::string::npos)
       << o.text;
 }
+
+TEST_F(ClosedLoop, SimulatedRealtimeDelaysCommandsByTheMeasuredLatencyAndSkipsFrames) {
+  // Each command acts the detector's and controller's measured time after its frame; camera
+  // frames while they work are skipped (how many depends on the machine's speed).
+  Out o = Fly("detector_2d.yaml", "straight", 1, "rt", "--realtime");
+  ASSERT_EQ(o.code, 0) << o.text;
+  const std::string f = Read(dir_ / "rt" / "flight.json");
+  EXPECT_NE(f.find("\"end_reason\": \"end_of_world\""), std::string::npos) << f;
+  EXPECT_GT(Number(f, "mean_latency_ms"), 0.0);
+  // Simulated time still advances one period a camera frame, taken or skipped.
+  EXPECT_NEAR(Number(f, "frames") + Number(f, "skipped"), Number(f, "time_s") * 25 + 1, 1e-6);
+  EXPECT_NE(Read(dir_ / "rt" / "flight_graph.yaml").find("latency_nodes: \"control,detector\""),
+            std::string::npos);
+}

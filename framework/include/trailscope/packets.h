@@ -151,15 +151,17 @@ struct FlightState : Packet {
   double x_m = 0, y_m = 0, z_m = 0;                           // camera centre, world (z up)
   double yaw_rad = 0;                                         // heading of the drone's body
   double forward_mps = 0, lateral_mps = 0, yaw_rate_rps = 0;  // its response so far
-  double distance_m = 0;     // along the main trail's centre line since the start
-  double offset_m = 0;       // from the main trail's centre line
-  double half_width_m = 0;   // of the trail there
-  double clearance_m = 0;    // to the nearest object surface
-  double mean_offset_m = 0;  // over the flight so far
-  double length_m = 0;       // the world's flight length
-  int64_t commands = 0;      // commands received so far
-  std::string end_reason;    // empty while flying; else left_trail, collision,
-                             // end_of_world or timeout
+  double distance_m = 0;       // along the main trail's centre line since the start
+  double offset_m = 0;         // from the main trail's centre line
+  double half_width_m = 0;     // of the trail there
+  double clearance_m = 0;      // to the nearest object surface
+  double mean_offset_m = 0;    // over the flight so far
+  double length_m = 0;         // the world's flight length
+  int64_t commands = 0;        // commands received so far
+  int64_t skipped = 0;         // simulated realtime: camera frames not taken so far
+  double mean_latency_ms = 0;  // simulated realtime: mean delay of a command so far
+  std::string end_reason;      // empty while flying; else left_trail, collision,
+                               // end_of_world or timeout
 };
 
 }  // namespace trailscope

@@ -19,6 +19,10 @@ struct FlightSpec {
   double length_m = 100;
   int width = 320, height = 240;
   std::string config;  // recorded in flight.json
+  // --realtime: the source delays each command by the pipeline's measured time on its frame and
+  // skips the camera frames meanwhile (source_trailsim_live's latency_nodes: every node but the
+  // source, the sinks and the scorer).
+  bool simulated_realtime = false;
 };
 
 // YAML text of the flight graph made from the validated run graph `run`. False with a message
