@@ -13,7 +13,8 @@ ROS_DEBS ?= librosbag-dev libroscpp-dev libsensor-msgs-dev libgeometry-msgs-dev 
             libdiagnostic-msgs-dev libtf2-msgs-dev python3-rosmaster python3-roslaunch
 # Debian 12 packages the build needs (checked with dpkg, installed with apt-get when root).
 DEBS := cmake make g++ pkg-config libeigen3-dev libopencv-dev libpcl-dev libopengv-dev libceres-dev \
-        libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev libdeflate-dev $(ROS_DEBS)
+        libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev libdeflate-dev clang-format \
+        clang-tidy $(ROS_DEBS)
 
 # Debian packages of the local Slurm cluster test (tests/tools/eval/local_slurm_cluster.h), installed
 # by `make deps-slurm` (.ci/run does): not in DEBS, since on a machine with systemd installing them
@@ -64,10 +65,13 @@ demo: configure
 bench: build
 	@for b in $(BUILD)/benchmarks/*_benchmark; do [ -x "$$b" ] && taskset -c 0 "$$b"; done; true
 
-lint:
+# clang-format over every C++ file, then clang-tidy (.clang-tidy: the house dialect) over every
+# translation unit of the build; any finding fails the target.
+lint: configure
 	@files=$$(git ls-files '*.cpp' '*.h'); \
-	clang-format --dry-run --Werror $$files && \
-	clang-tidy -p $(BUILD) --quiet $$(git ls-files 'framework/*.cpp' 'plugins/*.cpp') 2>/dev/null
+	clang-format --dry-run --Werror $$files || { echo "lint: clang-format findings above"; exit 1; }
+	@run-clang-tidy -p $(BUILD) -quiet -j$(JOBS) "$$(pwd)/(framework|plugins|tools|libs|ros|tests|benchmarks|examples)/" \
+	  || { echo "lint: clang-tidy findings above"; exit 1; }
 
 clean:
 	rm -rf $(BUILD)

@@ -26,18 +26,18 @@ struct Pair {
 };
 
 // Frames 40 and 40 + gap of the 150-frame flight (~2.4 cm and 0.2 deg per frame).
-const Pair& pair(int gap) {
+const Pair& PairAtGap(int gap) {
   static std::map<int, Pair> cache;
   auto it = cache.find(gap);
   if (it != cache.end()) return it->second;
-  const auto poses = st::corridor_flight(150);
-  auto frames = st::render_flight({poses[40], poses[40 + gap]});
+  const auto poses = st::CorridorFlight(150);
+  auto frames = st::RenderFlight({poses[40], poses[40 + gap]});
   return cache[gap] = Pair{frames[0], frames[1]};
 }
 
 // Ground-truth position in b of pixel p of a.
-bool truth(const Pair& P, const cv::Point2f& p, cv::Point2f* q) {
-  const auto K = st::intrinsics_of(st::pinhole());
+bool Truth(const Pair& P, const cv::Point2f& p, cv::Point2f* q) {
+  const auto K = st::IntrinsicsOf(st::Pinhole());
   const float z = P.a.depth.at<float>(cvRound(p.y), cvRound(p.x));
   if (std::isnan(z)) return false;
   const Eigen::Vector3d Xa(z * (p.x - K.cx) / K.fx, z * (p.y - K.cy) / K.fy, z);
@@ -48,12 +48,12 @@ bool truth(const Pair& P, const cv::Point2f& p, cv::Point2f* q) {
   return true;
 }
 
-void accuracy(benchmark::State& state, const Pair& P, const std::vector<cv::Point2f>& from,
+void Accuracy(benchmark::State& state, const Pair& P, const std::vector<cv::Point2f>& from,
               const std::vector<cv::Point2f>& to) {
   std::vector<double> err;
   for (size_t i = 0; i < from.size(); ++i) {
     cv::Point2f q;
-    if (truth(P, from[i], &q)) err.push_back(cv::norm(to[i] - q));
+    if (Truth(P, from[i], &q)) err.push_back(cv::norm(to[i] - q));
   }
   std::sort(err.begin(), err.end());
   state.counters["tracks"] = static_cast<double>(from.size());
@@ -67,24 +67,24 @@ void accuracy(benchmark::State& state, const Pair& P, const std::vector<cv::Poin
 
 void BM_FastKlt(benchmark::State& state) {
   cv::setNumThreads(1);
-  const Pair& P = pair(static_cast<int>(state.range(0)));
+  const Pair& P = PairAtGap(static_cast<int>(state.range(0)));
   FeatureOptions o;
   o.forward_backward_check = state.range(1) != 0;
   const FeatureTracker tracker(o);
-  const std::vector<cv::Point2f> pts = tracker.detect(P.a.grey, {});
-  const auto pa = tracker.build_pyramid(P.a.grey);
+  const std::vector<cv::Point2f> pts = tracker.Detect(P.a.grey, {});
+  const auto pa = tracker.BuildPyramid(P.a.grey);
   std::vector<cv::Point2f> next;
   std::vector<unsigned char> ok;
   for (auto _ : state) {
     // Per frame: the new frame's pyramid, then tracking (detection happens only at keyframes).
-    const auto pb = tracker.build_pyramid(P.b.grey);
-    tracker.track(pa, pb, pts, {}, &next, &ok);
+    const auto pb = tracker.BuildPyramid(P.b.grey);
+    tracker.Track(pa, pb, pts, {}, &next, &ok);
     benchmark::DoNotOptimize(next.data());
   }
   std::vector<cv::Point2f> from, to;
   for (size_t i = 0; i < pts.size(); ++i)
     if (ok[i]) from.push_back(pts[i]), to.push_back(next[i]);
-  accuracy(state, P, from, to);
+  Accuracy(state, P, from, to);
 }
 BENCHMARK(BM_FastKlt)
     ->ArgsProduct({{1, 4}, {0, 1}})
@@ -93,11 +93,11 @@ BENCHMARK(BM_FastKlt)
 
 void BM_FastDetect(benchmark::State& state) {
   cv::setNumThreads(1);
-  const Pair& P = pair(1);
+  const Pair& P = PairAtGap(1);
   const FeatureTracker tracker{FeatureOptions()};
   std::vector<cv::Point2f> pts;
   for (auto _ : state) {
-    pts = tracker.detect(P.a.grey, {});
+    pts = tracker.Detect(P.a.grey, {});
     benchmark::DoNotOptimize(pts.data());
   }
   state.counters["features"] = static_cast<double>(pts.size());
@@ -108,7 +108,7 @@ BENCHMARK(BM_FastDetect)->Unit(benchmark::kMillisecond);
 // matching with cross-check; per frame: detect + describe the new frame and match.
 void BM_OrbMatch(benchmark::State& state) {
   cv::setNumThreads(1);
-  const Pair& P = pair(static_cast<int>(state.range(0)));
+  const Pair& P = PairAtGap(static_cast<int>(state.range(0)));
   auto orb = cv::ORB::create(1000);
   std::vector<cv::KeyPoint> ka, kb;
   cv::Mat da, db;
@@ -123,7 +123,7 @@ void BM_OrbMatch(benchmark::State& state) {
   std::vector<cv::Point2f> from, to;
   for (const cv::DMatch& m : matches)
     if (m.distance < 50) from.push_back(ka[m.queryIdx].pt), to.push_back(kb[m.trainIdx].pt);
-  accuracy(state, P, from, to);
+  Accuracy(state, P, from, to);
 }
 BENCHMARK(BM_OrbMatch)->Arg(1)->Arg(4)->ArgName("gap")->Unit(benchmark::kMillisecond);
 

@@ -22,30 +22,30 @@ using namespace trailscope::depth_sfm;
 namespace st = trailscope::depth_sfm::testing;
 
 // CPU time of the calling thread: on a shared machine wall time includes other processes' turns.
-double thread_cpu_ms() {
+double ThreadCpuMs() {
   timespec t;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
-const std::vector<st::FlightFrame>& flight() {
-  static const auto f = st::render_flight(st::corridor_flight(150));
+const std::vector<st::FlightFrame>& Flight() {
+  static const auto f = st::RenderFlight(st::CorridorFlight(150));
   return f;
 }
 
 void BM_Sequence(benchmark::State& state) {
   cv::setNumThreads(1);
-  const auto& frames = flight();
-  const Intrinsics K = st::intrinsics_of(st::pinhole());
+  const auto& frames = Flight();
+  const Intrinsics K = st::IntrinsicsOf(st::Pinhole());
   double track_ms = 0, kf_ms = 0, ba_ms = 0, track_cpu = 0, kf_cpu = 0;
   int tracked = 0, kfs = 0, points = 0, snapshots = 0;
   for (auto _ : state) {
     SparseSfm sfm(SfmOptions(), K, 7);
     for (size_t i = 0; i < frames.size(); ++i) {
-      const double c0 = thread_cpu_ms();
+      const double c0 = ThreadCpuMs();
       const FrameResult r =
-          sfm.process(frames[i].grey, static_cast<int64_t>(i) * 33333333, static_cast<int>(i));
-      const double cpu = thread_cpu_ms() - c0;
+          sfm.Process(frames[i].grey, static_cast<int64_t>(i) * 33333333, static_cast<int>(i));
+      const double cpu = ThreadCpuMs() - c0;
       if (r.is_new_keyframe) {
         kf_ms += r.timings.total_ms, ba_ms += r.timings.ba_ms, kf_cpu += cpu, ++kfs;
       } else if (r.state == TrackingState::kOk) {
@@ -68,8 +68,8 @@ BENCHMARK(BM_Sequence)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_TrackingFrame(benchmark::State& state) {
   cv::setNumThreads(1);
-  const auto& frames = flight();
-  const Intrinsics K = st::intrinsics_of(st::pinhole());
+  const auto& frames = Flight();
+  const Intrinsics K = st::IntrinsicsOf(st::Pinhole());
   SfmOptions o;
   o.keyframes.max_frames_between = 0;
   // Replay frames 30..31 back and forth after warm-up: never enough parallax for a keyframe, so
@@ -77,10 +77,10 @@ void BM_TrackingFrame(benchmark::State& state) {
   o.keyframes.min_tracked_points = 0;
   o.keyframes.min_tracked_ratio = 0;
   SparseSfm sfm(o, K, 7);
-  for (int i = 0; i <= 30; ++i) sfm.process(frames[i].grey, i * 33333333LL, i);
+  for (int i = 0; i <= 30; ++i) sfm.Process(frames[i].grey, i * 33333333LL, i);
   int seq = 31, ok = 0, n = 0;
   for (auto _ : state) {
-    const FrameResult r = sfm.process(frames[30 + (seq & 1)].grey, seq * 33333333LL, seq);
+    const FrameResult r = sfm.Process(frames[30 + (seq & 1)].grey, seq * 33333333LL, seq);
     ++seq, ++n;
     ok += r.state == TrackingState::kOk && !r.is_new_keyframe;
   }
@@ -118,7 +118,7 @@ void BM_BundleAdjustment(benchmark::State& state) {
   double rmse = 0;
   for (auto _ : state) {
     BaProblem p = noisy;
-    const BundleSummary s = bundle_adjust(&p, K, BundleOptions());
+    const BundleSummary s = BundleAdjust(&p, K, BundleOptions());
     rmse = s.final_rmse_px;
   }
   state.counters["final_rmse_px"] = rmse;

@@ -16,7 +16,7 @@ namespace {
 
 using O = SfmOptions;
 
-const OptionBinder<O>& binder() {
+const OptionBinder<O>& Binder() {
   static const OptionBinder<O> b = [] {
     OptionBinder<O> b;
     b.integer(
@@ -99,12 +99,12 @@ const OptionBinder<O>& binder() {
   return b;
 }
 
-trailscope::TrackingState to_packet(TrackingState s) {
+trailscope::TrackingState ToPacket(TrackingState s) {
   return s == TrackingState::kOk     ? trailscope::TrackingState::kOk
          : s == TrackingState::kLost ? trailscope::TrackingState::kLost
                                      : trailscope::TrackingState::kInitializing;
 }
-trailscope::Sim3 to_packet(const Sim3Pose& p) {
+trailscope::Sim3 ToPacket(const Sim3Pose& p) {
   return trailscope::Sim3(p.rotation, p.translation, p.scale);
 }
 
@@ -119,12 +119,12 @@ class DepthSfmNode final : public Node {
     c.output<CameraPose>("poses", "a pose and tracking state for every frame");
     c.output<trailscope::Keyframe>(
         "keyframes", "sparse keyframes: a packet per revision, final when out of the BA window");
-    binder().declare(&c);
+    Binder().declare(&c);
     return c;
   }
 
   trailscope::Status configure(const Params& p, NodeContext& ctx) override {
-    options_ = binder().apply(p);
+    options_ = Binder().apply(p);
     std::string err;
     if (!options_.IsValid(&err)) return trailscope::Status::Error(err);
     if (!ctx.camera())
@@ -147,11 +147,11 @@ class DepthSfmNode final : public Node {
       K.width = camera_->width, K.height = camera_->height;
       sfm_ = std::make_unique<SparseSfm>(options_, K, seed_);
     }
-    const FrameResult r = sfm_->process(frame->grey, frame->t_ns, static_cast<int>(frame->seq));
+    const FrameResult r = sfm_->Process(frame->grey, frame->t_ns, static_cast<int>(frame->seq));
     auto pose = std::make_shared<CameraPose>();
-    pose->seq = frame->seq, pose->t_ns = frame->t_ns, pose->tracking = to_packet(r.state),
+    pose->seq = frame->seq, pose->t_ns = frame->t_ns, pose->tracking = ToPacket(r.state),
     pose->reason = r.reason;
-    if (r.pose_valid) pose->T_world_cam = to_packet(r.T_world_cam);
+    if (r.pose_valid) pose->T_world_cam = ToPacket(r.T_world_cam);
     pose->keyframe = r.is_new_keyframe;
     out.emit("poses", pose);
     for (const auto& s : r.keyframes) emit(out, s, frame.get());
@@ -160,7 +160,7 @@ class DepthSfmNode final : public Node {
 
   trailscope::Status finish(Outputs& out) override {
     if (sfm_)
-      for (const auto& s : sfm_->finish()) emit(out, s, nullptr);
+      for (const auto& s : sfm_->Finish()) emit(out, s, nullptr);
     return trailscope::Status::Ok();
   }
 
@@ -169,7 +169,7 @@ class DepthSfmNode final : public Node {
     auto kf = std::make_shared<trailscope::Keyframe>();
     kf->seq = s.seq, kf->t_ns = s.t_ns, kf->id = s.id, kf->revision = s.revision,
     kf->final = s.final;
-    kf->T_world_cam = to_packet(s.T_world_cam);
+    kf->T_world_cam = ToPacket(s.T_world_cam);
     kf->density = trailscope::DepthDensity::kSparse;
     kf->grey = s.grey, kf->idepth = s.inverse_depth, kf->idepth_var = s.variance,
     kf->camera = camera_;

@@ -38,7 +38,7 @@ LsdSlam::LsdSlam(const LsdOptions& options, const Intrinsics& intrinsics, uint64
       graph_(options.graph) {
   std::string err;
   if (!o_.IsValid(&err)) throw std::invalid_argument("lsd::LsdOptions: " + err);
-  K_.Validate();
+  if (!K_.IsValid(&err)) throw std::invalid_argument(err);
   if (o_.initialization == Initialization::kTwoView)
     two_view_ = std::make_unique<TwoViewInitializer>(o_.two_view, K_, seed);
 }

@@ -16,41 +16,41 @@ namespace trailscope::depth_sfm {
 namespace {
 using Problem = opengv::sac_problems::absolute_pose::AbsolutePoseSacProblem;
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d S;
   S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
   return S;
 }
 
 // Huber cost of a residual norm r and its IRLS weight.
-double huber_cost(double r, double delta) {
+double HuberCost(double r, double delta) {
   return r <= delta ? 0.5 * r * r : delta * (r - 0.5 * delta);
 }
-double huber_weight(double r, double delta) { return r <= delta ? 1.0 : delta / r; }
+double HuberWeight(double r, double delta) { return r <= delta ? 1.0 : delta / r; }
 
-double robust_cost(const std::vector<Eigen::Vector2d>& px, const std::vector<Eigen::Vector3d>& X,
-                   const std::vector<unsigned char>& use, const Intrinsics& K,
-                   const Eigen::Isometry3d& T_cw, double delta) {
+double RobustCost(const std::vector<Eigen::Vector2d>& px, const std::vector<Eigen::Vector3d>& X,
+                  const std::vector<unsigned char>& use, const Intrinsics& K,
+                  const Eigen::Isometry3d& T_cw, double delta) {
   double c = 0;
   for (size_t i = 0; i < px.size(); ++i) {
     if (!use.empty() && !use[i]) continue;
     const Eigen::Vector3d Xc = T_cw * X[i];
     // A point behind the camera costs as much as a far outlier (it cannot be an inlier).
     const double r = Xc.z() > 1e-9 ? (K.project(Xc) - px[i]).norm() : 1e3;
-    c += huber_cost(r, delta);
+    c += HuberCost(r, delta);
   }
   return c;
 }
 }  // namespace
 
-RefinementResult refine_pose(const std::vector<Eigen::Vector2d>& pixels,
-                             const std::vector<Eigen::Vector3d>& points_world,
-                             const std::vector<unsigned char>& use, const Intrinsics& K,
-                             const Eigen::Isometry3d& T_world_cam, int max_iterations,
-                             double huber_delta_px) {
+RefinementResult RefinePose(const std::vector<Eigen::Vector2d>& pixels,
+                            const std::vector<Eigen::Vector3d>& points_world,
+                            const std::vector<unsigned char>& use, const Intrinsics& K,
+                            const Eigen::Isometry3d& T_world_cam, int max_iterations,
+                            double huber_delta_px) {
   RefinementResult out;
   Eigen::Isometry3d T_cw = T_world_cam.inverse();
-  double cost = robust_cost(pixels, points_world, use, K, T_cw, huber_delta_px);
+  double cost = RobustCost(pixels, points_world, use, K, T_cw, huber_delta_px);
   out.initial_cost = cost;
   for (int it = 0; it < max_iterations; ++it) {
     // Left perturbation T_cw <- exp(delta) T_cw, delta = (omega, v): dXc/d(delta) = [-[Xc]x, I].
@@ -61,12 +61,12 @@ RefinementResult refine_pose(const std::vector<Eigen::Vector2d>& pixels,
       const Eigen::Vector3d Xc = T_cw * points_world[i];
       if (Xc.z() <= 1e-9) continue;
       const Eigen::Vector2d r = K.project(Xc) - pixels[i];
-      const double w = huber_weight(r.norm(), huber_delta_px);
+      const double w = HuberWeight(r.norm(), huber_delta_px);
       const double iz = 1.0 / Xc.z();
       Eigen::Matrix<double, 2, 3> Jp;
       Jp << K.fx * iz, 0, -K.fx * Xc.x() * iz * iz, 0, K.fy * iz, -K.fy * Xc.y() * iz * iz;
       Eigen::Matrix<double, 3, 6> Jx;
-      Jx << -skew(Xc), Eigen::Matrix3d::Identity();
+      Jx << -Skew(Xc), Eigen::Matrix3d::Identity();
       const Eigen::Matrix<double, 2, 6> J = Jp * Jx;
       H.noalias() += w * J.transpose() * J;
       g.noalias() += w * J.transpose() * r;
@@ -79,7 +79,7 @@ RefinementResult refine_pose(const std::vector<Eigen::Vector2d>& pixels,
       step.linear() = Eigen::AngleAxisd(angle, delta.head<3>() / angle).toRotationMatrix();
     step.translation() = delta.tail<3>();
     const Eigen::Isometry3d candidate = step * T_cw;
-    const double new_cost = robust_cost(pixels, points_world, use, K, candidate, huber_delta_px);
+    const double new_cost = RobustCost(pixels, points_world, use, K, candidate, huber_delta_px);
     ++out.iterations;
     if (new_cost > cost) break;  // Gauss-Newton overshoot: keep the last good pose
     T_cw = candidate;
@@ -95,10 +95,10 @@ RefinementResult refine_pose(const std::vector<Eigen::Vector2d>& pixels,
   return out;
 }
 
-AbsolutePoseResult estimate_absolute_pose(const std::vector<Eigen::Vector2d>& pixels,
-                                          const std::vector<Eigen::Vector3d>& points_world,
-                                          const Intrinsics& K, const TrackingOptions& options,
-                                          uint64_t seed) {
+AbsolutePoseResult EstimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixels,
+                                        const std::vector<Eigen::Vector3d>& points_world,
+                                        const Intrinsics& K, const TrackingOptions& options,
+                                        uint64_t seed) {
   if (pixels.size() != points_world.size())
     throw std::invalid_argument("estimate_absolute_pose: pixels and points differ in size");
   AbsolutePoseResult out;
@@ -122,10 +122,10 @@ AbsolutePoseResult estimate_absolute_pose(const std::vector<Eigen::Vector2d>& pi
   auto problem = std::make_shared<Problem>(
       adapter, options.algorithm == AbsolutePoseAlgorithm::kKneip ? Problem::KNEIP : Problem::EPNP,
       /*randomSeed=*/false);
-  internal::seed_opengv_problem(*problem, seed);
+  internal::SeedOpengvProblem(*problem, seed);
   opengv::sac::Ransac<Problem> ransac;
   ransac.sac_model_ = problem;
-  ransac.threshold_ = K.angular_threshold(options.ransac_threshold_px);
+  ransac.threshold_ = K.AngularThreshold(options.ransac_threshold_px);
   ransac.max_iterations_ = options.ransac_max_iterations;
   ransac.probability_ = options.ransac_probability;
   if (!ransac.computeModel(0)) {
@@ -140,8 +140,8 @@ AbsolutePoseResult estimate_absolute_pose(const std::vector<Eigen::Vector2d>& pi
   T.translation() = ransac.model_coefficients_.col(3);
   std::vector<unsigned char> use(n, 0);
   for (int i : ransac.inliers_) use[i] = 1;
-  const RefinementResult ref = refine_pose(pixels, points_world, use, K, T,
-                                           options.refine_iterations, options.huber_delta_px);
+  const RefinementResult ref = RefinePose(pixels, points_world, use, K, T,
+                                          options.refine_iterations, options.huber_delta_px);
   out.T_world_cam = ref.T_world_cam;
   const Eigen::Isometry3d T_cw = ref.T_world_cam.inverse();
   double sq = 0;

@@ -32,9 +32,8 @@ struct ReprojectionCost {
   Intrinsics K;
 };
 
-double reprojection_error(const Intrinsics& K, const Eigen::Quaterniond& q,
-                          const Eigen::Vector3d& t, const Eigen::Vector3d& X,
-                          const Eigen::Vector2d& u) {
+double ReprojectionError(const Intrinsics& K, const Eigen::Quaterniond& q, const Eigen::Vector3d& t,
+                         const Eigen::Vector3d& X, const Eigen::Vector2d& u) {
   const Eigen::Vector3d Xc = q * X + t;
   if (Xc.z() <= 1e-9) return 1e3;
   return (K.project(Xc) - u).norm();
@@ -42,16 +41,15 @@ double reprojection_error(const Intrinsics& K, const Eigen::Quaterniond& q,
 
 }  // namespace
 
-double inverse_depth_variance(const Eigen::Matrix3d& cov_world,
-                              const Eigen::Quaterniond& q_cam_world,
-                              const Eigen::Vector3d& t_cam_world, const Eigen::Vector3d& X_world) {
+double InverseDepthVariance(const Eigen::Matrix3d& cov_world, const Eigen::Quaterniond& q_cam_world,
+                            const Eigen::Vector3d& t_cam_world, const Eigen::Vector3d& X_world) {
   const Eigen::Vector3d Xc = q_cam_world * X_world + t_cam_world;
   const Eigen::Vector3d r3 = q_cam_world.toRotationMatrix().row(2).transpose();
   const Eigen::Vector3d g = -r3 / (Xc.z() * Xc.z());
   return g.dot(cov_world * g);
 }
 
-BundleSummary bundle_adjust(BaProblem* problem, const Intrinsics& K, const BundleOptions& options) {
+BundleSummary BundleAdjust(BaProblem* problem, const Intrinsics& K, const BundleOptions& options) {
   BundleSummary out;
   const int nc = static_cast<int>(problem->cameras.size());
   const int np = static_cast<int>(problem->points.size());
@@ -73,9 +71,9 @@ BundleSummary bundle_adjust(BaProblem* problem, const Intrinsics& K, const Bundl
 
   double sq0 = 0;
   for (const BaObservation& o : problem->observations) {
-    const double e = reprojection_error(K, problem->cameras[o.camera].q_cam_world.normalized(),
-                                        problem->cameras[o.camera].t_cam_world,
-                                        problem->points[o.point].X_world, o.pixel);
+    const double e = ReprojectionError(K, problem->cameras[o.camera].q_cam_world.normalized(),
+                                       problem->cameras[o.camera].t_cam_world,
+                                       problem->points[o.point].X_world, o.pixel);
     sq0 += e * e;
   }
   const size_t nobs = problem->observations.size();
@@ -140,7 +138,7 @@ BundleSummary bundle_adjust(BaProblem* problem, const Intrinsics& K, const Bundl
     const BaObservation& o = problem->observations[i];
     const BaCamera& cam = problem->cameras[o.camera];
     const Eigen::Vector3d& Xw = problem->points[o.point].X_world;
-    const double e = reprojection_error(K, cam.q_cam_world, cam.t_cam_world, Xw, o.pixel);
+    const double e = ReprojectionError(K, cam.q_cam_world, cam.t_cam_world, Xw, o.pixel);
     out.residual_px[i] = e;
     sq1 += e * e;
     const Eigen::Vector3d Xc = cam.q_cam_world * Xw + cam.t_cam_world;

@@ -13,7 +13,7 @@ FeatureTracker::FeatureTracker(const FeatureOptions& options) : options_(options
   if (!options_.IsValid(&error)) throw std::invalid_argument(error);
 }
 
-Pyramid FeatureTracker::build_pyramid(const cv::Mat& grey) const {
+Pyramid FeatureTracker::BuildPyramid(const cv::Mat& grey) const {
   Pyramid p;
   // With derivatives: without them calcOpticalFlowPyrLK recomputes Scharr derivatives of the whole
   // previous image at every level on every call (twice per frame with the forward-backward check);
@@ -24,7 +24,7 @@ Pyramid FeatureTracker::build_pyramid(const cv::Mat& grey) const {
   return p;
 }
 
-void FeatureTracker::track(const Pyramid& previous, const Pyramid& current,
+void FeatureTracker::Track(const Pyramid& previous, const Pyramid& current,
                            const std::vector<cv::Point2f>& prev,
                            const std::vector<cv::Point2f>& predicted,
                            std::vector<cv::Point2f>* next, std::vector<unsigned char>* ok) const {
@@ -71,7 +71,7 @@ void FeatureTracker::track(const Pyramid& previous, const Pyramid& current,
   }
 }
 
-std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey,
+std::vector<cv::Point2f> FeatureTracker::Detect(const cv::Mat& grey,
                                                 const std::vector<cv::Point2f>& existing) const {
   const int cols = options_.grid_cols, rows = options_.grid_rows;
   const int cells = cols * rows;

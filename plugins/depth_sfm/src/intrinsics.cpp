@@ -16,7 +16,7 @@ bool Intrinsics::IsValid(std::string* error) const {
   return true;
 }
 
-double Intrinsics::angular_threshold(double pixels) const {
+double Intrinsics::AngularThreshold(double pixels) const {
   // OpenGV scores a correspondence by 1 - f·f_model (cosine of the angle between bearing vectors);
   // a pixel error e at focal f is the angle atan(e / f).
   const double f = 0.5 * (fx + fy);

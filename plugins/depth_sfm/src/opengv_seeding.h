@@ -15,7 +15,7 @@
 namespace trailscope::depth_sfm::internal {
 
 template <typename Problem>
-void seed_opengv_problem(Problem& problem, uint64_t seed) {
+void SeedOpengvProblem(Problem& problem, uint64_t seed) {
   std::mt19937 engine(static_cast<std::mt19937::result_type>(seed ^ (seed >> 32)));
   std::uniform_int_distribution<> dist(0, std::numeric_limits<int>::max());
   problem.rng_gen_ =

@@ -15,17 +15,17 @@ namespace trailscope::depth_sfm {
 namespace {
 using Problem = opengv::sac_problems::relative_pose::CentralRelativePoseSacProblem;
 
-double median(std::vector<double> v) {
+double Median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
 }
 }  // namespace
 
-TwoViewResult initialize_two_view(const std::vector<Eigen::Vector2d>& px_ref,
-                                  const std::vector<Eigen::Vector2d>& px_cur, const Intrinsics& K,
-                                  const InitOptions& init, const TriangulationOptions& tri,
-                                  uint64_t seed) {
+TwoViewResult InitializeTwoView(const std::vector<Eigen::Vector2d>& px_ref,
+                                const std::vector<Eigen::Vector2d>& px_cur, const Intrinsics& K,
+                                const InitOptions& init, const TriangulationOptions& tri,
+                                uint64_t seed) {
   if (px_ref.size() != px_cur.size())
     throw std::invalid_argument("initialize_two_view: px_ref and px_cur differ in size");
   TwoViewResult out;
@@ -48,11 +48,11 @@ TwoViewResult initialize_two_view(const std::vector<Eigen::Vector2d>& px_ref,
       adapter,
       init.algorithm == RelativePoseAlgorithm::kNister ? Problem::NISTER : Problem::STEWENIUS,
       /*randomSeed=*/false);
-  internal::seed_opengv_problem(*problem, seed);
+  internal::SeedOpengvProblem(*problem, seed);
   opengv::sac::Ransac<Problem> ransac;
   ransac.sac_model_ = problem;
   // OpenGV's relative-pose distance sums the angular errors of both views.
-  ransac.threshold_ = 2.0 * K.angular_threshold(init.ransac_threshold_px);
+  ransac.threshold_ = 2.0 * K.AngularThreshold(init.ransac_threshold_px);
   ransac.max_iterations_ = init.ransac_max_iterations;
   ransac.probability_ = init.ransac_probability;
   if (!ransac.computeModel(0)) {
@@ -92,14 +92,14 @@ TwoViewResult initialize_two_view(const std::vector<Eigen::Vector2d>& px_ref,
     // The parallax is tested on the median below, not per point: points near the epipole are fine.
     TriangulationOptions relaxed = tri;
     relaxed.min_parallax_deg = 0;
-    const TriangulationResult t = triangulate(views, K, relaxed);
+    const TriangulationResult t = Triangulate(views, K, relaxed);
     if (!t.ok()) continue;
     out.point_index.push_back(i);
     out.points_ref.push_back(t.X_world);
     parallax.push_back(t.parallax_deg);
     depth.push_back(t.X_world.z());
   }
-  out.median_parallax_deg = median(parallax);
+  out.median_parallax_deg = Median(parallax);
   if (static_cast<int>(out.points_ref.size()) < init.min_points) {
     why << "too few triangulated points: " << out.points_ref.size() << " < " << init.min_points;
     out.reason = why.str();
@@ -112,7 +112,7 @@ TwoViewResult initialize_two_view(const std::vector<Eigen::Vector2d>& px_ref,
     return out;
   }
   // Map scale: median depth 1 in the reference camera (like LSD-SLAM's mean inverse depth 1).
-  const double s = 1.0 / median(depth);
+  const double s = 1.0 / Median(depth);
   for (Eigen::Vector3d& X : out.points_ref) X *= s;
   T_ref_cur.translation() *= s;
   out.T_ref_cur = T_ref_cur;

@@ -2,7 +2,7 @@
 
 namespace trailscope::depth_sfm {
 
-const char* to_string(TrackingState s) {
+const char* ToString(TrackingState s) {
   switch (s) {
     case TrackingState::kOk:
       return "ok";

@@ -6,8 +6,8 @@
 
 namespace trailscope::depth_sfm {
 
-Sim3Alignment align_sim3(const std::vector<Eigen::Vector3d>& estimated,
-                         const std::vector<Eigen::Vector3d>& ground_truth) {
+Sim3Alignment AlignSim3(const std::vector<Eigen::Vector3d>& estimated,
+                        const std::vector<Eigen::Vector3d>& ground_truth) {
   if (estimated.size() != ground_truth.size())
     throw std::invalid_argument("align_sim3: trajectories differ in length");
   Sim3Alignment a;

@@ -21,17 +21,17 @@ namespace trailscope::depth_sfm {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) {
+double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-double median(std::vector<double> v) {
+double Median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
   return v[v.size() / 2];
 }
 
-Eigen::Vector2d to_eigen(const cv::Point2f& p) { return Eigen::Vector2d(p.x, p.y); }
+Eigen::Vector2d ToEigen(const cv::Point2f& p) { return Eigen::Vector2d(p.x, p.y); }
 
 // A feature followed by KLT. Observations are kept only at keyframes (kf_obs), the frames bundle
 // adjustment and triangulation use.
@@ -75,7 +75,7 @@ struct Keyframe {
   }
 };
 
-Sim3Pose to_sim3(const Eigen::Isometry3d& T_world_cam) {
+Sim3Pose ToSim3(const Eigen::Isometry3d& T_world_cam) {
   Sim3Pose p;
   p.rotation = Eigen::Quaterniond(T_world_cam.linear()).normalized();
   p.translation = T_world_cam.translation();
@@ -124,13 +124,13 @@ struct SparseSfm::State {
   double anchor_scale = 1.0;
 
   // ---------------------------------------------------------------------------------------------
-  void start_reference(const cv::Mat& image, int seq, int64_t t_ns) {
+  void StartReference(const cv::Mat& image, int seq, int64_t t_ns) {
     tracks.clear();
     ref_grey = image;
     ref_seq = seq;
     ref_t_ns = t_ns;
     ref_frames = 0;
-    for (const cv::Point2f& p : tracker.detect(image, {})) {
+    for (const cv::Point2f& p : tracker.Detect(image, {})) {
       Track t;
       t.id = next_track_id++;
       t.px = t.ref_px = p;
@@ -138,14 +138,14 @@ struct SparseSfm::State {
     }
   }
 
-  void drop_track_link(const Track& t) {
+  void DropTrackLink(const Track& t) {
     if (t.point < 0) return;
     auto it = points.find(t.point);
     if (it != points.end() && it->second.track == t.id) it->second.track = -1;
   }
 
   // KLT from the previous pyramid; dead tracks are removed.
-  void track_features(const Pyramid& pyr) {
+  void TrackFeatures(const Pyramid& pyr) {
     std::vector<cv::Point2f> prev, predicted, next;
     prev.reserve(tracks.size());
     for (const Track& t : tracks) prev.push_back(t.px);
@@ -154,7 +154,7 @@ struct SparseSfm::State {
       const Eigen::Matrix3d R_rel = velocity.linear();  // rotation-only guess for unmapped tracks
       predicted.reserve(tracks.size());
       for (const Track& t : tracks) {
-        Eigen::Vector2d guess = to_eigen(t.px);
+        Eigen::Vector2d guess = ToEigen(t.px);
         auto it = t.point >= 0 ? points.find(t.point) : points.end();
         if (it != points.end()) {
           const Eigen::Vector3d Xc = T_cw_pred * it->second.X;
@@ -164,17 +164,17 @@ struct SparseSfm::State {
           if (b.z() > 1e-9) guess = K.project(b);
         }
         if (!(guess.x() >= 0 && guess.y() >= 0 && guess.x() < K.width && guess.y() < K.height))
-          guess = to_eigen(t.px);
+          guess = ToEigen(t.px);
         predicted.emplace_back(static_cast<float>(guess.x()), static_cast<float>(guess.y()));
       }
     }
     std::vector<unsigned char> ok;
-    tracker.track(prev_pyr, pyr, prev, predicted, &next, &ok);
+    tracker.Track(prev_pyr, pyr, prev, predicted, &next, &ok);
     std::vector<Track> alive;
     alive.reserve(tracks.size());
     for (size_t i = 0; i < tracks.size(); ++i) {
       if (!ok[i]) {
-        drop_track_link(tracks[i]);
+        DropTrackLink(tracks[i]);
         continue;
       }
       tracks[i].px = next[i];
@@ -190,7 +190,7 @@ struct SparseSfm::State {
     int u, v;
     double idepth, variance;
   };
-  std::vector<PixelDepth> keyframe_depths(const Keyframe& kf) const {
+  std::vector<PixelDepth> KeyframeDepths(const Keyframe& kf) const {
     std::vector<PixelDepth> out;
     for (const auto& [pid, p] : points) {
       auto o = p.obs.find(kf.id);
@@ -200,8 +200,7 @@ struct SparseSfm::State {
       const int u = static_cast<int>(std::lround(o->second.x()));
       const int v = static_cast<int>(std::lround(o->second.y()));
       if (u < 0 || v < 0 || u >= K.width || v >= K.height) continue;
-      out.push_back(
-          {pid, u, v, 1.0 / Xc.z(), inverse_depth_variance(p.cov, kf.q_cw, kf.t_cw, p.X)});
+      out.push_back({pid, u, v, 1.0 / Xc.z(), InverseDepthVariance(p.cov, kf.q_cw, kf.t_cw, p.X)});
     }
     return out;
   }
@@ -216,7 +215,7 @@ struct SparseSfm::State {
     s.t_ns = kf.t_ns;
     s.map_id = map_id;
     s.final = final;
-    s.T_world_cam = to_sim3(kf.T_cam_world().inverse());
+    s.T_world_cam = ToSim3(kf.T_cam_world().inverse());
     s.density = "sparse";
     const float nan = std::numeric_limits<float>::quiet_NaN();
     s.inverse_depth = cv::Mat(K.height, K.width, CV_32F, cv::Scalar(nan));
@@ -235,16 +234,16 @@ struct SparseSfm::State {
   // Emits kf if it is new, final, or changed: its pose, or more than
   // BundleOptions::revision_min_changed_fraction of its points (moved beyond
   // revision_min_relative_change, added or removed).
-  void maybe_emit(Keyframe& kf, bool final, std::vector<KeyframeSnapshot>* out) {
+  void MaybeEmit(Keyframe& kf, bool final, std::vector<KeyframeSnapshot>* out) {
     if (kf.final) return;
-    const std::vector<PixelDepth> depths = keyframe_depths(kf);
+    const std::vector<PixelDepth> depths = KeyframeDepths(kf);
     std::map<int64_t, double> idepth;
     for (const PixelDepth& d : depths) idepth[d.point] = d.idepth;
     bool changed = kf.revision < 0 || final;
     if (!changed) {
       std::vector<double> values;
       for (const auto& [pid, d] : idepth) values.push_back(d);
-      const double scale = std::max(median(values), 1e-12);
+      const double scale = std::max(Median(values), 1e-12);
       const double tol = opt.bundle.revision_min_relative_change;
       // Points that moved by more than tol, appeared or disappeared since the last revision.
       size_t differ = 0;
@@ -275,25 +274,25 @@ struct SparseSfm::State {
   }
 
   // Median depth of the points a keyframe sees (the map's scale at that keyframe).
-  double median_depth(const Keyframe& kf) const {
+  double MedianDepth(const Keyframe& kf) const {
     std::vector<double> z;
     for (const auto& [pid, p] : points)
       if (p.obs.count(kf.id)) {
         const double d = (kf.q_cw * p.X + kf.t_cw).z();
         if (d > 0) z.push_back(d);
       }
-    return z.empty() ? 1.0 : median(z);
+    return z.empty() ? 1.0 : Median(z);
   }
 
   // Closes the map: every keyframe not yet final is emitted final; the next map will start at the
   // last good pose.
-  void reset_map(std::vector<KeyframeSnapshot>* out) {
+  void ResetMap(std::vector<KeyframeSnapshot>* out) {
     if (!keyframes.empty()) {
-      anchor_scale = median_depth(keyframes.rbegin()->second);
+      anchor_scale = MedianDepth(keyframes.rbegin()->second);
       anchor_T_world_cam = T_cw_last.inverse();
       has_anchor = true;
     }
-    for (auto& [id, kf] : keyframes) maybe_emit(kf, /*final=*/true, out);
+    for (auto& [id, kf] : keyframes) MaybeEmit(kf, /*final=*/true, out);
     keyframes.clear();
     points.clear();
     for (Track& t : tracks) t.point = -1;
@@ -304,8 +303,8 @@ struct SparseSfm::State {
 
   // ---------------------------------------------------------------------------------------------
   // Local BA of the newest keyframes, culling, revisions and finalisation.
-  void local_bundle_adjustment(std::vector<KeyframeSnapshot>* out, double* ba_ms,
-                               double* snapshot_ms) {
+  void LocalBundleAdjustment(std::vector<KeyframeSnapshot>* out, double* ba_ms,
+                             double* snapshot_ms) {
     std::vector<int64_t> window;
     for (auto it = keyframes.rbegin(); it != keyframes.rend(); ++it) {
       if (static_cast<int>(window.size()) >= opt.bundle.window_keyframes) break;
@@ -344,8 +343,8 @@ struct SparseSfm::State {
     // Gauge: without keyframes outside the window, hold the oldest one (the map's first).
     if (!any_fixed && !problem.cameras.empty()) problem.cameras[0].fixed = true;
     const auto t0 = Clock::now();
-    const BundleSummary summary = bundle_adjust(&problem, K, opt.bundle);
-    *ba_ms += ms_since(t0);
+    const BundleSummary summary = BundleAdjust(&problem, K, opt.bundle);
+    *ba_ms += MsSince(t0);
     if (summary.ok) {
       for (size_t c = 0; c < cam_ids.size(); ++c) {
         Keyframe& kf = keyframes.at(cam_ids[c]);
@@ -365,21 +364,21 @@ struct SparseSfm::State {
         points.at(point_ids[o.point]).obs.erase(cam_ids[o.camera]);
       }
     }
-    cull_points();
+    CullPoints();
     const Keyframe& newest = keyframes.rbegin()->second;
     T_cw_last = newest.T_cam_world();
     // Revisions of the window, final revisions of keyframes that just left it.
     const auto t1 = Clock::now();
     for (auto& [id, kf] : keyframes) {
       if (kf.final) continue;
-      maybe_emit(kf, /*final=*/id < window_start, out);
+      MaybeEmit(kf, /*final=*/id < window_start, out);
     }
-    *snapshot_ms += ms_since(t1);
-    retire_points();
+    *snapshot_ms += MsSince(t1);
+    RetirePoints();
   }
 
   // Points seen by too few keyframes are erased; the tracks following them are dropped.
-  void cull_points() {
+  void CullPoints() {
     std::vector<int64_t> erase;
     for (const auto& [pid, p] : points)
       if (static_cast<int>(p.obs.size()) < opt.map.min_observations) erase.push_back(pid);
@@ -395,7 +394,7 @@ struct SparseSfm::State {
   }
 
   // Points only final keyframes see and no track follows can never change again: forget them.
-  void retire_points() {
+  void RetirePoints() {
     for (auto it = points.begin(); it != points.end();) {
       bool live = it->second.track >= 0;
       for (const auto& [kid, px] : it->second.obs) {
@@ -407,8 +406,8 @@ struct SparseSfm::State {
   }
 
   // ---------------------------------------------------------------------------------------------
-  void make_keyframe(const cv::Mat& image, int seq, int64_t t_ns, const Eigen::Isometry3d& T_cw,
-                     FrameResult* res, double* mapping_ms, double* ba_ms) {
+  void MakeKeyframe(const cv::Mat& image, int seq, int64_t t_ns, const Eigen::Isometry3d& T_cw,
+                    FrameResult* res, double* mapping_ms, double* ba_ms) {
     const auto t0 = Clock::now();
     Keyframe kf;
     kf.id = next_kf_id++;
@@ -425,7 +424,7 @@ struct SparseSfm::State {
     std::vector<Track> keep;
     keep.reserve(tracks.size());
     for (Track& t : tracks) {
-      const Eigen::Vector2d px = to_eigen(t.px);
+      const Eigen::Vector2d px = ToEigen(t.px);
       t.kf_obs.emplace_back(kid, px);
       if (t.point >= 0) {
         if (t.pose_inlier) points.at(t.point).obs[kid] = px;
@@ -441,7 +440,7 @@ struct SparseSfm::State {
         auto it = keyframes.find(k);
         if (it != keyframes.end()) views.push_back({it->second.T_cam_world(), p});
       }
-      const TriangulationResult tr = triangulate(views, K, opt.triangulation);
+      const TriangulationResult tr = Triangulate(views, K, opt.triangulation);
       if (tr.status == TriangulationStatus::kLowParallax) {  // wait for more baseline
         keep.push_back(std::move(t));
         continue;
@@ -457,23 +456,23 @@ struct SparseSfm::State {
       keep.push_back(std::move(t));
     }
     tracks = std::move(keep);
-    add_new_tracks(image, kid);
-    *mapping_ms += ms_since(t0);
-    local_bundle_adjustment(&res->keyframes, ba_ms, &res->timings.snapshot_ms);
+    AddNewTracks(image, kid);
+    *mapping_ms += MsSince(t0);
+    LocalBundleAdjustment(&res->keyframes, ba_ms, &res->timings.snapshot_ms);
     tracked_at_last_kf = 0;
     for (const Track& t : tracks) tracked_at_last_kf += t.point >= 0;
     frames_since_kf = 0;
   }
 
-  void add_new_tracks(const cv::Mat& image, int64_t kid) {
+  void AddNewTracks(const cv::Mat& image, int64_t kid) {
     std::vector<cv::Point2f> existing;
     existing.reserve(tracks.size());
     for (const Track& t : tracks) existing.push_back(t.px);
-    for (const cv::Point2f& p : tracker.detect(image, existing)) {
+    for (const cv::Point2f& p : tracker.Detect(image, existing)) {
       Track t;
       t.id = next_track_id++;
       t.px = t.ref_px = p;
-      t.kf_obs.emplace_back(kid, to_eigen(p));
+      t.kf_obs.emplace_back(kid, ToEigen(p));
       tracks.push_back(std::move(t));
     }
   }
@@ -487,39 +486,39 @@ struct SparseSfm::State {
       why << "initialising: " << tracks.size() << " tracks from the reference < "
           << opt.init.min_tracks << ", new reference";
       res->reason = why.str();
-      start_reference(image, seq, t_ns);
+      StartReference(image, seq, t_ns);
       return;
     }
     std::vector<Eigen::Vector2d> a, b;
     std::vector<double> flow;
     for (const Track& t : tracks) {
-      a.push_back(to_eigen(t.ref_px));
-      b.push_back(to_eigen(t.px));
+      a.push_back(ToEigen(t.ref_px));
+      b.push_back(ToEigen(t.px));
       flow.push_back((a.back() - b.back()).norm());
     }
-    const double med_flow = median(flow);
+    const double med_flow = Median(flow);
     if (med_flow < opt.init.min_median_flow_px) {
       why << "initialising: median flow " << med_flow << " px < " << opt.init.min_median_flow_px;
     } else {
       const auto t0 = Clock::now();
-      const TwoViewResult tv = initialize_two_view(a, b, K, opt.init, opt.triangulation, rng());
+      const TwoViewResult tv = InitializeTwoView(a, b, K, opt.init, opt.triangulation, rng());
       if (tv.ok) {
-        create_map(image, seq, t_ns, tv, res);
-        res->timings.init_ms = ms_since(t0) - res->timings.ba_ms;
+        CreateMap(image, seq, t_ns, tv, res);
+        res->timings.init_ms = MsSince(t0) - res->timings.ba_ms;
         return;
       }
-      res->timings.init_ms = ms_since(t0);
+      res->timings.init_ms = MsSince(t0);
       why << "initialising: " << tv.reason;
     }
     if (ref_frames >= opt.init.max_frames) {
       why << "; no initialisation after " << ref_frames << " frames, new reference";
-      start_reference(image, seq, t_ns);
+      StartReference(image, seq, t_ns);
     }
     res->reason = why.str();
   }
 
-  void create_map(const cv::Mat& image, int seq, int64_t t_ns, const TwoViewResult& tv,
-                  FrameResult* res) {
+  void CreateMap(const cv::Mat& image, int seq, int64_t t_ns, const TwoViewResult& tv,
+                 FrameResult* res) {
     ++map_id;
     mapped = true;
     const Eigen::Isometry3d T_world_ref =
@@ -558,10 +557,10 @@ struct SparseSfm::State {
       Track t = std::move(tracks[i]);
       MapPoint p;
       p.X = T_world_ref * (s * tv.points_ref[point_of[i]]);
-      p.obs[rid] = to_eigen(t.ref_px);
-      p.obs[cid] = to_eigen(t.px);
+      p.obs[rid] = ToEigen(t.ref_px);
+      p.obs[cid] = ToEigen(t.px);
       p.track = t.id;
-      t.kf_obs = {{rid, to_eigen(t.ref_px)}, {cid, to_eigen(t.px)}};
+      t.kf_obs = {{rid, ToEigen(t.ref_px)}, {cid, ToEigen(t.px)}};
       t.point = next_point_id++;
       t.pose_inlier = true;
       points.emplace(t.point, std::move(p));
@@ -569,11 +568,11 @@ struct SparseSfm::State {
     }
     tracks = std::move(keep);
     const auto t0 = Clock::now();
-    add_new_tracks(image, cid);
-    res->timings.mapping_ms += ms_since(t0);
+    AddNewTracks(image, cid);
+    res->timings.mapping_ms += MsSince(t0);
     T_cw_last = T_cw_cur;
     velocity = Eigen::Isometry3d::Identity();
-    local_bundle_adjustment(&res->keyframes, &res->timings.ba_ms, &res->timings.snapshot_ms);
+    LocalBundleAdjustment(&res->keyframes, &res->timings.ba_ms, &res->timings.snapshot_ms);
     tracked_at_last_kf = 0;
     for (const Track& t : tracks) tracked_at_last_kf += t.point >= 0;
     frames_since_kf = 0;
@@ -589,20 +588,20 @@ struct SparseSfm::State {
   }
 
   // ---------------------------------------------------------------------------------------------
-  void track_pose(const cv::Mat& image, int seq, int64_t t_ns, FrameResult* res) {
+  void TrackPose(const cv::Mat& image, int seq, int64_t t_ns, FrameResult* res) {
     std::vector<Eigen::Vector2d> px;
     std::vector<Eigen::Vector3d> X;
     std::vector<size_t> index;
     for (size_t i = 0; i < tracks.size(); ++i) {
       tracks[i].pose_inlier = false;
       if (tracks[i].point < 0) continue;
-      px.push_back(to_eigen(tracks[i].px));
+      px.push_back(ToEigen(tracks[i].px));
       X.push_back(points.at(tracks[i].point).X);
       index.push_back(i);
     }
     auto t0 = Clock::now();
-    const AbsolutePoseResult ap = estimate_absolute_pose(px, X, K, opt.tracking, rng());
-    res->timings.pose_ms = ms_since(t0);
+    const AbsolutePoseResult ap = EstimateAbsolutePose(px, X, K, opt.tracking, rng());
+    res->timings.pose_ms = MsSince(t0);
     res->pose_inliers = ap.num_inliers;
     if (!ap.ok) {
       ++lost_count;
@@ -612,8 +611,8 @@ struct SparseSfm::State {
       const bool nothing_left = static_cast<int>(tracks.size()) < opt.init.min_tracks;
       if (lost_count >= opt.map.reinit_after_lost_frames || nothing_left) {
         why << "; map " << map_id << " closed, re-initialising";
-        reset_map(&res->keyframes);
-        start_reference(image, seq, t_ns);
+        ResetMap(&res->keyframes);
+        StartReference(image, seq, t_ns);
       }
       res->reason = why.str();
       return;
@@ -629,7 +628,7 @@ struct SparseSfm::State {
     keep.reserve(tracks.size());
     for (Track& t : tracks) {
       if (t.point >= 0 && t.outlier_frames >= opt.tracking.max_outlier_frames) {
-        drop_track_link(t);
+        DropTrackLink(t);
         continue;
       }
       keep.push_back(std::move(t));
@@ -654,9 +653,9 @@ struct SparseSfm::State {
       if (t.kf_obs.empty() || t.kf_obs.back().first != last.id) continue;
       const Eigen::Vector2d& pk = t.kf_obs.back().second;
       parallax.push_back(
-          ray_angle_deg(R_wk * K.bearing(pk.x(), pk.y()), R_wc * K.bearing(t.px.x, t.px.y)));
+          RayAngleDeg(R_wk * K.bearing(pk.x(), pk.y()), R_wc * K.bearing(t.px.x, t.px.y)));
     }
-    const double med_parallax = median(parallax);
+    const double med_parallax = Median(parallax);
     const KeyframeOptions& ko = opt.keyframes;
     const char* why_kf = nullptr;
     if (frames_since_kf >= ko.min_frames_between) {
@@ -669,7 +668,7 @@ struct SparseSfm::State {
         why_kf = "interval";
     }
     if (why_kf) {
-      make_keyframe(image, seq, t_ns, T_cw, res, &res->timings.mapping_ms, &res->timings.ba_ms);
+      MakeKeyframe(image, seq, t_ns, T_cw, res, &res->timings.mapping_ms, &res->timings.ba_ms);
       res->reason = std::string("ok, keyframe (") + why_kf + ")";
     }
   }
@@ -686,7 +685,7 @@ SparseSfm::~SparseSfm() = default;
 SparseSfm::SparseSfm(SparseSfm&&) noexcept = default;
 SparseSfm& SparseSfm::operator=(SparseSfm&&) noexcept = default;
 
-FrameResult SparseSfm::process(const cv::Mat& grey, int64_t t_ns, int seq) {
+FrameResult SparseSfm::Process(const cv::Mat& grey, int64_t t_ns, int seq) {
   State& s = *s_;
   if (grey.empty() || grey.type() != CV_8UC1)
     throw std::invalid_argument("SparseSfm::process: expected a non-empty CV_8UC1 image");
@@ -702,42 +701,42 @@ FrameResult SparseSfm::process(const cv::Mat& grey, int64_t t_ns, int seq) {
   res.t_ns = t_ns;
   const cv::Mat image = grey.clone();  // keyframes keep it; the caller may reuse its buffer
   auto t0 = Clock::now();
-  Pyramid pyr = s.tracker.build_pyramid(image);
-  res.timings.pyramid_ms = ms_since(t0);
+  Pyramid pyr = s.tracker.BuildPyramid(image);
+  res.timings.pyramid_ms = MsSince(t0);
   if (!s.has_prev) {
-    s.start_reference(image, seq, t_ns);
+    s.StartReference(image, seq, t_ns);
     res.state = TrackingState::kInitializing;
     res.reason = "initialising: first frame is the reference";
   } else {
     t0 = Clock::now();
-    s.track_features(pyr);
-    res.timings.tracking_ms = ms_since(t0);
+    s.TrackFeatures(pyr);
+    res.timings.tracking_ms = MsSince(t0);
     if (!s.mapped)
       s.initialize(image, seq, t_ns, &res);
     else
-      s.track_pose(image, seq, t_ns, &res);
+      s.TrackPose(image, seq, t_ns, &res);
   }
   s.prev_pyr = std::move(pyr);
   s.has_prev = true;
   res.map_id = s.map_id;
   res.T_world_cam =
-      to_sim3(s.mapped ? s.T_cw_last.inverse()
-                       : (s.has_anchor ? s.anchor_T_world_cam : Eigen::Isometry3d::Identity()));
+      ToSim3(s.mapped ? s.T_cw_last.inverse()
+                      : (s.has_anchor ? s.anchor_T_world_cam : Eigen::Isometry3d::Identity()));
   res.tracked_features = static_cast<int>(s.tracks.size());
   for (const Track& t : s.tracks) res.tracked_points += t.point >= 0;
-  res.timings.total_ms = ms_since(t_start);
+  res.timings.total_ms = MsSince(t_start);
   return res;
 }
 
-std::vector<KeyframeSnapshot> SparseSfm::finish() {
+std::vector<KeyframeSnapshot> SparseSfm::Finish() {
   std::vector<KeyframeSnapshot> out;
-  for (auto& [id, kf] : s_->keyframes) s_->maybe_emit(kf, /*final=*/true, &out);
+  for (auto& [id, kf] : s_->keyframes) s_->MaybeEmit(kf, /*final=*/true, &out);
   return out;
 }
 
-int SparseSfm::num_keyframes() const { return static_cast<int>(s_->keyframes.size()); }
-int SparseSfm::num_map_points() const { return static_cast<int>(s_->points.size()); }
-int SparseSfm::map_id() const { return s_->map_id; }
+int SparseSfm::NumKeyframes() const { return static_cast<int>(s_->keyframes.size()); }
+int SparseSfm::NumMapPoints() const { return static_cast<int>(s_->points.size()); }
+int SparseSfm::MapId() const { return s_->map_id; }
 const SfmOptions& SparseSfm::options() const { return s_->opt; }
 const Intrinsics& SparseSfm::intrinsics() const { return s_->K; }
 

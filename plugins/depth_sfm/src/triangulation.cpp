@@ -6,7 +6,7 @@
 
 namespace trailscope::depth_sfm {
 
-const char* to_string(TriangulationStatus s) {
+const char* ToString(TriangulationStatus s) {
   switch (s) {
     case TriangulationStatus::kOk:
       return "ok";
@@ -22,12 +22,12 @@ const char* to_string(TriangulationStatus s) {
   return "unknown";
 }
 
-double ray_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+double RayAngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   // atan2 of |a x b| and a.b is accurate for the small angles that matter here.
   return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
 }
 
-TriangulationResult triangulate(const std::vector<TriangulationView>& views, const Intrinsics& K,
+TriangulationResult Triangulate(const std::vector<TriangulationView>& views, const Intrinsics& K,
                                 const TriangulationOptions& options) {
   TriangulationResult r;
   if (views.size() < 2) return r;
@@ -48,7 +48,7 @@ TriangulationResult triangulate(const std::vector<TriangulationView>& views, con
   if (!r.X_world.allFinite()) return r;
   for (size_t i = 0; i < rays_world.size(); ++i)
     for (size_t j = i + 1; j < rays_world.size(); ++j)
-      r.parallax_deg = std::max(r.parallax_deg, ray_angle_deg(rays_world[i], rays_world[j]));
+      r.parallax_deg = std::max(r.parallax_deg, RayAngleDeg(rays_world[i], rays_world[j]));
   bool behind = false;
   for (const TriangulationView& v : views) {
     const Eigen::Vector3d Xc = v.T_cam_world * r.X_world;

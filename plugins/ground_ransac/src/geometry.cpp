@@ -25,15 +25,19 @@ Similarity3 Similarity3::Inverse() const {
   return out;
 }
 
-void Similarity3::CheckValid(const char* what) const {
+bool Similarity3::IsValid(std::string* why) const {
   const double kTolerance = 1e-6;  // orthonormality slack for rotations parsed from text
+  auto fail = [&](const char* msg) {
+    if (why) *why = msg;
+    return false;
+  };
   if (!(scale > 0.0) || !std::isfinite(scale))
-    throw std::invalid_argument(std::string(what) + ": similarity scale must be > 0 and finite");
-  if (!rotation.allFinite() || !translation.allFinite())
-    throw std::invalid_argument(std::string(what) + ": pose has non-finite entries");
+    return fail("similarity scale must be > 0 and finite");
+  if (!rotation.allFinite() || !translation.allFinite()) return fail("pose has non-finite entries");
   if ((rotation * rotation.transpose() - Eigen::Matrix3d::Identity()).norm() > kTolerance ||
       rotation.determinant() < 0.0)
-    throw std::invalid_argument(std::string(what) + ": rotation is not a proper rotation matrix");
+    return fail("rotation is not a proper rotation matrix");
+  return true;
 }
 
 Plane Plane::Transformed(const Similarity3& T) const {

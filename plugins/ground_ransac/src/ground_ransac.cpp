@@ -70,7 +70,7 @@ std::optional<Eigen::Vector3d> GroundRansac::GroundNormalHint(
 
 GroundResult GroundRansac::ProcessKeyframe(const KeyframeView& kf) {
   const StageClock t_start;
-  kf.CheckValid();
+  if (std::string why; !kf.IsValid(&why)) throw std::invalid_argument(why);
   GroundResult result;
   result.keyframe_id = kf.id;
   result.revision = kf.revision;
@@ -107,7 +107,7 @@ GroundResult GroundRansac::ProcessKeyframe(const KeyframeView& kf) {
 }
 
 InsertOutcome GroundRansac::AddKeyframe(const KeyframeView& kf) {
-  kf.CheckValid();
+  if (std::string why; !kf.IsValid(&why)) throw std::invalid_argument(why);
   BackProjectionStats stats;
   const std::optional<Eigen::Vector3d> normal = GroundNormalHint(kf.T_world_cam);
   std::vector<Eigen::Vector3f> points =
@@ -118,7 +118,8 @@ InsertOutcome GroundRansac::AddKeyframe(const KeyframeView& kf) {
 GroundResult GroundRansac::ProcessCloud(const std::vector<Eigen::Vector3f>& points,
                                         DepthDensity density,
                                         const std::optional<PinholeCamera>& camera) {
-  if (camera && !camera->IsValid()) throw std::invalid_argument("ProcessCloud: invalid camera");
+  if (camera && !camera->IsValid(nullptr))
+    throw std::invalid_argument("ProcessCloud: invalid camera");
   const StageClock t_start;
   GroundResult result;
   result.accumulated_points = static_cast<int>(points.size());
@@ -131,8 +132,9 @@ GroundResult GroundRansac::ProcessCloud(const std::vector<Eigen::Vector3f>& poin
 FrameMaskResult GroundRansac::ReprojectForFrame(const Similarity3& T_world_cam,
                                                 const PinholeCamera& camera) const {
   const StageClock t_start;
-  T_world_cam.CheckValid("ReprojectForFrame");
-  if (!camera.IsValid()) throw std::invalid_argument("ReprojectForFrame: invalid camera");
+  if (std::string why; !T_world_cam.IsValid(&why))
+    throw std::invalid_argument("ReprojectForFrame: " + why);
+  if (!camera.IsValid(nullptr)) throw std::invalid_argument("ReprojectForFrame: invalid camera");
   FrameMaskResult r;
   if (!latest_) {
     r.reason = "no valid ground estimate yet";

@@ -44,7 +44,8 @@ const KeyframeAccumulator::Entry* KeyframeAccumulator::Find(int64_t id) const {
 
 InsertOutcome KeyframeAccumulator::Insert(int64_t id, int revision, const Similarity3& T_world_cam,
                                           std::vector<Eigen::Vector3f> points_cam) {
-  T_world_cam.CheckValid("KeyframeAccumulator::Insert");
+  if (std::string why; !T_world_cam.IsValid(&why))
+    throw std::invalid_argument("KeyframeAccumulator::Insert: " + why);
   auto it = std::lower_bound(entries_.begin(), entries_.end(), id,
                              [](const Entry& e, int64_t key) { return e.id < key; });
   if (it != entries_.end() && it->id == id) {
@@ -71,7 +72,8 @@ std::vector<Eigen::Vector3f> KeyframeAccumulator::UnionInCamera(
 void KeyframeAccumulator::UnionInCamera(const Similarity3& T_world_cam,
                                         std::vector<Eigen::Vector3f>* out,
                                         std::vector<int64_t>* ids_used) const {
-  T_world_cam.CheckValid("KeyframeAccumulator::UnionInCamera");
+  if (std::string why; !T_world_cam.IsValid(&why))
+    throw std::invalid_argument("KeyframeAccumulator::UnionInCamera: " + why);
   const Similarity3 T_cam_world = T_world_cam.Inverse();
   const size_t first = entries_.size() > static_cast<size_t>(options_.keyframes_in_union)
                            ? entries_.size() - options_.keyframes_in_union

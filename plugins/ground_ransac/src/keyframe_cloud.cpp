@@ -25,17 +25,21 @@ const char* ToString(DepthDensity density) {
   return "unknown";
 }
 
-void KeyframeView::CheckValid() const {
+bool KeyframeView::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& msg) {
+    if (why) *why = msg;
+    return false;
+  };
   if (inverse_depth.empty() || inverse_depth.type() != CV_32FC1)
-    throw std::invalid_argument("KeyframeView: inverse_depth must be a non-empty CV_32FC1 image");
+    return fail("KeyframeView: inverse_depth must be a non-empty CV_32FC1 image");
   if (!variance.empty() && (variance.type() != CV_32FC1 || variance.size() != inverse_depth.size()))
-    throw std::invalid_argument(
-        "KeyframeView: variance must be empty or CV_32FC1 of the depth size");
-  if (!camera.IsValid())
-    throw std::invalid_argument("KeyframeView: intrinsics need fx, fy > 0 and a positive size");
+    return fail("KeyframeView: variance must be empty or CV_32FC1 of the depth size");
+  std::string reason;
+  if (!camera.IsValid(&reason)) return fail("KeyframeView: " + reason);
   if (camera.width != inverse_depth.cols || camera.height != inverse_depth.rows)
-    throw std::invalid_argument("KeyframeView: camera size differs from the inverse-depth size");
-  T_world_cam.CheckValid("KeyframeView.T_world_cam");
+    return fail("KeyframeView: camera size differs from the inverse-depth size");
+  if (!T_world_cam.IsValid(&reason)) return fail("KeyframeView.T_world_cam: " + reason);
+  return true;
 }
 
 bool BackProjectionOptions::IsValid(std::string* error) const {
@@ -56,7 +60,7 @@ std::vector<Eigen::Vector3f> BackProjectKeyframe(const KeyframeView& kf,
                                                  const BackProjectionOptions& options,
                                                  BackProjectionStats* stats_out,
                                                  const Eigen::Vector3d* ground_normal) {
-  kf.CheckValid();
+  if (std::string why; !kf.IsValid(&why)) throw std::invalid_argument(why);
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("BackProjectionOptions: " + error);
 

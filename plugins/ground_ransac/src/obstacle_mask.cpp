@@ -29,7 +29,7 @@ ObstacleMask RenderObstacleMask(const std::vector<Eigen::Vector3f>& points_cam, 
                                 bool seen_is_dense) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("MaskOptions: " + error);
-  if (!camera.IsValid()) throw std::invalid_argument("RenderObstacleMask: invalid camera");
+  if (!camera.IsValid(nullptr)) throw std::invalid_argument("RenderObstacleMask: invalid camera");
   if (!(footprint >= 0.0) || !std::isfinite(footprint))
     throw std::invalid_argument("RenderObstacleMask: footprint must be >= 0");
 

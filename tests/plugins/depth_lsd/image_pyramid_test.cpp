@@ -40,7 +40,9 @@ TEST(ImagePyramidTest, LevelIntrinsicsKeepPixelCentres) {
 TEST(ImagePyramidTest, RefusesSizesThatAreNotMultiplesOf16) {
   Intrinsics K = K640();
   K.width = 630;
-  EXPECT_THROW(K.Validate(), std::invalid_argument);
+  std::string why;
+  EXPECT_FALSE(K.IsValid(&why));
+  EXPECT_EQ(why, "lsd::Intrinsics: width and height must be positive multiples of 16, got 630x480");
   EXPECT_THROW(BuildPyramid(cv::Mat(480, 630, CV_8U, cv::Scalar(0)), K), std::invalid_argument);
   EXPECT_THROW(BuildPyramid(cv::Mat(480, 640, CV_8U, cv::Scalar(0)), K), std::invalid_argument);
   EXPECT_THROW(BuildPyramid(cv::Mat(480, 640, CV_8UC3, cv::Scalar(0)), K640()),

@@ -22,7 +22,7 @@ TEST(WorkWindowTest, CentredMultipleOf16WindowAndShiftedPrincipalPoint) {
   EXPECT_DOUBLE_EQ(w.work.cx, 601.9 - 5);
   EXPECT_DOUBLE_EQ(w.work.cy, 183.1 - 1);
   EXPECT_DOUBLE_EQ(w.work.fx, K.fx);
-  EXPECT_NO_THROW(w.work.Validate());
+  EXPECT_TRUE(w.work.IsValid(nullptr));
 
   K.width = 1241, K.height = 376;
   EXPECT_EQ(WorkWindow::For(K).rect, cv::Rect(4, 4, 1232, 368));

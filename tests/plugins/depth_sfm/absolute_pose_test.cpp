@@ -13,7 +13,7 @@ struct Scene {
   std::vector<bool> outlier;
 };
 
-Eigen::Isometry3d true_pose() {
+Eigen::Isometry3d TruePose() {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();  // T_world_cam
   T.linear() = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()) *
                 Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitX()))
@@ -22,8 +22,8 @@ Eigen::Isometry3d true_pose() {
   return T;
 }
 
-Scene make_scene(const Eigen::Isometry3d& T_world_cam, double noise_px, double outlier_fraction,
-                 uint32_t seed, int n = 200) {
+Scene MakeScene(const Eigen::Isometry3d& T_world_cam, double noise_px, double outlier_fraction,
+                uint32_t seed, int n = 200) {
   const Intrinsics K;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
@@ -42,58 +42,58 @@ Scene make_scene(const Eigen::Isometry3d& T_world_cam, double noise_px, double o
   return s;
 }
 
-double rot_err_deg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+double RotErrDeg(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180 / M_PI;
 }
 
-void expect_recovers(AbsolutePoseAlgorithm algorithm) {
-  const Scene s = make_scene(true_pose(), 0.5, 0.3, 1);
+void ExpectRecovers(AbsolutePoseAlgorithm algorithm) {
+  const Scene s = MakeScene(TruePose(), 0.5, 0.3, 1);
   TrackingOptions o;
   o.algorithm = algorithm;
-  const AbsolutePoseResult r = estimate_absolute_pose(s.px, s.X, Intrinsics(), o, 5);
+  const AbsolutePoseResult r = EstimateAbsolutePose(s.px, s.X, Intrinsics(), o, 5);
   ASSERT_TRUE(r.ok) << r.reason;
-  EXPECT_LT(rot_err_deg(r.T_world_cam, true_pose()), 0.1);
-  EXPECT_LT((r.T_world_cam.translation() - true_pose().translation()).norm(), 0.01);
+  EXPECT_LT(RotErrDeg(r.T_world_cam, TruePose()), 0.1);
+  EXPECT_LT((r.T_world_cam.translation() - TruePose().translation()).norm(), 0.01);
   int wrong = 0;
   for (size_t i = 0; i < s.px.size(); ++i) wrong += (r.inlier[i] != 0) == s.outlier[i];
   EXPECT_LE(wrong, 6);  // a random "outlier" pixel can land near its true projection
   EXPECT_LT(r.rmse_px, 1.0);
 }
 
-TEST(AbsolutePose, KneipP3pRecoversKnownPose) { expect_recovers(AbsolutePoseAlgorithm::kKneip); }
-TEST(AbsolutePose, EpnpRecoversKnownPose) { expect_recovers(AbsolutePoseAlgorithm::kEpnp); }
+TEST(AbsolutePose, KneipP3pRecoversKnownPose) { ExpectRecovers(AbsolutePoseAlgorithm::kKneip); }
+TEST(AbsolutePose, EpnpRecoversKnownPose) { ExpectRecovers(AbsolutePoseAlgorithm::kEpnp); }
 
 TEST(AbsolutePose, RefinementConvergesFromPerturbedPose) {
-  const Scene s = make_scene(true_pose(), 0.0, 0.0, 2);
-  Eigen::Isometry3d start = true_pose();
+  const Scene s = MakeScene(TruePose(), 0.0, 0.0, 2);
+  Eigen::Isometry3d start = TruePose();
   start.linear() =
       start.linear() *
       Eigen::AngleAxisd(0.02, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   start.translation() += Eigen::Vector3d(0.05, -0.03, 0.04);
-  const RefinementResult r = refine_pose(s.px, s.X, {}, Intrinsics(), start, 20, 2.45);
+  const RefinementResult r = RefinePose(s.px, s.X, {}, Intrinsics(), start, 20, 2.45);
   EXPECT_LT(r.final_cost, 1e-8 * (1 + r.initial_cost));
-  EXPECT_LT(rot_err_deg(r.T_world_cam, true_pose()), 1e-5);
-  EXPECT_LT((r.T_world_cam.translation() - true_pose().translation()).norm(), 1e-6);
+  EXPECT_LT(RotErrDeg(r.T_world_cam, TruePose()), 1e-5);
+  EXPECT_LT((r.T_world_cam.translation() - TruePose().translation()).norm(), 1e-6);
 }
 
 TEST(AbsolutePose, FailsHonestlyOnTooFewPointsOrGarbage) {
-  const Scene few = make_scene(true_pose(), 0.0, 0.0, 3, 10);
+  const Scene few = MakeScene(TruePose(), 0.0, 0.0, 3, 10);
   const AbsolutePoseResult a =
-      estimate_absolute_pose(few.px, few.X, Intrinsics(), TrackingOptions(), 1);
+      EstimateAbsolutePose(few.px, few.X, Intrinsics(), TrackingOptions(), 1);
   EXPECT_FALSE(a.ok);
   EXPECT_NE(a.reason.find("too few"), std::string::npos) << a.reason;
-  const Scene garbage = make_scene(true_pose(), 0.0, 1.0, 4);  // every pixel random
+  const Scene garbage = MakeScene(TruePose(), 0.0, 1.0, 4);  // every pixel random
   const AbsolutePoseResult b =
-      estimate_absolute_pose(garbage.px, garbage.X, Intrinsics(), TrackingOptions(), 1);
+      EstimateAbsolutePose(garbage.px, garbage.X, Intrinsics(), TrackingOptions(), 1);
   EXPECT_FALSE(b.ok) << "inliers " << b.num_inliers;
-  EXPECT_THROW(estimate_absolute_pose(few.px, garbage.X, Intrinsics(), TrackingOptions(), 1),
+  EXPECT_THROW(EstimateAbsolutePose(few.px, garbage.X, Intrinsics(), TrackingOptions(), 1),
                std::invalid_argument);
 }
 
 TEST(AbsolutePose, SameSeedSameResult) {
-  const Scene s = make_scene(true_pose(), 0.5, 0.4, 5);
-  const auto a = estimate_absolute_pose(s.px, s.X, Intrinsics(), TrackingOptions(), 9);
-  const auto b = estimate_absolute_pose(s.px, s.X, Intrinsics(), TrackingOptions(), 9);
+  const Scene s = MakeScene(TruePose(), 0.5, 0.4, 5);
+  const auto a = EstimateAbsolutePose(s.px, s.X, Intrinsics(), TrackingOptions(), 9);
+  const auto b = EstimateAbsolutePose(s.px, s.X, Intrinsics(), TrackingOptions(), 9);
   ASSERT_TRUE(a.ok && b.ok);
   EXPECT_EQ(a.T_world_cam.matrix(), b.T_world_cam.matrix());
   EXPECT_EQ(a.inlier, b.inlier);

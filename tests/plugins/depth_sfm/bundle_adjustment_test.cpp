@@ -12,7 +12,7 @@ struct Truth {
   BaProblem truth, noisy;
 };
 
-Truth make_problem(double pixel_noise, uint32_t seed) {
+Truth MakeProblem(double pixel_noise, uint32_t seed) {
   const Intrinsics K;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
@@ -50,22 +50,22 @@ Truth make_problem(double pixel_noise, uint32_t seed) {
   return t;
 }
 
-double centre_error(const BaCamera& a, const BaCamera& b) {
+double CentreError(const BaCamera& a, const BaCamera& b) {
   return ((a.q_cam_world.conjugate() * a.t_cam_world) - (b.q_cam_world.conjugate() * b.t_cam_world))
       .norm();
 }
 
 TEST(BundleAdjustment, ReducesReprojectionErrorAndRecoversPosesAndPoints) {
-  Truth t = make_problem(0.2, 1);
+  Truth t = MakeProblem(0.2, 1);
   BundleOptions o;
   o.max_iterations = 50;
   BaProblem p = t.noisy;
-  const BundleSummary s = bundle_adjust(&p, Intrinsics(), o);
+  const BundleSummary s = BundleAdjust(&p, Intrinsics(), o);
   ASSERT_TRUE(s.ok) << s.reason;
   EXPECT_GT(s.initial_rmse_px, 5.0);
   EXPECT_LT(s.final_rmse_px, 0.3);  // ~ the 0.2 px noise per axis (x sqrt(2) for the 2-vector)
   for (size_t c = 2; c < p.cameras.size(); ++c) {
-    EXPECT_LT(centre_error(p.cameras[c], t.truth.cameras[c]), 0.005) << "camera " << c;
+    EXPECT_LT(CentreError(p.cameras[c], t.truth.cameras[c]), 0.005) << "camera " << c;
     EXPECT_LT(p.cameras[c].q_cam_world.angularDistance(t.truth.cameras[c].q_cam_world), 1e-3);
   }
   double before = 0, after = 0;
@@ -80,13 +80,13 @@ TEST(BundleAdjustment, ReducesReprojectionErrorAndRecoversPosesAndPoints) {
 }
 
 TEST(BundleAdjustment, RobustLossKeepsOutliersVisible) {
-  Truth t = make_problem(0.3, 2);
+  Truth t = MakeProblem(0.3, 2);
   BaProblem p = t.noisy;
   for (size_t i = 0; i < p.observations.size(); i += 37)
     p.observations[i].pixel += Eigen::Vector2d(25, -15);
   BundleOptions o;
   o.max_iterations = 50;
-  const BundleSummary s = bundle_adjust(&p, Intrinsics(), o);
+  const BundleSummary s = BundleAdjust(&p, Intrinsics(), o);
   ASSERT_TRUE(s.ok);
   int flagged = 0, total = 0;
   for (size_t i = 0; i < p.observations.size(); i += 37) {
@@ -95,11 +95,11 @@ TEST(BundleAdjustment, RobustLossKeepsOutliersVisible) {
   }
   EXPECT_EQ(flagged, total);  // the Huber loss does not let them drag the solution onto them
   for (size_t c = 2; c < p.cameras.size(); ++c)
-    EXPECT_LT(centre_error(p.cameras[c], t.truth.cameras[c]), 0.01);
+    EXPECT_LT(CentreError(p.cameras[c], t.truth.cameras[c]), 0.01);
 }
 
 TEST(BundleAdjustment, PointCovarianceShrinksWithMoreViews) {
-  Truth t = make_problem(0.0, 3);
+  Truth t = MakeProblem(0.0, 3);
   BaProblem few = t.truth, many = t.truth;
   // Point 0 in "few" keeps only its first two observations.
   int kept = 0;
@@ -109,17 +109,17 @@ TEST(BundleAdjustment, PointCovarianceShrinksWithMoreViews) {
   few.observations = obs;
   BundleOptions o;
   o.max_iterations = 0;  // covariance at the truth
-  const BundleSummary sf = bundle_adjust(&few, Intrinsics(), o);
-  const BundleSummary sm = bundle_adjust(&many, Intrinsics(), o);
+  const BundleSummary sf = BundleAdjust(&few, Intrinsics(), o);
+  const BundleSummary sm = BundleAdjust(&many, Intrinsics(), o);
   ASSERT_TRUE(sf.covariance_valid[0] && sm.covariance_valid[0]);
   EXPECT_GT(sf.point_covariance[0].trace(), sm.point_covariance[0].trace());
   const BaCamera& cam = t.truth.cameras[0];
-  const double v = inverse_depth_variance(sm.point_covariance[0], cam.q_cam_world, cam.t_cam_world,
-                                          t.truth.points[0].X_world);
+  const double v = InverseDepthVariance(sm.point_covariance[0], cam.q_cam_world, cam.t_cam_world,
+                                        t.truth.points[0].X_world);
   EXPECT_GT(v, 0);
   // Scales with the pixel noise squared.
   o.pixel_noise_px = 2.0;
-  const BundleSummary s2 = bundle_adjust(&many, Intrinsics(), o);
+  const BundleSummary s2 = BundleAdjust(&many, Intrinsics(), o);
   EXPECT_NEAR(s2.point_covariance[0].trace(), 4 * sm.point_covariance[0].trace(),
               1e-9 * sm.point_covariance[0].trace() + 1e-15);
 }
@@ -152,7 +152,7 @@ TEST(BundleAdjustment, PointCovarianceMatchesMonteCarlo) {
     for (int c = 0; c < 3; ++c)
       p.observations.push_back(
           {c, 0, K.project(p.cameras[c].t_cam_world + X) + Eigen::Vector2d(g(rng), g(rng))});
-    const BundleSummary s = bundle_adjust(&p, K, o);
+    const BundleSummary s = BundleAdjust(&p, K, o);
     ASSERT_TRUE(s.ok && s.covariance_valid[0]);
     est.push_back(p.points[0].X_world);
     predicted += s.point_covariance[0] / trials;
@@ -165,7 +165,7 @@ TEST(BundleAdjustment, PointCovarianceMatchesMonteCarlo) {
   EXPECT_NEAR(empirical(2, 2) / predicted(2, 2), 1.0, 0.25);
   EXPECT_NEAR(empirical.trace() / predicted.trace(), 1.0, 0.25);
   const double v_pred =
-      inverse_depth_variance(predicted, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), X);
+      InverseDepthVariance(predicted, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(), X);
   double v_emp = 0, m = 0;
   for (const auto& e : est) m += 1.0 / e.z() / trials;
   for (const auto& e : est) v_emp += (1.0 / e.z() - m) * (1.0 / e.z() - m) / (trials - 1);
@@ -173,17 +173,17 @@ TEST(BundleAdjustment, PointCovarianceMatchesMonteCarlo) {
 }
 
 TEST(BundleAdjustment, RejectsBadIndices) {
-  Truth t = make_problem(0.0, 4);
+  Truth t = MakeProblem(0.0, 4);
   t.noisy.observations.push_back({9, 0, {0, 0}});
-  EXPECT_THROW(bundle_adjust(&t.noisy, Intrinsics(), BundleOptions()), std::invalid_argument);
+  EXPECT_THROW(BundleAdjust(&t.noisy, Intrinsics(), BundleOptions()), std::invalid_argument);
 }
 
 TEST(BundleAdjustment, InverseDepthVarianceFirstOrder) {
   // Camera at the origin, point on the axis at z = 2 with sigma_z = 0.1: var(1/z) = 0.01 / 16.
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   cov(2, 2) = 0.01;
-  EXPECT_NEAR(inverse_depth_variance(cov, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(),
-                                     Eigen::Vector3d(0, 0, 2)),
+  EXPECT_NEAR(InverseDepthVariance(cov, Eigen::Quaterniond::Identity(), Eigen::Vector3d::Zero(),
+                                   Eigen::Vector3d(0, 0, 2)),
               0.01 / 16, 1e-15);
 }
 

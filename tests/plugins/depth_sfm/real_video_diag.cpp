@@ -41,8 +41,8 @@ int main(int argc, char** argv) {
   for (int i = 0, n = 0; i < static_cast<int>(s.frames.size()) && n < frames; i += step, ++n) {
     cv::Mat raw = cv::imread(s.frames[i].path, cv::IMREAD_GRAYSCALE), img;
     rect.apply(raw, &img);
-    const sfm::FrameResult r = sf.process(img, s.frames[i].t_ns, i);
-    const std::string st = sfm::to_string(r.state);
+    const sfm::FrameResult r = sf.Process(img, s.frames[i].t_ns, i);
+    const std::string st = sfm::ToString(r.state);
     ++counts[st];
     if (r.state == sfm::TrackingState::kOk && first_ok < 0) first_ok = n;
     if (first_ok >= 0) ++after, ok_after += r.state == sfm::TrackingState::kOk;
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
   for (const auto& [k, v] : counts) std::printf(" %s %d", k.c_str(), v);
   std::printf("; ok after the first ok %d/%d = %.1f%%\n", ok_after, after,
               after ? 100.0 * ok_after / after : 0.0);
-  const sfm::Sim3Alignment a = sfm::align_sim3(est, gt);
+  const sfm::Sim3Alignment a = sfm::AlignSim3(est, gt);
   if (a.ok)
     std::printf("ATE %.4f m RMSE over %zu poses, path %.4f m = %.2f%%\n", a.ate_rmse, est.size(),
                 a.path_length, 100 * a.ate_rmse / a.path_length);

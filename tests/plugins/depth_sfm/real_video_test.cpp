@@ -43,12 +43,12 @@ ts::RunSummary RunTum(const std::string& name, Sim3Alignment* al) {
     EXPECT_FALSE(raw.empty()) << s.frames[i].path;
     cv::Mat img;
     rect.apply(raw, &img);
-    const FrameResult r = sf.process(img, s.frames[i].t_ns, static_cast<int>(i));
+    const FrameResult r = sf.Process(img, s.frames[i].t_ns, static_cast<int>(i));
     const ts::TumPose* g = s.PoseAt(s.frames[i].t_ns);
     const Eigen::Vector3d c = r.T_world_cam.translation;
-    sum.Add(to_string(r.state), &c, g ? &g->centre : nullptr);
+    sum.Add(ToString(r.state), &c, g ? &g->centre : nullptr);
   }
-  *al = align_sim3(sum.est, sum.gt);
+  *al = AlignSim3(sum.est, sum.gt);
   return sum;
 }
 
@@ -63,11 +63,11 @@ TEST_P(TenHertzStart, OkWithinOneSecondWithCameraEffects) {
   SparseSfm sf(SfmOptions(), K, 5);
   ts::RunSummary sum;
   for (size_t i = 0; i < f.grey.size(); ++i) {
-    const FrameResult r = sf.process(f.grey[i], f.t_ns[i], static_cast<int>(i));
+    const FrameResult r = sf.Process(f.grey[i], f.t_ns[i], static_cast<int>(i));
     const Eigen::Vector3d c = r.T_world_cam.translation;
-    sum.Add(to_string(r.state), &c, &f.centre[i]);
+    sum.Add(ToString(r.state), &c, &f.centre[i]);
   }
-  const Sim3Alignment al = align_sim3(sum.est, sum.gt);
+  const Sim3Alignment al = AlignSim3(sum.est, sum.gt);
   Print((std::string(GetParam()) + " 10 Hz effects 320x240").c_str(), sum, al);
   ASSERT_GE(sum.first_ok, 0) << "never ok";
   EXPECT_LE(f.t_ns[sum.first_ok] - f.t_ns[0], 1000000000LL);  // ok within 1 s of motion

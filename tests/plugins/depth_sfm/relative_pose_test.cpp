@@ -15,8 +15,8 @@ struct TwoViews {
 
 // Points 2..6 m in front of the reference camera, seen from T_ref_cur; Gaussian pixel noise and a
 // fraction of correspondences replaced by random pixels.
-TwoViews make_views(const Eigen::Isometry3d& T_ref_cur, double noise_px, double outlier_fraction,
-                    uint32_t seed, int n = 300) {
+TwoViews MakeViews(const Eigen::Isometry3d& T_ref_cur, double noise_px, double outlier_fraction,
+                   uint32_t seed, int n = 300) {
   const Intrinsics K;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
@@ -40,7 +40,7 @@ TwoViews make_views(const Eigen::Isometry3d& T_ref_cur, double noise_px, double 
   return v;
 }
 
-Eigen::Isometry3d motion(double yaw_deg, const Eigen::Vector3d& t) {
+Eigen::Isometry3d Motion(double yaw_deg, const Eigen::Vector3d& t) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = (Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitY()) *
                 Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitX()))
@@ -49,20 +49,20 @@ Eigen::Isometry3d motion(double yaw_deg, const Eigen::Vector3d& t) {
   return T;
 }
 
-double rotation_error_deg(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
+double RotationErrorDeg(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
   return Eigen::AngleAxisd(A.transpose() * B).angle() * 180 / M_PI;
 }
 
-void expect_recovers(RelativePoseAlgorithm algorithm) {
-  const Eigen::Isometry3d truth = motion(4.0, {0.3, 0.05, 0.15});
-  const TwoViews v = make_views(truth, 0.3, 0.2, 5);
+void ExpectRecovers(RelativePoseAlgorithm algorithm) {
+  const Eigen::Isometry3d truth = Motion(4.0, {0.3, 0.05, 0.15});
+  const TwoViews v = MakeViews(truth, 0.3, 0.2, 5);
   InitOptions init;
   init.algorithm = algorithm;
   init.min_inlier_ratio = 0.6;  // 20% outliers by construction
   const TwoViewResult r =
-      initialize_two_view(v.a, v.b, Intrinsics(), init, TriangulationOptions(), 42);
+      InitializeTwoView(v.a, v.b, Intrinsics(), init, TriangulationOptions(), 42);
   ASSERT_TRUE(r.ok) << r.reason;
-  EXPECT_LT(rotation_error_deg(r.T_ref_cur.linear(), truth.linear()), 0.2);
+  EXPECT_LT(RotationErrorDeg(r.T_ref_cur.linear(), truth.linear()), 0.2);
   const double dir_err = std::acos(std::clamp(
       r.T_ref_cur.translation().normalized().dot(truth.translation().normalized()), -1.0, 1.0));
   EXPECT_LT(dir_err * 180 / M_PI, 2.0);
@@ -86,16 +86,16 @@ void expect_recovers(RelativePoseAlgorithm algorithm) {
 }
 
 TEST(RelativePose, NisterRecoversKnownMotionUpToScale) {
-  expect_recovers(RelativePoseAlgorithm::kNister);
+  ExpectRecovers(RelativePoseAlgorithm::kNister);
 }
 TEST(RelativePose, SteweniusRecoversKnownMotionUpToScale) {
-  expect_recovers(RelativePoseAlgorithm::kStewenius);
+  ExpectRecovers(RelativePoseAlgorithm::kStewenius);
 }
 
 TEST(RelativePose, MapScaleIsMedianDepthOne) {
-  const TwoViews v = make_views(motion(2.0, {0.4, 0, 0.1}), 0.2, 0.0, 6);
+  const TwoViews v = MakeViews(Motion(2.0, {0.4, 0, 0.1}), 0.2, 0.0, 6);
   const TwoViewResult r =
-      initialize_two_view(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 1);
+      InitializeTwoView(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 1);
   ASSERT_TRUE(r.ok) << r.reason;
   std::vector<double> z;
   for (const auto& X : r.points_ref) z.push_back(X.z());
@@ -104,33 +104,33 @@ TEST(RelativePose, MapScaleIsMedianDepthOne) {
 }
 
 TEST(RelativePose, PureRotationIsRejectedForParallax) {
-  const TwoViews v = make_views(motion(5.0, {0, 0, 0}), 0.3, 0.0, 7);
+  const TwoViews v = MakeViews(Motion(5.0, {0, 0, 0}), 0.3, 0.0, 7);
   const TwoViewResult r =
-      initialize_two_view(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 3);
+      InitializeTwoView(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 3);
   EXPECT_FALSE(r.ok);
   EXPECT_FALSE(r.reason.empty());
 }
 
 TEST(RelativePose, TooFewCorrespondences) {
-  const TwoViews v = make_views(motion(2.0, {0.3, 0, 0}), 0.0, 0.0, 8, 20);
+  const TwoViews v = MakeViews(Motion(2.0, {0.3, 0, 0}), 0.0, 0.0, 8, 20);
   const TwoViewResult r =
-      initialize_two_view(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 3);
+      InitializeTwoView(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 3);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.reason.find("too few"), std::string::npos) << r.reason;
 }
 
 TEST(RelativePose, SameSeedSameResultDifferentSeedStillCorrect) {
-  const Eigen::Isometry3d truth = motion(3.0, {0.3, 0.0, 0.1});
-  const TwoViews v = make_views(truth, 0.5, 0.25, 9);
+  const Eigen::Isometry3d truth = Motion(3.0, {0.3, 0.0, 0.1});
+  const TwoViews v = MakeViews(truth, 0.5, 0.25, 9);
   InitOptions init;
   init.min_inlier_ratio = 0.6;
-  const auto a = initialize_two_view(v.a, v.b, Intrinsics(), init, TriangulationOptions(), 77);
-  const auto b = initialize_two_view(v.a, v.b, Intrinsics(), init, TriangulationOptions(), 77);
-  const auto c = initialize_two_view(v.a, v.b, Intrinsics(), init, TriangulationOptions(), 78);
+  const auto a = InitializeTwoView(v.a, v.b, Intrinsics(), init, TriangulationOptions(), 77);
+  const auto b = InitializeTwoView(v.a, v.b, Intrinsics(), init, TriangulationOptions(), 77);
+  const auto c = InitializeTwoView(v.a, v.b, Intrinsics(), init, TriangulationOptions(), 78);
   ASSERT_TRUE(a.ok && b.ok && c.ok);
   EXPECT_EQ(a.T_ref_cur.matrix(), b.T_ref_cur.matrix());
   EXPECT_EQ(a.point_index, b.point_index);
-  EXPECT_LT(rotation_error_deg(c.T_ref_cur.linear(), truth.linear()), 0.3);
+  EXPECT_LT(RotationErrorDeg(c.T_ref_cur.linear(), truth.linear()), 0.3);
 }
 
 }  // namespace

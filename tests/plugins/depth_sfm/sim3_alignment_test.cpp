@@ -18,7 +18,7 @@ TEST(Sim3Alignment, RecoversKnownSimilarity) {
     est.push_back(p);
     gt.push_back(s * R * p + t);
   }
-  const Sim3Alignment a = align_sim3(est, gt);
+  const Sim3Alignment a = AlignSim3(est, gt);
   ASSERT_TRUE(a.ok);
   EXPECT_NEAR(a.scale, s, 1e-9);
   EXPECT_LT((a.R - R).norm(), 1e-9);
@@ -38,15 +38,15 @@ TEST(Sim3Alignment, AteMeasuresNoise) {
     gt.push_back(p);
     est.push_back(0.5 * p + Eigen::Vector3d(g(rng), g(rng), g(rng)));
   }
-  const Sim3Alignment a = align_sim3(est, gt);
+  const Sim3Alignment a = AlignSim3(est, gt);
   ASSERT_TRUE(a.ok);
   // est noise 0.01 per axis, scaled by 2 into gt units: RMSE ~ 2 * 0.01 * sqrt(3).
   EXPECT_NEAR(a.ate_rmse, 0.02 * std::sqrt(3.0), 0.004);
 }
 
 TEST(Sim3Alignment, TooFewPointsOrMismatch) {
-  EXPECT_FALSE(align_sim3({{0, 0, 0}, {1, 0, 0}}, {{0, 0, 0}, {1, 0, 0}}).ok);
-  EXPECT_THROW(align_sim3({{0, 0, 0}}, {}), std::invalid_argument);
+  EXPECT_FALSE(AlignSim3({{0, 0, 0}, {1, 0, 0}}, {{0, 0, 0}, {1, 0, 0}}).ok);
+  EXPECT_THROW(AlignSim3({{0, 0, 0}}, {}), std::invalid_argument);
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ struct Stamped {
 };
 
 // "timestamp rest-of-line" files (TUM layout), comments skipped.
-std::vector<Stamped> read_list(const std::filesystem::path& file) {
+std::vector<Stamped> ReadList(const std::filesystem::path& file) {
   std::vector<Stamped> out;
   std::ifstream in(file);
   std::string line;
@@ -38,7 +38,7 @@ std::vector<Stamped> read_list(const std::filesystem::path& file) {
 }
 
 // The ground-truth camera centre nearest in time (TUM: t tx ty tz qx qy qz qw).
-Eigen::Vector3d centre_at(const std::vector<Stamped>& gt, double t, double* dt) {
+Eigen::Vector3d CentreAt(const std::vector<Stamped>& gt, double t, double* dt) {
   size_t best = 0;
   for (size_t i = 1; i < gt.size(); ++i)
     if (std::abs(gt[i].t - t) < std::abs(gt[best].t - t)) best = i;
@@ -54,12 +54,12 @@ struct DatasetRun {
   double ate_fraction = -1, path = 0, points_per_keyframe = 0, tracking_ms = 0;
 };
 
-DatasetRun run_dataset(const std::string& name, const std::string& gt_file, const Intrinsics& K,
-                       const cv::Mat& distortion = cv::Mat(),
-                       std::map<int64_t, KeyframeSnapshot>* latest = nullptr) {
+DatasetRun RunDataset(const std::string& name, const std::string& gt_file, const Intrinsics& K,
+                      const cv::Mat& distortion = cv::Mat(),
+                      std::map<int64_t, KeyframeSnapshot>* latest = nullptr) {
   const auto dir = trailscope::testing::shared_data(name);
-  const auto images = read_list(dir / "rgb.txt");
-  const auto gt = read_list(dir / gt_file);
+  const auto images = ReadList(dir / "rgb.txt");
+  const auto gt = ReadList(dir / gt_file);
   SparseSfm sfm(SfmOptions(), K, 5);
   DatasetRun out;
   std::map<int, std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector3d>>> per_map;
@@ -75,7 +75,7 @@ DatasetRun run_dataset(const std::string& name, const std::string& gt_file, cons
       img = u;
     }
     const FrameResult r =
-        sfm.process(img, static_cast<int64_t>(images[i].t * 1e9), static_cast<int>(i));
+        sfm.Process(img, static_cast<int64_t>(images[i].t * 1e9), static_cast<int>(i));
     ++out.frames;
     for (const KeyframeSnapshot& k : r.keyframes) {
       points_of[k.id] = k.points;
@@ -88,12 +88,12 @@ DatasetRun run_dataset(const std::string& name, const std::string& gt_file, cons
     }
     ++out.ok;
     double dt = 0;
-    const Eigen::Vector3d c = centre_at(gt, images[i].t, &dt);
+    const Eigen::Vector3d c = CentreAt(gt, images[i].t, &dt);
     if (dt > 0.02) continue;
     per_map[r.map_id].first.push_back(r.T_world_cam.translation);
     per_map[r.map_id].second.push_back(c);
   }
-  for (const KeyframeSnapshot& k : sfm.finish()) {
+  for (const KeyframeSnapshot& k : sfm.Finish()) {
     points_of[k.id] = k.points;
     if (latest) (*latest)[k.id] = k;
   }
@@ -107,7 +107,7 @@ DatasetRun run_dataset(const std::string& name, const std::string& gt_file, cons
   for (const auto& [m, v] : per_map) {
     if (v.first.size() <= best) continue;
     best = v.first.size();
-    const Sim3Alignment a = align_sim3(v.first, v.second);
+    const Sim3Alignment a = AlignSim3(v.first, v.second);
     if (a.ok) out.ate_fraction = a.ate_rmse / a.path_length, out.path = a.path_length;
   }
   std::printf(
@@ -122,7 +122,7 @@ TEST(SparseSfmDatasets, NewTsukuba) {
   TRAILSCOPE_REQUIRE_SHARED_DATA("new_tsukuba_150");
   Intrinsics K;  // README: fx = fy = 615, cx = 320, cy = 240
   K.fx = K.fy = 615, K.cx = 320, K.cy = 240;
-  const DatasetRun r = run_dataset("new_tsukuba_150", "groundtruth_tum.txt", K);
+  const DatasetRun r = RunDataset("new_tsukuba_150", "groundtruth_tum.txt", K);
   EXPECT_GE(r.ok, 120);
   EXPECT_GE(r.ate_fraction, 0);
   EXPECT_LE(r.ate_fraction, 0.02);
@@ -132,7 +132,7 @@ TEST(SparseSfmDatasets, VispCastle) {
   TRAILSCOPE_REQUIRE_SHARED_DATA("visp_castle_simu");
   Intrinsics K;  // README: px = py = 700, u0 = 320, v0 = 240
   K.fx = K.fy = 700, K.cx = 320, K.cy = 240;
-  const DatasetRun r = run_dataset("visp_castle_simu", "groundtruth_tum.txt", K);
+  const DatasetRun r = RunDataset("visp_castle_simu", "groundtruth_tum.txt", K);
   // Only ~16% of each image is textured (the castle): report, and require honesty, not accuracy.
   EXPECT_EQ(r.frames, 40);
   if (r.ate_fraction >= 0) EXPECT_LE(r.ate_fraction, 0.05);
@@ -144,12 +144,12 @@ TEST(SparseSfmDatasets, TumDesk9Frames) {
   K.fx = 517.3, K.fy = 516.5, K.cx = 318.6, K.cy = 255.3;
   const cv::Mat d = (cv::Mat_<double>(1, 5) << 0.2624, -0.9531, -0.0054, 0.0026, 1.1633);
   std::map<int64_t, KeyframeSnapshot> latest;
-  const DatasetRun r = run_dataset("tum_fr1_desk_9frames", "groundtruth.txt", K, d, &latest);
+  const DatasetRun r = RunDataset("tum_fr1_desk_9frames", "groundtruth.txt", K, d, &latest);
   EXPECT_EQ(r.frames, 9);  // 9 frames, 11 cm: too short for a trajectory error (README)
   // Depth check against the Kinect depth (registered to the colour image, metres = value / 5000),
   // undistorted like the images (nearest neighbour), after one median scale per keyframe.
   const auto dir = trailscope::testing::shared_data("tum_fr1_desk_9frames");
-  const auto depths = read_list(dir / "depth.txt");
+  const auto depths = ReadList(dir / "depth.txt");
   const cv::Mat Kcv = (cv::Mat_<double>(3, 3) << K.fx, 0, K.cx, 0, K.fy, K.cy, 0, 0, 1);
   cv::Mat map1, map2;
   cv::initUndistortRectifyMap(Kcv, d, cv::Mat(), Kcv, cv::Size(K.width, K.height), CV_32FC1, map1,

@@ -12,12 +12,12 @@
 namespace trailscope::depth_sfm {
 namespace {
 
-const std::vector<Eigen::Isometry3d>& flight_poses() {
-  static const auto p = testing::corridor_flight(150);
+const std::vector<Eigen::Isometry3d>& FlightPoses() {
+  static const auto p = testing::CorridorFlight(150);
   return p;
 }
-const std::vector<cv::Mat>& flight_images() {
-  static const auto f = testing::render_flight_grey(flight_poses());
+const std::vector<cv::Mat>& FlightImages() {
+  static const auto f = testing::RenderFlightGrey(FlightPoses());
   return f;
 }
 
@@ -32,23 +32,23 @@ struct RunLog {
   std::vector<KeyframeSnapshot> keyframes;
 };
 
-RunLog run(const std::vector<Frame>& frames, uint64_t seed = 3) {
-  SparseSfm sfm(SfmOptions(), testing::intrinsics_of(testing::pinhole()), seed);
+RunLog RunSfm(const std::vector<Frame>& frames, uint64_t seed = 3) {
+  SparseSfm sfm(SfmOptions(), testing::IntrinsicsOf(testing::Pinhole()), seed);
   RunLog r;
   for (size_t i = 0; i < frames.size(); ++i) {
     FrameResult f =
-        sfm.process(frames[i].grey, static_cast<int64_t>(i) * 33333333, static_cast<int>(i));
+        sfm.Process(frames[i].grey, static_cast<int64_t>(i) * 33333333, static_cast<int>(i));
     for (const KeyframeSnapshot& k : f.keyframes) r.keyframes.push_back(k);
     r.results.push_back(std::move(f));
   }
-  for (KeyframeSnapshot& k : sfm.finish()) r.keyframes.push_back(k);
+  for (KeyframeSnapshot& k : sfm.Finish()) r.keyframes.push_back(k);
   return r;
 }
 
 // Honesty: within each map, the frames claiming "ok" align to the truth by one Sim(3) with every
 // frame's error below `tol` of that map's ground-truth path extent (max distance between ok
 // frames).
-void expect_ok_frames_are_right(const RunLog& r, const std::vector<Frame>& frames, double tol) {
+void ExpectOkFramesAreRight(const RunLog& r, const std::vector<Frame>& frames, double tol) {
   std::map<int, std::vector<int>> by_map;
   for (const FrameResult& f : r.results)
     if (f.state == TrackingState::kOk) {
@@ -67,7 +67,7 @@ void expect_ok_frames_are_right(const RunLog& r, const std::vector<Frame>& frame
     for (const auto& a : gt)
       for (const auto& b : gt) extent = std::max(extent, (a - b).norm());
     if (seqs.size() < 5 || extent < 0.05) continue;  // too short to align meaningfully
-    const Sim3Alignment a = align_sim3(est, gt);
+    const Sim3Alignment a = AlignSim3(est, gt);
     ASSERT_TRUE(a.ok);
     for (size_t i = 0; i < seqs.size(); ++i)
       EXPECT_LT((a.apply(est[i]) - gt[i]).norm(), tol * extent)
@@ -75,18 +75,18 @@ void expect_ok_frames_are_right(const RunLog& r, const std::vector<Frame>& frame
   }
 }
 
-std::vector<Frame> flight_segment(int from, int to, int step = 1) {
+std::vector<Frame> FlightSegment(int from, int to, int step = 1) {
   std::vector<Frame> out;
-  for (int i = from; i < to; i += step) out.push_back({flight_images()[i], flight_poses()[i]});
+  for (int i = from; i < to; i += step) out.push_back({FlightImages()[i], FlightPoses()[i]});
   return out;
 }
 
 TEST(SparseSfmRobustness, BlankFramesAreLostThenRecovered) {
-  std::vector<Frame> frames = flight_segment(0, 40);
+  std::vector<Frame> frames = FlightSegment(0, 40);
   const cv::Mat blank(480, 640, CV_8U, cv::Scalar(128));
-  for (int i = 0; i < 8; ++i) frames.push_back({blank, flight_poses()[40 + i], false});
-  for (const Frame& f : flight_segment(48, 100)) frames.push_back(f);
-  const RunLog r = run(frames);
+  for (int i = 0; i < 8; ++i) frames.push_back({blank, FlightPoses()[40 + i], false});
+  for (const Frame& f : FlightSegment(48, 100)) frames.push_back(f);
+  const RunLog r = RunSfm(frames);
   for (int i = 40; i < 48; ++i) {
     EXPECT_NE(r.results[i].state, TrackingState::kOk) << "blank frame " << i << " claims ok";
     EXPECT_FALSE(r.results[i].is_new_keyframe);
@@ -105,7 +105,7 @@ TEST(SparseSfmRobustness, BlankFramesAreLostThenRecovered) {
   for (int i = recovered_at; i < static_cast<int>(r.results.size()); ++i)
     ok_after += r.results[i].state == TrackingState::kOk;
   EXPECT_GE(ok_after, static_cast<int>(r.results.size()) - recovered_at - 2);
-  expect_ok_frames_are_right(r, frames, 0.05);
+  ExpectOkFramesAreRight(r, frames, 0.05);
   // Every keyframe of the first map was closed with a final revision at the reset.
   std::map<int64_t, bool> final_of;
   for (const KeyframeSnapshot& k : r.keyframes) final_of[k.id] = final_of[k.id] || k.final;
@@ -113,13 +113,13 @@ TEST(SparseSfmRobustness, BlankFramesAreLostThenRecovered) {
 }
 
 TEST(SparseSfmRobustness, LowTextureNeverClaimsTracking) {
-  std::vector<Frame> frames = flight_segment(0, 40);
+  std::vector<Frame> frames = FlightSegment(0, 40);
   for (Frame& f : frames) {
     cv::Mat flat;
     f.grey.convertTo(flat, CV_8U, 0.02, 120);  // ~5 grey levels of texture left
     f.grey = flat;
   }
-  const RunLog r = run(frames);
+  const RunLog r = RunSfm(frames);
   for (const FrameResult& f : r.results) {
     EXPECT_EQ(f.state, TrackingState::kInitializing) << "frame " << f.seq << ": " << f.reason;
     EXPECT_FALSE(f.is_new_keyframe);
@@ -128,7 +128,7 @@ TEST(SparseSfmRobustness, LowTextureNeverClaimsTracking) {
 }
 
 // Camera at the flight's frame-40 position rotating about its vertical axis.
-std::vector<Frame> rotation_frames(int n, double deg_per_frame, const Eigen::Isometry3d& start) {
+std::vector<Frame> RotationFrames(int n, double deg_per_frame, const Eigen::Isometry3d& start) {
   std::vector<Eigen::Isometry3d> poses;
   for (int i = 0; i < n; ++i) {
     Eigen::Isometry3d T = start;
@@ -137,14 +137,14 @@ std::vector<Frame> rotation_frames(int n, double deg_per_frame, const Eigen::Iso
                              .toRotationMatrix();
     poses.push_back(T);
   }
-  const std::vector<cv::Mat> imgs = testing::render_flight_grey(poses);
+  const std::vector<cv::Mat> imgs = testing::RenderFlightGrey(poses);
   std::vector<Frame> out;
   for (int i = 0; i < n; ++i) out.push_back({imgs[i], poses[i]});
   return out;
 }
 
 TEST(SparseSfmRobustness, PureRotationNeverInitialises) {
-  const RunLog r = run(rotation_frames(50, 0.6, flight_poses()[40]));
+  const RunLog r = RunSfm(RotationFrames(50, 0.6, FlightPoses()[40]));
   for (const FrameResult& f : r.results) {
     EXPECT_EQ(f.state, TrackingState::kInitializing) << "frame " << f.seq << ": " << f.reason;
   }
@@ -152,9 +152,9 @@ TEST(SparseSfmRobustness, PureRotationNeverInitialises) {
 }
 
 TEST(SparseSfmRobustness, RotationAfterInitialisationIsTrackedHonestly) {
-  std::vector<Frame> frames = flight_segment(0, 41);
-  for (const Frame& f : rotation_frames(60, 0.75, flight_poses()[40])) frames.push_back(f);
-  const RunLog r = run(frames);
+  std::vector<Frame> frames = FlightSegment(0, 41);
+  for (const Frame& f : RotationFrames(60, 0.75, FlightPoses()[40])) frames.push_back(f);
+  const RunLog r = RunSfm(frames);
   // While the map is in view the rotation is tracked; every ok frame's rotation relative to the
   // last pre-rotation frame matches the truth.
   ASSERT_EQ(r.results[40].state, TrackingState::kOk);
@@ -170,13 +170,13 @@ TEST(SparseSfmRobustness, RotationAfterInitialisationIsTrackedHonestly) {
     EXPECT_LT(rel_est.angularDistance(rel_gt) * 180 / M_PI, 0.5) << "frame " << i;
   }
   EXPECT_GE(ok, 20) << "rotation should be tracked while the map is in view";
-  expect_ok_frames_are_right(r, frames, 0.05);
+  ExpectOkFramesAreRight(r, frames, 0.05);
 }
 
 TEST(SparseSfmRobustness, FastMotionIsHonest) {
-  const std::vector<Frame> frames = flight_segment(0, 150, 5);  // 5x the speed: ~12 cm a frame
-  const RunLog r = run(frames);
-  expect_ok_frames_are_right(r, frames, 0.05);
+  const std::vector<Frame> frames = FlightSegment(0, 150, 5);  // 5x the speed: ~12 cm a frame
+  const RunLog r = RunSfm(frames);
+  ExpectOkFramesAreRight(r, frames, 0.05);
   int ok = 0;
   for (const FrameResult& f : r.results) ok += f.state == TrackingState::kOk;
   std::printf("[ fast motion ] %d/%zu frames ok, %d maps\n", ok, frames.size(),
@@ -184,7 +184,7 @@ TEST(SparseSfmRobustness, FastMotionIsHonest) {
 }
 
 // The first frame at or after `from` that claims ok, or -1.
-int first_ok_from(const RunLog& r, int from) {
+int FirstOkFrom(const RunLog& r, int from) {
   for (int i = from; i < static_cast<int>(r.results.size()); ++i)
     if (r.results[i].state == TrackingState::kOk) return i;
   return -1;
@@ -194,19 +194,19 @@ int first_ok_from(const RunLog& r, int from) {
 // then normal motion again: the burst must not be claimed as well tracked, and tracking must come
 // back (same map or a new one) once the motion is trackable.
 TEST(SparseSfmRobustness, FastMotionBurstIsLostThenRecovered) {
-  std::vector<Frame> frames = flight_segment(0, 40);
-  for (const Frame& f : flight_segment(40, 110, 35)) frames.push_back(f);  // 40, 75
+  std::vector<Frame> frames = FlightSegment(0, 40);
+  for (const Frame& f : FlightSegment(40, 110, 35)) frames.push_back(f);  // 40, 75
   const int resume = static_cast<int>(frames.size());
-  for (const Frame& f : flight_segment(110, 150)) frames.push_back(f);
-  const RunLog r = run(frames);
+  for (const Frame& f : FlightSegment(110, 150)) frames.push_back(f);
+  const RunLog r = RunSfm(frames);
   ASSERT_EQ(r.results[40].state, TrackingState::kOk);
-  expect_ok_frames_are_right(r, frames, 0.05);
-  const int recovered_at = first_ok_from(r, resume);
+  ExpectOkFramesAreRight(r, frames, 0.05);
+  const int recovered_at = FirstOkFrom(r, resume);
   ASSERT_GE(recovered_at, 0) << "never tracked again after the burst";
   EXPECT_LE(recovered_at - resume, 25);
   EXPECT_NE(r.results[41].state, TrackingState::kOk) << "the 85 cm jump claims ok";
   std::printf("[ burst ] jump frame %s, ok again %d frames after the burst, %d maps\n",
-              to_string(r.results[41].state), recovered_at - resume, r.results.back().map_id + 1);
+              ToString(r.results[41].state), recovered_at - resume, r.results.back().map_id + 1);
   int ok_after = 0;
   for (int i = recovered_at; i < static_cast<int>(r.results.size()); ++i)
     ok_after += r.results[i].state == TrackingState::kOk;
@@ -214,14 +214,14 @@ TEST(SparseSfmRobustness, FastMotionBurstIsLostThenRecovered) {
 }
 
 TEST(SparseSfmRobustness, TeleportIsNotTrackedAsOk) {
-  std::vector<Frame> frames = flight_segment(0, 50);
-  for (const Frame& f : flight_segment(120, 150)) frames.push_back(f);  // jump 70 frames ahead
-  const RunLog r = run(frames);
+  std::vector<Frame> frames = FlightSegment(0, 50);
+  for (const Frame& f : FlightSegment(120, 150)) frames.push_back(f);  // jump 70 frames ahead
+  const RunLog r = RunSfm(frames);
   ASSERT_EQ(r.results[49].state, TrackingState::kOk);
   EXPECT_NE(r.results[50].state, TrackingState::kOk) << r.results[50].reason;
-  expect_ok_frames_are_right(r, frames, 0.05);
+  ExpectOkFramesAreRight(r, frames, 0.05);
   // ...and after the jump it re-initialises on the new view.
-  const int recovered_at = first_ok_from(r, 50);
+  const int recovered_at = FirstOkFrom(r, 50);
   ASSERT_GE(recovered_at, 0) << "never re-initialised after the teleport";
   EXPECT_LE(recovered_at - 50, 25);
   EXPECT_GT(r.results[recovered_at].map_id, r.results[49].map_id);

@@ -17,12 +17,12 @@ namespace {
 
 constexpr int kFrames = 150;
 
-const std::vector<Eigen::Isometry3d>& poses() {
-  static const std::vector<Eigen::Isometry3d> p = testing::corridor_flight(kFrames);
+const std::vector<Eigen::Isometry3d>& Poses() {
+  static const std::vector<Eigen::Isometry3d> p = testing::CorridorFlight(kFrames);
   return p;
 }
-const std::vector<cv::Mat>& images() {
-  static const std::vector<cv::Mat> frames = testing::render_flight_grey(poses());
+const std::vector<cv::Mat>& Images() {
+  static const std::vector<cv::Mat> frames = testing::RenderFlightGrey(Poses());
   return frames;
 }
 
@@ -32,7 +32,7 @@ struct RunLog {
   std::vector<KeyframeSnapshot> all;
 };
 
-void record(RunLog* log, FrameResult r) {
+void Record(RunLog* log, FrameResult r) {
   for (const KeyframeSnapshot& k : r.keyframes) {
     log->latest[k.id] = k;
     log->all.push_back(k);
@@ -40,28 +40,28 @@ void record(RunLog* log, FrameResult r) {
   log->frames.push_back(std::move(r));
 }
 
-RunLog run(uint64_t seed, int frames = kFrames, const SfmOptions& options = SfmOptions()) {
-  SparseSfm sfm(options, testing::intrinsics_of(testing::pinhole()), seed);
+RunLog RunSfm(uint64_t seed, int frames = kFrames, const SfmOptions& options = SfmOptions()) {
+  SparseSfm sfm(options, testing::IntrinsicsOf(testing::Pinhole()), seed);
   RunLog log;
-  for (int i = 0; i < frames; ++i) record(&log, sfm.process(images()[i], i * 33333333LL, i));
-  for (KeyframeSnapshot& k : sfm.finish()) {
+  for (int i = 0; i < frames; ++i) Record(&log, sfm.Process(Images()[i], i * 33333333LL, i));
+  for (KeyframeSnapshot& k : sfm.Finish()) {
     log.latest[k.id] = k;
     log.all.push_back(k);
   }
   return log;
 }
 
-const RunLog& reference_run() {
-  static const RunLog log = run(7);
+const RunLog& ReferenceRun() {
+  static const RunLog log = RunSfm(7);
   return log;
 }
 
-bool same_mat(const cv::Mat& a, const cv::Mat& b) {
+bool SameMat(const cv::Mat& a, const cv::Mat& b) {
   if (a.size() != b.size() || a.type() != b.type()) return false;
   return std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;  // NaN-safe bitwise compare
 }
 
-void expect_identical(const RunLog& a, const RunLog& b) {
+void ExpectIdentical(const RunLog& a, const RunLog& b) {
   ASSERT_EQ(a.frames.size(), b.frames.size());
   for (size_t i = 0; i < a.frames.size(); ++i) {
     const FrameResult &x = a.frames[i], &y = b.frames[i];
@@ -74,15 +74,15 @@ void expect_identical(const RunLog& a, const RunLog& b) {
   for (size_t i = 0; i < a.all.size(); ++i) {
     ASSERT_EQ(a.all[i].id, b.all[i].id);
     ASSERT_EQ(a.all[i].revision, b.all[i].revision);
-    ASSERT_TRUE(same_mat(a.all[i].inverse_depth, b.all[i].inverse_depth))
+    ASSERT_TRUE(SameMat(a.all[i].inverse_depth, b.all[i].inverse_depth))
         << "keyframe " << a.all[i].id;
-    ASSERT_TRUE(same_mat(a.all[i].variance, b.all[i].variance)) << "keyframe " << a.all[i].id;
+    ASSERT_TRUE(SameMat(a.all[i].variance, b.all[i].variance)) << "keyframe " << a.all[i].id;
   }
 }
 
 // Revisions count 0, 1, 2, ... per keyframe, none after the final one, every keyframe ends final,
 // and bundle adjustment re-emitted at least one keyframe.
-void expect_keyframe_contract(const RunLog& log) {
+void ExpectKeyframeContract(const RunLog& log) {
   std::map<int64_t, int> last_revision;
   std::map<int64_t, bool> finalised;
   for (const KeyframeSnapshot& k : log.all) {
@@ -104,7 +104,7 @@ void expect_keyframe_contract(const RunLog& log) {
 // One 150-frame run per test process (gtest_discover_tests runs each test alone): accuracy and
 // the keyframe contract on the same run.
 TEST(SparseSfm, CorridorFlightAccuracyAndKeyframeContract) {
-  const RunLog& log = reference_run();
+  const RunLog& log = ReferenceRun();
   int first_ok = -1, lost = 0;
   std::vector<Eigen::Vector3d> est, gt;
   for (const FrameResult& r : log.frames) {
@@ -112,7 +112,7 @@ TEST(SparseSfm, CorridorFlightAccuracyAndKeyframeContract) {
     if (first_ok >= 0 && r.state != TrackingState::kOk) ++lost;
     if (r.state == TrackingState::kOk) {
       est.push_back(r.T_world_cam.translation);
-      gt.push_back(poses()[r.seq].translation());
+      gt.push_back(Poses()[r.seq].translation());
     }
   }
   StageTimings sum;
@@ -130,7 +130,7 @@ TEST(SparseSfm, CorridorFlightAccuracyAndKeyframeContract) {
   EXPECT_LE(first_ok, 20) << "initialisation took too long";
   EXPECT_EQ(lost, 0) << "tracking lost after initialisation";
   ASSERT_EQ(log.frames.back().map_id, 0) << "the map was re-initialised";
-  const Sim3Alignment a = align_sim3(est, gt);
+  const Sim3Alignment a = AlignSim3(est, gt);
   ASSERT_TRUE(a.ok);
   const double ate_fraction = a.ate_rmse / a.path_length;
   std::printf("[ corridor ] frames ok %zu/%d, ATE %.4f m over %.3f m = %.3f%%, scale %.4f\n",
@@ -146,7 +146,7 @@ TEST(SparseSfm, CorridorFlightAccuracyAndKeyframeContract) {
     ASSERT_EQ(k.inverse_depth.type(), CV_32F);
     ASSERT_EQ(k.variance.size(), k.inverse_depth.size());
     ASSERT_EQ(k.grey.size(), k.inverse_depth.size());
-    const cv::Mat depth = testing::render_depth(poses()[k.seq]);
+    const cv::Mat depth = testing::RenderDepth(Poses()[k.seq]);
     int n = 0;
     for (int v = 0; v < depth.rows; ++v)
       for (int u = 0; u < depth.cols; ++u) {
@@ -183,41 +183,41 @@ TEST(SparseSfm, CorridorFlightAccuracyAndKeyframeContract) {
   std::sort(depth_sigma.begin(), depth_sigma.end());
   std::printf("[ corridor ] relative inverse-depth sigma: nearest point %.3f%%, farthest %.3f%%\n",
               100 * depth_sigma.front().second, 100 * depth_sigma.back().second);
-  expect_keyframe_contract(log);
+  ExpectKeyframeContract(log);
 }
 
 // Bit-identical results from the same seed (40 frames: initialisation and several keyframes with
 // bundle adjustment).
-TEST(SparseSfm, SameSeedSameOutput) { expect_identical(run(11, 40), run(11, 40)); }
+TEST(SparseSfm, SameSeedSameOutput) { ExpectIdentical(RunSfm(11, 40), RunSfm(11, 40)); }
 
 TEST(SparseSfm, DifferentSeedStillAccurate) {
-  const RunLog log = run(12345, 40);
+  const RunLog log = RunSfm(12345, 40);
   int ok = 0;
   for (const FrameResult& r : log.frames) ok += r.state == TrackingState::kOk;
   EXPECT_GE(ok, 28);
 }
 
 TEST(SparseSfm, TwoInstancesInterleavedEqualAlone) {
-  const Intrinsics K = testing::intrinsics_of(testing::pinhole());
+  const Intrinsics K = testing::IntrinsicsOf(testing::Pinhole());
   constexpr int kInterleaved = 50;
   SparseSfm a(SfmOptions(), K, 7), b(SfmOptions(), K, 99);
   RunLog la, lb;
   for (int i = 0; i < kInterleaved; ++i) {
-    record(&la, a.process(images()[i], i * 33333333LL, i));
+    Record(&la, a.Process(Images()[i], i * 33333333LL, i));
     // b sees the flight backwards for a while: a different stream in the same process.
     const int j = kFrames - 1 - i;
-    record(&lb, b.process(images()[j], i * 33333333LL, i));
+    Record(&lb, b.Process(Images()[j], i * 33333333LL, i));
   }
-  for (KeyframeSnapshot& k : a.finish()) la.all.push_back(k);
-  expect_identical(run(7, kInterleaved), la);
+  for (KeyframeSnapshot& k : a.Finish()) la.all.push_back(k);
+  ExpectIdentical(RunSfm(7, kInterleaved), la);
 }
 
 TEST(SparseSfm, RejectsBadInput) {
-  const Intrinsics K = testing::intrinsics_of(testing::pinhole());
+  const Intrinsics K = testing::IntrinsicsOf(testing::Pinhole());
   SparseSfm sfm(SfmOptions(), K, 1);
-  EXPECT_THROW(sfm.process(cv::Mat(), 0, 0), std::invalid_argument);
-  EXPECT_THROW(sfm.process(cv::Mat(480, 640, CV_8UC3, cv::Scalar(0)), 0, 0), std::invalid_argument);
-  EXPECT_THROW(sfm.process(cv::Mat(240, 320, CV_8UC1, cv::Scalar(0)), 0, 0), std::invalid_argument);
+  EXPECT_THROW(sfm.Process(cv::Mat(), 0, 0), std::invalid_argument);
+  EXPECT_THROW(sfm.Process(cv::Mat(480, 640, CV_8UC3, cv::Scalar(0)), 0, 0), std::invalid_argument);
+  EXPECT_THROW(sfm.Process(cv::Mat(240, 320, CV_8UC1, cv::Scalar(0)), 0, 0), std::invalid_argument);
   SfmOptions bad;
   bad.bundle.window_keyframes = 1;
   std::string error;

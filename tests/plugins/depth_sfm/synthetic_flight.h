@@ -24,16 +24,15 @@ struct FlightFrame {
   cv::Mat depth;
 };
 
-inline trailscope::testing::PinholeK pinhole() { return {}; }
+inline trailscope::testing::PinholeK Pinhole() { return {}; }
 
-inline Intrinsics intrinsics_of(const trailscope::testing::PinholeK& k) {
+inline Intrinsics IntrinsicsOf(const trailscope::testing::PinholeK& k) {
   Intrinsics K;
   K.fx = k.fx, K.fy = k.fy, K.cx = k.cx, K.cy = k.cy, K.width = k.width, K.height = k.height;
   return K;
 }
 
-inline Eigen::Isometry3d make_pose(const Eigen::Vector3d& c, double yaw, double pitch,
-                                   double roll) {
+inline Eigen::Isometry3d MakePose(const Eigen::Vector3d& c, double yaw, double pitch, double roll) {
   // OpenCV camera axes: yaw about y (down), pitch about x (right), roll about z (forward).
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) *
@@ -46,31 +45,31 @@ inline Eigen::Isometry3d make_pose(const Eigen::Vector3d& c, double yaw, double 
 
 // A forward flight down the corridor with lateral sway, height change and yaw: `frames` poses over
 // `length` metres of forward motion.
-inline std::vector<Eigen::Isometry3d> corridor_flight(int frames, double length = 3.6) {
+inline std::vector<Eigen::Isometry3d> CorridorFlight(int frames, double length = 3.6) {
   std::vector<Eigen::Isometry3d> poses;
   for (int i = 0; i < frames; ++i) {
     const double a = static_cast<double>(i) / std::max(1, frames - 1);
     const Eigen::Vector3d c(0.5 * std::sin(2 * M_PI * a), 0.15 * std::sin(4 * M_PI * a),
                             0.2 + length * a);
     poses.push_back(
-        make_pose(c, 0.12 * std::sin(2 * M_PI * a + 0.5), 0.08, 0.03 * std::sin(6 * M_PI * a)));
+        MakePose(c, 0.12 * std::sin(2 * M_PI * a + 0.5), 0.08, 0.03 * std::sin(6 * M_PI * a)));
   }
   return poses;
 }
 
-inline std::vector<FlightFrame> render_flight(const std::vector<Eigen::Isometry3d>& poses,
-                                              uint32_t scene_seed = 3) {
+inline std::vector<FlightFrame> RenderFlight(const std::vector<Eigen::Isometry3d>& poses,
+                                             uint32_t scene_seed = 3) {
   const auto scene = trailscope::testing::make_corridor_scene(scene_seed);
   std::vector<FlightFrame> out;
   for (const Eigen::Isometry3d& T : poses) {
-    auto view = trailscope::testing::render_rects(scene, pinhole(), T);
+    auto view = trailscope::testing::render_rects(scene, Pinhole(), T);
     out.push_back({T, view.grey, view.depth});
   }
   return out;
 }
 
 // FNV-1a over the pose matrices and the scene seed: the key of a cached rendering.
-inline uint64_t flight_key(const std::vector<Eigen::Isometry3d>& poses, uint32_t scene_seed) {
+inline uint64_t FlightKey(const std::vector<Eigen::Isometry3d>& poses, uint32_t scene_seed) {
   uint64_t h = 1469598103934665603ull ^ scene_seed;
   for (const Eigen::Isometry3d& T : poses) {
     const Eigen::Matrix4d M = T.matrix();
@@ -83,16 +82,16 @@ inline uint64_t flight_key(const std::vector<Eigen::Isometry3d>& poses, uint32_t
 // Grey images of a flight (no depth), rendered once and cached as raw bytes in the build tree
 // (TRAILSCOPE_BINARY_DIR/test_cache): rendering is ~50 ms a frame, reading the cache ~0.1 ms.
 // Written to a temporary file and renamed, so concurrent test processes never read half a file.
-inline std::vector<cv::Mat> render_flight_grey(const std::vector<Eigen::Isometry3d>& poses,
-                                               uint32_t scene_seed = 3) {
-  const auto K = pinhole();
+inline std::vector<cv::Mat> RenderFlightGrey(const std::vector<Eigen::Isometry3d>& poses,
+                                             uint32_t scene_seed = 3) {
+  const auto K = Pinhole();
   const size_t frame_bytes = static_cast<size_t>(K.width) * K.height;
   std::vector<cv::Mat> out;
 #ifdef TRAILSCOPE_BINARY_DIR
   const std::filesystem::path dir = std::filesystem::path(TRAILSCOPE_BINARY_DIR) / "test_cache";
   char name[64];
   std::snprintf(name, sizeof(name), "sfm_flight_%016llx.raw",
-                static_cast<unsigned long long>(flight_key(poses, scene_seed)));
+                static_cast<unsigned long long>(FlightKey(poses, scene_seed)));
   const std::filesystem::path file = dir / name;
   if (FILE* f = std::fopen(file.c_str(), "rb")) {
     for (size_t i = 0; i < poses.size(); ++i) {
@@ -126,12 +125,12 @@ inline std::vector<cv::Mat> render_flight_grey(const std::vector<Eigen::Isometry
 }
 
 // Exact depth of one view (rendered on demand: tests need it only at keyframes).
-inline cv::Mat render_depth(const Eigen::Isometry3d& T_world_cam, uint32_t scene_seed = 3) {
+inline cv::Mat RenderDepth(const Eigen::Isometry3d& T_world_cam, uint32_t scene_seed = 3) {
   static std::map<uint32_t, std::vector<trailscope::testing::TexturedRect>> scenes;
   auto it = scenes.find(scene_seed);
   if (it == scenes.end())
     it = scenes.emplace(scene_seed, trailscope::testing::make_corridor_scene(scene_seed)).first;
-  return trailscope::testing::render_rects(it->second, pinhole(), T_world_cam).depth;
+  return trailscope::testing::render_rects(it->second, Pinhole(), T_world_cam).depth;
 }
 
 }  // namespace trailscope::depth_sfm::testing

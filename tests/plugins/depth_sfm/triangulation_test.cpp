@@ -8,22 +8,22 @@ namespace {
 Intrinsics K() { return Intrinsics(); }
 
 // Camera at centre c looking down +z (identity rotation): T_cam_world = translation(-c).
-Eigen::Isometry3d cam_at(const Eigen::Vector3d& c) {
+Eigen::Isometry3d CamAt(const Eigen::Vector3d& c) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation() = -c;
   return T;
 }
 
-TriangulationView view(const Eigen::Isometry3d& T_cw, const Eigen::Vector3d& X) {
+TriangulationView View(const Eigen::Isometry3d& T_cw, const Eigen::Vector3d& X) {
   return {T_cw, K().project(T_cw * X)};
 }
 
 TEST(Triangulation, RecoversExactPoint) {
   const Eigen::Vector3d X(0.3, -0.2, 4.0);
   const std::vector<TriangulationView> views = {
-      view(cam_at({0, 0, 0}), X), view(cam_at({0.5, 0, 0}), X), view(cam_at({0.2, 0.3, 0.4}), X)};
-  const TriangulationResult r = triangulate(views, K(), TriangulationOptions());
-  ASSERT_TRUE(r.ok()) << to_string(r.status);
+      View(CamAt({0, 0, 0}), X), View(CamAt({0.5, 0, 0}), X), View(CamAt({0.2, 0.3, 0.4}), X)};
+  const TriangulationResult r = Triangulate(views, K(), TriangulationOptions());
+  ASSERT_TRUE(r.ok()) << ToString(r.status);
   EXPECT_LT((r.X_world - X).norm(), 1e-6);
   EXPECT_LT(r.max_reprojection_error_px, 1e-6);
   EXPECT_NEAR(r.parallax_deg, 7.4, 0.3);  // widest pair: the 0.58 m baseline at 4 m
@@ -35,46 +35,46 @@ TEST(Triangulation, RejectsPointBehindTheCameras) {
   const Eigen::Vector3d X(0.2, 0.1, -5.0);
   std::vector<TriangulationView> views;
   for (const Eigen::Vector3d c : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0)}) {
-    const Eigen::Vector3d Xc = cam_at(c) * X;
-    views.push_back({cam_at(c), Eigen::Vector2d(K().fx * Xc.x() / Xc.z() + K().cx,
-                                                K().fy * Xc.y() / Xc.z() + K().cy)});
+    const Eigen::Vector3d Xc = CamAt(c) * X;
+    views.push_back({CamAt(c), Eigen::Vector2d(K().fx * Xc.x() / Xc.z() + K().cx,
+                                               K().fy * Xc.y() / Xc.z() + K().cy)});
   }
-  const TriangulationResult r = triangulate(views, K(), TriangulationOptions());
+  const TriangulationResult r = Triangulate(views, K(), TriangulationOptions());
   EXPECT_EQ(r.status, TriangulationStatus::kBehindCamera);
 }
 
 TEST(Triangulation, RejectsLargeReprojectionError) {
   const Eigen::Vector3d X(0.3, -0.2, 4.0);
-  std::vector<TriangulationView> views = {view(cam_at({0, 0, 0}), X), view(cam_at({0.5, 0, 0}), X),
-                                          view(cam_at({0.2, 0.3, 0.4}), X)};
+  std::vector<TriangulationView> views = {View(CamAt({0, 0, 0}), X), View(CamAt({0.5, 0, 0}), X),
+                                          View(CamAt({0.2, 0.3, 0.4}), X)};
   views[2].pixel += Eigen::Vector2d(0, 12);  // one inconsistent view
-  const TriangulationResult r = triangulate(views, K(), TriangulationOptions());
+  const TriangulationResult r = Triangulate(views, K(), TriangulationOptions());
   EXPECT_EQ(r.status, TriangulationStatus::kReprojectionError);
   EXPECT_GT(r.max_reprojection_error_px, TriangulationOptions().max_reprojection_error_px);
   // The same views pass with a looser threshold: the check, not the solver, rejected them.
   TriangulationOptions loose;
   loose.max_reprojection_error_px = 20;
-  EXPECT_TRUE(triangulate(views, K(), loose).ok());
+  EXPECT_TRUE(Triangulate(views, K(), loose).ok());
 }
 
 TEST(Triangulation, RejectsLowParallax) {
   const Eigen::Vector3d X(0.0, 0.0, 10.0);
-  const std::vector<TriangulationView> views = {view(cam_at({0, 0, 0}), X),
-                                                view(cam_at({0.01, 0, 0}), X)};
-  const TriangulationResult r = triangulate(views, K(), TriangulationOptions());
+  const std::vector<TriangulationView> views = {View(CamAt({0, 0, 0}), X),
+                                                View(CamAt({0.01, 0, 0}), X)};
+  const TriangulationResult r = Triangulate(views, K(), TriangulationOptions());
   EXPECT_EQ(r.status, TriangulationStatus::kLowParallax);
   EXPECT_NEAR(r.parallax_deg, 0.0573, 0.002);
 }
 
 TEST(Triangulation, NeedsTwoViews) {
-  const std::vector<TriangulationView> one = {view(cam_at({0, 0, 0}), {0, 0, 3})};
-  EXPECT_EQ(triangulate(one, K(), TriangulationOptions()).status, TriangulationStatus::kDegenerate);
+  const std::vector<TriangulationView> one = {View(CamAt({0, 0, 0}), {0, 0, 3})};
+  EXPECT_EQ(Triangulate(one, K(), TriangulationOptions()).status, TriangulationStatus::kDegenerate);
 }
 
 TEST(Triangulation, RayAngle) {
-  EXPECT_NEAR(ray_angle_deg({1, 0, 0}, {0, 1, 0}), 90.0, 1e-12);
-  EXPECT_NEAR(ray_angle_deg({1, 0, 0}, {1, 0, 0}), 0.0, 1e-12);
-  EXPECT_NEAR(ray_angle_deg({1, 0, 0}, {1, 1, 0}), 45.0, 1e-12);
+  EXPECT_NEAR(RayAngleDeg({1, 0, 0}, {0, 1, 0}), 90.0, 1e-12);
+  EXPECT_NEAR(RayAngleDeg({1, 0, 0}, {1, 0, 0}), 0.0, 1e-12);
+  EXPECT_NEAR(RayAngleDeg({1, 0, 0}, {1, 1, 0}), 45.0, 1e-12);
 }
 
 }  // namespace

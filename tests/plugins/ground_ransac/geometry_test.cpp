@@ -18,15 +18,19 @@ TEST(Similarity3Test, InverseAndComposition) {
   EXPECT_NEAR(((T * U) * x - T * (U * x)).norm(), 0.0, 1e-12);
 }
 
-TEST(Similarity3Test, CheckValidRejectsBadPoses) {
+TEST(Similarity3Test, IsValidRejectsBadPoses) {
   Similarity3 T;
+  std::string why;
+  EXPECT_TRUE(T.IsValid(&why));
   T.scale = 0.0;
-  EXPECT_THROW(T.CheckValid("t"), std::invalid_argument);
+  EXPECT_FALSE(T.IsValid(&why));
+  EXPECT_EQ(why, "similarity scale must be > 0 and finite");
   T.scale = 1.0;
   T.rotation(0, 0) = 2.0;
-  EXPECT_THROW(T.CheckValid("t"), std::invalid_argument);
+  EXPECT_FALSE(T.IsValid(&why));
+  EXPECT_EQ(why, "rotation is not a proper rotation matrix");
   T.rotation = -Eigen::Matrix3d::Identity();  // reflection
-  EXPECT_THROW(T.CheckValid("t"), std::invalid_argument);
+  EXPECT_FALSE(T.IsValid(nullptr));
 }
 
 TEST(PlaneTest, TransformedKeepsPointsOnThePlane) {

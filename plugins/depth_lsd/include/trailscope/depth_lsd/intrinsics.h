@@ -23,14 +23,17 @@ struct Intrinsics {
     return k;
   }
 
-  // Throws std::invalid_argument when not usable (sizes must be multiples of 16, see
-  // algorithms.md).
-  void Validate() const {
-    if (!(fx > 0 && fy > 0)) throw std::invalid_argument("lsd::Intrinsics: fx, fy must be > 0");
-    if (width <= 0 || height <= 0 || width % 16 != 0 || height % 16 != 0)
-      throw std::invalid_argument(
-          "lsd::Intrinsics: width and height must be positive multiples of 16, got " +
-          std::to_string(width) + "x" + std::to_string(height));
+  // False, with the reason in *why (when not null), when not usable (sizes must be multiples of
+  // 16, see algorithms.md).
+  bool IsValid(std::string* why) const {
+    std::string reason;
+    if (!(fx > 0 && fy > 0))
+      reason = "lsd::Intrinsics: fx, fy must be > 0";
+    else if (width <= 0 || height <= 0 || width % 16 != 0 || height % 16 != 0)
+      reason = "lsd::Intrinsics: width and height must be positive multiples of 16, got " +
+               std::to_string(width) + "x" + std::to_string(height);
+    if (!reason.empty() && why) *why = reason;
+    return reason.empty();
   }
 };
 

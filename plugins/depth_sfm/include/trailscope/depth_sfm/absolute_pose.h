@@ -27,10 +27,10 @@ struct AbsolutePoseResult {
 
 // pixels[i] observes points_world[i]. Fails (ok = false, with a reason) when RANSAC finds no model
 // or the refined inliers are below TrackingOptions::min_inliers / min_inlier_ratio.
-AbsolutePoseResult estimate_absolute_pose(const std::vector<Eigen::Vector2d>& pixels,
-                                          const std::vector<Eigen::Vector3d>& points_world,
-                                          const Intrinsics& K, const TrackingOptions& options,
-                                          uint64_t seed);
+AbsolutePoseResult EstimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixels,
+                                        const std::vector<Eigen::Vector3d>& points_world,
+                                        const Intrinsics& K, const TrackingOptions& options,
+                                        uint64_t seed);
 
 struct RefinementResult {
   Eigen::Isometry3d T_world_cam = Eigen::Isometry3d::Identity();
@@ -40,10 +40,10 @@ struct RefinementResult {
 
 // Motion-only Gauss-Newton: minimises sum_i huber(|pi(T_cam_world X_i) - u_i|) over the pose,
 // starting from `T_world_cam`, using correspondences with use[i] != 0 (all when empty).
-RefinementResult refine_pose(const std::vector<Eigen::Vector2d>& pixels,
-                             const std::vector<Eigen::Vector3d>& points_world,
-                             const std::vector<unsigned char>& use, const Intrinsics& K,
-                             const Eigen::Isometry3d& T_world_cam, int max_iterations,
-                             double huber_delta_px);
+RefinementResult RefinePose(const std::vector<Eigen::Vector2d>& pixels,
+                            const std::vector<Eigen::Vector3d>& points_world,
+                            const std::vector<unsigned char>& use, const Intrinsics& K,
+                            const Eigen::Isometry3d& T_world_cam, int max_iterations,
+                            double huber_delta_px);
 
 }  // namespace trailscope::depth_sfm

@@ -51,12 +51,11 @@ struct BundleSummary {
 
 // Optimises problem->cameras (except fixed ones) and problem->points in place. Throws
 // std::invalid_argument on indices out of range.
-BundleSummary bundle_adjust(BaProblem* problem, const Intrinsics& K, const BundleOptions& options);
+BundleSummary BundleAdjust(BaProblem* problem, const Intrinsics& K, const BundleOptions& options);
 
 // Variance of the inverse depth 1/z of X_world in a camera, from the point covariance:
 // d(1/z)/dX = -(1/z^2) r3 with r3 the third row of R_cam_world (first-order propagation).
-double inverse_depth_variance(const Eigen::Matrix3d& cov_world,
-                              const Eigen::Quaterniond& q_cam_world,
-                              const Eigen::Vector3d& t_cam_world, const Eigen::Vector3d& X_world);
+double InverseDepthVariance(const Eigen::Matrix3d& cov_world, const Eigen::Quaterniond& q_cam_world,
+                            const Eigen::Vector3d& t_cam_world, const Eigen::Vector3d& X_world);
 
 }  // namespace trailscope::depth_sfm

@@ -21,18 +21,18 @@ class FeatureTracker {
   explicit FeatureTracker(
       const FeatureOptions& options);  // throws std::invalid_argument if invalid
 
-  Pyramid build_pyramid(const cv::Mat& grey) const;
+  Pyramid BuildPyramid(const cv::Mat& grey) const;
 
   // Tracks `prev` (pixels in the previous image) into the current one. `predicted` (same size, or
   // empty) seeds the search; `ok[i]` says whether track i survived (KLT status, min-eigenvalue,
   // image bounds and the forward-backward check).
-  void track(const Pyramid& previous, const Pyramid& current, const std::vector<cv::Point2f>& prev,
+  void Track(const Pyramid& previous, const Pyramid& current, const std::vector<cv::Point2f>& prev,
              const std::vector<cv::Point2f>& predicted, std::vector<cv::Point2f>* next,
              std::vector<unsigned char>* ok) const;
 
   // New FAST corners for the grid cells that hold fewer than their share of `existing` points,
   // strongest first, at least min_distance_px from every existing point and from each other.
-  std::vector<cv::Point2f> detect(const cv::Mat& grey,
+  std::vector<cv::Point2f> Detect(const cv::Mat& grey,
                                   const std::vector<cv::Point2f>& existing) const;
 
   const FeatureOptions& options() const { return options_; }

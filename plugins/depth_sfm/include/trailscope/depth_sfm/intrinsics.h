@@ -28,7 +28,7 @@ struct Intrinsics {
   }
   // A pixel error converted to the angular threshold OpenGV's sample-consensus problems use:
   // 1 - cos(angle) between bearing vectors (OpenGV's documented reprojection criterion).
-  double angular_threshold(double pixels) const;
+  double AngularThreshold(double pixels) const;
 };
 
 }  // namespace trailscope::depth_sfm

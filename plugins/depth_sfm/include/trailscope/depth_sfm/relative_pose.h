@@ -29,9 +29,9 @@ struct TwoViewResult {
 };
 
 // px_ref[i] and px_cur[i] are one correspondence. The RANSAC draws from `seed` only.
-TwoViewResult initialize_two_view(const std::vector<Eigen::Vector2d>& px_ref,
-                                  const std::vector<Eigen::Vector2d>& px_cur, const Intrinsics& K,
-                                  const InitOptions& init, const TriangulationOptions& tri,
-                                  uint64_t seed);
+TwoViewResult InitializeTwoView(const std::vector<Eigen::Vector2d>& px_ref,
+                                const std::vector<Eigen::Vector2d>& px_cur, const Intrinsics& K,
+                                const InitOptions& init, const TriangulationOptions& tri,
+                                uint64_t seed);
 
 }  // namespace trailscope::depth_sfm

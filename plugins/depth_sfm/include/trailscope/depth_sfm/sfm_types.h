@@ -12,7 +12,7 @@
 namespace trailscope::depth_sfm {
 
 enum class TrackingState { kOk, kLost, kInitializing };
-const char* to_string(TrackingState s);
+const char* ToString(TrackingState s);
 
 // A similarity T_world_cam: X_world = scale * rotation * X_cam + translation. SfM keeps scale = 1
 // (each map fixes its scale once at initialisation: median scene depth 1).

@@ -20,7 +20,7 @@ struct Sim3Alignment {
 };
 
 // Aligns estimated positions to ground-truth positions (same order, >= 3, not all collinear).
-Sim3Alignment align_sim3(const std::vector<Eigen::Vector3d>& estimated,
-                         const std::vector<Eigen::Vector3d>& ground_truth);
+Sim3Alignment AlignSim3(const std::vector<Eigen::Vector3d>& estimated,
+                        const std::vector<Eigen::Vector3d>& ground_truth);
 
 }  // namespace trailscope::depth_sfm

@@ -41,15 +41,15 @@ class SparseSfm {
   SparseSfm& operator=(SparseSfm&&) noexcept;
 
   // One frame: CV_8UC1 of the intrinsics' size (else std::invalid_argument). The image is copied.
-  FrameResult process(const cv::Mat& grey, int64_t t_ns, int seq);
+  FrameResult Process(const cv::Mat& grey, int64_t t_ns, int seq);
 
   // End of stream: the final revision of every keyframe not yet emitted final.
-  std::vector<KeyframeSnapshot> finish();
+  std::vector<KeyframeSnapshot> Finish();
 
   // Introspection (tests, diagnostics).
-  int num_keyframes() const;   // keyframes of the current map
-  int num_map_points() const;  // points of the current map
-  int map_id() const;          // -1 before the first map
+  int NumKeyframes() const;  // keyframes of the current map
+  int NumMapPoints() const;  // points of the current map
+  int MapId() const;         // -1 before the first map
   const SfmOptions& options() const;
   const Intrinsics& intrinsics() const;
 

@@ -26,7 +26,7 @@ enum class TriangulationStatus {
   kReprojectionError,
   kLowParallax
 };
-const char* to_string(TriangulationStatus s);
+const char* ToString(TriangulationStatus s);
 
 struct TriangulationResult {
   TriangulationStatus status = TriangulationStatus::kDegenerate;
@@ -38,10 +38,10 @@ struct TriangulationResult {
 
 // Triangulates from >= 2 views. Checks run in the order cheirality, reprojection, parallax; the
 // first failing one is the status (the point is still returned, for diagnostics).
-TriangulationResult triangulate(const std::vector<TriangulationView>& views, const Intrinsics& K,
+TriangulationResult Triangulate(const std::vector<TriangulationView>& views, const Intrinsics& K,
                                 const TriangulationOptions& options);
 
 // Angle in degrees between two rays given in world orientation.
-double ray_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+double RayAngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 
 }  // namespace trailscope::depth_sfm

@@ -24,8 +24,9 @@ struct Similarity3 {
   // (a*b)(x) = a(b(x)).
   Similarity3 operator*(const Similarity3& b) const;
   Similarity3 Inverse() const;
-  // Throws std::invalid_argument unless scale > 0 and rotation is orthonormal with det +1.
-  void CheckValid(const char* what) const;
+  // True when scale > 0 and finite, the entries finite and rotation orthonormal with det +1;
+  // otherwise false with the reason in *why (when not null).
+  bool IsValid(std::string* why) const;
 };
 
 // Pinhole intrinsics of an undistorted image of width x height pixels.
@@ -33,7 +34,12 @@ struct PinholeCamera {
   double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
   int width = 0, height = 0;
 
-  bool IsValid() const { return fx > 0 && fy > 0 && width > 0 && height > 0; }
+  // True when fx, fy > 0 and the size is positive; otherwise false with the reason in *why.
+  bool IsValid(std::string* why) const {
+    if (fx > 0 && fy > 0 && width > 0 && height > 0) return true;
+    if (why) *why = "intrinsics need fx, fy > 0 and a positive size";
+    return false;
+  }
   // Pixel of a camera point with z > 0 (no bounds check).
   Eigen::Vector2d Project(const Eigen::Vector3d& x) const {
     return {fx * x.x() / x.z() + cx, fy * x.y() / x.z() + cy};

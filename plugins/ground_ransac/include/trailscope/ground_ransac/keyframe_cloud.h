@@ -59,7 +59,7 @@ struct BackProjectionStats {
 };
 
 // X = ((u − cx)/fx, (v − cy)/fy, 1) / ρ for every confident pixel, in the keyframe's camera frame.
-// Throws std::invalid_argument on malformed input (see KeyframeView::CheckValid).
+// Throws std::invalid_argument on malformed input (see KeyframeView::IsValid).
 // `ground_normal` (optional, unit, in the keyframe's camera frame): the normal the kHeight
 // confidence rule uses; without it the rule is kDepth.
 std::vector<Eigen::Vector3f> BackProjectKeyframe(const KeyframeView& keyframe,

@@ -24,8 +24,8 @@ struct KeyframeView {
   PinholeCamera camera;   // intrinsics of the image the maps belong to
   Similarity3 T_world_cam;
 
-  // Throws std::invalid_argument naming the problem (types, sizes, intrinsics, pose).
-  void CheckValid() const;
+  // False, with the problem (types, sizes, intrinsics, pose) in *why when not null.
+  bool IsValid(std::string* why) const;
 };
 
 }  // namespace trailscope::ground_ransac
