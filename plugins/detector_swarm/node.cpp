@@ -523,12 +523,12 @@ class DetectorSwarmNode final : public Node {
  private:
   Status ProcessWedge(const Frame& frame, Inputs& in, Outputs& out) {
     cv::Mat mask;
-    if (use_3d_)
-      if (auto m = in.get<ObstacleMask>("obstacles"); m && !m->detector.empty()) mask = m->detector;
-    const W& o = wedge_->options();
     double horizon = trail_wedge::WedgeTracker::kNoHorizon;
-    if (use_3d_)
+    if (use_3d_) {
+      if (auto m = in.get<ObstacleMask>("obstacles"); m && !m->detector.empty()) mask = m->detector;
       if (auto g = in.get<GroundEstimate>("ground"); g && g->valid) horizon = g->horizon_row;
+    }
+    const W& o = wedge_->options();
     features_.Compute(frame.bgr, mask, o.features);
     const trail_wedge::WedgeResult r = wedge_->Track(features_, horizon);
     auto t = std::make_shared<TrailEstimate>();

@@ -6,6 +6,11 @@
 #include <vector>
 
 namespace trailscope::trail_wedge {
+namespace {
+// The highest apex searched, as a fraction of the height above the image's top row (negative):
+// the lower bound of every apex limit, the horizon's included.
+constexpr double kHighestApex = -0.3;
+}  // namespace
 
 bool TrackerOptions::IsValid(std::string* why) const {
   auto fail = [why](const std::string& m) {
@@ -56,7 +61,7 @@ double WedgeTracker::Score(const FeatureImage& f, const Wedge& w, WedgeScore* ou
 Wedge WedgeTracker::Clamp(const Wedge& w, int width, int height) const {
   Wedge c = w;
   c.apex_u = std::clamp(c.apex_u, -0.25 * width, 1.25 * width);
-  c.apex_v = std::clamp(c.apex_v, -0.3 * height, apex_limit_);
+  c.apex_v = std::clamp(c.apex_v, kHighestApex * height, apex_limit_);
   const double outside = options_.tracker.centre_outside * width;
   double centre = std::clamp(c.BottomCentre(), -outside, width + outside);
   double bw = std::clamp(c.BottomWidth(), 0.1 * width, 2.0 * width);
@@ -149,8 +154,8 @@ WedgeResult WedgeTracker::Track(const FeatureImage& f, double horizon_row) {
     // from it.
     const double horizon = horizon_row * f.height() / f.image_size().height;
     if (horizon < f.height())
-      apex_limit_ =
-          std::max(-0.3 * f.height(), horizon + o.apex_below_horizon * (f.height() - horizon));
+      apex_limit_ = std::max(kHighestApex * f.height(),
+                             horizon + o.apex_below_horizon * (f.height() - horizon));
   }
   evaluations_ = 0;
   WedgeResult result;
