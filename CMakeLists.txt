@@ -35,6 +35,17 @@ if(TRAILSCOPE_BUILD_TESTS)
       TRAILSCOPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       TRAILSCOPE_BINARY_DIR="${PROJECT_BINARY_DIR}")
   target_link_libraries(trailscope_test_common INTERFACE GTest::gtest GTest::gtest_main)
+  # A node.cpp's own test (tests/plugins/<plugin>/node_test.cpp): the plugin's .so through the node
+  # harness, as an author tests a plugin (README, "Testing a plugin"). PLUGIN_FILE names the .so.
+  function(trailscope_add_node_test plugin)
+    add_executable(${plugin}_node_test ${CMAKE_CURRENT_SOURCE_DIR}/node_test.cpp)
+    target_link_libraries(${plugin}_node_test PRIVATE trailscope::testing trailscope_test_common
+                          ${ARGN})
+    target_compile_definitions(${plugin}_node_test PRIVATE
+        PLUGIN_FILE="$<TARGET_FILE:trailscope_plugin_${plugin}>")
+    add_dependencies(${plugin}_node_test trailscope_plugin_${plugin})
+    gtest_discover_tests(${plugin}_node_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS node)
+  endfunction()
 endif()
 if(TRAILSCOPE_BUILD_BENCHMARKS)
   find_package(benchmark QUIET)

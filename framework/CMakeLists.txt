@@ -16,6 +16,7 @@ add_library(trailscope_core SHARED
   src/runner.cpp
   src/sequence_formats.cpp
   src/stop_signals.cpp
+  src/sync_policy.cpp
   src/builtin/frame_sequence.cpp
   src/builtin/png_decoder.cpp
   src/builtin/sink_run.cpp
@@ -42,6 +43,15 @@ target_compile_definitions(trailscope_core PRIVATE
   TRAILSCOPE_BUILD_PLUGIN_DIR="${TRAILSCOPE_PLUGIN_BUILD_DIR}"
   TRAILSCOPE_INSTALL_PLUGIN_SUBDIR="${CMAKE_INSTALL_LIBDIR}/trailscope/plugins")
 
+# libtrailscope_testing.so: the node harness (trailscope/testing/node_harness.h) for plugins' own
+# tests, in tree and out of tree (target trailscope::testing). It runs nodes through the core's own
+# parameter checks and sync policies.
+add_library(trailscope_testing SHARED src/testing/node_harness.cpp)
+add_library(trailscope::testing ALIAS trailscope_testing)
+set_target_properties(trailscope_testing PROPERTIES OUTPUT_NAME trailscope_testing EXPORT_NAME testing
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(trailscope_testing PUBLIC trailscope_core)
+
 if(TRAILSCOPE_BUILD_BENCHMARKS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/benchmarks/framework ${CMAKE_CURRENT_BINARY_DIR}/benchmarks)
 endif()
@@ -57,7 +67,7 @@ set_target_properties(trailscope PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_
 
 # The installed SDK: headers, library, the command line, and a CMake package for out-of-tree plugins.
 include(CMakePackageConfigHelpers)
-install(TARGETS trailscope_core EXPORT trailscopeTargets
+install(TARGETS trailscope_core trailscope_testing EXPORT trailscopeTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS trailscope RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -154,6 +154,38 @@ std::string convert_param(const ParamSpec& spec, const std::string& text,
 
 std::string scalar_text(const YAML::Node& n) { return n.Scalar(); }
 
+// The contract's defaults, then a node's `params:` mapping over them, each value converted and
+// checked against its declaration (load_graph and ParseNodeParams: a graph file and a node's test
+// get the same messages).
+using TextOf = std::function<bool(const YAML::Node&, const std::string&, std::string*)>;
+void ReadParams(const NodeContract& c, const std::string& id, const YAML::Node& ps,
+                const std::string& base_dir, const TextOf& text_of, Checker& ck, Params* params) {
+  for (const auto& spec : c.params) params->set(spec.name, spec.default_value);
+  if (!ps) return;
+  if (!ps.IsMap()) {
+    ck.error(ps, "node '" + id + "': 'params' must be a mapping");
+    return;
+  }
+  for (auto it = ps.begin(); it != ps.end(); ++it) {
+    const std::string name = it->first.Scalar();
+    const ParamSpec* spec = c.find_param(name);
+    if (!spec) {
+      std::string known;
+      for (const auto& p : c.params) known += (known.empty() ? "" : ", ") + p.name;
+      ck.error(it->first, "node '" + id + "' (" + c.name + "): unknown parameter '" + name +
+                              "' (known: " + known + ")");
+      continue;
+    }
+    std::string text;
+    if (!text_of(it->second, "node '" + id + "' parameter '" + name + "'", &text)) continue;
+    ParamValue v;
+    if (auto e = convert_param(*spec, text, base_dir, &v); !e.empty())
+      ck.error(it->second, "node '" + id + "' parameter '" + name + "' " + e);
+    else
+      params->set(name, v);
+  }
+}
+
 }  // namespace
 
 // A key given twice in one mapping is an error at its second place (yaml-cpp keeps both and reads
@@ -423,31 +455,7 @@ bool load_graph(const std::string& file, const GraphOverrides& ov, PluginRegistr
     if (!r.cls) continue;
     const NodeContract& c = r.cls->contract;
     Params& params = r.planned.params;
-    for (const auto& spec : c.params) params.set(spec.name, spec.default_value);
-    if (YAML::Node ps = r.node["params"]) {
-      if (!ps.IsMap()) {
-        ck.error(ps, "node '" + r.id + "': 'params' must be a mapping");
-      } else {
-        for (auto it = ps.begin(); it != ps.end(); ++it) {
-          const std::string name = it->first.Scalar();
-          const ParamSpec* spec = c.find_param(name);
-          if (!spec) {
-            std::string known;
-            for (const auto& p : c.params) known += (known.empty() ? "" : ", ") + p.name;
-            ck.error(it->first, "node '" + r.id + "' (" + c.name + "): unknown parameter '" + name +
-                                    "' (known: " + known + ")");
-            continue;
-          }
-          std::string text;
-          if (!text_of(it->second, "node '" + r.id + "' parameter '" + name + "'", &text)) continue;
-          ParamValue v;
-          if (auto e = convert_param(*spec, text, g.dir, &v); !e.empty())
-            ck.error(it->second, "node '" + r.id + "' parameter '" + name + "' " + e);
-          else
-            params.set(name, v);
-        }
-      }
-    }
+    ReadParams(c, r.id, r.node["params"], g.dir, text_of, ck, &params);
     for (const auto& [name, text] : sets[r.id]) {
       const ParamSpec* spec = c.find_param(name);
       if (!spec) {
@@ -680,6 +688,41 @@ bool load_graph(const std::string& file, const GraphOverrides& ov, PluginRegistr
   }
   *graph = std::move(g);
   return true;
+}
+
+bool ParseNodeParams(const NodeContract& contract, const std::string& node_id,
+                     const std::string& yaml_text, const std::string& source,
+                     const std::map<std::string, std::string>& variables,
+                     const std::string& base_dir, Params* params,
+                     std::vector<Diagnostic>* diagnostics) {
+  Checker ck(source, diagnostics);
+  const size_t errors_before = diagnostics->size();
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    ck.error(e.mark, "YAML syntax error: " + e.msg);
+    return false;
+  }
+  check_duplicate_keys(root, ck);
+  auto text_of = [&](const YAML::Node& n, const std::string& what, std::string* out) -> bool {
+    if (!n.IsScalar()) {
+      ck.error(n, what + " must be a scalar");
+      return false;
+    }
+    std::string err;
+    if (!substitute(scalar_text(n), variables, out, &err)) {
+      ck.error(n, what + ": " + err);
+      return false;
+    }
+    return true;
+  };
+  // An empty snippet is no parameters at all: every default (a missing key of a const node is
+  // undefined, which ReadParams reads as "no params block").
+  const YAML::Node& const_root = root;
+  ReadParams(contract, node_id, root.IsNull() ? const_root["none"] : root, base_dir, text_of, ck,
+             params);
+  return diagnostics->size() == errors_before;
 }
 
 }  // namespace trailscope::host

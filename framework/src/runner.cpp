@@ -3,6 +3,7 @@
 #include <trailscope/host/log.h>
 #include <trailscope/host/output_file.h>
 #include <trailscope/host/runner.h>
+#include <trailscope/host/sync_policy.h>
 #include <trailscope/packets.h>
 #include <unistd.h>
 
@@ -40,19 +41,6 @@ uint64_t mix(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// Runs one node call; an exception becomes an error Status, so nothing a node throws escapes the
-// graph.
-template <class F>
-Status guarded(F&& f) {
-  try {
-    return f();
-  } catch (const std::exception& e) {
-    return Status::Error(std::string("exception: ") + e.what());
-  } catch (...) {
-    return Status::Error("unknown exception");
-  }
-}
-
 int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
       .count();
@@ -85,7 +73,6 @@ struct Buffer {
       packets;  // trigger: pending; exact/latest_before: recent history; queue: FIFO
 };
 
-constexpr size_t kHistory = 256;  // packets kept for exact / latest_before lookups
 // Realtime pacing never waits longer than this for one frame (a gap in the timestamps).
 constexpr double kMaxPaceWaitMs = 2000;
 
@@ -220,28 +207,8 @@ struct Runner::Impl {
       if (it == subscribers.end()) continue;
       for (auto [k, b] : it->second) {
         Buffer& buf = nodes[k].buffers[b];
-        const InputSpec& s = buf.conn->spec;
-        buf.packets.push_back(p);
-        if (buf.conn->back_edge) {  // a history, whatever the contract's sync says
-          if (buf.packets.size() > kHistory) buf.packets.pop_front();
-        } else if (s.sync == SyncPolicy::kQueue) {
-          while (static_cast<int>(buf.packets.size()) > s.queue_size) {
-            if (s.drop == DropPolicy::kOldest)
-              buf.packets.pop_front();
-            else
-              buf.packets.pop_back();  // newest: the one just queued gives way
-            ++nodes[k].dropped;
-          }
-        } else if (s.sync == SyncPolicy::kTrigger) {
-          // Realtime: a node that cannot keep up drops its oldest pending trigger, counted where it
-          // happens. Replay keeps every trigger (capacity 0).
-          if (nodes[k].capacity > 0 && buf.packets.size() > nodes[k].capacity) {
-            buf.packets.pop_front();
-            ++nodes[k].dropped;
-          }
-        } else if (buf.packets.size() > kHistory) {
-          buf.packets.pop_front();
-        }
+        nodes[k].dropped +=
+            BufferPacket(buf.conn->spec, buf.conn->back_edge, nodes[k].capacity, p, &buf.packets);
       }
     }
     emitted.clear();
@@ -266,42 +233,12 @@ struct Runner::Impl {
     for (const auto& spec : n.plan->cls->contract.inputs) in->slot_mut(spec.name);
     for (size_t b = 0; b < n.buffers.size(); ++b) {
       Buffer& buf = n.buffers[b];
-      const InputSpec& s = buf.conn->spec;
       Inputs::Slot& slot = in->slot_mut(buf.conn->port);
       if (buf.conn->back_edge) {
         slot.packet = back_edge_packet(buf, in->seq() - 1);
         continue;
       }
-      switch (s.sync) {
-        case SyncPolicy::kTrigger:
-          slot.packet = trig;
-          break;
-        case SyncPolicy::kExact:
-          for (auto it = buf.packets.rbegin(); it != buf.packets.rend(); ++it)
-            if ((*it)->seq == in->seq()) {
-              slot.packet = *it;
-              break;
-            }
-          break;
-        case SyncPolicy::kLatestBefore: {
-          PacketPtr best;
-          for (const auto& p : buf.packets)
-            if (p->t_ns <= in->t_ns() && (!best || p->t_ns >= best->t_ns)) best = p;
-          if (best) {
-            slot.age_ms = (in->t_ns() - best->t_ns) / 1e6;
-            if (s.max_age_ms > 0 && slot.age_ms > s.max_age_ms)
-              slot.stale = true;
-            else
-              slot.packet = best;
-          }
-          break;
-        }
-        case SyncPolicy::kQueue:
-          slot.queue.assign(buf.packets.begin(), buf.packets.end());
-          if (!slot.queue.empty()) slot.packet = slot.queue.back();
-          buf.packets.clear();
-          break;
-      }
+      SelectPacket(buf.conn->spec, in->seq(), in->t_ns(), trig, &buf.packets, &slot);
     }
   }
 
@@ -336,7 +273,7 @@ struct Runner::Impl {
     Status st;
     {
       CallMark mark(n.clock.get(), n.who, seq);
-      st = guarded([&] { return n.node->process(in, out); });
+      st = Guarded([&] { return n.node->process(in, out); });
     }
     record_timing(i, seq, ms_since(t0));
     if (in.seq() >= 0) record_latency(i, in.seq());
@@ -434,7 +371,7 @@ struct Runner::Impl {
       Status st;
       {
         CallMark mark(n.clock.get(), n.who, trig->seq);
-        st = guarded([&] { return n.node->process(in, out); });
+        st = Guarded([&] { return n.node->process(in, out); });
       }
       record_timing(i, trig->seq, ms_since(t0));
       record_latency(i, trig->seq);
@@ -466,7 +403,7 @@ struct Runner::Impl {
       bool has_exact = false;
       for (const Buffer& b : n.buffers) has_exact |= b.conn->spec.sync == SyncPolicy::kExact;
       n.capacity = n.plan->cls->contract.slow
-                       ? (has_exact ? kHistory : 1)
+                       ? (has_exact ? kSyncHistory : 1)
                        : static_cast<size_t>(n.buffers[n.trigger_buffer].conn->spec.queue_size);
       n.thread = std::thread([this, i] { node_thread(static_cast<int>(i)); });
     }
@@ -630,7 +567,7 @@ bool Runner::configure(std::string* error) {
       *error = m.who(static_cast<int>(i)) + ": " + err;
       return false;
     }
-    const Status st = guarded([&] { return n.node->configure(n.plan->params, *n.context); });
+    const Status st = Guarded([&] { return n.node->configure(n.plan->params, *n.context); });
     if (!st.ok()) {
       *error = m.who(static_cast<int>(i)) + ": configure failed: " + st.message();
       return false;
@@ -689,7 +626,7 @@ RunResult Runner::run() {
       Status st;
       {
         CallMark mark(n.clock.get(), n.who, m.current_seq.load() + 1);
-        st = guarded([&] { return n.node->process(in, out); });
+        st = Guarded([&] { return n.node->process(in, out); });
       }
       const double ms = ms_since(t0);
       if (st.end_of_stream()) {
@@ -822,7 +759,7 @@ RunResult Runner::run() {
     if (!m.fatal_set()) m.run_pending(static_cast<int>(i), last);
     Outputs out;
     ActivityScope activity("finish()", n.who.c_str(), -1);
-    const Status st = guarded([&] { return n.node->finish(out); });
+    const Status st = Guarded([&] { return n.node->finish(out); });
     if (!st.ok()) m.set_fatal(m.who(static_cast<int>(i)) + ": finish failed: " + st.message());
     m.deliver(static_cast<int>(i), out.emitted(), last);
     m.drain_outbox(last);

@@ -36,6 +36,13 @@ foreach(t ${framework_tests})
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS framework)
 endforeach()
 
+# The node harness, as plugin authors link it (trailscope::testing).
+add_executable(node_harness_test node_harness_test.cpp)
+target_link_libraries(node_harness_test PRIVATE trailscope::testing trailscope_test_common)
+target_compile_definitions(node_harness_test PRIVATE TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}")
+add_dependencies(node_harness_test trailscope_test_nodes ${broken_plugins})
+gtest_discover_tests(node_harness_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS framework)
+
 # The PNG decoder is private to the core library: its test builds it in.
 add_executable(png_decoder_test png_decoder_test.cpp ${PROJECT_SOURCE_DIR}/framework/src/builtin/png_decoder.cpp)
 target_include_directories(png_decoder_test PRIVATE ${LIBDEFLATE_INCLUDE_DIR})

@@ -10,7 +10,8 @@ function(run)
 endfunction()
 run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${WORK_DIR}/prefix")
 foreach(f include/trailscope/plugin.h include/trailscope/packets.h lib/cmake/trailscope/trailscopeConfig.cmake
-          lib/cmake/trailscope/TrailscopePlugin.cmake bin/trailscope)
+          lib/cmake/trailscope/TrailscopePlugin.cmake bin/trailscope
+          include/trailscope/testing/node_harness.h)
   if(NOT EXISTS "${WORK_DIR}/prefix/${f}")
     message(FATAL_ERROR "the install lacks ${f}")
   endif()
@@ -18,6 +19,11 @@ endforeach()
 run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/plugin_template" -B "${WORK_DIR}/build"
     -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build "${WORK_DIR}/build" -j2)
+# The template's own test links the installed node harness (trailscope::testing) and passes.
+if(NOT EXISTS "${WORK_DIR}/build/brightest_column_test")
+  message(FATAL_ERROR "the template's harness test was not built (GoogleTest not found?)")
+endif()
+run("${WORK_DIR}/build/brightest_column_test")
 run("${WORK_DIR}/prefix/bin/trailscope" inspect brightest_column --plugin-path "${WORK_DIR}/build")
 if(NOT LAST_OUTPUT MATCHES "node class brightest_column")
   message(FATAL_ERROR "the template plugin did not load:\n${LAST_OUTPUT}")

@@ -1,3 +1,4 @@
 add_executable(controller_trail_test trail_controller_test.cpp)
 target_link_libraries(controller_trail_test PRIVATE trailscope_controller_trail_core trailscope_test_common)
 gtest_discover_tests(controller_trail_test DISCOVERY_TIMEOUT 60)
+trailscope_add_node_test(controller_trail)

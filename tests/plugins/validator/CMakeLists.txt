@@ -1,3 +1,4 @@
 add_executable(validator_test validator_test.cpp)
 target_link_libraries(validator_test PRIVATE trailscope_validator_core trailscope_test_common)
 gtest_discover_tests(validator_test DISCOVERY_TIMEOUT 60)
+trailscope_add_node_test(validator)

@@ -72,4 +72,15 @@ struct ValidatedGraph {
 bool load_graph(const std::string& file, const GraphOverrides& overrides, PluginRegistry* registry,
                 ValidatedGraph* graph, std::vector<Diagnostic>* diagnostics);
 
+// A node's parameters as a graph file's `params:` block gives them: the contract's defaults, then
+// each value of the YAML mapping `yaml_text` (variables substituted, converted, range-checked,
+// relative paths against base_dir). load_graph uses the same code, so the node harness
+// (trailscope/testing/node_harness.h) reports what a graph file would. False with every problem in
+// *diagnostics, positioned in `source`.
+bool ParseNodeParams(const NodeContract& contract, const std::string& node_id,
+                     const std::string& yaml_text, const std::string& source,
+                     const std::map<std::string, std::string>& variables,
+                     const std::string& base_dir, Params* params,
+                     std::vector<Diagnostic>* diagnostics);
+
 }  // namespace trailscope::host

@@ -7,15 +7,30 @@
 #pragma once
 
 #include <trailscope/host/graph.h>
+#include <trailscope/status.h>
 
 #include <atomic>
 #include <cstdint>
+#include <exception>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace trailscope::host {
+
+// Runs one node call; an exception becomes an error Status, so nothing a node throws escapes the
+// graph (the runner and the node harness both call nodes through it).
+template <class F>
+Status Guarded(F&& f) {
+  try {
+    return f();
+  } catch (const std::exception& e) {
+    return Status::Error(std::string("exception: ") + e.what());
+  } catch (...) {
+    return Status::Error("unknown exception");
+  }
+}
 
 struct RunOptions {
   bool realtime = false;
