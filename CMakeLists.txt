@@ -56,7 +56,7 @@ if(TRAILSCOPE_BUILD_BENCHMARKS)
 endif()
 
 # Each component is a folder with its own CMakeLists.txt; a folder that is not there yet is skipped.
-foreach(component libs/trail_wedge framework tools/trailsim tools/eval ros)
+foreach(component libs/types libs/trail_wedge framework tools/trailsim tools/eval ros)
   if(EXISTS "${PROJECT_SOURCE_DIR}/${component}/CMakeLists.txt")
     add_subdirectory(${component})
   endif()

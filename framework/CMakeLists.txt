@@ -32,7 +32,7 @@ target_include_directories(trailscope_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(trailscope_core PUBLIC cxx_std_17)
 target_link_libraries(trailscope_core
-  PUBLIC Eigen3::Eigen opencv_core opencv_imgproc
+  PUBLIC trailscope_types Eigen3::Eigen opencv_core opencv_imgproc
   # trailscope_eval (static, framework-free) holds the run-output record types and writers.
   PRIVATE trailscope_eval opencv_imgcodecs opencv_videoio opencv_calib3d yaml-cpp ${CMAKE_DL_LIBS}
           Threads::Threads ${LIBDEFLATE_LIBRARY})
@@ -67,6 +67,9 @@ set_target_properties(trailscope PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_
 
 # The installed SDK: headers, library, the command line, and a CMake package for out-of-tree plugins.
 include(CMakePackageConfigHelpers)
+# The vocabulary (libs/types) is part of the SDK: the packets embed it.
+install(TARGETS trailscope_types EXPORT trailscopeTargets)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/libs/types/include/trailscope DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS trailscope_core trailscope_testing EXPORT trailscopeTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

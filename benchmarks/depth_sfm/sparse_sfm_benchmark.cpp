@@ -18,6 +18,7 @@
 
 namespace {
 
+using namespace trailscope;
 using namespace trailscope::depth_sfm;
 namespace st = trailscope::depth_sfm::testing;
 

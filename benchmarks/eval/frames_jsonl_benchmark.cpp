@@ -7,6 +7,7 @@
 
 namespace {
 
+using namespace trailscope;
 using namespace trailscope::eval;
 
 FrameRecord Sample(int64_t seq) {
@@ -18,7 +19,7 @@ FrameRecord Sample(int64_t seq) {
   f.pose = PoseRecord{Eigen::Vector3d(0.1 * seq, -0.02, 1.5), Eigen::Quaterniond::Identity(), 1.0};
   f.ground = GroundRecord{true, Eigen::Vector3d(0.01, -0.99, -0.1), 1.2, 0.1, 0.01, -20.5, 3};
   f.trail = TrailRecord{true, {320.5, 400.25}, {300, 350, 40, 100}, -0.25, 0.93, 4000};
-  f.validation = ValidationRecord{"ok", 0.9, 0.05};
+  f.validation = ValidationRecord{ValidationStatus::kOk, 0.9, 0.05};
   f.timings_ms = {{"source", 1.2}, {"depth_lsd", 31.5}, {"ground", 12.2}, {"detector", 4.5}};
   return f;
 }

@@ -20,41 +20,9 @@ DroneCommand::~DroneCommand() = default;
 DepthImage::~DepthImage() = default;
 FlightState::~FlightState() = default;
 
-const char* to_string(TrackingState s) {
-  switch (s) {
-    case TrackingState::kOk:
-      return "ok";
-    case TrackingState::kLost:
-      return "lost";
-    case TrackingState::kInitializing:
-      return "initializing";
-  }
-  return "?";
-}
-
-const char* to_string(DepthDensity d) {
-  switch (d) {
-    case DepthDensity::kDense:
-      return "dense";
-    case DepthDensity::kSemiDense:
-      return "semi_dense";
-    case DepthDensity::kSparse:
-      return "sparse";
-  }
-  return "?";
-}
-
-const char* to_string(ValidationStatus s) {
-  switch (s) {
-    case ValidationStatus::kOk:
-      return "ok";
-    case ValidationStatus::kCompromised:
-      return "compromised";
-    case ValidationStatus::kNo3d:
-      return "no_3d";
-  }
-  return "?";
-}
+const char* to_string(TrackingState s) { return ToString(s); }
+const char* to_string(DepthDensity d) { return ToString(d); }
+const char* to_string(ValidationStatus s) { return ToString(s); }
 
 int Keyframe::points() const {
   if (idepth.empty()) return 0;

@@ -14,7 +14,7 @@ add_library(trailscope_depth_lsd_core STATIC
   src/lsd_slam.cpp
   src/evaluation.cpp)
 target_include_directories(trailscope_depth_lsd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(trailscope_depth_lsd_core PUBLIC Eigen3::Eigen ${OpenCV_LIBS} PRIVATE Ceres::ceres)
+target_link_libraries(trailscope_depth_lsd_core PUBLIC trailscope_types Eigen3::Eigen ${OpenCV_LIBS} PRIVATE Ceres::ceres)
 target_include_directories(trailscope_depth_lsd_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 # The inner loops (tracking, stereo, regularisation) are written to vectorise: -O3,
 # -fno-trapping-math so comparisons/selects can be if-converted, and -fno-math-errno so sqrt is an

@@ -168,12 +168,6 @@ trailscope::Sim3 to_packet(const depth_lsd::Sim3& s) {
   return trailscope::Sim3(s.quaternion(), s.translation(), s.scale());
 }
 
-trailscope::TrackingState to_packet(depth_lsd::TrackingState s) {
-  return s == depth_lsd::TrackingState::kOk     ? trailscope::TrackingState::kOk
-         : s == depth_lsd::TrackingState::kLost ? trailscope::TrackingState::kLost
-                                                : trailscope::TrackingState::kInitializing;
-}
-
 class DepthLsdNode final : public Node {
  public:
   ~DepthLsdNode() override {
@@ -244,8 +238,8 @@ class DepthLsdNode final : public Node {
         threaded_ ? slam_->Track(grey, frame->t_ns, seq) : slam_->Process(grey, frame->t_ns, seq);
     auto pose = std::make_shared<CameraPose>();
     pose->seq = frame->seq, pose->t_ns = frame->t_ns;
-    pose->tracking = to_packet(r.state);
-    if (r.state == depth_lsd::TrackingState::kOk && !r.pose_valid)
+    pose->tracking = r.state;
+    if (r.state == TrackingState::kOk && !r.pose_valid)
       pose->tracking = trailscope::TrackingState::kLost;
     pose->reason = r.reason;
     if (r.pose_valid) pose->T_world_cam = to_packet(r.T_world_cam);

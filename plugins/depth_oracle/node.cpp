@@ -22,10 +22,10 @@ const OptionBinder<O>& binder() {
         "keyframe_every", [](O& o) -> int& { return o.keyframe_every_n; }, 1, 100000,
         "a keyframe every N frames");
     b.choice(
-        "density", [](O& o) -> Density& { return o.density; },
-        std::vector<std::pair<std::string, Density>>{{"dense", Density::kDense},
-                                                     {"semi_dense", Density::kSemiDense},
-                                                     {"sparse", Density::kSparse}},
+        "density", [](O& o) -> DepthDensity& { return o.density; },
+        std::vector<std::pair<std::string, DepthDensity>>{{"dense", DepthDensity::kDense},
+                                                          {"semi_dense", DepthDensity::kSemiDense},
+                                                          {"sparse", DepthDensity::kSparse}},
         "keep every pixel, only high-gradient pixels (mimics LSD-SLAM) or only corners (mimics "
         "SfM)");
     b.real(
@@ -67,12 +67,6 @@ const OptionBinder<O>& binder() {
     return b;
   }();
   return b;
-}
-
-DepthDensity to_packet(Density d) {
-  return d == Density::kDense       ? DepthDensity::kDense
-         : d == Density::kSemiDense ? DepthDensity::kSemiDense
-                                    : DepthDensity::kSparse;
 }
 
 Sim3 to_sim3(const Eigen::Isometry3d& T) {
@@ -173,7 +167,7 @@ class DepthOracleNode final : public Node {
       kf->seq = frame->seq, kf->t_ns = frame->t_ns, kf->id = r.keyframe.id, kf->revision = 0,
       kf->final = true;
       kf->T_world_cam = to_sim3(r.keyframe.T_world_cam);
-      kf->density = to_packet(r.keyframe.density);
+      kf->density = r.keyframe.density;
       kf->bgr = frame->bgr, kf->grey = frame->grey, kf->camera = frame->camera;
       kf->idepth = r.keyframe.idepth, kf->idepth_var = r.keyframe.variance;
       out.emit("keyframes", kf);

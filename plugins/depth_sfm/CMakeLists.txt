@@ -17,7 +17,7 @@ add_library(trailscope_sfm_core STATIC
     src/sparse_sfm.cpp)
 target_include_directories(trailscope_sfm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(trailscope_sfm_core
-    PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_video opencv_features2d
+    PUBLIC trailscope_types Eigen3::Eigen opencv_core opencv_imgproc opencv_video opencv_features2d
     PRIVATE opengv Ceres::ceres)
 target_compile_options(trailscope_sfm_core PRIVATE -Wall -Wextra)
 

@@ -99,11 +99,6 @@ const OptionBinder<O>& Binder() {
   return b;
 }
 
-trailscope::TrackingState ToPacket(TrackingState s) {
-  return s == TrackingState::kOk     ? trailscope::TrackingState::kOk
-         : s == TrackingState::kLost ? trailscope::TrackingState::kLost
-                                     : trailscope::TrackingState::kInitializing;
-}
 trailscope::Sim3 ToPacket(const Sim3Pose& p) {
   return trailscope::Sim3(p.rotation, p.translation, p.scale);
 }
@@ -149,7 +144,7 @@ class DepthSfmNode final : public Node {
     }
     const FrameResult r = sfm_->Process(frame->grey, frame->t_ns, static_cast<int>(frame->seq));
     auto pose = std::make_shared<CameraPose>();
-    pose->seq = frame->seq, pose->t_ns = frame->t_ns, pose->tracking = ToPacket(r.state),
+    pose->seq = frame->seq, pose->t_ns = frame->t_ns, pose->tracking = r.state,
     pose->reason = r.reason;
     if (r.pose_valid) pose->T_world_cam = ToPacket(r.T_world_cam);
     pose->keyframe = r.is_new_keyframe;
@@ -170,7 +165,7 @@ class DepthSfmNode final : public Node {
     kf->seq = s.seq, kf->t_ns = s.t_ns, kf->id = s.id, kf->revision = s.revision,
     kf->final = s.final;
     kf->T_world_cam = ToPacket(s.T_world_cam);
-    kf->density = trailscope::DepthDensity::kSparse;
+    kf->density = s.density;
     kf->grey = s.grey, kf->idepth = s.inverse_depth, kf->idepth_var = s.variance,
     kf->camera = camera_;
     if (frame && frame->seq == s.seq) kf->bgr = frame->bgr;

@@ -14,7 +14,7 @@ add_library(trailscope_ground_ransac_core STATIC
 target_include_directories(trailscope_ground_ransac_core PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(trailscope_ground_ransac_core
-    PUBLIC Eigen3::Eigen opencv_core opencv_imgproc
+    PUBLIC trailscope_types Eigen3::Eigen opencv_core opencv_imgproc
     PRIVATE pcl_common pcl_kdtree pcl_search pcl_filters pcl_sample_consensus pcl_segmentation
             FLANN::FLANN)
 # PCL's headers (and flags) stay private to the library: no public header includes PCL.

@@ -151,11 +151,6 @@ Similarity3 to_core(const Sim3& s) {
   return out;
 }
 PinholeCamera to_core(const CameraModel& c) { return {c.fx, c.fy, c.cx, c.cy, c.width, c.height}; }
-ground_ransac::DepthDensity to_core(trailscope::DepthDensity d) {
-  return d == trailscope::DepthDensity::kDense    ? ground_ransac::DepthDensity::kDense
-         : d == trailscope::DepthDensity::kSparse ? ground_ransac::DepthDensity::kSparse
-                                                  : ground_ransac::DepthDensity::kSemiDense;
-}
 
 class GroundRansacNode final : public Node {
  public:
@@ -217,7 +212,7 @@ class GroundRansacNode final : public Node {
         if (NeedsSegmentation(*kf)) only_id = id;
     for (const auto& [id, kf] : newest) {
       KeyframeView view;
-      view.id = kf->id, view.revision = kf->revision, view.density = to_core(kf->density);
+      view.id = kf->id, view.revision = kf->revision, view.density = kf->density;
       view.inverse_depth = kf->idepth, view.variance = kf->idepth_var;
       view.camera = to_core(*kf->camera), view.T_world_cam = to_core(kf->T_world_cam);
       if (!NeedsSegmentation(*kf) || (only_id >= 0 && id != only_id)) {
@@ -236,11 +231,7 @@ class GroundRansacNode final : public Node {
       cloud->revision = kf->revision;
       for (const auto& lp : g.segmentation.labelled) {
         cloud->points.push_back(lp.position);
-        cloud->labels.push_back(
-            lp.label == PointLabel::kGround     ? trailscope::PointLabel::kGround
-            : lp.label == PointLabel::kObstacle ? trailscope::PointLabel::kObstacle
-            : lp.label == PointLabel::kFiltered ? trailscope::PointLabel::kFiltered
-                                                : trailscope::PointLabel::kUnlabelled);
+        cloud->labels.push_back(lp.label);
       }
       out.emit("clouds", cloud);
       keyframe_here |= kf->seq == frame->seq;

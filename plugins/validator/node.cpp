@@ -108,9 +108,7 @@ class ValidatorNode final : public Node {
       v->status = ValidationStatus::kNo3d;
     } else {
       const ValidationResult r = core_->Validate(trail->field, m);
-      v->status = r.status == Status::kOk            ? ValidationStatus::kOk
-                  : r.status == Status::kCompromised ? ValidationStatus::kCompromised
-                                                     : ValidationStatus::kNo3d;
+      v->status = r.status;
       v->confidence = r.confidence, v->conflict_fraction = r.conflict_fraction,
       v->conflicts = r.conflict_rects;
       v->grid_size = trail->field.size();

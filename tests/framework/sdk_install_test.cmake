@@ -9,7 +9,8 @@ function(run)
   set(LAST_OUTPUT "${out}${err}" PARENT_SCOPE)
 endfunction()
 run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${WORK_DIR}/prefix")
-foreach(f include/trailscope/plugin.h include/trailscope/packets.h lib/cmake/trailscope/trailscopeConfig.cmake
+foreach(f include/trailscope/plugin.h include/trailscope/packets.h
+          include/trailscope/types/tracking_state.h lib/cmake/trailscope/trailscopeConfig.cmake
           lib/cmake/trailscope/TrailscopePlugin.cmake bin/trailscope
           include/trailscope/testing/node_harness.h)
   if(NOT EXISTS "${WORK_DIR}/prefix/${f}")

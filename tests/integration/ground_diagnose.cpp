@@ -85,7 +85,8 @@ int main(int argc, char** argv) {
 
   oracle::OracleOptions oo;
   oo.keyframe_every_n = static_cast<int>(num("every", 10));
-  if (kv.count("density")) oracle::parse_density(kv["density"], &oo.density);
+  if (kv.count("density"))
+    oo.density = trailscope::ParseDepthDensity(kv["density"]).value_or(oo.density);
   oo.idepth_noise_sigma = num("noise", 0.0);
 
   g::GroundRansacOptions go;
@@ -136,9 +137,7 @@ int main(int argc, char** argv) {
       ++kfs;
       g::KeyframeView v;
       v.id = r.keyframe.id, v.revision = 0;
-      v.density = r.keyframe.density == oracle::Density::kDense    ? g::DepthDensity::kDense
-                  : r.keyframe.density == oracle::Density::kSparse ? g::DepthDensity::kSparse
-                                                                   : g::DepthDensity::kSemiDense;
+      v.density = r.keyframe.density;
       v.inverse_depth = r.keyframe.idepth, v.variance = r.keyframe.variance;
       v.camera = cam;
       T.rotation = r.keyframe.T_world_cam.rotation(),
@@ -188,7 +187,7 @@ int main(int argc, char** argv) {
       // Pixel explanation. SOR-filtered points drawn like obstacles, to tell "lost in SOR".
       std::vector<Eigen::Vector3f> filtered;
       for (const auto& lp : res.segmentation.labelled)
-        if (lp.label == g::PointLabel::kFiltered) filtered.push_back(lp.position);
+        if (lp.label == trailscope::PointLabel::kFiltered) filtered.push_back(lp.position);
       const g::ObstacleMask fm =
           g::RenderObstacleMask(filtered, res.segmentation.effective_leaf, cam, go.mask);
       const cv::Mat depth = seq.load_depth_m(i);

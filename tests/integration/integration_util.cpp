@@ -157,7 +157,7 @@ HitRates ScoreTrail(const std::string& run_dir, const std::string& seq_dir, int 
     hits += s.hit;
     base_hits += b.hit;
     h.wrong.push_back(!s.hit);
-    h.compromised.push_back(f.validation && f.validation->status == "compromised");
+    h.compromised.push_back(f.validation && f.validation->status == ValidationStatus::kCompromised);
     if (f.validation) ++h.validated_frames;
   }
   h.detector = eval::RatioOrNaN(hits, h.positive_frames);

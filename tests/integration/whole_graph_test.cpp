@@ -197,7 +197,7 @@ TEST(Distractors, ThreeDAidedDetectorIsNotWorseThanTheOriginal) {
   for (const auto& f : run.frames) {
     if (f.seq < 5) continue;
     ++frames;
-    judged += f.validation && f.validation->status != "no_3d";
+    judged += f.validation && f.validation->status != ValidationStatus::kNo3d;
   }
   EXPECT_GE(judged, 0.95 * frames);
 }

@@ -80,14 +80,14 @@ TEST(BagOutput, ResultsBagMatchesFramesJsonlAndMasks) {
     EXPECT_EQ(std::stod(v["trail.centroid_v"]), f.trail->centroid[1]);
     EXPECT_EQ(std::stod(v["trail.direction_rad"]), f.trail->direction_rad);
     EXPECT_EQ(std::stod(v["trail.area_px"]), f.trail->area_px);
-    EXPECT_EQ(v["validation.status"], f.validation->status);
+    EXPECT_EQ(v["validation.status"], ToString(f.validation->status));
     EXPECT_EQ(std::stod(v["validation.confidence"]), f.validation->confidence);
     EXPECT_EQ(v["ground.valid"], f.ground->valid ? "true" : "false");
     EXPECT_EQ(std::stod(v["ground.d"]), f.ground->d);
     EXPECT_EQ(std::stoll(v["ground.age_frames"]), f.ground->age_frames);
     valid_trails += f.trail->valid, valid_grounds += f.ground->valid, poses += f.pose.has_value();
-    compromised += f.validation->status == "compromised";
-    EXPECT_EQ(a->status.at(0).level, f.validation->status == "compromised"
+    compromised += f.validation->status == ValidationStatus::kCompromised;
+    EXPECT_EQ(a->status.at(0).level, f.validation->status == ValidationStatus::kCompromised
                                          ? diagnostic_msgs::DiagnosticStatus::WARN
                                          : diagnostic_msgs::DiagnosticStatus::OK);
   }

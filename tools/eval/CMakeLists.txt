@@ -43,7 +43,7 @@ target_include_directories(trailscope_eval PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(trailscope_eval PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(trailscope_eval
-  PUBLIC opencv_core opencv_imgproc Eigen3::Eigen
+  PUBLIC trailscope_types opencv_core opencv_imgproc Eigen3::Eigen
   PRIVATE opencv_imgcodecs yaml-cpp)
 target_compile_options(trailscope_eval PRIVATE -Wall -Wextra)
 

@@ -5,6 +5,10 @@
 #include <trailscope/camera.h>
 #include <trailscope/packet.h>
 #include <trailscope/pose.h>
+#include <trailscope/types/depth_density.h>
+#include <trailscope/types/point_label.h>
+#include <trailscope/types/tracking_state.h>
+#include <trailscope/types/validation_status.h>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -22,7 +26,8 @@ struct Frame : Packet {
       camera;  // of this image as emitted (after any resize/undistortion)
 };
 
-enum class TrackingState { kOk, kLost, kInitializing };
+// TrackingState, DepthDensity, PointLabel and ValidationStatus are the house vocabulary
+// (trailscope/types/). to_string() is the SDK's spelling of their ToString().
 const char* to_string(TrackingState s);
 
 struct CameraPose : Packet {
@@ -34,7 +39,6 @@ struct CameraPose : Packet {
   std::string reason;     // why lost / initializing, empty when ok
 };
 
-enum class DepthDensity { kDense, kSemiDense, kSparse };
 const char* to_string(DepthDensity d);
 
 struct Keyframe : Packet {
@@ -80,8 +84,6 @@ struct ObstacleMask : Packet {
   bool reprojected = false;  // carried to this frame with the tracked pose (not a keyframe mask)
 };
 
-enum class PointLabel : uint8_t { kUnlabelled = 0, kGround = 1, kObstacle = 2, kFiltered = 3 };
-
 struct PointCloud : Packet {
   TRAILSCOPE_PACKET_TYPE("trailscope.PointCloud/1")
   ~PointCloud() override;
@@ -111,7 +113,6 @@ struct TrailEstimate : Packet {
   cv::Mat region_at_image_size() const;  // region upsampled (nearest) to image_size
 };
 
-enum class ValidationStatus { kOk, kCompromised, kNo3d };
 const char* to_string(ValidationStatus s);
 
 struct Validation : Packet {

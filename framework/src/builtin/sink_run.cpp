@@ -47,7 +47,7 @@ eval::FrameRecord frame_record(const Frame& frame, bool new_keyframe, const Came
                                const Validation* validation) {
   eval::FrameRecord f;
   f.seq = frame.seq, f.t_ns = frame.t_ns, f.keyframe = new_keyframe;
-  if (pose) f.tracking = eval::ParseTrackingState(to_string(pose->tracking));  // by its one name
+  if (pose) f.tracking = pose->tracking;
   if (pose && pose->tracking == TrackingState::kOk) f.pose = pose_record(pose->T_world_cam);
   if (ground) {
     eval::GroundRecord g;
@@ -68,7 +68,7 @@ eval::FrameRecord frame_record(const Frame& frame, bool new_keyframe, const Came
   }
   if (validation) {
     eval::ValidationRecord v;
-    v.status = to_string(validation->status);
+    v.status = validation->status;
     v.confidence = validation->confidence, v.conflict_fraction = validation->conflict_fraction;
     f.validation = v;
   }
@@ -196,7 +196,7 @@ class SinkRun final : public Node {
     eval::KeyframeRecord record;
     record.id = kf.id, record.revision = kf.revision, record.final = kf.final;
     record.seq = kf.seq, record.t_ns = kf.t_ns, record.pose = pose_record(kf.T_world_cam);
-    record.density = to_string(kf.density), record.points = kf.points();
+    record.density = kf.density, record.points = kf.points();
     record.coverage = kf.coverage();
     std::ostringstream line;
     eval::WriteKeyframeRecord(line, record);

@@ -18,18 +18,6 @@ SE3 ScaleTranslation(const SE3& T, double f) { return SE3(T.quaternion(), T.tran
 
 }  // namespace
 
-const char* ToString(TrackingState s) {
-  switch (s) {
-    case TrackingState::kInitializing:
-      return "initializing";
-    case TrackingState::kOk:
-      return "ok";
-    case TrackingState::kLost:
-      return "lost";
-  }
-  return "?";
-}
-
 LsdSlam::LsdSlam(const LsdOptions& options, const Intrinsics& intrinsics, uint64_t seed)
     : o_(options),
       window_(WorkWindow::For(intrinsics)),

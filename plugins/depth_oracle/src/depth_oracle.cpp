@@ -8,30 +8,6 @@
 
 namespace trailscope::depth_oracle {
 
-const char* density_name(Density d) {
-  switch (d) {
-    case Density::kDense:
-      return "dense";
-    case Density::kSemiDense:
-      return "semi_dense";
-    case Density::kSparse:
-      return "sparse";
-  }
-  return "dense";
-}
-
-bool parse_density(const std::string& s, Density* d) {
-  if (s == "dense")
-    *d = Density::kDense;
-  else if (s == "semi_dense")
-    *d = Density::kSemiDense;
-  else if (s == "sparse")
-    *d = Density::kSparse;
-  else
-    return false;
-  return true;
-}
-
 bool OracleOptions::IsValid(std::string* error) const {
   auto fail = [&](const char* m) {
     if (error) *error = m;
@@ -79,7 +55,7 @@ OracleResult DepthOracle::process(const OracleInput& in) {
     r.reason = "depth_m must be a non-empty CV_32F image (metric depth)";
     return r;
   }
-  const bool need_image = opt_.density != Density::kDense;
+  const bool need_image = opt_.density != DepthDensity::kDense;
   if (need_image && (in.bgr.empty() || in.bgr.size() != in.depth_m.size() ||
                      (in.bgr.type() != CV_8UC3 && in.bgr.type() != CV_8U))) {
     r.reason = "semi_dense / sparse selection needs an 8-bit image of the depth's size";
@@ -110,7 +86,7 @@ OracleResult DepthOracle::process(const OracleInput& in) {
       cv::cvtColor(in.bgr, grey, cv::COLOR_BGR2GRAY);
     else
       grey = in.bgr;
-    if (opt_.density == Density::kSemiDense) {
+    if (opt_.density == DepthDensity::kSemiDense) {
       // Central differences, as LSD-SLAM's gradient for minUseGrad.
       keep.setTo(0);
       for (int v = 1; v + 1 < H; ++v) {

@@ -2,18 +2,6 @@
 
 namespace trailscope::depth_sfm {
 
-const char* ToString(TrackingState s) {
-  switch (s) {
-    case TrackingState::kOk:
-      return "ok";
-    case TrackingState::kLost:
-      return "lost";
-    case TrackingState::kInitializing:
-      return "initializing";
-  }
-  return "unknown";
-}
-
 Eigen::Matrix4d Sim3Pose::matrix() const {
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   T.topLeftCorner<3, 3>() = scale * rotation.toRotationMatrix();

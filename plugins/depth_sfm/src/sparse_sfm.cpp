@@ -216,7 +216,7 @@ struct SparseSfm::State {
     s.map_id = map_id;
     s.final = final;
     s.T_world_cam = ToSim3(kf.T_cam_world().inverse());
-    s.density = "sparse";
+    s.density = DepthDensity::kSparse;
     const float nan = std::numeric_limits<float>::quiet_NaN();
     s.inverse_depth = cv::Mat(K.height, K.width, CV_32F, cv::Scalar(nan));
     s.variance = cv::Mat(K.height, K.width, CV_32F, cv::Scalar(nan));

@@ -124,20 +124,6 @@ const char* ToString(GroundStatus status) {
   return "unknown";
 }
 
-const char* ToString(PointLabel label) {
-  switch (label) {
-    case PointLabel::kFiltered:
-      return "filtered";
-    case PointLabel::kGround:
-      return "ground";
-    case PointLabel::kObstacle:
-      return "obstacle";
-    case PointLabel::kOther:
-      return "other";
-  }
-  return "unknown";
-}
-
 bool SegmenterOptions::IsValid(std::string* error) const {
   auto fail = [&](const char* msg) {
     if (error) *error = msg;
@@ -186,7 +172,7 @@ PointLabel ClassifyPoint(const Plane& plane, double gamma, double obstacle_thres
   const double h = plane.SignedHeight(x.cast<double>());
   if (h > obstacle_threshold) return PointLabel::kObstacle;  // erratum-corrected paper eq.
   if (std::abs(h) < gamma) return PointLabel::kGround;       // paper: I = {d(p, π) < γ}
-  return PointLabel::kOther;
+  return PointLabel::kUnlabelled;
 }
 
 GroundSegmenter::GroundSegmenter(const SegmenterOptions& options) : options_(options) {

@@ -13,18 +13,6 @@ inline bool HasDepth(float rho) { return std::isfinite(rho) && rho > 0.0f; }
 
 }  // namespace
 
-const char* ToString(DepthDensity density) {
-  switch (density) {
-    case DepthDensity::kDense:
-      return "dense";
-    case DepthDensity::kSemiDense:
-      return "semi_dense";
-    case DepthDensity::kSparse:
-      return "sparse";
-  }
-  return "unknown";
-}
-
 bool KeyframeView::IsValid(std::string* why) const {
   auto fail = [&](const std::string& msg) {
     if (why) *why = msg;

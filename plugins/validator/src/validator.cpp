@@ -14,18 +14,6 @@ double RaisedCosine(double x) { return 0.5 * (1.0 + std::cos(M_PI * std::clamp(x
 
 }  // namespace
 
-const char* ToString(Status status) {
-  switch (status) {
-    case Status::kOk:
-      return "ok";
-    case Status::kCompromised:
-      return "compromised";
-    case Status::kNo3d:
-      return "no_3d";
-  }
-  return "unknown";
-}
-
 bool ValidatorOptions::IsValid(std::string* error) const {
   auto fail = [&](const char* msg) {
     if (error) *error = msg;
@@ -110,8 +98,8 @@ ValidationResult Validator::Validate(const cv::Mat& field,
         stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
         stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
   }
-  r.status =
-      r.conflict_fraction > options_.compromised_fraction ? Status::kCompromised : Status::kOk;
+  r.status = r.conflict_fraction > options_.compromised_fraction ? ValidationStatus::kCompromised
+                                                                 : ValidationStatus::kOk;
   r.confidence = Confidence(r.conflict_fraction, in.age_ms, in.age_frames);
   std::ostringstream os;
   os << ToString(r.status) << ": " << r.conflict_pixels << " of " << r.trail_pixels

@@ -264,7 +264,7 @@ int Slam(const std::string& dir, int frames, const std::string& init,
   const int n = std::min(frames, s.size());
   for (int i = 0; i < n; ++i) {
     const lsd::TrackResult r = slam.Process(Grey(s, i), s.t_ns(i), i);
-    if (r.state == lsd::TrackingState::kLost) ++lost;
+    if (r.state == trailscope::TrackingState::kLost) ++lost;
     trk_ms += r.timings.tracking_ms;
     if (r.timings.depth_update_ms > 0) dep_ms += r.timings.depth_update_ms, ++n_dep;
     if (r.pose_valid) {

@@ -97,10 +97,10 @@ int main(int argc, char** argv) {
     cv::Mat raw = cv::imread(s.frames[i].path, cv::IMREAD_GRAYSCALE), img;
     rect.apply(raw, &img);
     const lsd::TrackResult r = slam.Process(img, s.frames[i].t_ns, i);
-    const std::string st = lsd::ToString(r.state);
+    const std::string st = trailscope::ToString(r.state);
     ++counts[st];
-    if (r.state == lsd::TrackingState::kOk && first_ok < 0) first_ok = n;
-    if (first_ok >= 0) ++after, ok_after += r.state == lsd::TrackingState::kOk;
+    if (r.state == trailscope::TrackingState::kOk && first_ok < 0) first_ok = n;
+    if (first_ok >= 0) ++after, ok_after += r.state == trailscope::TrackingState::kOk;
     const ts::TumPose* g = s.PoseAt(s.frames[i].t_ns);
     double dang = NAN, dpos = NAN;
     if (g && prev_gt) {
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
       dpos = (g->centre - prev_gt->centre).norm() * 1000;
     }
     prev_gt = g;
-    if (r.state == lsd::TrackingState::kOk && g) {
+    if (r.state == trailscope::TrackingState::kOk && g) {
       est.push_back(r.T_world_cam.translation());
       gt.push_back(g->centre);
     }

@@ -45,7 +45,7 @@ TEST(DepthOracle, DenseIsTheExactInverseDepthAndNanForSky) {
   ASSERT_TRUE(r.ok) << r.reason;
   ASSERT_TRUE(r.is_keyframe);
   const auto& kf = r.keyframe;
-  EXPECT_EQ(kf.density, oracle::Density::kDense);
+  EXPECT_EQ(kf.density, trailscope::DepthDensity::kDense);
   EXPECT_EQ(kf.seq, 5);
   int sky = 0;
   for (int v = 0; v < kf.idepth.rows; ++v)
@@ -111,7 +111,7 @@ TEST(DepthOracle, NoiseHasTheRequestedSigmaAndIsSeeded) {
 
 TEST(DepthOracle, SemiDenseKeepsOnlyHighGradientPixels) {
   oracle::OracleOptions opt;
-  opt.density = oracle::Density::kSemiDense;
+  opt.density = trailscope::DepthDensity::kSemiDense;
   opt.min_gradient = 10;
   oracle::DepthOracle o(opt, 1);
   const auto r = o.process(input());
@@ -130,12 +130,12 @@ TEST(DepthOracle, SemiDenseKeepsOnlyHighGradientPixels) {
   EXPECT_EQ(r.keyframe.points, kept);
   EXPECT_GT(r.keyframe.coverage, 0.05);  // the world is textured
   EXPECT_LT(r.keyframe.coverage, 0.9);
-  EXPECT_EQ(r.keyframe.density, oracle::Density::kSemiDense);
+  EXPECT_EQ(r.keyframe.density, trailscope::DepthDensity::kSemiDense);
 }
 
 TEST(DepthOracle, SparseKeepsAtMostNCorners) {
   oracle::OracleOptions opt;
-  opt.density = oracle::Density::kSparse;
+  opt.density = trailscope::DepthDensity::kSparse;
   opt.max_corners = 150;
   oracle::DepthOracle o(opt, 1);
   const auto r = o.process(input());
@@ -193,7 +193,7 @@ TEST(DepthOracle, BadOptionsAndInputsSayWhy) {
   opt.scale = -1;
   EXPECT_FALSE(opt.IsValid(&err));
   opt = {};
-  opt.density = oracle::Density::kSparse;
+  opt.density = trailscope::DepthDensity::kSparse;
   oracle::DepthOracle o(opt, 1);
   auto in = input();
   in.bgr = cv::Mat();
@@ -203,9 +203,4 @@ TEST(DepthOracle, BadOptionsAndInputsSayWhy) {
   in = input();
   in.depth_m = cv::Mat();
   EXPECT_FALSE(o.process(in).ok);
-  oracle::Density d;
-  EXPECT_TRUE(oracle::parse_density("semi_dense", &d));
-  EXPECT_EQ(d, oracle::Density::kSemiDense);
-  EXPECT_STREQ(oracle::density_name(d), "semi_dense");
-  EXPECT_FALSE(oracle::parse_density("fog", &d));
 }

@@ -142,7 +142,7 @@ TEST(SparseSfm, CorridorFlightAccuracyAndKeyframeContract) {
   std::vector<std::pair<double, double>> depth_sigma;  // (true depth, relative sigma of 1/z)
   std::vector<int> per_kf;
   for (const auto& [id, k] : log.latest) {
-    ASSERT_EQ(k.density, "sparse");
+    ASSERT_EQ(k.density, DepthDensity::kSparse);
     ASSERT_EQ(k.inverse_depth.type(), CV_32F);
     ASSERT_EQ(k.variance.size(), k.inverse_depth.size());
     ASSERT_EQ(k.grey.size(), k.inverse_depth.size());

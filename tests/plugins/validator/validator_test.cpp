@@ -49,7 +49,7 @@ TEST(ValidatorTest, TrailRegionIsAboveNuOfTheMaximum) {
 TEST(ValidatorTest, NoMaskIsNo3d) {
   const Validator v(ValidatorOptions{});
   const ValidationResult r = v.Validate(Field({30, 20, 20, 40}), std::nullopt);
-  EXPECT_EQ(r.status, Status::kNo3d);
+  EXPECT_EQ(r.status, ValidationStatus::kNo3d);
   EXPECT_EQ(r.confidence, 0.0);
   EXPECT_STREQ(ToString(r.status), "no_3d");
 }
@@ -59,18 +59,18 @@ TEST(ValidatorTest, StaleMaskIsNo3d) {
   o.max_mask_age_frames = 30;
   const Validator v(o);
   EXPECT_EQ(v.Validate(Field({30, 20, 20, 40}), Mask({{0, 0, 5, 5}}, 2500.0)).status,
-            Status::kNo3d);
+            ValidationStatus::kNo3d);
   EXPECT_EQ(v.Validate(Field({30, 20, 20, 40}), Mask({{0, 0, 5, 5}}, 100.0, 31)).status,
-            Status::kNo3d);
+            ValidationStatus::kNo3d);
   EXPECT_EQ(v.Validate(Field({30, 20, 20, 40}), Mask({{0, 0, 5, 5}}, 2000.0, 30)).status,
-            Status::kOk);
+            ValidationStatus::kOk);
 }
 
 TEST(ValidatorTest, SmallOverlapIsOkWithExactRectangle) {
   const Validator v(NoMedian());
   // Trail 20x40 = 800 px; obstacle overlaps it on cols 45..49, rows 30..45: 5x16 = 80 px.
   const ValidationResult r = v.Validate(Field({30, 20, 20, 40}), Mask({{45, 30, 16, 16}}));
-  EXPECT_EQ(r.status, Status::kOk);
+  EXPECT_EQ(r.status, ValidationStatus::kOk);
   EXPECT_EQ(r.trail_pixels, 800);
   EXPECT_EQ(r.obstacle_pixels, 256);
   EXPECT_EQ(r.conflict_pixels, 80);
@@ -85,7 +85,7 @@ TEST(ValidatorTest, LargeOverlapIsCompromisedWithOneRectanglePerComponent) {
   // Two obstacles inside the trail: 10x10 + 8x12 = 196 px of 800 → 0.245 > 0.2.
   const ValidationResult r =
       v.Validate(Field({30, 20, 20, 40}), Mask({{32, 22, 10, 10}, {40, 40, 8, 12}, {0, 0, 6, 6}}));
-  EXPECT_EQ(r.status, Status::kCompromised);
+  EXPECT_EQ(r.status, ValidationStatus::kCompromised);
   EXPECT_EQ(r.conflict_pixels, 196);
   EXPECT_DOUBLE_EQ(r.conflict_fraction, 196.0 / 800.0);
   ASSERT_EQ(r.conflict_rects.size(), 2u);
@@ -114,7 +114,7 @@ TEST(ValidatorTest, MedianRemovesSpecks) {
   EXPECT_EQ(r.obstacle_pixels, 0);
   EXPECT_EQ(r.conflict_pixels, 0);
   EXPECT_TRUE(r.conflict_rects.empty());
-  EXPECT_EQ(r.status, Status::kOk);
+  EXPECT_EQ(r.status, ValidationStatus::kOk);
   EXPECT_DOUBLE_EQ(r.confidence, 1.0);
   // A solid obstacle survives the median (only its 4 corners round off by 3 pixels each).
   const ValidationResult solid = v.Validate(Field({30, 20, 20, 40}), Mask({{34, 24, 10, 10}}));
@@ -127,7 +127,7 @@ TEST(ValidatorTest, EmptyFieldHasNoTrailRegion) {
   const ValidationResult r = v.Validate(cv::Mat::zeros(60, 80, CV_32F), Mask({{0, 0, 80, 60}}));
   EXPECT_EQ(r.trail_pixels, 0);
   EXPECT_EQ(r.conflict_fraction, 0.0);
-  EXPECT_EQ(r.status, Status::kOk);
+  EXPECT_EQ(r.status, ValidationStatus::kOk);
   EXPECT_NE(r.reason.find("empty trail region"), std::string::npos);
 }
 

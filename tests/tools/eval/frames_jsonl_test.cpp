@@ -62,7 +62,7 @@ TEST(FramesJsonlTest, ParsesNestedObjectsArraysAndNumbers) {
   EXPECT_EQ(f.trail->bbox[3], 100);
   EXPECT_EQ(f.trail->centroid[0], 320.5);
   EXPECT_EQ(f.trail->direction_rad, -0.25);
-  EXPECT_EQ(f.validation->status, "compromised");
+  EXPECT_EQ(f.validation->status, ValidationStatus::kCompromised);
   EXPECT_EQ(f.validation->conflict_fraction, 0.125);
   ASSERT_EQ(f.timings_ms.size(), 3u);
   EXPECT_EQ(f.timings_ms.at("detector"), 12.5);
@@ -102,6 +102,9 @@ TEST(FramesJsonlTest, ErrorsNameFileLineAndKey) {
             "run/frames.jsonl:1: 'keyframe' must be true or false");
   EXPECT_EQ(ErrorOf(R"({"seq":1,"t_ns":0,"keyframe":true,"tracking":"great"})"),
             "run/frames.jsonl:1: 'tracking' must be \"ok\", \"lost\", \"initializing\" or null");
+  EXPECT_EQ(ErrorOf(R"({"seq":1,"t_ns":0,"keyframe":true,"validation":{"status":"fine",)"
+                    R"("confidence":1,"conflict_fraction":0}})"),
+            "run/frames.jsonl:1: 'validation.status' must be \"ok\", \"compromised\" or \"no_3d\"");
   EXPECT_EQ(ErrorOf(R"({"seq":1,"t_ns":0,"keyframe":true,"trail":{"valid":true,)"
                     R"("centroid":[1,2],"bbox":[1,2,3],"direction_rad":0,"peak":1,"area_px":1}})"),
             "run/frames.jsonl:1: 'trail.bbox' must be an array of 4 numbers");

@@ -23,7 +23,7 @@ TEST(KeyframesJsonlTest, ReadsAndRoundTrips) {
   EXPECT_EQ(keyframes[0].id, 3);
   EXPECT_EQ(keyframes[0].revision, 2);
   EXPECT_FALSE(keyframes[0].final);
-  EXPECT_EQ(keyframes[0].density, "semi_dense");
+  EXPECT_EQ(keyframes[0].density, DepthDensity::kSemiDense);
   EXPECT_EQ(keyframes[0].points, 12345);
   EXPECT_EQ(keyframes[0].coverage, 0.125);
   EXPECT_EQ(keyframes[0].pose->t, Eigen::Vector3d(0, 1, 2));
@@ -36,7 +36,7 @@ TEST(KeyframesJsonlTest, ReadsAndRoundTrips) {
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back[0].t_ns, 3000000000);
   EXPECT_EQ(back[0].pose->t, keyframes[0].pose->t);
-  EXPECT_EQ(back[1].density, "sparse");
+  EXPECT_EQ(back[1].density, DepthDensity::kSparse);
   EXPECT_TRUE(back[1].final);
 }
 

@@ -46,7 +46,8 @@ class RunOutputsTest : public ::testing::Test {
       f.t_ns = seq * 100000000LL;
       f.keyframe = seq % 2 == 0;
       f.tracking = seq == 3 ? TrackingState::kLost : TrackingState::kOk;
-      f.validation = ValidationRecord{seq == 1 || seq == 2 ? "compromised" : "ok", 0.5, 0.1};
+      f.validation = ValidationRecord{
+          seq == 1 || seq == 2 ? ValidationStatus::kCompromised : ValidationStatus::kOk, 0.5, 0.1};
       f.timings_ms["detector"] = 2.0 + seq;
       f.trail = TrailRecord{};
       f.trail->valid = seq != 3;  // frame 3: below min_peak, no hypothesis

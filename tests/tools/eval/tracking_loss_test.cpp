@@ -34,7 +34,7 @@ TEST(TrackingLossTest, ParsesConventionNames) {
   EXPECT_EQ(ParseTrackingState("lost"), kLost);
   EXPECT_EQ(ParseTrackingState("initializing"), kInit);
   EXPECT_FALSE(ParseTrackingState("OK").has_value());
-  EXPECT_STREQ(TrackingStateName(kInit), "initializing");
+  EXPECT_STREQ(ToString(kInit), "initializing");
 }
 
 }  // namespace

@@ -60,7 +60,9 @@ FrameRecord ParseFrame(const JsonObject& o) {
   }
   if (const auto v = o.OptionalObject("validation")) {
     ValidationRecord r;
-    r.status = v->String("status");
+    const auto status = ParseValidationStatus(v->String("status"));
+    if (!status) v->Fail("status", "must be \"ok\", \"compromised\" or \"no_3d\"");
+    r.status = *status;
     r.confidence = v->Number("confidence");
     r.conflict_fraction = v->Number("conflict_fraction");
     f.validation = r;
@@ -117,7 +119,7 @@ void WriteFrameRecord(std::ostream& out, const FrameRecord& f, int timing_decima
   w.Key("keyframe").Bool(f.keyframe);
   w.Key("tracking");
   if (f.tracking)
-    w.String(TrackingStateName(*f.tracking));
+    w.String(ToString(*f.tracking));
   else
     w.Null();
   w.Key("pose");
@@ -158,7 +160,7 @@ void WriteFrameRecord(std::ostream& out, const FrameRecord& f, int timing_decima
   w.Key("validation");
   if (f.validation) {
     w.BeginObject();
-    w.Key("status").String(f.validation->status);
+    w.Key("status").String(ToString(f.validation->status));
     w.Key("confidence").Double(f.validation->confidence);
     w.Key("conflict_fraction").Double(f.validation->conflict_fraction);
     w.EndObject();

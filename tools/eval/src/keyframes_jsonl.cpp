@@ -21,10 +21,9 @@ std::vector<KeyframeRecord> ParseKeyframesJsonl(std::istream& in, const std::str
     k.seq = o.Int("seq");
     k.t_ns = o.Int("t_ns");
     if (const auto pose = o.OptionalObject("pose")) k.pose = internal::ParsePoseRecord(*pose);
-    k.density = o.String("density");
-    if (k.density != "dense" && k.density != "semi_dense" && k.density != "sparse") {
-      o.Fail("density", "must be \"dense\", \"semi_dense\" or \"sparse\"");
-    }
+    const auto density = ParseDepthDensity(o.String("density"));
+    if (!density) o.Fail("density", "must be \"dense\", \"semi_dense\" or \"sparse\"");
+    k.density = *density;
     k.points = o.Int("points");
     k.coverage = o.Number("coverage");
     keyframes.push_back(k);
@@ -48,7 +47,7 @@ void WriteKeyframeRecord(std::ostream& out, const KeyframeRecord& k) {
   w.Key("t_ns").Int(k.t_ns);
   w.Key("pose");
   WritePoseValue(w, k.pose);
-  w.Key("density").String(k.density);
+  w.Key("density").String(ToString(k.density));
   w.Key("points").Int(k.points);
   w.Key("coverage").Double(k.coverage);
   w.EndObject();

@@ -44,7 +44,8 @@ std::vector<bool> CompromisedFlags(const std::vector<FrameRecord>& frames) {
   std::vector<bool> flags;
   flags.reserve(frames.size());
   for (const FrameRecord& f : frames) {
-    flags.push_back(f.validation.has_value() && f.validation->status == "compromised");
+    flags.push_back(f.validation.has_value() &&
+                    f.validation->status == ValidationStatus::kCompromised);
   }
   return flags;
 }

@@ -4,25 +4,6 @@
 
 namespace trailscope::eval {
 
-std::optional<TrackingState> ParseTrackingState(const std::string& text) {
-  if (text == "ok") return TrackingState::kOk;
-  if (text == "lost") return TrackingState::kLost;
-  if (text == "initializing") return TrackingState::kInitializing;
-  return std::nullopt;
-}
-
-const char* TrackingStateName(TrackingState state) {
-  switch (state) {
-    case TrackingState::kOk:
-      return "ok";
-    case TrackingState::kLost:
-      return "lost";
-    case TrackingState::kInitializing:
-      return "initializing";
-  }
-  return "?";
-}
-
 TrackingLossSummary CountTrackingLoss(const std::vector<std::optional<TrackingState>>& states) {
   TrackingLossSummary s;
   bool in_loss = false;

@@ -37,11 +37,9 @@
 #include "trailscope/depth_lsd/pose_graph.h"
 #include "trailscope/depth_lsd/two_view_init.h"
 #include "trailscope/depth_lsd/work_window.h"
+#include "trailscope/types/tracking_state.h"
 
 namespace trailscope::depth_lsd {
-
-enum class TrackingState { kInitializing, kOk, kLost };
-const char* ToString(TrackingState s);
 
 struct StageTimings {
   double pyramid_ms = 0, tracking_ms = 0, relocalization_ms = 0, depth_update_ms = 0,

@@ -11,13 +11,9 @@
 #include <random>
 #include <string>
 
-namespace trailscope::depth_oracle {
+#include "trailscope/types/depth_density.h"
 
-// How much of the image carries depth (conventions.md: a keyframe says how dense its depth is).
-enum class Density { kDense, kSemiDense, kSparse };
-const char* density_name(Density d);  // "dense", "semi_dense", "sparse"
-// Parses "dense" | "semi_dense" | "sparse"; false for anything else.
-bool parse_density(const std::string& s, Density* d);
+namespace trailscope::depth_oracle {
 
 struct OracleOptions {
   // A keyframe every N processed frames (the first processed frame is a keyframe). 10 at 50 fps
@@ -25,7 +21,7 @@ struct OracleOptions {
   int keyframe_every_n = 10;
   // dense: every pixel with a surface; semi_dense: only pixels whose grey-level gradient is at
   // least min_gradient (LSD-SLAM's semi-dense selection); sparse: only corners.
-  Density density = Density::kDense;
+  DepthDensity density = DepthDensity::kDense;
   // Semi-dense threshold on the central-difference gradient magnitude of the grey image
   // (algorithms.md: minUseGrad, paper 10, LSD-SLAM default 5).
   double min_gradient = 10.0;
@@ -69,7 +65,7 @@ struct OracleKeyframe {
   double scale = 1.0;  // translation and depth scale applied (the monocular factor)
   cv::Mat idepth;      // CV_32F inverse depth in the scaled map's units, NaN = no estimate
   cv::Mat variance;    // CV_32F variance of idepth, NaN where idepth is NaN
-  Density density = Density::kDense;
+  DepthDensity density = DepthDensity::kDense;
   int points = 0;       // pixels with an estimate
   double coverage = 0;  // points / pixels
 };

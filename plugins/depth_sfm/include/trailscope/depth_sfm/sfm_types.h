@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-namespace trailscope::depth_sfm {
+#include "trailscope/types/depth_density.h"
+#include "trailscope/types/tracking_state.h"
 
-enum class TrackingState { kOk, kLost, kInitializing };
-const char* ToString(TrackingState s);
+namespace trailscope::depth_sfm {
 
 // A similarity T_world_cam: X_world = scale * rotation * X_cam + translation. SfM keeps scale = 1
 // (each map fixes its scale once at initialisation: median scene depth 1).
@@ -40,7 +40,7 @@ struct KeyframeSnapshot {
   int map_id = 0;  // increments at every re-initialisation: poses of different maps
                    // live in frames that are only roughly aligned (see SparseSfm docs)
   Sim3Pose T_world_cam;
-  std::string density = "sparse";
+  DepthDensity density = DepthDensity::kSparse;
   cv::Mat inverse_depth;  // CV_32F, image-sized: 1/z at the feature pixels, NaN elsewhere
   cv::Mat variance;       // CV_32F, image-sized: variance of inverse_depth, NaN elsewhere
   cv::Mat grey;           // CV_8U source image of the keyframe

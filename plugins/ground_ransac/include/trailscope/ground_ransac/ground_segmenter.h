@@ -14,6 +14,7 @@
 #include "trailscope/ground_ransac/keyframe_view.h"
 #include "trailscope/ground_ransac/neighbour_grid.h"
 #include "trailscope/ground_ransac/voxel_grid.h"
+#include "trailscope/types/point_label.h"
 
 namespace trailscope::ground_ransac {
 
@@ -117,14 +118,9 @@ enum class GroundStatus {
 };
 const char* ToString(GroundStatus status);
 
-enum class PointLabel : uint8_t {
-  kFiltered = 0,  // removed by the outlier filter (or the depth crop)
-  kGround = 1,    // |height| < γ: the paper's inlier set I (second stage)
-  kObstacle = 2,  // height > γ + υ (corrected eq.)
-  kOther = 3,     // kept, but neither (between the bands, or below the plane)
-};
-const char* ToString(PointLabel label);
-
+// Labels (trailscope/types/point_label.h): kFiltered, removed by the outlier filter (or the depth
+// crop); kGround, |height| < γ, the paper's inlier set I (second stage); kObstacle, height > γ + υ
+// (corrected eq.); kUnlabelled, kept but neither (between the bands, or below the plane).
 struct LabelledPoint {
   Eigen::Vector3f position;
   PointLabel label;

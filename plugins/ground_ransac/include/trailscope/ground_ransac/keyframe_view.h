@@ -6,13 +6,9 @@
 #include <opencv2/core.hpp>
 
 #include "trailscope/ground_ransac/geometry.h"
+#include "trailscope/types/depth_density.h"
 
 namespace trailscope::ground_ransac {
-
-// How dense a depth source's inverse-depth map is (conventions.md); the filters adapt to it.
-enum class DepthDensity { kDense, kSemiDense, kSparse };
-
-const char* ToString(DepthDensity density);
 
 struct KeyframeView {
   int64_t id = 0;    // keyframe id of the depth source (increasing with time)

@@ -8,14 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "trailscope/types/validation_status.h"
+
 namespace trailscope::validator {
 
-enum class Status {
-  kOk,           // a fresh mask, conflict fraction <= compromised_fraction
-  kCompromised,  // a fresh mask, conflict fraction > compromised_fraction
-  kNo3d,         // no mask, or a stale one: nothing to validate against
-};
-const char* ToString(Status status);  // "ok", "compromised", "no_3d"
+// The verdict is a ValidationStatus (trailscope/types/): kOk, a fresh mask and a conflict fraction
+// <= compromised_fraction; kCompromised, a fresh mask and a conflict fraction above it; kNo3d, no
+// mask or a stale one, nothing to validate against.
 
 struct ValidatorOptions {
   // ν: a pixel is trail when F > ν·max F (algorithms.md: ν = 0.5 of max).
@@ -52,7 +51,7 @@ struct ObstacleMaskInput {
 };
 
 struct ValidationResult {
-  Status status = Status::kNo3d;
+  ValidationStatus status = ValidationStatus::kNo3d;
   double confidence = 0.0;
   double conflict_fraction = 0.0;  // conflict pixels / trail pixels (0 when no trail pixel)
   int trail_pixels = 0, obstacle_pixels = 0, conflict_pixels = 0;

@@ -11,7 +11,9 @@
 #include <optional>
 #include <string>
 
-#include "trailscope/eval/tracking_loss.h"
+#include "trailscope/types/depth_density.h"
+#include "trailscope/types/tracking_state.h"
+#include "trailscope/types/validation_status.h"
 
 namespace trailscope::eval {
 
@@ -46,7 +48,7 @@ struct TrailRecord {
 
 // `validation` {status, confidence, conflict_fraction}.
 struct ValidationRecord {
-  std::string status;
+  ValidationStatus status = ValidationStatus::kNo3d;
   double confidence = 0.0;
   double conflict_fraction = 0.0;
 };
@@ -73,7 +75,7 @@ struct KeyframeRecord {
   int64_t seq = 0;
   int64_t t_ns = 0;
   std::optional<PoseRecord> pose;
-  std::string density;  // "dense", "semi_dense" or "sparse"
+  DepthDensity density = DepthDensity::kSemiDense;
   int64_t points = 0;
   double coverage = 0.0;  // fraction of pixels with depth
 };

@@ -6,16 +6,11 @@
 #pragma once
 
 #include <optional>
-#include <string>
 #include <vector>
 
+#include "trailscope/types/tracking_state.h"
+
 namespace trailscope::eval {
-
-enum class TrackingState { kOk, kLost, kInitializing };
-
-// "ok" / "lost" / "initializing"; anything else → std::nullopt.
-std::optional<TrackingState> ParseTrackingState(const std::string& text);
-const char* TrackingStateName(TrackingState state);
 
 struct TrackingLossSummary {
   int frames = 0;  // all frames, with or without a state
