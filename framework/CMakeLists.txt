@@ -41,6 +41,7 @@ target_include_directories(trailscope_core PRIVATE ${LIBDEFLATE_INCLUDE_DIR})
 target_link_options(trailscope_core PRIVATE "LINKER:--exclude-libs,libtrailscope_eval.a")
 target_compile_definitions(trailscope_core PRIVATE
   TRAILSCOPE_BUILD_PLUGIN_DIR="${TRAILSCOPE_PLUGIN_BUILD_DIR}"
+  TRAILSCOPE_BUILD_CORE_DIR="$<TARGET_FILE_DIR:trailscope_core>"
   TRAILSCOPE_INSTALL_PLUGIN_SUBDIR="${CMAKE_INSTALL_LIBDIR}/trailscope/plugins")
 
 # libtrailscope_testing.so: the node harness (trailscope/testing/node_harness.h) for plugins' own

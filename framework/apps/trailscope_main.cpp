@@ -127,7 +127,9 @@ Nothing is run. Exit status 0 when the graph is valid, 2 otherwise.
 const char* kPluginsHelp = R"(usage: trailscope plugins [--plugin-path D]... [--verbose]
 
 Lists the built-in node classes and every plugin found in the search paths, in order: --plugin-path,
-$TRAILSCOPE_PLUGIN_PATH, the build tree, <prefix>/lib/trailscope/plugins. Refused plugins are listed with why.
+$TRAILSCOPE_PLUGIN_PATH, the build tree (only for a trailscope run from its build tree),
+<prefix>/lib/trailscope/plugins. Refused plugins are listed with why and what to change; the exit status is
+1 when any plugin is refused, 0 otherwise.
 )";
 
 const char* kInspectHelp = R"(usage: trailscope inspect PLUGIN [--plugin-path D]...
@@ -254,6 +256,13 @@ int cmd_plugins(const Args& a) {
       std::cout << "      " << c.contract.name << ": " << c.contract.doc << "\n";
   }
   for (const auto& e : errors) std::cout << "  refused: " << e << "\n";
+  // A refused plugin is a broken installation or build: scripts and CI see it in the exit status.
+  if (!errors.empty()) {
+    std::cerr << "trailscope plugins: " << errors.size()
+              << (errors.size() == 1 ? " plugin file was" : " plugin files were")
+              << " refused (listed above with what to change)\n";
+    return kExitFailure;
+  }
   return kExitOk;
 }
 

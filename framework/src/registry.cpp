@@ -1,3 +1,4 @@
+#include <cxxabi.h>
 #include <dlfcn.h>
 #include <sys/wait.h>
 #include <trailscope/host/crash_report.h>
@@ -6,14 +7,20 @@
 #include <trailscope/plugin.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <csignal>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #ifndef TRAILSCOPE_BUILD_PLUGIN_DIR
 #define TRAILSCOPE_BUILD_PLUGIN_DIR ""
+#endif
+#ifndef TRAILSCOPE_BUILD_CORE_DIR
+#define TRAILSCOPE_BUILD_CORE_DIR ""
 #endif
 #ifndef TRAILSCOPE_INSTALL_PLUGIN_SUBDIR
 #define TRAILSCOPE_INSTALL_PLUGIN_SUBDIR "lib/trailscope/plugins"
@@ -51,6 +58,143 @@ std::string probe_in_child(const std::string& path) {
     return "ended the process while loading (exit status " + std::to_string(WEXITSTATUS(status)) +
            ")";
   return {};
+}
+
+// The fields of a build fingerprint (fingerprint.h): the compiler first, then key=value pairs.
+std::vector<std::pair<std::string, std::string>> FingerprintFields(const std::string& fp) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::stringstream ss(fp);
+  std::string item;
+  for (int i = 0; std::getline(ss, item, ';'); ++i) {
+    const size_t eq = item.find('=');
+    if (i == 0 && eq == std::string::npos)
+      out.emplace_back("compiler", item);
+    else if (eq != std::string::npos)
+      out.emplace_back(item.substr(0, eq), item.substr(eq + 1));
+    else
+      out.emplace_back(item, "");
+  }
+  return out;
+}
+
+// What to change in the plugin's build for one differing fingerprint field.
+std::string FingerprintFix(const std::string& field, const std::string& host_value) {
+  if (field == "compiler")
+    return "build the plugin with the host's compiler (CMAKE_CXX_COMPILER: " + host_value + ")";
+  if (field == "cxx11abi")
+    return "build the plugin with the host's libstdc++ string ABI: -D_GLIBCXX_USE_CXX11_ABI=" +
+           host_value + " (or no such define)";
+  if (field == "std")
+    return "build the plugin with the host's C++ standard (__cplusplus " + host_value +
+           "; trailscope_add_plugin sets it: do not override CMAKE_CXX_STANDARD or pass -std=)";
+  if (field == "eigen") return "build the plugin against Eigen " + host_value;
+  if (field == "eigen_align")
+    return "build the plugin with the host's Eigen alignment (EIGEN_MAX_ALIGN_BYTES " + host_value +
+           "; the same -march/-mavx flags and EIGEN_* defines as the host)";
+  if (field == "opencv") return "build the plugin against OpenCV " + host_value;
+  return "build the plugin as the host was built";
+}
+
+// A loader message with each mangled C++ symbol (`_Z...`) followed by its C++ name.
+std::string Demangled(const std::string& message) {
+  auto ident = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '$';
+  };
+  std::string out;
+  for (size_t i = 0; i < message.size();) {
+    const bool starts = message.compare(i, 2, "_Z") == 0 && (i == 0 || !ident(message[i - 1]));
+    if (!starts) {
+      out += message[i++];
+      continue;
+    }
+    size_t end = i;
+    while (end < message.size() && ident(message[end])) ++end;
+    const std::string symbol = message.substr(i, end - i);
+    out += symbol;
+    int status = 0;
+    char* name = abi::__cxa_demangle(symbol.c_str(), nullptr, nullptr, &status);
+    if (status == 0 && name) out += std::string(" (") + name + ")";
+    std::free(name);
+    i = end;
+  }
+  return out;
+}
+
+// What a plugin file's descriptor says of its ABI and build, read with lazy binding in a child
+// process: a file whose C++ symbols do not all resolve (another libstdc++ ABI, another SDK) fails
+// dlopen(RTLD_NOW) before its descriptor can be read, but its descriptor and fingerprint are plain
+// C data, so the refusal can name the ABI or build difference instead of a mangled symbol. The
+// child keeps the half-loaded file away from the host; nothing when it cannot be read.
+struct DescriptorHeader {
+  uint32_t abi_major = 0, abi_minor = 0;
+  std::string fingerprint;
+};
+std::optional<DescriptorHeader> ReadDescriptorLazily(const std::string& path) {
+  int fds[2];
+  if (pipe(fds) != 0) return std::nullopt;
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]), close(fds[1]);
+    return std::nullopt;
+  }
+  if (pid == 0) {
+    close(fds[0]);
+    alarm(10);
+    void* handle = dlopen(path.c_str(), RTLD_LAZY | RTLD_LOCAL);
+    void* sym = handle ? dlsym(handle, TRAILSCOPE_PLUGIN_SYMBOL_NAME) : nullptr;
+    const TrailscopePluginDescriptor* d =
+        sym ? reinterpret_cast<TrailscopePluginEntry>(sym)() : nullptr;
+    if (!d) _exit(1);
+    const std::string msg = std::to_string(d->abi_major) + " " + std::to_string(d->abi_minor) +
+                            " " + (d->fingerprint ? d->fingerprint : "");
+    const ssize_t n = write(fds[1], msg.data(), msg.size());
+    _exit(n == static_cast<ssize_t>(msg.size()) ? 0 : 1);
+  }
+  close(fds[1]);
+  std::string text;
+  char buf[512];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) != 0;) {
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;
+    text.append(buf, static_cast<size_t>(n));
+  }
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return std::nullopt;
+  std::istringstream in(text);
+  DescriptorHeader h;
+  if (!(in >> h.abi_major >> h.abi_minor)) return std::nullopt;
+  in.get();
+  std::getline(in, h.fingerprint);
+  return h;
+}
+
+// Empty when the plugin's ABI and build match the host's; else the refusal, naming the differing
+// ABI number or every differing fingerprint field with both values and what to change.
+std::string CheckAbiAndBuild(uint32_t abi_major, uint32_t abi_minor, const std::string& fp) {
+  if (abi_major != TRAILSCOPE_ABI_MAJOR)
+    return "ABI major " + std::to_string(abi_major) + " differs from the host's " +
+           std::to_string(TRAILSCOPE_ABI_MAJOR) + ": rebuild the plugin against this SDK";
+  if (abi_minor > TRAILSCOPE_ABI_MINOR)
+    return "ABI minor " + std::to_string(abi_minor) + " is newer than the host's " +
+           std::to_string(TRAILSCOPE_ABI_MINOR) +
+           ": use a trailscope at least as new as the SDK the plugin was built with";
+  const std::string host = TRAILSCOPE_BUILD_FINGERPRINT;
+  if (fp == host) return {};
+  const auto plugin_fields = FingerprintFields(fp), host_fields = FingerprintFields(host);
+  std::string diff;
+  for (const auto& [field, host_value] : host_fields) {
+    std::string plugin_value = "(missing)";
+    for (const auto& [k, v] : plugin_fields)
+      if (k == field) plugin_value = v;
+    if (plugin_value == host_value) continue;
+    diff += "\n    " + field + ": plugin '" + plugin_value + "', host '" + host_value +
+            "': " + FingerprintFix(field, host_value);
+  }
+  if (diff.empty()) diff = "\n    (the fields are equal; their order or spelling differs)";
+  return "build fingerprint differs:" + diff + "\n  plugin '" + fp + "'\n  host   '" + host + "'";
 }
 
 }  // namespace
@@ -115,22 +259,26 @@ const PluginInfo* PluginRegistry::load_file(const std::string& path, std::string
   // Never dlclose: node objects, vtables and type info of a plugin must outlive every packet it
   // made.
   void* handle = dlopen(canon.c_str(), RTLD_NOW | RTLD_LOCAL);
-  if (!handle) return refuse(std::string("dlopen failed: ") + dlerror());
+  if (!handle) {
+    const std::string why = Demangled(dlerror());
+    // A symbol that does not resolve is most often a plugin built for another ABI or with other
+    // flags: its descriptor (C data) says which, and that is the refusal worth reading.
+    if (why.find("undefined symbol") != std::string::npos)
+      if (auto header = ReadDescriptorLazily(canon))
+        if (std::string bad =
+                CheckAbiAndBuild(header->abi_major, header->abi_minor, header->fingerprint);
+            !bad.empty())
+          return refuse(bad + "\n  (and so dlopen failed: " + why + ")");
+    return refuse("dlopen failed: " + why);
+  }
   dlerror();
   void* sym = dlsym(handle, TRAILSCOPE_PLUGIN_SYMBOL_NAME);
   if (!sym) return refuse(std::string("missing symbol '") + TRAILSCOPE_PLUGIN_SYMBOL_NAME + "'");
   const TrailscopePluginDescriptor* d = reinterpret_cast<TrailscopePluginEntry>(sym)();
   if (!d) return refuse("descriptor function returned null");
-  if (d->abi_major != TRAILSCOPE_ABI_MAJOR)
-    return refuse("ABI major " + std::to_string(d->abi_major) + " differs from the host's " +
-                  std::to_string(TRAILSCOPE_ABI_MAJOR));
-  if (d->abi_minor > TRAILSCOPE_ABI_MINOR)
-    return refuse("ABI minor " + std::to_string(d->abi_minor) + " is newer than the host's " +
-                  std::to_string(TRAILSCOPE_ABI_MINOR));
   const std::string fp = d->fingerprint ? d->fingerprint : "";
-  if (fp != host_fingerprint())
-    return refuse("build fingerprint differs: plugin '" + fp + "', host '" + host_fingerprint() +
-                  "'");
+  if (std::string bad = CheckAbiAndBuild(d->abi_major, d->abi_minor, fp); !bad.empty())
+    return refuse(bad);
   if (!d->name || !*d->name) return refuse("descriptor has no plugin name");
   const std::string stem = fs::path(canon).filename().string();
   const std::string expected = "libtrailscope_" + std::string(d->name) + ".so";
@@ -203,6 +351,14 @@ std::vector<const PluginInfo*> PluginRegistry::discover(std::vector<std::string>
   return out;
 }
 
+// The folder of the libtrailscope_core.so this process runs, empty when unknown.
+static std::string CoreLibraryDir() {
+  Dl_info info;
+  if (dladdr(reinterpret_cast<void*>(&host_fingerprint), &info) == 0 || !info.dli_fname) return {};
+  std::error_code ec;
+  return fs::weakly_canonical(info.dli_fname, ec).parent_path().string();
+}
+
 static std::string exe_dir() {
   char buf[4096];
   const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
@@ -222,9 +378,14 @@ std::vector<std::string> standard_search_paths(const std::vector<std::string>& c
       if (!item.empty()) out.push_back(fs::absolute(item).string());
   }
   for (const auto& p : graph_paths) out.push_back(p);
+  // The build tree only for a process that runs the build tree's own core library: an installed
+  // trailscope (or a program linked against the installed SDK) must find the installed plugins,
+  // never the copies of the build it was installed from.
   const std::string build_dir = TRAILSCOPE_BUILD_PLUGIN_DIR;
   std::error_code ec;
-  if (!build_dir.empty() && fs::is_directory(build_dir, ec)) out.push_back(build_dir);
+  if (!build_dir.empty() && fs::is_directory(build_dir, ec) &&
+      CoreLibraryDir() == fs::weakly_canonical(TRAILSCOPE_BUILD_CORE_DIR, ec).string())
+    out.push_back(build_dir);
   if (const std::string dir = exe_dir(); !dir.empty())
     out.push_back((fs::path(dir).parent_path() / TRAILSCOPE_INSTALL_PLUGIN_SUBDIR).string());
   return out;

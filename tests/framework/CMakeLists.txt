@@ -6,7 +6,8 @@ set_target_properties(trailscope_test_nodes PROPERTIES PREFIX lib OUTPUT_NAME tr
                       LIBRARY_OUTPUT_DIRECTORY "${TEST_PLUGIN_DIR}" CXX_VISIBILITY_PRESET hidden)
 target_link_libraries(trailscope_test_nodes PRIVATE trailscope_core opencv_imgproc)
 set(broken_plugins "")
-foreach(kind_name 1:bad_abi 2:new_minor 3:bad_fingerprint 4:no_symbol 5:throw_create)
+foreach(kind_name 1:bad_abi 2:new_minor 3:bad_fingerprint 4:no_symbol 5:throw_create 7:old_string_abi
+        8:undefined_symbol)
   string(REPLACE ":" ";" parts ${kind_name})
   list(GET parts 0 kind)
   list(GET parts 1 name)
@@ -17,6 +18,9 @@ foreach(kind_name 1:bad_abi 2:new_minor 3:bad_fingerprint 4:no_symbol 5:throw_cr
   target_link_libraries(trailscope_broken_${name} PRIVATE trailscope_core)
   list(APPEND broken_plugins trailscope_broken_${name})
 endforeach()
+# Built with the old libstdc++ string ABI: dlopen(RTLD_NOW) fails on a mangled symbol the host
+# lacks, and the refusal must name the ABI difference instead (issue 17).
+target_compile_definitions(trailscope_broken_old_string_abi PRIVATE _GLIBCXX_USE_CXX11_ABI=0)
 # A plugin whose static initialiser crashes, in a folder of its own: only the command line (which
 # probes every file in a child process) is pointed at it.
 add_library(trailscope_broken_crash_init MODULE plugins/broken_plugin.cpp)

@@ -4,6 +4,7 @@
 #include <trailscope/host/registry.h>
 #include <trailscope/plugin.h>
 
+#include <opencv2/core/version.hpp>
 #include <string>
 
 using namespace trailscope;
@@ -65,6 +66,48 @@ TEST(Loader, FingerprintMismatchIsRefusedNamingBoth) {
   EXPECT_NE(e.find(host_fingerprint()), std::string::npos) << e;
 }
 
+TEST(Loader, FingerprintMismatchNamesEachDifferingFieldAndWhatToChange) {
+  const std::string e = refuse_message("bad_fingerprint");
+  const std::string standard = std::to_string(__cplusplus) + "L";
+  EXPECT_NE(e.find("    std: plugin '199711L', host '" + standard +
+                   "': build the plugin with the host's C++ standard"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("    cxx11abi: plugin '0', host '1': build the plugin with the host's "
+                   "libstdc++ string ABI: -D_GLIBCXX_USE_CXX11_ABI=1"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("    eigen: plugin '2.0.0', host '"), std::string::npos) << e;
+  EXPECT_NE(e.find("    opencv: plugin '1.0.0', host '" CV_VERSION
+                   "': build the plugin against OpenCV " CV_VERSION),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("    compiler: plugin 'gcc 1.0', host '"), std::string::npos) << e;
+}
+
+TEST(Loader, APluginOfTheOldStringAbiIsRefusedAsAnAbiDifferenceNotASymbol) {
+  // dlopen(RTLD_NOW) fails on its first unresolved symbol; the descriptor, read with lazy binding
+  // in a child, says why.
+  const std::string e = refuse_message("old_string_abi");
+  EXPECT_NE(e.find(broken("old_string_abi")), std::string::npos) << e;
+  EXPECT_NE(e.find("build fingerprint differs:\n    cxx11abi: plugin '0', host '1': build the "
+                   "plugin with the host's libstdc++ string ABI: -D_GLIBCXX_USE_CXX11_ABI=1"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("(and so dlopen failed: "), std::string::npos) << e;
+  EXPECT_NE(e.find("(trailscope::Params::get_bool("), std::string::npos) << e;  // demangled
+}
+
+TEST(Loader, AnUnresolvedSymbolIsNamedInCxx) {
+  const std::string e = refuse_message("undefined_symbol");
+  EXPECT_NE(e.find("dlopen failed: "), std::string::npos) << e;
+  EXPECT_NE(e.find("undefined symbol: _ZN10trailscope12NotInTheHost"), std::string::npos) << e;
+  EXPECT_NE(e.find(" (trailscope::NotInTheHost(std::__cxx11::basic_string<char, "
+                   "std::char_traits<char>, std::allocator<char> > const&))"),
+            std::string::npos)
+      << e;
+}
+
 TEST(Loader, MissingSymbolIsRefused) {
   const std::string e = refuse_message("no_symbol");
   EXPECT_NE(e.find(broken("no_symbol")), std::string::npos) << e;
@@ -114,7 +157,8 @@ TEST(Loader, DiscoverReportsRefusedFilesWithoutStopping) {
     has_test_nodes |= p->name == "test_nodes", has_source |= p->name == "source_video";
   EXPECT_TRUE(has_test_nodes);
   EXPECT_TRUE(has_source);
-  EXPECT_EQ(errors.size(), 4u);  // bad_abi, new_minor, bad_fingerprint, no_symbol
+  // bad_abi, new_minor, bad_fingerprint, no_symbol, old_string_abi, undefined_symbol
+  EXPECT_EQ(errors.size(), 6u);
 }
 
 }  // namespace

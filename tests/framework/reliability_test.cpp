@@ -312,8 +312,8 @@ TEST(CrashingPlugin, ACrashingStaticInitialiserIsRefusedByName) {
   const std::string crashing = std::string(TEST_PLUGIN_DIR) + "/crashing";
   const std::string file = crashing + "/libtrailscope_crash_init.so";
   const fs::path log = dir.path() / "log.txt";
-  // `plugins` lists it as refused and goes on.
-  EXPECT_EQ(wait_exit(spawn({"plugins", "--plugin-path", crashing}, log)), 0) << read_file(log);
+  // `plugins` lists it as refused, goes on, and exits 1.
+  EXPECT_EQ(wait_exit(spawn({"plugins", "--plugin-path", crashing}, log)), 1) << read_file(log);
   EXPECT_NE(read_file(log).find("refused: plugin " + file +
                                 " refused: crashed while loading (its static initialisers or "
                                 "descriptor): signal 11 (Segmentation fault)"),

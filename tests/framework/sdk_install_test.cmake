@@ -33,4 +33,35 @@ endif()
 file(WRITE "${WORK_DIR}/frames/000.png" "")
 run("${WORK_DIR}/prefix/bin/trailscope" validate "${SOURCE_DIR}/examples/plugin_template/graph.yaml"
     --plugin-path "${WORK_DIR}/build" --input "${WORK_DIR}/frames")
+# trailscope_add_plugin(... INSTALL): the template installs into the installed trailscope's plugin
+# folder, where that trailscope finds it without --plugin-path.
+# (Checked before installing: a wrong absolute destination would write outside the scratch prefix.)
+file(READ "${WORK_DIR}/build/cmake_install.cmake" install_script)
+string(FIND "${install_script}" "\"${WORK_DIR}/prefix/lib/trailscope/plugins\"" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "trailscope_add_plugin(... INSTALL) does not aim at ${WORK_DIR}/prefix/lib/trailscope/plugins")
+endif()
+run(${CMAKE_COMMAND} --install "${WORK_DIR}/build")
+if(NOT EXISTS "${WORK_DIR}/prefix/lib/trailscope/plugins/libtrailscope_brightest_column.so")
+  message(FATAL_ERROR "trailscope_add_plugin(... INSTALL) did not install into the plugin folder")
+endif()
+run("${WORK_DIR}/prefix/bin/trailscope" inspect brightest_column)
+# The installed trailscope never searches the build tree it was installed from: every plugin it
+# lists is the installed copy, and none is refused (exit 0).
+run("${WORK_DIR}/prefix/bin/trailscope" plugins)
+string(FIND "${LAST_OUTPUT}" "${BUILD_DIR}/plugins" at)
+if(NOT at EQUAL -1)
+  message(FATAL_ERROR "the installed trailscope searches the build tree:\n${LAST_OUTPUT}")
+endif()
+if(NOT LAST_OUTPUT MATCHES "validator [^\n]*\\(${WORK_DIR}/prefix/lib/trailscope/plugins/libtrailscope_validator.so\\)")
+  message(FATAL_ERROR "the installed trailscope does not list its own validator:\n${LAST_OUTPUT}")
+endif()
+# Another C++ standard is refused by trailscope_add_plugin with the reason, not silently pinned.
+execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/plugin_template" -B "${WORK_DIR}/build20"
+                -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_CXX_STANDARD=20
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(REGEX REPLACE "[ \n]+" " " flat "${out}${err}")  # CMake wraps its error messages
+if(rc EQUAL 0 OR NOT flat MATCHES "CMAKE_CXX_STANDARD is 20, but a trailscope plugin is built as C\\+\\+17")
+  message(FATAL_ERROR "CMAKE_CXX_STANDARD=20 was not refused with its reason (${rc}):\n${out}\n${err}")
+endif()
 message(STATUS "template plugin built against the installed SDK and loaded: ok")

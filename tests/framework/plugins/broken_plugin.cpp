@@ -6,6 +6,12 @@
 
 using namespace trailscope;
 
+#if BROKEN_KIND == 8
+namespace trailscope {
+void NotInTheHost(const std::string& why);  // declared, defined nowhere
+}
+#endif
+
 namespace {
 
 class Passthrough : public Node {
@@ -23,7 +29,21 @@ class Passthrough : public Node {
     throw std::runtime_error("constructor refuses to run");
 #endif
   }
+#if BROKEN_KIND == 7 || BROKEN_KIND == 8
+  // A call into a function the host does not have: Params::get_bool as the old libstdc++ string
+  // ABI mangles it (kind 7, built with -D_GLIBCXX_USE_CXX11_ABI=0), or one that exists nowhere.
+  Status configure(const Params& p, NodeContext&) override {
+#if BROKEN_KIND == 7
+    return p.get_bool("never") ? Status::Ok() : Status::Error("never");
+#else
+    (void)p;
+    NotInTheHost("never");
+    return Status::Ok();
+#endif
+  }
+#else
   Status configure(const Params&, NodeContext&) override { return Status::Ok(); }
+#endif
   Status process(Inputs&, Outputs&) override { return Status::Ok(); }
 };
 

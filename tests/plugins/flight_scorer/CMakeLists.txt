@@ -1,0 +1,1 @@
+trailscope_add_node_test(flight_scorer)
