@@ -242,16 +242,9 @@ struct Runner::Impl {
     }
   }
 
-  // What a back edge delivers (conventions.md, "Graph files"): in replay the packet its producer
-  // emitted for frame `previous` (none on frame 0, or when it emitted none for that frame), so the
-  // loop is as deterministic as the rest of replay; in realtime the producer's latest packet,
-  // whatever frame it is of, as a controller's latest command reaches a drone.
+  // What a back edge delivers (sync_policy.h).
   PacketPtr back_edge_packet(const Buffer& buf, int64_t previous) const {
-    if (options.realtime) return buf.packets.empty() ? nullptr : buf.packets.back();
-    if (previous < 0) return nullptr;
-    for (auto it = buf.packets.rbegin(); it != buf.packets.rend(); ++it)
-      if ((*it)->seq == previous) return *it;
-    return nullptr;
+    return SelectBackEdge(buf.packets, previous, options.realtime);
   }
 
   // A source's inputs for its next call: only back edges (graph validation), of the frame it

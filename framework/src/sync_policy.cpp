@@ -65,4 +65,12 @@ void SelectPacket(const InputSpec& spec, int64_t seq, int64_t t_ns, const Packet
   }
 }
 
+PacketPtr SelectBackEdge(const std::deque<PacketPtr>& buffer, int64_t previous, bool realtime) {
+  if (realtime) return buffer.empty() ? nullptr : buffer.back();
+  if (previous < 0) return nullptr;
+  for (auto it = buffer.rbegin(); it != buffer.rend(); ++it)
+    if ((*it)->seq == previous) return *it;
+  return nullptr;
+}
+
 }  // namespace trailscope::host

@@ -163,6 +163,29 @@ TEST(NodeHarness, AQueueHandsOverEverythingAndDropsPerItsPolicy) {
   EXPECT_EQ(newest.EmittedAs<Validation>("out")[0]->conflict_fraction, 2);
 }
 
+TEST(NodeHarness, ABackEdgeGivesThePreviousFramesPacket) {
+  auto h = NodeHarness::Of<Probe>();
+  h.SetBackEdge("same");
+  EXPECT_THROW(h.SetBackEdge("frames"), std::logic_error);  // never the trigger
+  ASSERT_TRUE(h.Configure().ok());
+  ASSERT_TRUE(h.Push("same", MakeFrame(0, 0)).ok());
+  ASSERT_TRUE(h.Push("frames", MakeFrame(0, 0)).ok());
+  EXPECT_EQ(h.last_inputs().get("same"), nullptr);  // frame 0 has no previous frame
+  ASSERT_TRUE(h.Push("frames", MakeFrame(1, 33 * kMs)).ok());
+  ASSERT_NE(h.last_inputs().get("same"), nullptr);
+  EXPECT_EQ(h.last_inputs().get("same")->seq, 0);
+  ASSERT_TRUE(h.Push("frames", MakeFrame(2, 66 * kMs)).ok());
+  EXPECT_EQ(h.last_inputs().get("same"), nullptr);  // nothing came back for frame 1
+
+  auto live = NodeHarness::Of<Probe>();  // realtime: the latest, whatever its frame
+  live.SetBackEdge("same");
+  live.SetRealtime(true);
+  ASSERT_TRUE(live.Configure().ok());
+  ASSERT_TRUE(live.Push("same", MakeFrame(0, 0)).ok());
+  ASSERT_TRUE(live.Push("frames", MakeFrame(5, 165 * kMs)).ok());
+  EXPECT_NE(live.last_inputs().get("same"), nullptr);
+}
+
 TEST(NodeHarness, WrongTypesAndUndeclaredPortsFailTheCall) {
   auto h = NodeHarness::Of<Probe>();
   ASSERT_TRUE(h.Configure("bad_port: true").ok());

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <tuple>
 
@@ -51,6 +52,7 @@ struct NodeHarness::Impl {
   bool realtime = false;
   std::map<std::string, InputSpec> specs;  // the contract's inputs with the test's overrides
   std::map<std::string, std::deque<PacketPtr>> buffers;
+  std::set<std::string> back_edges;
   Node* node = nullptr;
   std::unique_ptr<HarnessContext> context;
   bool configured = false;
@@ -156,6 +158,8 @@ NodeHarness NodeHarness::FromFactory(NodeContract contract, std::function<Node*(
   auto impl = std::make_unique<Impl>();
   impl->id = node_id.empty() ? contract.name : node_id;
   for (const auto& spec : contract.inputs) impl->specs[spec.name] = spec;
+  if (contract.is_source())
+    for (const auto& spec : contract.inputs) impl->back_edges.insert(spec.name);
   impl->contract = std::move(contract);
   impl->create = std::move(create);
   impl->destroy = std::move(destroy);
@@ -209,6 +213,12 @@ InputSpec& NodeHarness::Input(const std::string& port) {
   return it->second;
 }
 
+void NodeHarness::SetBackEdge(const std::string& port) {
+  if (Input(port).sync == SyncPolicy::kTrigger)
+    throw std::logic_error("input '" + port + "' is the node's trigger and cannot be a back edge");
+  impl_->back_edges.insert(port);
+}
+
 Status NodeHarness::Configure(const std::string& params_yaml) {
   Impl& m = *impl_;
   if (m.configured) return Status::Error("the harness configures its node once");
@@ -251,8 +261,9 @@ Status NodeHarness::Push(const std::string& port, PacketPtr packet) {
     return Status::Error("input '" + port + "' takes " + spec.type_key + ", not " +
                          packet->type_key());
   std::deque<PacketPtr>& buffer = m.buffers[port];
-  m.dropped += host::BufferPacket(spec, false, 0, packet, &buffer);
-  if (spec.sync != SyncPolicy::kTrigger) return Status::Ok();
+  const bool back_edge = m.back_edges.count(port) != 0;
+  m.dropped += host::BufferPacket(spec, back_edge, 0, packet, &buffer);
+  if (back_edge || spec.sync != SyncPolicy::kTrigger) return Status::Ok();
   // As in replay: what the node's workers emitted since the last frame first, then every pending
   // trigger in order (one, unless the trigger's policy kept more).
   if (Status st = m.DrainOutbox(m.last_seq); !st.ok()) return st;
@@ -264,7 +275,10 @@ Status NodeHarness::Push(const std::string& port, PacketPtr packet) {
     in.reset(trig->seq, trig->t_ns, trig);
     for (const auto& [name, s] : m.specs) {
       Inputs::Slot& slot = in.slot_mut(name);
-      host::SelectPacket(s, trig->seq, trig->t_ns, trig, &m.buffers[name], &slot);
+      if (m.back_edges.count(name))
+        slot.packet = host::SelectBackEdge(m.buffers[name], trig->seq - 1, m.realtime);
+      else
+        host::SelectPacket(s, trig->seq, trig->t_ns, trig, &m.buffers[name], &slot);
     }
     m.last_seq = trig->seq;
     st = m.Call(in, trig->seq);
@@ -280,7 +294,8 @@ Status NodeHarness::Step() {
   if (Status st = m.DrainOutbox(m.last_seq); !st.ok()) return st;
   Inputs in;
   in.reset(-1, 0, nullptr);
-  for (const auto& [name, s] : m.specs) in.slot_mut(name);
+  for (const auto& [name, s] : m.specs)
+    in.slot_mut(name).packet = host::SelectBackEdge(m.buffers[name], m.last_seq, m.realtime);
   const int64_t seq = m.last_seq + 1;
   Outputs out;
   Status st = host::Guarded([&] { return m.node->process(in, out); });

@@ -7,3 +7,4 @@ foreach(unit map_ops conspicuity appearance agents neural_field motion_compensat
     gtest_discover_tests(detector_swarm_${unit}_test DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+trailscope_add_node_test(detector_swarm)

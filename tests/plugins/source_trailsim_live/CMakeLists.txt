@@ -1,3 +1,4 @@
 add_executable(trailsim_live_test trailsim_live_test.cpp)
 target_link_libraries(trailsim_live_test PRIVATE trailscope_trailsim_live_core trailscope_test_common)
 gtest_discover_tests(trailsim_live_test DISCOVERY_TIMEOUT 60)
+trailscope_add_node_test(source_trailsim_live)

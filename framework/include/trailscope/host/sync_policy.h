@@ -28,8 +28,14 @@ int64_t BufferPacket(const InputSpec& spec, bool back_edge, size_t trigger_capac
 // newest buffered packet of the same seq; latest_before: the newest with t_ns at or before the
 // trigger's, its age in ms, and `stale` instead of the packet when it is older than max_age_ms;
 // queue: everything queued since the last call (the buffer is emptied), the newest as the packet.
-// Not for back edges (the runner's back_edge_packet picks those by frame).
+// Not for back edges (SelectBackEdge).
 void SelectPacket(const InputSpec& spec, int64_t seq, int64_t t_ns, const PacketPtr& trigger,
                   std::deque<PacketPtr>* buffer, Inputs::Slot* slot);
+
+// What a back edge delivers (conventions.md, "Graph files"): in replay the packet its producer
+// emitted for frame `previous` (none on frame 0, or when it emitted none for that frame), so the
+// loop is as deterministic as the rest of replay; in realtime the producer's latest packet,
+// whatever frame it is of, as a controller's latest command reaches a drone.
+PacketPtr SelectBackEdge(const std::deque<PacketPtr>& buffer, int64_t previous, bool realtime);
 
 }  // namespace trailscope::host

@@ -82,6 +82,10 @@ class NodeHarness {
   // An input as a graph connects it: sync, max_age_ms, queue_size and drop start as the contract
   // declares them and may be overridden here, as a graph file's input keys override them.
   InputSpec& Input(const std::string& port);
+  // Connects `port` as a back edge (`back_edge: true` in a graph): a call sees the packet pushed to
+  // it for the previous frame (none on frame 0), or in realtime the latest. A source's inputs are
+  // back edges from the start (graph validation allows nothing else).
+  void SetBackEdge(const std::string& port);
 
   // Parameters from a YAML mapping over the contract's defaults ("a: 1\nb: fast"), checked as a
   // graph file's `params:` block, then configure(). A bad value fails with the graph loader's
@@ -89,13 +93,14 @@ class NodeHarness {
   Status Configure(const std::string& params_yaml = "");
 
   // ---- Running.
-  // Offers `packet` to input `port`. A non-trigger input buffers it by its sync policy and returns
-  // Ok. The trigger input runs process() on it, with every other input picked by its policy; the
-  // call's Status comes back (an exception the node throws becomes an error Status, as in a run).
-  // A packet of another type than the port's, or an emission on a port the contract does not
-  // declare with that type, fails the call.
+  // Offers `packet` to input `port`. A non-trigger input buffers it by its sync policy (a back edge
+  // keeps it for the frame after its seq) and returns Ok. The trigger input runs process() on it,
+  // with every other input picked by its policy; the call's Status comes back (an exception the
+  // node throws becomes an error Status, as in a run). A packet of another type than the port's, or
+  // an emission on a port the contract does not declare with that type, fails the call.
   Status Push(const std::string& port, PacketPtr packet);
-  // A source (no trigger input): one call of process(). EndOfStream when the source is done.
+  // A source (no trigger input): one call of process(), its back edges holding what was pushed to
+  // them for the frame it emitted last. EndOfStream when the source is done.
   Status Step();
   // End of stream: finish(), then what the node's workers emitted is collected.
   Status Finish();
