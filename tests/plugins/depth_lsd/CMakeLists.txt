@@ -21,3 +21,4 @@ target_link_libraries(depth_lsd_diag PRIVATE trailscope_depth_lsd_core trailscop
 add_executable(depth_lsd_real_diag real_video_diag.cpp)
 target_link_libraries(depth_lsd_real_diag PRIVATE trailscope_depth_lsd_core trailscope_core)
 target_include_directories(depth_lsd_real_diag PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+trailscope_add_node_test(depth_lsd)

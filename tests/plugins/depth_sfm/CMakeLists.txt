@@ -25,3 +25,4 @@ target_link_libraries(sfm_real_diag PRIVATE trailscope_sfm_core trailscope_core 
 target_include_directories(sfm_real_diag PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 target_link_libraries(sfm_real_video_test PRIVATE trailscope_sim trailscope_core)
 target_include_directories(sfm_real_video_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
+trailscope_add_node_test(depth_sfm)

@@ -21,3 +21,4 @@ target_include_directories(ground_ransac_real_clouds_test SYSTEM PRIVATE ${PCL_I
 target_link_libraries(ground_ransac_real_clouds_test PRIVATE
     trailscope_ground_ransac_core trailscope_test_common pcl_io pcl_common)
 gtest_discover_tests(ground_ransac_real_clouds_test DISCOVERY_TIMEOUT 60)
+trailscope_add_node_test(ground_ransac)

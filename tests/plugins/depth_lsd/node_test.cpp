@@ -1,0 +1,97 @@
+// libtrailscope_depth_lsd.so through the node harness, as a depth source's role asks: its
+// parameters, the camera it needs, a frame it cannot use, and a pose for every frame, stamped with
+// that frame (its only input is its trigger: no optional inputs).
+#include <gtest/gtest.h>
+#include <trailscope/packets.h>
+#include <trailscope/testing/node_harness.h>
+
+#include <string>
+
+namespace trailscope {
+namespace {
+
+using testing::NodeHarness;
+
+constexpr int64_t kMs = 1000000;  // ns
+
+std::shared_ptr<const CameraModel> Camera(int w, int h) {
+  auto c = std::make_shared<CameraModel>();
+  c->width = w, c->height = h, c->fx = c->fy = 0.8 * w, c->cx = 0.5 * w - 0.5,
+  c->cy = 0.5 * h - 0.5;
+  c->source = "test";
+  return c;
+}
+
+// Texture (a fixed pseudo-random pattern) shifted one pixel right per frame.
+std::shared_ptr<Frame> Textured(int64_t seq, int w = 160, int h = 120) {
+  cv::Mat pattern(h, w + 16, CV_8U);
+  cv::RNG rng(12345);
+  rng.fill(pattern, cv::RNG::UNIFORM, 0, 255);
+  auto f = NodeHarness::Make<Frame>(seq, seq * 33 * kMs);
+  f->grey = pattern.colRange(16 - static_cast<int>(seq), 16 - static_cast<int>(seq) + w).clone();
+  cv::Mat channels[] = {f->grey, f->grey, f->grey};
+  cv::merge(channels, 3, f->bgr);
+  f->camera = Camera(w, h);
+  return f;
+}
+
+NodeHarness Source(const std::string& params = "") {
+  auto h = NodeHarness::FromPlugin(PLUGIN_FILE);
+  h.SetCamera(Camera(160, 120));
+  h.SetGraphSeed(5);
+  const Status st = h.Configure(params);
+  EXPECT_TRUE(st.ok()) << st.message();
+  return h;
+}
+
+TEST(DepthLsdNode, ABadParameterIsRejectedWithItsName) {
+  auto h = NodeHarness::FromPlugin(PLUGIN_FILE);
+  h.SetCamera(Camera(160, 120));
+  const Status st = h.Configure("min_use_grad: 300");
+  EXPECT_NE(st.message().find("parameter 'min_use_grad' must be in [0, 255], got 300"),
+            std::string::npos)
+      << st.message();
+}
+
+TEST(DepthLsdNode, WithoutACameraItSaysWhereToGiveOne) {
+  auto h = NodeHarness::FromPlugin(PLUGIN_FILE);
+  EXPECT_EQ(
+      h.Configure().message(),
+      "configure failed: depth_lsd needs a camera: pass --camera, set camera: in the graph, or "
+      "put camera.yaml in the input folder");
+}
+
+TEST(DepthLsdNode, AFrameWithoutACameraIsAnErrorNamingIt) {
+  auto h = Source();
+  auto f = Textured(0);
+  f->camera = nullptr;
+  EXPECT_EQ(h.Push("frames", f).message(), "frame 0 carries no camera");
+}
+
+TEST(DepthLsdNode, AFrameSmallerThan16x16IsRefused) {
+  auto h = NodeHarness::FromPlugin(PLUGIN_FILE);
+  h.SetCamera(Camera(8, 8));
+  ASSERT_TRUE(h.Configure().ok());
+  EXPECT_EQ(h.Push("frames", Textured(0, 8, 8)).message(),
+            "frame 0 is 8x8; depth_lsd needs at least 16x16");
+}
+
+TEST(DepthLsdNode, EveryFrameGetsAPoseStampedWithIt) {
+  auto h = Source();
+  for (int64_t k = 0; k < 4; ++k) ASSERT_TRUE(h.Push("frames", Textured(k)).ok());
+  ASSERT_TRUE(h.Finish().ok());
+  auto poses = h.EmittedAs<CameraPose>("poses");
+  ASSERT_EQ(poses.size(), 4u);
+  for (int64_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(poses[k]->seq, k);
+    EXPECT_EQ(poses[k]->t_ns, k * 33 * kMs);
+  }
+  for (const auto& kf : h.EmittedAs<Keyframe>("keyframes")) {  // whatever it made: well formed
+    EXPECT_GE(kf->id, 0);
+    ASSERT_NE(kf->camera, nullptr);
+    EXPECT_EQ(kf->idepth.size(), kf->idepth_var.size());
+  }
+}
+
+}  // namespace
+}  // namespace trailscope
