@@ -108,10 +108,14 @@ void DepthMap::StereoGeometry(StereoBatch* g, int n, float max_len) const {
     epx *= inv_ep, epy *= inv_ep;
     const float g_along = g->gx[i] * epx + g->gy[i] * epy;
     const float g_along2 = g_along * g_along;
-    bool bad = (ep2 < min_epl2) | (g_along2 < min_grad2) | (g_along2 < min_angle2 * g->g2[i]);
+    // Every test below is written to fail on NaN (a comparison with NaN is false), so a pose or
+    // camera whose geometry is not finite in float rejects the pixel: the keyframe samples at
+    // x ± 2·ep were read at NaN coordinates once (fx = 1e200 is inf in float).
+    bool bad = !(ep2 >= min_epl2) | !(g_along2 >= min_grad2) | !(g_along2 >= min_angle2 * g->g2[i]);
     const float aex = 2.f * std::abs(epx),
                 aey = 2.f * std::abs(epy);  // kHalf = 2 samples each side
-    bad |= (x - aex < kStereoBorder) | (x + aex > Wb) | (y - aey < kStereoBorder) | (y + aey > Hb);
+    bad |= !((x - aex >= kStereoBorder) & (x + aex <= Wb) & (y - aey >= kStereoBorder) &
+             (y + aey <= Hb));
     // Ray of the pixel in the frame: the point at inverse depth d is A + t·d (homogeneous).
     const float xnx = g->xn[i], xny = g->yn[i];
     const float Ax = r00 * xnx + r01 * xny + r02, Ay = r10 * xnx + r11 * xny + r12,
@@ -121,7 +125,7 @@ void DepthMap::StereoGeometry(StereoBatch* g, int n, float max_len) const {
     // Keep the near end in front of the camera: A_z + t_z·d ≥ min_z.
     const float max_front = (Az - min_z) / (-tz);
     max_id = tz < 0.f ? std::min(max_id, max_front) : max_id;
-    bad |= (Az + tz * min_id < min_z) | (max_id <= min_id);
+    bad |= !(Az + tz * min_id >= min_z) | !(max_id > min_id);
     float qx = Ax + tx * min_id, qy = Ay + ty * min_id, qz = Az + tz * min_id;
     float iz = 1.f / qz;
     float u_far = fx * qx * iz + cx, v_far = fy * qy * iz + cy;
@@ -159,7 +163,10 @@ void DepthMap::StereoGeometry(StereoBatch* g, int n, float max_len) const {
     const float du = fx * (q2x * iz2 - q1x * iz1), dv = fy * (q2y * iz2 - q1y * iz1);
     const float proj = du * incx + dv * incy;
     const float rescale = std::sqrt(du * du + dv * dv);
-    bad |= (rescale < min_rescale) | (rescale > max_rescale);
+    bad |= !((rescale >= min_rescale) & (rescale <= max_rescale));
+    // The frame segment itself (its samples are clipped to the image one by one, but only finite
+    // coordinates can be).
+    bad |= !(std::abs(u_far) + std::abs(v_far) + std::abs(incx) + std::abs(incy) < 1e30f);
     g->epx[i] = epx, g->epy[i] = epy, g->g_along2[i] = g_along2;
     g->Ax[i] = Ax, g->Ay[i] = Ay, g->Az[i] = Az;
     g->u_far[i] = u_far, g->v_far[i] = v_far, g->incx[i] = incx, g->incy[i] = incy, g->len[i] = len;
@@ -196,7 +203,9 @@ DepthMap::StereoOutcome DepthMap::StereoSearch(const ImagePyramid& keyframe,
   // Sample the frame along the segment (with the window's margin on both ends), clipped to the
   // image; then slide the 5-sample SSD.
   const float step = static_cast<float>(so.sample_step);
-  const int n_pos = std::min(kMaxSamples - 2 * kHalf, static_cast<int>(len / step) + 1);
+  // Clamped in float before the conversion: len / step overflows int for a tiny sample_step.
+  const int n_pos =
+      static_cast<int>(std::min(static_cast<float>(kMaxSamples - 2 * kHalf - 1), len / step)) + 1;
   float vals[kMaxSamples];
   bool ok[kMaxSamples];
   const float* fimg = frame.image[0].ptr<float>();

@@ -39,9 +39,14 @@ bool LsdOptions::IsValid(std::string* error) const {
   const FilterOptions& f = filter;
   if (!(f.succ_var_inflation >= 1 && f.fail_var_inflation >= 1))
     return Fail(error, "filter: variance inflations must be >= 1");
-  if (!(f.max_var > 0)) return Fail(error, "filter.max_var must be > 0");
+  // Depths and variances are floats: 1e30 leaves room for the products the filter forms.
+  if (!(f.max_var > 0 && f.max_var <= 1e30))
+    return Fail(error, "filter.max_var must be in (0, 1e30]");
   if (!(f.random_init_var > 0 && f.random_init_min > 0 && f.random_init_range >= 0))
     return Fail(error, "filter: random init needs var > 0, min > 0, range >= 0");
+  // A random depth less certain than max_var would be dropped by the first update.
+  if (!(f.random_init_var <= f.max_var))
+    return Fail(error, "filter.random_init_var must be at most filter.max_var");
   const RegularizationOptions& r = regularization;
   if (r.radius < 1 || r.radius > 5) return Fail(error, "regularization.radius in [1, 5]");
   if (!(r.depth_smoothing_factor >= 0))

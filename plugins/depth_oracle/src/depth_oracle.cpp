@@ -20,9 +20,12 @@ bool OracleOptions::IsValid(std::string* error) const {
   if (!(corner_min_distance_px >= 0)) return fail("corner_min_distance_px must be >= 0");
   if (!(idepth_noise_sigma >= 0)) return fail("idepth_noise_sigma must be >= 0");
   if (!(base_variance > 0)) return fail("base_variance must be > 0");
-  if (!(scale >= 0)) return fail("scale must be >= 0 (0 = random)");
-  if (scale == 0 && !(random_scale_min > 0 && random_scale_max >= random_scale_min))
-    return fail("0 < random_scale_min <= random_scale_max required when scale = 0");
+  // Scales beyond 1e-6..1e6 put inverse depths outside what the float maps hold.
+  if (!(scale == 0 || (scale >= 1e-6 && scale <= 1e6)))
+    return fail("scale must be 0 (random) or in [1e-6, 1e6]");
+  if (scale == 0 && !(random_scale_min >= 1e-6 && random_scale_max >= random_scale_min &&
+                      random_scale_max <= 1e6))
+    return fail("1e-6 <= random_scale_min <= random_scale_max <= 1e6 required when scale = 0");
   if (!(min_depth_m > 0 && max_depth_m > min_depth_m))
     return fail("0 < min_depth_m < max_depth_m required");
   return true;
@@ -101,8 +104,13 @@ OracleResult DepthOracle::process(const OracleInput& in) {
       }
     } else {
       std::vector<cv::Point2f> corners;
-      cv::goodFeaturesToTrack(grey, corners, opt_.max_corners, opt_.corner_quality,
-                              opt_.corner_min_distance_px);
+      // Bounded by the image without changing the outcome (no two corners are farther apart than
+      // the diagonal, none are more than the pixels): OpenCV rounds the distance to an int grid
+      // cell and crashed on corner_min_distance_px = 1e300.
+      const double diagonal = std::hypot(W, H) + 1.0;
+      const int max_corners = static_cast<int>(std::min<int64_t>(opt_.max_corners, int64_t{W} * H));
+      cv::goodFeaturesToTrack(grey, corners, max_corners, opt_.corner_quality,
+                              std::min(opt_.corner_min_distance_px, diagonal));
       keep.setTo(0);
       for (const auto& c : corners) {
         const int u = cvRound(c.x), v = cvRound(c.y);
@@ -132,7 +140,11 @@ OracleResult DepthOracle::process(const OracleInput& in) {
         inv += noise(rng_);
         if (!(inv > 0)) continue;  // noise pushed it behind the camera: no estimate
       }
-      id[u] = static_cast<float>(inv / scale_);
+      // The map is float: a value it cannot hold (scale or variance at the ends of double's
+      // range) is no estimate rather than an inverse depth of 0 or infinity.
+      const float idf = static_cast<float>(inv / scale_);
+      if (!(std::isfinite(idf) && idf > 0 && std::isfinite(var_scaled) && var_scaled > 0)) continue;
+      id[u] = idf;
       var[u] = var_scaled;
       ++points;
     }

@@ -1,6 +1,8 @@
 #include "trailscope/depth_sfm/intrinsics.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace trailscope::depth_sfm {
 
@@ -13,6 +15,15 @@ bool Intrinsics::IsValid(std::string* error) const {
     return fail("fx, fy must be > 0");
   if (!(std::isfinite(cx) && std::isfinite(cy))) return fail("cx, cy must be finite");
   if (width <= 0 || height <= 0) return fail("width and height must be > 0");
+  // The declared range, the camera file's plausibility bounds (trailscope::CameraModel::check).
+  const double side = std::max(width, height);
+  if (!(fx >= kMinFocalPerSide * side && fx <= kMaxFocalPerSide * side &&
+        fy >= kMinFocalPerSide * side && fy <= kMaxFocalPerSide * side)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "fx=%g fy=%g outside %g to %g pixels for a %dx%d image", fx, fy,
+                  kMinFocalPerSide * side, kMaxFocalPerSide * side, width, height);
+    return fail(buf);
+  }
   return true;
 }
 

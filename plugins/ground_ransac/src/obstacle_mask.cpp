@@ -16,7 +16,7 @@ bool MaskOptions::IsValid(std::string* error) const {
   if (detector_width < 1 || detector_height < 1) return fail("detector size must be positive");
   if (!(detector_min_fraction >= 0.0 && detector_min_fraction < 1.0))
     return fail("detector_min_fraction must be in [0, 1)");
-  if (max_splat_half_side_px < 0) return fail("max_splat_half_side_px must be >= 0");
+  if (!(max_splat_half_side_px >= 0)) return fail("max_splat_half_side_px must be >= 0");
   if (!(min_depth_in_footprints >= 0.0)) return fail("min_depth_in_footprints must be >= 0");
   if (!(seen_through_leaves >= 0.0) || !std::isfinite(seen_through_leaves))
     return fail("seen_through_leaves must be >= 0");
@@ -59,8 +59,15 @@ ObstacleMask RenderObstacleMask(const std::vector<Eigen::Vector3f>& points_cam, 
     if (!(z > min_z) || !p.allFinite()) continue;
     const double u = camera.fx * p.x() / z + camera.cx;
     const double v = camera.fy * p.y() / z + camera.cy;
+    if (!std::isfinite(u) || !std::isfinite(v)) continue;
+    // Pixel coordinates are clamped to [-1, size] before they become ints: below only their place
+    // relative to the image matters, and a point near the camera plane (or a huge focal length)
+    // projects beyond int's range.
+    const auto px = [](double x, int size) {
+      return static_cast<int>(std::clamp(x, -1.0, static_cast<double>(size)));
+    };
     // Pixel (0,0) is centred at (0,0): the pixel containing u is round(u).
-    const int cu = static_cast<int>(std::lround(u)), cv_ = static_cast<int>(std::lround(v));
+    const int cu = px(std::round(u), w), cv_ = px(std::round(v), h);
     // The footprint [u − a, u + a] (a = f·footprint/2z, capped): every pixel whose centre lies in
     // it, and at least the pixel containing u. (Rounding the half-side down instead left a hole
     // between neighbouring voxels wherever a voxel covers 1–2 pixels: far trunks and crowns.)
@@ -68,10 +75,10 @@ ObstacleMask RenderObstacleMask(const std::vector<Eigen::Vector3f>& points_cam, 
     if (options.splat_footprint) {
       const double cap = options.max_splat_half_side_px;
       const double au = std::min(cap, half_fx / z), av = std::min(cap, half_fy / z);
-      x0 = std::min(cu, static_cast<int>(std::ceil(u - au)));
-      x1 = std::max(cu, static_cast<int>(std::floor(u + au)));
-      y0 = std::min(cv_, static_cast<int>(std::ceil(v - av)));
-      y1 = std::max(cv_, static_cast<int>(std::floor(v + av)));
+      x0 = std::min(cu, px(std::ceil(u - au), w));
+      x1 = std::max(cu, px(std::floor(u + au), w));
+      y0 = std::min(cv_, px(std::ceil(v - av), h));
+      y1 = std::max(cv_, px(std::floor(v + av), h));
     }
     if (x1 < 0 || x0 >= w || y1 < 0 || y0 >= h) continue;
     if (cu >= 0 && cu < w && cv_ >= 0 && cv_ < h) ++m.points_projected;

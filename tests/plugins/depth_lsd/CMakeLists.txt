@@ -1,5 +1,5 @@
 # Tests of the depth_lsd core (one executable per unit).
-foreach(unit lie image_pyramid direct_alignment depth_map pose_graph evaluation lsd_slam mapping_thread robustness shared_data trailsim image_size real_video)
+foreach(unit lie image_pyramid direct_alignment depth_map pose_graph evaluation lsd_slam mapping_thread robustness edge shared_data trailsim image_size real_video)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${unit}_test.cpp)
     add_executable(depth_lsd_${unit}_test ${unit}_test.cpp)
     target_link_libraries(depth_lsd_${unit}_test PRIVATE trailscope_depth_lsd_core trailscope_test_common)

@@ -8,6 +8,7 @@ set(SFM_TESTS
     sim3_alignment_test
     sparse_sfm_test
     sparse_sfm_robustness_test
+    edge_test
     sparse_sfm_datasets_test
     real_video_test)
 foreach(name ${SFM_TESTS})

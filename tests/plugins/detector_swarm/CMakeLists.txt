@@ -1,5 +1,5 @@
 foreach(unit map_ops conspicuity appearance agents neural_field motion_compensation
-        trail_hypothesis obstacle_aid detector detector_photo)
+        trail_hypothesis obstacle_aid detector detector_photo edge)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${unit}_test.cpp)
     add_executable(detector_swarm_${unit}_test ${unit}_test.cpp)
     target_link_libraries(detector_swarm_${unit}_test PRIVATE trailscope_detector_swarm_core
@@ -8,3 +8,4 @@ foreach(unit map_ops conspicuity appearance agents neural_field motion_compensat
   endif()
 endforeach()
 trailscope_add_node_test(detector_swarm)
+target_link_libraries(detector_swarm_edge_test PRIVATE trailscope_trail_wedge)

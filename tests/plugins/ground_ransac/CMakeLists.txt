@@ -7,7 +7,8 @@ set(ground_ransac_tests
     keyframe_accumulator_test
     ground_segmenter_test
     obstacle_mask_test
-    ground_ransac_test)
+    ground_ransac_test
+    edge_test)
 foreach(t ${ground_ransac_tests})
   add_executable(ground_ransac_${t} ${t}.cpp)
   target_link_libraries(ground_ransac_${t} PRIVATE trailscope_ground_ransac_core trailscope_test_common)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace trailscope::trailsim {
@@ -34,8 +35,19 @@ struct Visible {
 
 Renderer::Renderer(const World& world, const PinholeCamera& camera)
     : world_(world), camera_(camera), gamma_lut_(kLutSize) {
-  if (camera.width < 1 || camera.height < 1 || !(camera.fx > 0) || !(camera.fy > 0))
-    throw std::invalid_argument("Renderer: bad camera");
+  // The declared range: the camera file's plausibility bounds (trailscope::CameraModel::check),
+  // focal lengths 0.1 to 100 x the larger side; a principal point that is finite.
+  const double side = std::max(camera.width, camera.height);
+  if (camera.width < 1 || camera.height < 1 || !(camera.fx >= 0.1 * side) ||
+      !(camera.fx <= 100 * side) || !(camera.fy >= 0.1 * side) || !(camera.fy <= 100 * side) ||
+      !std::isfinite(camera.cx) || !std::isfinite(camera.cy)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "Renderer: bad camera %dx%d fx=%g fy=%g cx=%g cy=%g (focal lengths must be 0.1 "
+                  "to 100 x the larger side, the principal point finite)",
+                  camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy);
+    throw std::invalid_argument(buf);
+  }
   for (int i = 0; i < kLutSize; ++i) {
     const double v = std::min(1.0, (i + 0.5) * kLutMax / kLutSize);
     gamma_lut_[i] = static_cast<uint8_t>(std::lround(255.0 * std::pow(v, 1.0 / 2.2)));

@@ -16,6 +16,9 @@ struct Intrinsics {
   int width = 640;    // image size the frames must have
   int height = 480;
 
+  // Focal lengths within [kMinFocalPerSide, kMaxFocalPerSide] x the larger side (a field of view
+  // between ~0.6 and ~160 degrees, the camera file's plausibility bounds), principal point finite.
+  static constexpr double kMinFocalPerSide = 0.1, kMaxFocalPerSide = 100;
   bool IsValid(std::string* error) const;
 
   // Unit-norm ray through pixel (u, v), in camera axes (x right, y down, z forward).
