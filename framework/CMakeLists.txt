@@ -75,7 +75,9 @@ install(TARGETS trailscope_core trailscope_testing EXPORT trailscopeTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS trailscope RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/trailscope DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Only the SDK's headers: host/ is the host's own API (runner, registry, the global log level), not
+# the plugins'.
+install(DIRECTORY include/trailscope DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN host EXCLUDE)
 install(EXPORT trailscopeTargets NAMESPACE trailscope:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trailscope)
 configure_package_config_file("${PROJECT_SOURCE_DIR}/cmake/trailscopeConfig.cmake.in"
   "${CMAKE_CURRENT_BINARY_DIR}/trailscopeConfig.cmake"

@@ -1,5 +1,6 @@
 #include <trailscope/eval/summary_json.h>
 #include <trailscope/host/crash_report.h>
+#include <trailscope/host/framework_access.h>
 #include <trailscope/host/log.h>
 #include <trailscope/host/output_file.h>
 #include <trailscope/host/runner.h>
@@ -229,11 +230,11 @@ struct Runner::Impl {
   // Fills the non-trigger inputs of node i for a trigger packet.
   void assemble(int i, const PacketPtr& trig, Inputs* in) {
     NodeState& n = nodes[i];
-    in->reset(trig ? trig->seq : -1, trig ? trig->t_ns : 0, trig);
-    for (const auto& spec : n.plan->cls->contract.inputs) in->slot_mut(spec.name);
+    FrameworkAccess::Reset(in, trig ? trig->seq : -1, trig ? trig->t_ns : 0, trig);
+    for (const auto& spec : n.plan->cls->contract.inputs) FrameworkAccess::Slot(in, spec.name);
     for (size_t b = 0; b < n.buffers.size(); ++b) {
       Buffer& buf = n.buffers[b];
-      Inputs::Slot& slot = in->slot_mut(buf.conn->port);
+      Inputs::Slot& slot = FrameworkAccess::Slot(in, buf.conn->port);
       if (buf.conn->back_edge) {
         slot.packet = back_edge_packet(buf, in->seq() - 1);
         continue;
@@ -251,10 +252,10 @@ struct Runner::Impl {
   // emitted last.
   void assemble_source(int i, Inputs* in) {
     NodeState& n = nodes[i];
-    in->reset(-1, 0, nullptr);
-    for (const auto& spec : n.plan->cls->contract.inputs) in->slot_mut(spec.name);
+    FrameworkAccess::Reset(in, -1, 0, nullptr);
+    for (const auto& spec : n.plan->cls->contract.inputs) FrameworkAccess::Slot(in, spec.name);
     for (const Buffer& buf : n.buffers)
-      in->slot_mut(buf.conn->port).packet = back_edge_packet(buf, n.source_seq);
+      FrameworkAccess::Slot(in, buf.conn->port).packet = back_edge_packet(buf, n.source_seq);
   }
 
   // Calls process on node i with assembled inputs; false when the run must stop.
@@ -280,9 +281,9 @@ struct Runner::Impl {
       }
       if (n.errors <= 5) host::log_warning(msg + " (on_error: skip)");
       if (n.errors == 5) host::log_warning(who(i) + ": further errors are counted, not shown");
-      out.emitted().clear();
+      FrameworkAccess::Emitted(&out).clear();
     }
-    deliver(i, out.emitted(), avail);
+    deliver(i, FrameworkAccess::Emitted(&out), avail);
     return true;
   }
 
@@ -376,9 +377,9 @@ struct Runner::Impl {
         if (n.plan->on_error == OnError::kFail) set_fatal(msg);
         if (n.errors <= 5) host::log_warning(msg + " (on_error: skip)");
         if (n.errors == 5) host::log_warning(who(i) + ": further errors are counted, not shown");
-        out.emitted().clear();
+        FrameworkAccess::Emitted(&out).clear();
       }
-      deliver(i, out.emitted(), current_seq.load());
+      deliver(i, FrameworkAccess::Emitted(&out), current_seq.load());
       n.busy = false;
       graph_cv.notify_all();
     }
@@ -638,7 +639,7 @@ RunResult Runner::run() {
       }
       any = true;
       int64_t seq = round, t_ns = 0;
-      for (auto& e : out.emitted())
+      for (auto& e : FrameworkAccess::Emitted(&out))
         if (e.second) seq = e.second->seq, t_ns = e.second->t_ns;
       m.current_seq = seq;
       m.record_timing(s, seq, ms);
@@ -675,7 +676,7 @@ RunResult Runner::run() {
         std::unique_lock<std::mutex> lock(m.graph_mutex, std::defer_lock);
         if (m.threaded) lock.lock();
         n.source_seq = seq;
-        m.deliver(s, out.emitted(), seq);
+        m.deliver(s, FrameworkAccess::Emitted(&out), seq);
       }
       if (m.threaded) m.graph_cv.notify_all();
     }
@@ -754,7 +755,7 @@ RunResult Runner::run() {
     ActivityScope activity("finish()", n.who.c_str(), -1);
     const Status st = Guarded([&] { return n.node->finish(out); });
     if (!st.ok()) m.set_fatal(m.who(static_cast<int>(i)) + ": finish failed: " + st.message());
-    m.deliver(static_cast<int>(i), out.emitted(), last);
+    m.deliver(static_cast<int>(i), FrameworkAccess::Emitted(&out), last);
     m.drain_outbox(last);
   }
 

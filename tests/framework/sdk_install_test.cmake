@@ -17,6 +17,10 @@ foreach(f include/trailscope/plugin.h include/trailscope/packets.h
     message(FATAL_ERROR "the install lacks ${f}")
   endif()
 endforeach()
+# Plugin authors get the SDK's headers only, not the host's (runner, registry, log level).
+if(EXISTS "${WORK_DIR}/prefix/include/trailscope/host")
+  message(FATAL_ERROR "the install ships the host's headers (include/trailscope/host)")
+endif()
 run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/plugin_template" -B "${WORK_DIR}/build"
     -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build "${WORK_DIR}/build" -j2)

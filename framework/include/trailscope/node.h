@@ -22,6 +22,10 @@
 
 namespace trailscope {
 
+namespace host {
+class FrameworkAccess;  // the runner's and the node harness's side of Inputs and Outputs
+}
+
 enum class LogLevel { kDebug, kInfo, kWarning, kError };
 
 // What a node sees of its inputs for one call of process(). Filled by the framework per the sync
@@ -55,14 +59,14 @@ class Inputs {
   double age_ms(const std::string& port) const { return slot(port).age_ms; }
   bool stale(const std::string& port) const { return slot(port).stale; }
 
-  // Framework side.
+ private:
+  // The framework fills the slots (host/framework_access.h); a node only reads them.
+  friend class host::FrameworkAccess;
   void reset(int64_t seq, int64_t t_ns, PacketPtr trigger) {
     seq_ = seq, t_ns_ = t_ns, trigger_ = std::move(trigger);
     for (auto& kv : slots_) kv.second = Slot{};
   }
   Slot& slot_mut(const std::string& port) { return slots_[port]; }
-
- private:
   const Slot& slot(const std::string& port) const {
     auto it = slots_.find(port);
     if (it == slots_.end()) throw std::logic_error("no input port '" + port + "'");
@@ -89,10 +93,11 @@ class Outputs {
     static_assert(!std::is_const<T>::value, "emit a freshly made packet; the framework stamps it");
     emitted_.emplace_back(port, std::static_pointer_cast<Packet>(std::move(packet)));
   }
-  // Framework side.
-  std::vector<std::pair<std::string, std::shared_ptr<Packet>>>& emitted() { return emitted_; }
 
  private:
+  // The framework takes what was emitted (host/framework_access.h).
+  friend class host::FrameworkAccess;
+  std::vector<std::pair<std::string, std::shared_ptr<Packet>>>& emitted() { return emitted_; }
   std::vector<std::pair<std::string, std::shared_ptr<Packet>>> emitted_;
 };
 

@@ -1,3 +1,4 @@
+#include <trailscope/host/framework_access.h>
 #include <trailscope/host/graph.h>
 #include <trailscope/host/registry.h>
 #include <trailscope/host/runner.h>
@@ -14,6 +15,8 @@
 #include <tuple>
 
 namespace trailscope::testing {
+
+using host::FrameworkAccess;
 
 namespace {
 
@@ -113,7 +116,7 @@ struct NodeHarness::Impl {
     last_inputs = in;
     // A failed call's emissions are dropped, as the runner drops them (on_error: skip).
     if (!st.ok() && !st.end_of_stream()) return st;
-    if (Status c = Collect(&out.emitted(), seq); !c.ok()) return c;
+    if (Status c = Collect(&FrameworkAccess::Emitted(&out), seq); !c.ok()) return c;
     return st;
   }
 };
@@ -272,9 +275,9 @@ Status NodeHarness::Push(const std::string& port, PacketPtr packet) {
     PacketPtr trig = buffer.front();
     buffer.pop_front();
     Inputs in;
-    in.reset(trig->seq, trig->t_ns, trig);
+    FrameworkAccess::Reset(&in, trig->seq, trig->t_ns, trig);
     for (const auto& [name, s] : m.specs) {
-      Inputs::Slot& slot = in.slot_mut(name);
+      Inputs::Slot& slot = FrameworkAccess::Slot(&in, name);
       if (m.back_edges.count(name))
         slot.packet = host::SelectBackEdge(m.buffers[name], trig->seq - 1, m.realtime);
       else
@@ -293,9 +296,10 @@ Status NodeHarness::Step() {
   if (m.TriggerSpec()) return Status::Error("Step is for sources; push to the trigger input");
   if (Status st = m.DrainOutbox(m.last_seq); !st.ok()) return st;
   Inputs in;
-  in.reset(-1, 0, nullptr);
+  FrameworkAccess::Reset(&in, -1, 0, nullptr);
   for (const auto& [name, s] : m.specs)
-    in.slot_mut(name).packet = host::SelectBackEdge(m.buffers[name], m.last_seq, m.realtime);
+    FrameworkAccess::Slot(&in, name).packet =
+        host::SelectBackEdge(m.buffers[name], m.last_seq, m.realtime);
   const int64_t seq = m.last_seq + 1;
   Outputs out;
   Status st = host::Guarded([&] { return m.node->process(in, out); });
@@ -304,10 +308,10 @@ Status NodeHarness::Step() {
   if (!st.ok()) return st;
   // A source's frame is the seq of what it emitted (as the runner numbers its rounds).
   int64_t emitted_seq = seq;
-  for (const auto& e : out.emitted())
+  for (const auto& e : FrameworkAccess::Emitted(&out))
     if (e.second) emitted_seq = e.second->seq;
   m.last_seq = emitted_seq;
-  return m.Collect(&out.emitted(), emitted_seq);
+  return m.Collect(&FrameworkAccess::Emitted(&out), emitted_seq);
 }
 
 Status NodeHarness::Finish() {
@@ -317,7 +321,7 @@ Status NodeHarness::Finish() {
   Outputs out;
   Status st = host::Guarded([&] { return m.node->finish(out); });
   if (!st.ok()) return Status::Error("finish failed: " + st.message());
-  if (Status c = m.Collect(&out.emitted(), m.last_seq); !c.ok()) return c;
+  if (Status c = m.Collect(&FrameworkAccess::Emitted(&out), m.last_seq); !c.ok()) return c;
   // finish() joins the node's workers: what they emitted last is collected too.
   return m.DrainOutbox(m.last_seq);
 }
