@@ -18,6 +18,7 @@ set(TRAILSCOPE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
 
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(Sanitizers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio video features2d calib3d)
@@ -70,6 +71,8 @@ foreach(dir ${plugin_dirs})
 endforeach()
 if(TRAILSCOPE_BUILD_TESTS AND EXISTS "${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt")
   add_subdirectory(tests)
+  # In a sanitizer tree: the `sanitize` / `tsan` tests and their build targets.
+  include(SanitizerTests)
 endif()
 
 # Command-line tools live beside `trailscope` in <build>/bin.

@@ -1,8 +1,8 @@
 # trailscope — the two commands of the quick start:
 #   make demo   installs what is missing, builds, and runs the paper's pipeline on the bundled sample
 #   make test   installs what is missing, builds, and runs every test
-# Other targets: build, lint, bench, clean, deps-slurm (the Slurm test's packages). Variables: BUILD
-# (build folder), JOBS (parallel jobs).
+# Other targets: build, lint, bench, sanitize, clean, deps-slurm (the Slurm test's packages).
+# Variables: BUILD (build folder), JOBS (parallel jobs).
 BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
@@ -14,7 +14,7 @@ ROS_DEBS ?= librosbag-dev libroscpp-dev libsensor-msgs-dev libgeometry-msgs-dev 
 # Debian 12 packages the build needs (checked with dpkg, installed with apt-get when root).
 DEBS := cmake make g++ pkg-config libeigen3-dev libopencv-dev libpcl-dev libopengv-dev libceres-dev \
         libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev libdeflate-dev clang-format \
-        clang-tidy $(ROS_DEBS)
+        clang-tidy clang libclang-rt-14-dev $(ROS_DEBS)
 
 # Debian packages of the local Slurm cluster test (tests/tools/eval/local_slurm_cluster.h), installed
 # by `make deps-slurm` (.ci/run does): not in DEBS, since on a machine with systemd installing them
@@ -25,7 +25,7 @@ DEMO_DIR ?= out/demo
 DEMO_SAMPLE ?= $(BUILD)/sample/trailsim_distractors
 DEMO_CONFIG ?= configs/paper.yaml
 
-.PHONY: deps deps-slurm configure build test demo lint bench clean
+.PHONY: deps deps-slurm configure build test demo lint bench sanitize clean
 
 # $(call install_debs,PACKAGES): installs the missing ones (as root), or says how.
 define install_debs
@@ -72,6 +72,11 @@ lint: configure
 	clang-format --dry-run --Werror $$files || { echo "lint: clang-format findings above"; exit 1; }
 	@run-clang-tidy -p $(BUILD) -quiet -j$(JOBS) "$$(pwd)/(framework|plugins|tools|libs|ros|tests|benchmarks|examples)/" \
 	  || { echo "lint: clang-tidy findings above"; exit 1; }
+
+# ASan+UBSan and TSan trees (clang; libclang-rt-14-dev holds the sanitizer and libFuzzer runtimes)
+# with their unit tests, and each libFuzzer harness for FUZZ_SECONDS (scripts/sanitize.sh).
+sanitize: deps
+	JOBS=$(JOBS) scripts/sanitize.sh
 
 clean:
 	rm -rf $(BUILD)

@@ -2,3 +2,7 @@
 add_subdirectory(framework)
 # Whole-graph integration tests against trailsim ground truth.
 add_subdirectory(integration)
+# libFuzzer harnesses (clang ASan+UBSan tree only, cmake/Sanitizers.cmake).
+if(TRAILSCOPE_FUZZ)
+  add_subdirectory(fuzz)
+endif()

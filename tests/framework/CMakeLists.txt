@@ -36,7 +36,11 @@ foreach(t ${framework_tests})
   target_link_libraries(${t} PRIVATE trailscope_core trailscope_eval trailscope_test_common opencv_imgcodecs opencv_videoio opencv_imgproc opencv_calib3d)
   target_compile_definitions(${t} PRIVATE TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}"
                              TRAILSCOPE_EXE="$<TARGET_FILE:trailscope>")
-  add_dependencies(${t} trailscope_test_nodes ${broken_plugins} trailscope)
+  add_dependencies(${t} trailscope_test_nodes ${broken_plugins})
+  # Only these run the command line (and so need it and the plugins built).
+  if(t STREQUAL cli_test OR t STREQUAL reliability_test)
+    add_dependencies(${t} trailscope)
+  endif()
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS framework)
 endforeach()
 

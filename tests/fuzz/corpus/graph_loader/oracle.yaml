@@ -1,0 +1,43 @@
+# The paper's pipeline with ground-truth depth and poses (depth_oracle) in place of SLAM: the ablation's
+# upper bound. Not monocular: it needs a sequence with ground truth (trailsim's depth/ and groundtruth.txt).
+#   trailscope run configs/oracle.yaml --input TRAILSIM_SEQUENCE --output OUT
+trailscope: 1
+seed: 7
+nodes:
+  - id: video
+    plugin: source_video
+  - id: depth
+    plugin: depth_oracle
+    params: { ground_truth: "${input}", density: dense, keyframe_every: 10 }
+    inputs: { frames: video/frames }
+  - id: ground
+    plugin: ground_ransac
+    inputs: { frames: video/frames, keyframes: depth/keyframes, poses: depth/poses }
+  - id: detector
+    plugin: detector_swarm
+    inputs:
+      frames: video/frames
+      # latest_before, not exact: the detector uses poses only with trigger: keyframes, and with exact
+      # it would wait for the depth branch in --realtime. In replay the depth source has emitted this
+      # frame's pose before the detector runs, so it is the same pose exact would give.
+      poses: { from: depth/poses, sync: latest_before }
+      obstacles: { from: ground/obstacles, sync: latest_before, max_age_ms: 2000 }
+      ground: { from: ground/ground, sync: latest_before, max_age_ms: 2000 }
+  - id: validator
+    plugin: validator
+    inputs:
+      trail: detector/trail
+      frames: video/frames
+      obstacles: { from: ground/obstacles, sync: latest_before, max_age_ms: 2000 }
+      ground: { from: ground/ground, sync: latest_before, max_age_ms: 2000 }
+  - id: out
+    plugin: sink_run
+    inputs:
+      frames: video/frames
+      trail: detector/trail
+      validation: validator/validation
+      poses: depth/poses
+      keyframes: depth/keyframes
+      clouds: ground/clouds
+      ground: { from: ground/ground, sync: latest_before }
+      obstacles: { from: ground/obstacles, sync: latest_before }
