@@ -11,8 +11,7 @@ add_library(trailscope_depth_lsd_core STATIC
   src/direct_alignment.cpp
   src/pose_graph.cpp
   src/two_view_init.cpp
-  src/lsd_slam.cpp
-  src/evaluation.cpp)
+  src/lsd_slam.cpp)
 target_include_directories(trailscope_depth_lsd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(trailscope_depth_lsd_core PUBLIC trailscope_types Eigen3::Eigen ${OpenCV_LIBS} PRIVATE Ceres::ceres)
 target_include_directories(trailscope_depth_lsd_core PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -13,7 +13,6 @@ add_library(trailscope_sfm_core STATIC
     src/relative_pose.cpp
     src/absolute_pose.cpp
     src/bundle_adjustment.cpp
-    src/sim3_alignment.cpp
     src/sparse_sfm.cpp)
 target_include_directories(trailscope_sfm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(trailscope_sfm_core

@@ -1,8 +1,9 @@
 # Tests of the depth_lsd core (one executable per unit).
-foreach(unit lie image_pyramid direct_alignment depth_map pose_graph evaluation lsd_slam mapping_thread robustness edge shared_data trailsim image_size real_video)
+foreach(unit lie image_pyramid direct_alignment depth_map pose_graph lsd_slam mapping_thread robustness edge shared_data trailsim image_size real_video)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${unit}_test.cpp)
     add_executable(depth_lsd_${unit}_test ${unit}_test.cpp)
-    target_link_libraries(depth_lsd_${unit}_test PRIVATE trailscope_depth_lsd_core trailscope_test_common)
+    target_link_libraries(depth_lsd_${unit}_test PRIVATE trailscope_depth_lsd_core trailscope_eval
+                          trailscope_test_common)
     target_include_directories(depth_lsd_${unit}_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     gtest_discover_tests(depth_lsd_${unit}_test DISCOVERY_TIMEOUT 60)
     list(APPEND depth_lsd_tests depth_lsd_${unit}_test)
@@ -15,10 +16,11 @@ add_custom_target(depth_lsd_tests DEPENDS ${depth_lsd_tests})
 
 # Diagnostics on trailsim sequences (not a test): depth_lsd_diag gtpose|slam ... (see its header).
 add_executable(depth_lsd_diag depth_diag.cpp)
-target_link_libraries(depth_lsd_diag PRIVATE trailscope_depth_lsd_core trailscope_sim)
+target_link_libraries(depth_lsd_diag PRIVATE trailscope_depth_lsd_core trailscope_eval trailscope_sim)
 
 # Diagnostics on TUM-layout recordings (not a test): depth_lsd_real_diag DIR [FRAMES] [STEP] ...
 add_executable(depth_lsd_real_diag real_video_diag.cpp)
-target_link_libraries(depth_lsd_real_diag PRIVATE trailscope_depth_lsd_core trailscope_core)
+target_link_libraries(depth_lsd_real_diag PRIVATE trailscope_depth_lsd_core trailscope_eval
+                      trailscope_core)
 target_include_directories(depth_lsd_real_diag PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 trailscope_add_node_test(depth_lsd)

@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "trailscope/depth_lsd/depth_map.h"
-#include "trailscope/depth_lsd/evaluation.h"
 #include "trailscope/depth_lsd/lsd_slam.h"
 #include "trailscope/depth_lsd/two_view_init.h"
+#include "trailscope/eval/absolute_trajectory_error.h"
 #include "trailscope/trailsim/sequence_reader.h"
 
 namespace lsd = trailscope::depth_lsd;
@@ -278,18 +278,18 @@ int Slam(const std::string& dir, int frames, const std::string& init,
       last[id] = std::move(sn);
     }
   }
-  const lsd::TrajectoryAlignment al = lsd::AlignTrajectory(est, gtp);
+  const trailscope::eval::AteResult al = trailscope::eval::AteOfPositions(est, gtp);
   std::printf(
       "frames %d lost %d keyframes %zu ATE %.3f%% (scale gt/est %.4f); mean tracking %.2f ms, "
       "depth %.2f ms\n",
-      n, lost, last.size(), 100 * al.ate_fraction(), al.S_gt_est.scale(), trk_ms / n,
+      n, lost, last.size(), 100 * al.rmse_fraction_of_path, al.alignment.scale, trk_ms / n,
       dep_ms / std::max(1, n_dep));
   std::vector<double> e_first, e_last, e_glob, cov;
   for (const auto& [id, sn] : last) {
     const cv::Mat gt = GtIdepth(s.load_depth_m(sn.seq));
     const Err a = Score(first[id].idepth, gt, -1), b = Score(sn.idepth, gt, -1);
     // Global: world idepth = idepth / s_kf; metres = world / s_align → gt idepth·(s_kf·s_align).
-    const Err c = Score(sn.idepth, gt, sn.T_world_cam.scale() * al.S_gt_est.scale());
+    const Err c = Score(sn.idepth, gt, sn.T_world_cam.scale() * al.alignment.scale);
     std::printf(
         "kf %3d seq %3d revs %3d cov %.3f | first rel %.3f (>30%% %.2f) | last rel %.3f p90 %.3f "
         ">30%% %.2f | "

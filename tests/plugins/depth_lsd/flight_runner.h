@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "synthetic_sequence.h"
-#include "trailscope/depth_lsd/evaluation.h"
 #include "trailscope/depth_lsd/lsd_slam.h"
+#include "trailscope/eval/absolute_trajectory_error.h"
 
 namespace trailscope::depth_lsd::testing {
 
@@ -81,14 +81,14 @@ inline RunOutput RunSequence(const Sequence& seq, const LsdOptions& o, uint64_t 
 }
 
 // ATE of the frames with a valid pose against ground truth, after Sim(3) alignment.
-inline TrajectoryAlignment Ate(const Sequence& seq, const RunOutput& run) {
+inline eval::AteResult Ate(const Sequence& seq, const RunOutput& run) {
   std::vector<Vec3> est, gt;
   for (const TrackResult& r : run.results) {
     if (!r.pose_valid) continue;
     est.push_back(r.T_world_cam.translation());
     gt.push_back(seq.poses[r.seq].translation());
   }
-  return AlignTrajectory(est, gt);
+  return eval::AteOfPositions(est, gt);
 }
 
 struct DepthAccuracy {
@@ -99,7 +99,7 @@ struct DepthAccuracy {
 };
 
 inline DepthAccuracy KeyframeDepthAccuracy(const Sequence& seq, const RunOutput& run,
-                                           const TrajectoryAlignment& al) {
+                                           const eval::AteResult& al) {
   DepthAccuracy a;
   std::vector<double> e_kf, e_gl;
   double cov = 0;
@@ -110,7 +110,7 @@ inline DepthAccuracy KeyframeDepthAccuracy(const Sequence& seq, const RunOutput&
     e_kf.push_back(MedianRelativeError(s.idepth, gt, sc));
     // World idepth = idepth / s_kf; ground truth = world / s_align.
     e_gl.push_back(
-        MedianRelativeError(s.idepth, gt, 1.0 / (s.T_world_cam.scale() * al.S_gt_est.scale())));
+        MedianRelativeError(s.idepth, gt, 1.0 / (s.T_world_cam.scale() * al.alignment.scale)));
     cov += s.coverage;
     ++a.keyframes;
   }

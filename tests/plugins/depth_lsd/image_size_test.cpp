@@ -82,7 +82,7 @@ void FlyAtSize(int width, int height, double f, double cx, double cy) {
   LsdOptions o;
   o.initialization = Initialization::kTwoView;
   const testing::RunOutput run = testing::RunSequence(seq, o, 1);
-  const TrajectoryAlignment al = testing::Ate(seq, run);
+  const eval::AteResult al = testing::Ate(seq, run);
   int ok = 0;
   for (const TrackResult& r : run.results) ok += r.state == TrackingState::kOk;
   const WorkWindow w = WorkWindow::For(testing::ToIntrinsics(seq.k));
@@ -116,11 +116,12 @@ void FlyAtSize(int width, int height, double f, double cx, double cy) {
       "keyframe depth median error %.4f, pixels > 25%% off %.4f (against the crop-offset ground "
       "truth %.4f)\n",
       width, height, w.rect.width, w.rect.height, w.rect.x, w.rect.y, ok, run.results.size(),
-      run.lost, run.keyframes, 100 * al.ate_fraction(), al.path_length, med, g, g_shifted);
+      run.lost, run.keyframes, 100 * al.rmse_fraction_of_path, al.gt_path_length, med, g,
+      g_shifted);
   EXPECT_EQ(run.lost, 0);
   EXPECT_GE(ok, 20);
   ASSERT_TRUE(al.valid);
-  EXPECT_LT(al.ate_fraction(), 0.02);
+  EXPECT_LT(al.rmse_fraction_of_path, 0.02);
   EXPECT_LT(med, 0.10);
   EXPECT_LT(g, 0.75 * g_shifted);
 }

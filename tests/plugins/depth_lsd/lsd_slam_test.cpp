@@ -18,7 +18,7 @@ constexpr double kLength = 2.4;  // metres down the corridor
 
 struct FlightReport {
   testing::RunOutput run;
-  TrajectoryAlignment al;
+  eval::AteResult al;
   testing::DepthAccuracy depth;
 };
 
@@ -43,14 +43,15 @@ FlightReport Fly(const LsdOptions& o, const char* name) {
       "[%s] mean ms/frame (shared machine, not a benchmark): tracking %.2f depth %.2f keyframe "
       "%.2f "
       "total %.2f\n",
-      name, f.run.results.size(), f.run.lost, initializing, f.run.keyframes, name, f.al.ate_rmse,
-      f.al.path_length, 100 * f.al.ate_fraction(), f.depth.median_rel_error_per_kf_scale,
+      name, f.run.results.size(), f.run.lost, initializing, f.run.keyframes, name, f.al.error.rmse,
+      f.al.gt_path_length, 100 * f.al.rmse_fraction_of_path, f.depth.median_rel_error_per_kf_scale,
       f.depth.median_rel_error_global_scale, f.depth.mean_coverage, f.depth.keyframes, name,
       sum.tracking_ms / n, sum.depth_update_ms / n, sum.keyframe_ms / n, sum.total_ms / n);
   if (std::getenv("LSD_TEST_VERBOSE")) {
     for (const auto& r : f.run.results) {
       if (!r.pose_valid) continue;
-      const Vec3 e = f.al.S_gt_est * r.T_world_cam.translation() - seq.poses[r.seq].translation();
+      const Vec3 e =
+          f.al.alignment.Apply(r.T_world_cam.translation()) - seq.poses[r.seq].translation();
       std::printf("%3d %s kf %d err %.4f good %.3f usage %.3f\n", r.seq, ToString(r.state),
                   r.keyframe_id, e.norm(), r.residuals.good_ratio(), r.residuals.usage());
     }
@@ -76,7 +77,7 @@ TEST(LsdSlamTest, CorridorFlightTwoViewInitMeetsTargets) {
   o.initialization = Initialization::kTwoView;
   const FlightReport f = Fly(o, "two-view");
   ExpectCommon(f);
-  EXPECT_LE(f.al.ate_fraction(), 0.02);
+  EXPECT_LE(f.al.rmse_fraction_of_path, 0.02);
   EXPECT_LE(f.depth.median_rel_error_per_kf_scale, 0.10);
   EXPECT_LE(f.depth.median_rel_error_global_scale, 0.10);
 }
@@ -87,7 +88,7 @@ TEST(LsdSlamTest, CorridorFlightRandomInitTracksAndMaps) {
   LsdOptions o;
   const FlightReport f = Fly(o, "random");
   ExpectCommon(f);
-  EXPECT_LE(f.al.ate_fraction(), 0.05);
+  EXPECT_LE(f.al.rmse_fraction_of_path, 0.05);
   EXPECT_LE(f.depth.median_rel_error_per_kf_scale, 0.10);
   EXPECT_LE(f.depth.median_rel_error_global_scale, 0.15);
 }
@@ -161,15 +162,15 @@ TEST(LsdSlamTest, Flight640x480Tracks) {
   LsdOptions o;
   o.initialization = Initialization::kTwoView;
   const auto run = RunSequence(seq, o, 1);
-  const TrajectoryAlignment al = testing::Ate(seq, run);
+  const eval::AteResult al = testing::Ate(seq, run);
   const testing::DepthAccuracy da = testing::KeyframeDepthAccuracy(seq, run, al);
   std::printf(
       "640x480: lost %d, keyframes %d, ATE %.3f%% of %.3f m, depth err %.4f, coverage %.3f\n",
-      run.lost, run.keyframes, 100 * al.ate_fraction(), al.path_length,
+      run.lost, run.keyframes, 100 * al.rmse_fraction_of_path, al.gt_path_length,
       da.median_rel_error_per_kf_scale, da.mean_coverage);
   EXPECT_EQ(run.lost, 0);
   ASSERT_TRUE(al.valid);
-  EXPECT_LT(al.ate_fraction(), 0.02);
+  EXPECT_LT(al.rmse_fraction_of_path, 0.02);
   int valid = 0;
   for (const auto& r : run.results) valid += r.pose_valid;
   EXPECT_GE(valid, 15);

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "trailscope/depth_lsd/evaluation.h"
 #include "trailscope/depth_lsd/lsd_slam.h"
+#include "trailscope/eval/absolute_trajectory_error.h"
 #include "tum_sequence.h"
 
 namespace lsd = trailscope::depth_lsd;
@@ -123,9 +123,9 @@ int main(int argc, char** argv) {
   for (const auto& [k, v] : counts) std::printf(" %s %d", k.c_str(), v);
   std::printf("; ok after the first ok %d/%d = %.1f%%; keyframes %d\n", ok_after, after,
               after ? 100.0 * ok_after / after : 0.0, slam.num_keyframes());
-  const lsd::TrajectoryAlignment al = lsd::AlignTrajectory(est, gt);
+  const trailscope::eval::AteResult al = trailscope::eval::AteOfPositions(est, gt);
   if (al.valid)
-    std::printf("ATE %.4f m RMSE over %zu poses, path %.4f m = %.2f%%\n", al.ate_rmse, est.size(),
-                al.path_length, 100 * al.ate_fraction());
+    std::printf("ATE %.4f m RMSE over %zu poses, path %.4f m = %.2f%%\n", al.error.rmse, est.size(),
+                al.gt_path_length, 100 * al.rmse_fraction_of_path);
   return 0;
 }

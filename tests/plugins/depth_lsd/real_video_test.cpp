@@ -13,9 +13,9 @@
 
 #include "real_video_runs.h"
 #include "shared_data.h"
-#include "trailscope/depth_lsd/evaluation.h"
 #include "trailscope/depth_lsd/lsd_slam.h"
 #include "trailscope/depth_lsd/two_view_init.h"
+#include "trailscope/eval/absolute_trajectory_error.h"
 #include "tum_sequence.h"
 
 namespace trailscope::depth_lsd {
@@ -29,17 +29,17 @@ LsdOptions PaperOptions() {  // configs/paper.yaml: the two-view start
   return o;
 }
 
-void Print(const char* name, const ts::RunSummary& s, const TrajectoryAlignment& al) {
+void Print(const char* name, const ts::RunSummary& s, const eval::AteResult& al) {
   std::printf(
       "[%s] frames %d: ok %d lost %d initializing %d; first ok at %d; ok after it %d/%d = %.1f%%; "
       "ATE %.4f m over %zu poses, path %.4f m = %.2f%%\n",
       name, s.frames, s.ok, s.lost, s.initializing, s.first_ok, s.ok_after, s.after,
-      100 * s.ok_fraction_after(), al.ate_rmse, s.est.size(), al.path_length,
-      100 * al.ate_fraction());
+      100 * s.ok_fraction_after(), al.error.rmse, s.est.size(), al.gt_path_length,
+      100 * al.rmse_fraction_of_path);
 }
 
 // A recording in the TUM layout, rectified as source_video does, every frame.
-ts::RunSummary RunTum(const std::string& name, TrajectoryAlignment* al) {
+ts::RunSummary RunTum(const std::string& name, eval::AteResult* al) {
   const ts::TumSequence s = ts::ReadTumSequence(ts::shared_data(name));
   const trailscope::Rectifier rect(s.camera, s.camera.width, s.camera.height);
   const CameraModel& cam = rect.output_camera();
@@ -58,7 +58,7 @@ ts::RunSummary RunTum(const std::string& name, TrajectoryAlignment* al) {
     const Eigen::Vector3d c = r.T_world_cam.translation();
     sum.Add(ToString(r.state), &c, g ? &g->centre : nullptr);
   }
-  *al = AlignTrajectory(sum.est, sum.gt);
+  *al = eval::AteOfPositions(sum.est, sum.gt);
   return sum;
 }
 
@@ -111,13 +111,13 @@ TEST_P(TenHertzStart, OkWithinOneSecondWithCameraEffects) {
     const Eigen::Vector3d c = r.T_world_cam.translation();
     sum.Add(ToString(r.state), &c, &f.centre[i]);
   }
-  const TrajectoryAlignment al = AlignTrajectory(sum.est, sum.gt);
+  const eval::AteResult al = eval::AteOfPositions(sum.est, sum.gt);
   Print((std::string(GetParam()) + " 10 Hz effects 320x240").c_str(), sum, al);
   ASSERT_GE(sum.first_ok, 0) << "never ok";
   EXPECT_LE(f.t_ns[sum.first_ok] - f.t_ns[0], 1000000000LL);  // ok within 1 s of motion
   EXPECT_GE(sum.ok_fraction_after(), 0.95);
   ASSERT_TRUE(al.valid);
-  EXPECT_LT(al.ate_fraction(), 0.03);
+  EXPECT_LT(al.rmse_fraction_of_path, 0.03);
 }
 
 INSTANTIATE_TEST_SUITE_P(Trailsim, TenHertzStart,
@@ -125,7 +125,7 @@ INSTANTIATE_TEST_SUITE_P(Trailsim, TenHertzStart,
 
 TEST(RealVideoTest, TumFr1Rpy) {
   TRAILSCOPE_REQUIRE_SHARED_DATA("tum_fr1_rpy_200");
-  TrajectoryAlignment al;
+  eval::AteResult al;
   const ts::RunSummary s = RunTum("tum_fr1_rpy_200", &al);
   Print("tum_fr1_rpy_200", s, al);
   ASSERT_EQ(s.frames, 200);
@@ -134,12 +134,12 @@ TEST(RealVideoTest, TumFr1Rpy) {
   // <= 2 cm: not met, see docs/notes/2026-12-21-real-video.md).
   EXPECT_GE(s.ok_fraction_after(), 0.68);
   ASSERT_TRUE(al.valid);
-  EXPECT_LT(al.ate_rmse, 0.026);
+  EXPECT_LT(al.error.rmse, 0.026);
 }
 
 TEST(RealVideoTest, EurocStaticNeverOk) {
   TRAILSCOPE_REQUIRE_SHARED_DATA("euroc_v101_static_40");
-  TrajectoryAlignment al;
+  eval::AteResult al;
   const ts::RunSummary s = RunTum("euroc_v101_static_40", &al);
   Print("euroc_v101_static_40", s, al);
   ASSERT_GE(s.frames, 40);

@@ -117,9 +117,9 @@ TEST(RobustnessTest, DroppedAndRepeatedFramesKeepTracking) {
     prev = r.T_world_cam;
   }
   EXPECT_EQ(lost, 0);
-  const TrajectoryAlignment al = AlignTrajectory(est, gt);
+  const eval::AteResult al = eval::AteOfPositions(est, gt);
   ASSERT_TRUE(al.valid);
-  EXPECT_LT(al.ate_fraction(), 0.02);
+  EXPECT_LT(al.rmse_fraction_of_path, 0.02);
 }
 
 TEST(RobustnessTest, FastMotionIsLostOrTrackedAndRecovers) {
@@ -132,7 +132,7 @@ TEST(RobustnessTest, FastMotionIsLostOrTrackedAndRecovers) {
     if (r.pose_valid)
       est.push_back(r.T_world_cam.translation()), gt.push_back(f.poses[i].translation());
   }
-  const TrajectoryAlignment al = AlignTrajectory(est, gt);
+  const eval::AteResult al = eval::AteOfPositions(est, gt);
   ASSERT_TRUE(al.valid);
   // Jump 25 frames ahead (0.5 m, far beyond the tracker's basin at this depth): must not report
   // `ok` with a wrong pose; either lost, or ok with a pose near the truth.
@@ -140,7 +140,7 @@ TEST(RobustnessTest, FastMotionIsLostOrTrackedAndRecovers) {
   int lost = jump.state == TrackingState::kLost;
   if (jump.state == TrackingState::kOk) {
     const double err =
-        (al.S_gt_est * jump.T_world_cam.translation() - f.poses[65].translation()).norm();
+        (al.alignment.Apply(jump.T_world_cam.translation()) - f.poses[65].translation()).norm();
     std::printf("fast motion: jump tracked, position error %.4f m\n", err);
     EXPECT_LT(err, 0.05);
   }

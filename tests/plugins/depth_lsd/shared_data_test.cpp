@@ -10,8 +10,8 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-#include "trailscope/depth_lsd/evaluation.h"
 #include "trailscope/depth_lsd/lsd_slam.h"
+#include "trailscope/eval/absolute_trajectory_error.h"
 
 namespace trailscope::depth_lsd {
 namespace {
@@ -46,7 +46,7 @@ TumSequence ReadTum(const std::filesystem::path& dir) {
 
 struct SharedRun {
   int frames = 0, lost = 0, keyframes = 0, valid = 0;
-  TrajectoryAlignment al;
+  eval::AteResult al;
 };
 
 SharedRun RunTum(const TumSequence& s, const Intrinsics& K, const LsdOptions& o, double resize,
@@ -69,15 +69,15 @@ SharedRun RunTum(const TumSequence& s, const Intrinsics& K, const LsdOptions& o,
     }
   }
   out.keyframes = slam.num_keyframes();
-  out.al = AlignTrajectory(est, gt);
+  out.al = eval::AteOfPositions(est, gt);
   return out;
 }
 
 void Report(const char* name, const SharedRun& r) {
   std::printf(
       "[%s] frames %d, with pose %d, lost %d, keyframes %d, ATE %.4f on path %.3f = %.2f%%\n", name,
-      r.frames, r.valid, r.lost, r.keyframes, r.al.ate_rmse, r.al.path_length,
-      100 * r.al.ate_fraction());
+      r.frames, r.valid, r.lost, r.keyframes, r.al.error.rmse, r.al.gt_path_length,
+      100 * r.al.rmse_fraction_of_path);
 }
 
 TEST(SharedDataTest, NewTsukuba) {
@@ -94,7 +94,7 @@ TEST(SharedDataTest, NewTsukuba) {
   EXPECT_EQ(r.lost, 0);
   EXPECT_GT(r.valid, 130);
   ASSERT_TRUE(r.al.valid);
-  EXPECT_LT(r.al.ate_fraction(), 0.03);  // measured 1.5%
+  EXPECT_LT(r.al.rmse_fraction_of_path, 0.03);  // measured 1.5%
 }
 
 TEST(SharedDataTest, VispCastle) {
@@ -110,7 +110,7 @@ TEST(SharedDataTest, VispCastle) {
   EXPECT_EQ(r.lost, 0);
   EXPECT_GT(r.valid, 30);
   ASSERT_TRUE(r.al.valid);
-  EXPECT_LT(r.al.ate_fraction(), 0.03);  // measured 1.6%
+  EXPECT_LT(r.al.rmse_fraction_of_path, 0.03);  // measured 1.6%
 }
 
 }  // namespace

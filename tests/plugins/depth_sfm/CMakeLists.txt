@@ -5,7 +5,6 @@ set(SFM_TESTS
     relative_pose_test
     absolute_pose_test
     bundle_adjustment_test
-    sim3_alignment_test
     sparse_sfm_test
     sparse_sfm_robustness_test
     edge_test
@@ -14,15 +13,16 @@ set(SFM_TESTS
 foreach(name ${SFM_TESTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
     add_executable(sfm_${name} ${name}.cpp)
-    target_link_libraries(sfm_${name} PRIVATE trailscope_sfm_core trailscope_test_common
-                          opencv_imgcodecs)
+    target_link_libraries(sfm_${name} PRIVATE trailscope_sfm_core trailscope_eval
+                          trailscope_test_common opencv_imgcodecs)
     gtest_discover_tests(sfm_${name} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
 
 # Diagnostics on TUM-layout recordings (not a test): sfm_real_diag DIR [FRAMES] [STEP]
 add_executable(sfm_real_diag real_video_diag.cpp)
-target_link_libraries(sfm_real_diag PRIVATE trailscope_sfm_core trailscope_core opencv_imgcodecs)
+target_link_libraries(sfm_real_diag PRIVATE trailscope_sfm_core trailscope_eval trailscope_core
+                      opencv_imgcodecs)
 target_include_directories(sfm_real_diag PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 target_link_libraries(sfm_real_video_test PRIVATE trailscope_sim trailscope_core)
 target_include_directories(sfm_real_video_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)

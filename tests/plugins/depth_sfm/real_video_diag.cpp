@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "trailscope/depth_sfm/sim3_alignment.h"
 #include "trailscope/depth_sfm/sparse_sfm.h"
+#include "trailscope/eval/absolute_trajectory_error.h"
 #include "tum_sequence.h"
 
 namespace sfm = trailscope::depth_sfm;
@@ -66,9 +66,9 @@ int main(int argc, char** argv) {
   for (const auto& [k, v] : counts) std::printf(" %s %d", k.c_str(), v);
   std::printf("; ok after the first ok %d/%d = %.1f%%\n", ok_after, after,
               after ? 100.0 * ok_after / after : 0.0);
-  const sfm::Sim3Alignment a = sfm::AlignSim3(est, gt);
-  if (a.ok)
-    std::printf("ATE %.4f m RMSE over %zu poses, path %.4f m = %.2f%%\n", a.ate_rmse, est.size(),
-                a.path_length, 100 * a.ate_rmse / a.path_length);
+  const trailscope::eval::AteResult a = trailscope::eval::AteOfPositions(est, gt);
+  if (a.valid)
+    std::printf("ATE %.4f m RMSE over %zu poses, path %.4f m = %.2f%%\n", a.error.rmse, est.size(),
+                a.gt_path_length, 100 * a.error.rmse / a.gt_path_length);
   return 0;
 }

@@ -11,8 +11,8 @@
 
 #include "real_video_runs.h"
 #include "shared_data.h"
-#include "trailscope/depth_sfm/sim3_alignment.h"
 #include "trailscope/depth_sfm/sparse_sfm.h"
+#include "trailscope/eval/absolute_trajectory_error.h"
 #include "tum_sequence.h"
 
 namespace trailscope::depth_sfm {
@@ -20,16 +20,16 @@ namespace {
 
 namespace ts = trailscope::testing;
 
-void Print(const char* name, const ts::RunSummary& s, const Sim3Alignment& a) {
+void Print(const char* name, const ts::RunSummary& s, const eval::AteResult& a) {
   std::printf(
       "[%s] frames %d: ok %d lost %d initializing %d; first ok at %d; ok after it %d/%d = %.1f%%; "
       "ATE %.4f m over %zu poses, path %.4f m = %.2f%%\n",
       name, s.frames, s.ok, s.lost, s.initializing, s.first_ok, s.ok_after, s.after,
-      100 * s.ok_fraction_after(), a.ok ? a.ate_rmse : 0.0, s.est.size(),
-      a.ok ? a.path_length : 0.0, a.ok ? 100 * a.ate_rmse / a.path_length : 0.0);
+      100 * s.ok_fraction_after(), a.valid ? a.error.rmse : 0.0, s.est.size(),
+      a.valid ? a.gt_path_length : 0.0, a.valid ? 100 * a.error.rmse / a.gt_path_length : 0.0);
 }
 
-ts::RunSummary RunTum(const std::string& name, Sim3Alignment* al) {
+ts::RunSummary RunTum(const std::string& name, eval::AteResult* al) {
   const ts::TumSequence s = ts::ReadTumSequence(ts::shared_data(name));
   const trailscope::Rectifier rect(s.camera, s.camera.width, s.camera.height);
   const CameraModel& cam = rect.output_camera();
@@ -48,7 +48,7 @@ ts::RunSummary RunTum(const std::string& name, Sim3Alignment* al) {
     const Eigen::Vector3d c = r.T_world_cam.translation;
     sum.Add(ToString(r.state), &c, g ? &g->centre : nullptr);
   }
-  *al = AlignSim3(sum.est, sum.gt);
+  *al = eval::AteOfPositions(sum.est, sum.gt);
   return sum;
 }
 
@@ -67,13 +67,13 @@ TEST_P(TenHertzStart, OkWithinOneSecondWithCameraEffects) {
     const Eigen::Vector3d c = r.T_world_cam.translation;
     sum.Add(ToString(r.state), &c, &f.centre[i]);
   }
-  const Sim3Alignment al = AlignSim3(sum.est, sum.gt);
+  const eval::AteResult al = eval::AteOfPositions(sum.est, sum.gt);
   Print((std::string(GetParam()) + " 10 Hz effects 320x240").c_str(), sum, al);
   ASSERT_GE(sum.first_ok, 0) << "never ok";
   EXPECT_LE(f.t_ns[sum.first_ok] - f.t_ns[0], 1000000000LL);  // ok within 1 s of motion
   EXPECT_GE(sum.ok_fraction_after(), 0.95);
-  ASSERT_TRUE(al.ok);
-  EXPECT_LT(al.ate_rmse / al.path_length, 0.03);
+  ASSERT_TRUE(al.valid);
+  EXPECT_LT(al.error.rmse / al.gt_path_length, 0.03);
 }
 
 INSTANTIATE_TEST_SUITE_P(Trailsim, TenHertzStart,
@@ -81,19 +81,19 @@ INSTANTIATE_TEST_SUITE_P(Trailsim, TenHertzStart,
 
 TEST(RealVideoTest, TumFr1Rpy) {
   TRAILSCOPE_REQUIRE_SHARED_DATA("tum_fr1_rpy_200");
-  Sim3Alignment al;
+  eval::AteResult al;
   const ts::RunSummary s = RunTum("tum_fr1_rpy_200", &al);
   Print("tum_fr1_rpy_200", s, al);
   ASSERT_EQ(s.frames, 200);
   ASSERT_GE(s.first_ok, 0) << "never ok";
   EXPECT_GE(s.ok_fraction_after(), 0.75);
-  ASSERT_TRUE(al.ok);
-  EXPECT_LT(al.ate_rmse, 0.035);
+  ASSERT_TRUE(al.valid);
+  EXPECT_LT(al.error.rmse, 0.035);
 }
 
 TEST(RealVideoTest, EurocStaticNeverOk) {
   TRAILSCOPE_REQUIRE_SHARED_DATA("euroc_v101_static_40");
-  Sim3Alignment al;
+  eval::AteResult al;
   const ts::RunSummary s = RunTum("euroc_v101_static_40", &al);
   Print("euroc_v101_static_40", s, al);
   ASSERT_GE(s.frames, 40);

@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "shared_data.h"
-#include "trailscope/depth_sfm/sim3_alignment.h"
 #include "trailscope/depth_sfm/sparse_sfm.h"
+#include "trailscope/eval/absolute_trajectory_error.h"
 
 namespace trailscope::depth_sfm {
 namespace {
@@ -107,8 +107,8 @@ DatasetRun RunDataset(const std::string& name, const std::string& gt_file, const
   for (const auto& [m, v] : per_map) {
     if (v.first.size() <= best) continue;
     best = v.first.size();
-    const Sim3Alignment a = AlignSim3(v.first, v.second);
-    if (a.ok) out.ate_fraction = a.ate_rmse / a.path_length, out.path = a.path_length;
+    const eval::AteResult a = eval::AteOfPositions(v.first, v.second);
+    if (a.valid) out.ate_fraction = a.error.rmse / a.gt_path_length, out.path = a.gt_path_length;
   }
   std::printf(
       "[ %s ] frames %d, ok %d, maps %d, keyframes %d, points/keyframe %.0f, "

@@ -6,8 +6,8 @@
 #include <map>
 
 #include "synthetic_flight.h"
-#include "trailscope/depth_sfm/sim3_alignment.h"
 #include "trailscope/depth_sfm/sparse_sfm.h"
+#include "trailscope/eval/absolute_trajectory_error.h"
 
 namespace trailscope::depth_sfm {
 namespace {
@@ -67,10 +67,10 @@ void ExpectOkFramesAreRight(const RunLog& r, const std::vector<Frame>& frames, d
     for (const auto& a : gt)
       for (const auto& b : gt) extent = std::max(extent, (a - b).norm());
     if (seqs.size() < 5 || extent < 0.05) continue;  // too short to align meaningfully
-    const Sim3Alignment a = AlignSim3(est, gt);
-    ASSERT_TRUE(a.ok);
+    const eval::AteResult a = eval::AteOfPositions(est, gt);
+    ASSERT_TRUE(a.valid);
     for (size_t i = 0; i < seqs.size(); ++i)
-      EXPECT_LT((a.apply(est[i]) - gt[i]).norm(), tol * extent)
+      EXPECT_LT((a.alignment.Apply(est[i]) - gt[i]).norm(), tol * extent)
           << "map " << map << " frame " << seqs[i] << " claims ok with a wrong pose";
   }
 }

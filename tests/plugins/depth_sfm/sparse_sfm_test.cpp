@@ -10,7 +10,7 @@
 #include <map>
 
 #include "synthetic_flight.h"
-#include "trailscope/depth_sfm/sim3_alignment.h"
+#include "trailscope/eval/absolute_trajectory_error.h"
 
 namespace trailscope::depth_sfm {
 namespace {
@@ -130,11 +130,12 @@ TEST(SparseSfm, CorridorFlightAccuracyAndKeyframeContract) {
   EXPECT_LE(first_ok, 20) << "initialisation took too long";
   EXPECT_EQ(lost, 0) << "tracking lost after initialisation";
   ASSERT_EQ(log.frames.back().map_id, 0) << "the map was re-initialised";
-  const Sim3Alignment a = AlignSim3(est, gt);
-  ASSERT_TRUE(a.ok);
-  const double ate_fraction = a.ate_rmse / a.path_length;
+  const eval::AteResult a = eval::AteOfPositions(est, gt);
+  ASSERT_TRUE(a.valid);
+  const double ate_fraction = a.error.rmse / a.gt_path_length;
   std::printf("[ corridor ] frames ok %zu/%d, ATE %.4f m over %.3f m = %.3f%%, scale %.4f\n",
-              est.size(), kFrames, a.ate_rmse, a.path_length, 100 * ate_fraction, a.scale);
+              est.size(), kFrames, a.error.rmse, a.gt_path_length, 100 * ate_fraction,
+              a.alignment.scale);
   EXPECT_LE(ate_fraction, 0.02);
 
   // Depth of every keyframe point (latest revision) against the rendered depth, after the scale.
@@ -160,7 +161,7 @@ TEST(SparseSfm, CorridorFlightAccuracyAndKeyframeContract) {
         EXPECT_GT(k.variance.at<float>(v, u), 0.f);
         const float z = depth.at<float>(v, u);
         if (std::isnan(z)) continue;
-        rel.push_back(std::abs(a.scale / id_est - z) / z);
+        rel.push_back(std::abs(a.alignment.scale / id_est - z) / z);
         depth_sigma.emplace_back(z, std::sqrt(k.variance.at<float>(v, u)) / id_est);
       }
     EXPECT_EQ(n, k.points);

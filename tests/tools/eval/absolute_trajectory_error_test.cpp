@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 namespace trailscope::eval {
 namespace {
@@ -94,6 +96,29 @@ TEST(AbsoluteTrajectoryErrorTest, TooFewAssociationsIsAReasonNotACrash) {
   const AteResult ate = ComputeAte(est, gt);
   EXPECT_FALSE(ate.valid);
   EXPECT_NE(ate.reason.find("0 associated"), std::string::npos) << ate.reason;
+}
+
+// The cores' tests pair positions themselves: the same numbers as ComputeAte without association.
+TEST(AbsoluteTrajectoryErrorTest, PairedPositionsGiveComputeAtesNumbers) {
+  const Trajectory gt = Helix(40);
+  Trajectory est = gt;
+  std::vector<Eigen::Vector3d> e, g;
+  for (size_t i = 0; i < gt.size(); ++i) {
+    est[i].position = 0.5 * gt[i].position + Eigen::Vector3d(1, 2, 3) +
+                      Eigen::Vector3d(0, 0, i % 2 ? 0.01 : -0.01);
+    e.push_back(est[i].position);
+    g.push_back(gt[i].position);
+  }
+  const AteResult a = ComputeAte(est, gt), b = AteOfPositions(e, g);
+  ASSERT_TRUE(a.valid && b.valid) << a.reason << b.reason;
+  EXPECT_TRUE(b.pairs.empty());
+  EXPECT_EQ(a.error.rmse, b.error.rmse);
+  EXPECT_EQ(a.gt_path_length, b.gt_path_length);
+  EXPECT_EQ(a.rmse_fraction_of_path, b.rmse_fraction_of_path);
+  EXPECT_NEAR(b.alignment.scale, 2.0, 0.01);  // the ±1 cm noise moves it by ~0.001
+  EXPECT_EQ(AteOfPositions({e[0], e[1]}, {g[0], g[1]}).reason,
+            "alignment failed: too few point pairs (2 < 3)");
+  EXPECT_THROW(AteOfPositions(e, {g[0]}), std::invalid_argument);
 }
 
 }  // namespace

@@ -17,17 +17,25 @@ AteResult ComputeAte(const Trajectory& estimate, const Trajectory& ground_truth,
                      const AteOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("AteOptions: " + error);
-  AteResult out;
-  out.pairs = AssociateByTimestamp(estimate, ground_truth, options.max_time_difference_s);
+  std::vector<PosePair> pairs =
+      AssociateByTimestamp(estimate, ground_truth, options.max_time_difference_s);
   std::vector<Eigen::Vector3d> est, gt;
-  for (const PosePair& p : out.pairs) {
+  for (const PosePair& p : pairs) {
     est.push_back(estimate[p.estimate].position);
     gt.push_back(ground_truth[p.ground_truth].position);
   }
-  out.alignment = AlignUmeyama(est, gt, options.alignment);
+  AteResult out = AteOfPositions(est, gt, options.alignment);
+  out.pairs = std::move(pairs);
+  if (!out.valid) out.reason += " (" + std::to_string(out.pairs.size()) + " associated poses)";
+  return out;
+}
+
+AteResult AteOfPositions(const std::vector<Eigen::Vector3d>& est,
+                         const std::vector<Eigen::Vector3d>& gt, const UmeyamaOptions& alignment) {
+  AteResult out;
+  out.alignment = AlignUmeyama(est, gt, alignment);
   if (!out.alignment.valid) {
-    out.reason = "alignment failed: " + out.alignment.reason + " (" +
-                 std::to_string(out.pairs.size()) + " associated poses)";
+    out.reason = "alignment failed: " + out.alignment.reason;
     return out;
   }
   for (size_t k = 0; k < est.size(); ++k) {
@@ -35,7 +43,7 @@ AteResult ComputeAte(const Trajectory& estimate, const Trajectory& ground_truth,
     out.errors.push_back((out.aligned_estimate.back() - gt[k]).norm());
     if (k > 0) out.gt_path_length += (gt[k] - gt[k - 1]).norm();
   }
-  out.ground_truth = std::move(gt);
+  out.ground_truth = gt;
   out.error = SummarizeErrors(out.errors);
   out.rmse_fraction_of_path = RatioOrNaN(out.error.rmse, out.gt_path_length);
   out.valid = true;

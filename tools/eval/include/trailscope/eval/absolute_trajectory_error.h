@@ -43,4 +43,12 @@ struct AteResult {
 AteResult ComputeAte(const Trajectory& estimate, const Trajectory& ground_truth,
                      const AteOptions& options = {});
 
+// The same for positions already paired (estimate[i] with ground_truth[i]): the alignment, the
+// errors and the path length as ComputeAte computes them after association; `pairs` stays empty.
+// The cores' tests score their trajectories with it. Throws std::invalid_argument for different
+// lengths or invalid options.
+AteResult AteOfPositions(const std::vector<Eigen::Vector3d>& estimate,
+                         const std::vector<Eigen::Vector3d>& ground_truth,
+                         const UmeyamaOptions& alignment = {});
+
 }  // namespace trailscope::eval
