@@ -9,6 +9,7 @@ add_library(trailscope_ground_ransac_core STATIC
     src/voxel_grid.cpp
     src/neighbour_grid.cpp
     src/obstacle_mask.cpp
+    src/local_ground.cpp
     src/ground_segmenter.cpp   # the only PCL translation unit
     src/ground_ransac.cpp)
 target_include_directories(trailscope_ground_ransac_core PUBLIC

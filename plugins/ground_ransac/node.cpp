@@ -111,6 +111,28 @@ const OptionBinder<O>& binder() {
     b.real(
         "obstacle_margin", [](O& o) -> double& { return o.segmenter.obstacle_margin; }, 0, 1e6,
         "upsilon: obstacles are above the plane by more than mean inlier distance + this (0.07)");
+    b.choice(
+        "obstacle_reference",
+        [](O& o) -> ObstacleReference& { return o.segmenter.obstacle_reference; },
+        std::vector<std::pair<std::string, ObstacleReference>>{
+            {"local_ground", ObstacleReference::kLocalGround},
+            {"plane", ObstacleReference::kPlane}},
+        "obstacle heights above the local ground (default: undulating ground is not an obstacle) "
+        "or above the RANSAC plane (the paper's)");
+    b.real(
+        "local_ground_cell", [](O& o) -> double& { return o.segmenter.local_ground.cell; }, 1e-9,
+        1e6, "local ground: grid cell on the plane, in distance units (0.1)");
+    b.real(
+        "local_ground_quantile", [](O& o) -> double& { return o.segmenter.local_ground.quantile; },
+        0, 1, "local ground: quantile of the heights in the 3x3 cells around a point (0.25)");
+    b.integer(
+        "local_ground_min_points", [](O& o) -> int& { return o.segmenter.local_ground.min_points; },
+        1, 1000000,
+        "local ground: fewer points in the 3x3 cells and the plane is the reference (10)");
+    b.real(
+        "local_ground_max_offset",
+        [](O& o) -> double& { return o.segmenter.local_ground.max_offset; }, 0, 1e6,
+        "local ground: the reference rises at most this above the plane, in distance units (0.1)");
     b.integer(
         "min_points", [](O& o) -> int& { return o.segmenter.min_points; }, 3, 10000000,
         "fewer finite points: 'too few points'");

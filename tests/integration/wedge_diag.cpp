@@ -3,15 +3,18 @@
 // region over frames [from, end), every `every`-th frame (the tracker still sees every frame).
 //
 //   trailscope_wedge_diag [--from 50] [--every 2] [--seed 1] [--obstacles none|gt|RUN_DIR]
-//                         [--horizon-gt] [--photo]
+//                         [--horizon-gt | --horizon RUN_DIR] [--photo]
 //                         [--set key=value ...] [-v] SEQ_DIR...
 // --obstacles gt: the ground-truth obstacle mask area-reduced to 80x60 (a stand-in for exact
 // depth); RUN_DIR: RUN_DIR/masks/<frame>_obstacles.png of a `trailscope run --save-masks` output.
+// --horizon RUN_DIR: the horizon of each frame's valid ground plane in RUN_DIR/frames.jsonl (what
+// the node got in that run); --horizon-gt: the ground-truth plane's.
 // --hypotheses RUN_DIR: the validator's appearance check on that run's trail masks.
 // --photo: hovering photo sequences, scored by the last-10 rule (hit when >= 5 of the last 10 hit).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
@@ -123,6 +126,24 @@ bool FitGtWedge(const cv::Mat& gt_full, cv::Size work, trail_wedge::Wedge* w) {
   return true;
 }
 
+// Per frame of a run's frames.jsonl, the horizon row of its valid ground plane, or kNoHorizon.
+std::vector<double> RunHorizons(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    std::fprintf(stderr, "cannot read %s\n", path.c_str());
+    std::exit(2);
+  }
+  std::vector<double> rows;
+  for (std::string line; std::getline(in, line);) {
+    double h = trail_wedge::WedgeTracker::kNoHorizon;
+    const auto g = line.find("\"ground\":{\"valid\":true");
+    const auto k = line.find("\"horizon_row\":", g);
+    if (g != std::string::npos && k != std::string::npos) h = std::atof(line.c_str() + k + 14);
+    rows.push_back(h);
+  }
+  return rows;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -131,7 +152,7 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   bool gt_horizon = false;
   bool verbose = false, photo = false;
-  std::string obstacles = "none", hypotheses;
+  std::string obstacles = "none", hypotheses, horizon_run;
   std::vector<std::string> seqs;
   const auto setters = Setters();
   for (int i = 1; i < argc; ++i) {
@@ -146,6 +167,8 @@ int main(int argc, char** argv) {
       seed = static_cast<unsigned>(std::atoi(argv[++i]));
     else if (a == "--horizon-gt")
       gt_horizon = true;
+    else if (a == "--horizon" && i + 1 < argc)
+      horizon_run = argv[++i];
     else if (a == "--photo")
       photo = true;
     else if (a == "--hypotheses" && i + 1 < argc)
@@ -180,6 +203,8 @@ int main(int argc, char** argv) {
     const double agreements[] = {0.5, 0.6, 0.7, 0.8};
     int tp[3][4] = {}, fp[3][4] = {}, wrong = 0;
     cv::Mat fixed;
+    const std::vector<double> run_horizon =
+        horizon_run.empty() ? std::vector<double>{} : RunHorizons(horizon_run + "/frames.jsonl");
     for (int i = 0; i < seq.size(); ++i) {
       const cv::Mat bgr = seq.load_bgr(i);
       cv::Mat mask;
@@ -205,6 +230,7 @@ int main(int argc, char** argv) {
         if (std::abs(g.n.y()) > 1e-12)
           horizon = seq.camera().cy - seq.camera().fy * g.n.z() / g.n.y();
       }
+      if (i < static_cast<int>(run_horizon.size())) horizon = run_horizon[i];
       const auto r = tracker.Track(features, horizon);
       ms_sum += 1000.0 * (cv::getTickCount() - t0) / cv::getTickFrequency();
       ++frames_total;

@@ -160,11 +160,22 @@ bool SegmenterOptions::IsValid(std::string* error) const {
   if (!(obstacle_margin >= 0.0) || !std::isfinite(obstacle_margin))
     return fail("obstacle_margin must be >= 0");
   if (min_points < 3) return fail("min_points must be >= 3");
+  if (std::string why; !local_ground.IsValid(&why)) return fail(why.c_str());
   if (min_plane_inliers < 3) return fail("min_plane_inliers must be >= 3");
   if (!(min_plane_inlier_fraction >= 0.0 && min_plane_inlier_fraction <= 1.0))
     return fail("min_plane_inlier_fraction must be in [0, 1]");
   if (!(min_collinearity_ratio >= 0.0)) return fail("min_collinearity_ratio must be >= 0");
   return true;
+}
+
+const char* ToString(ObstacleReference reference) {
+  switch (reference) {
+    case ObstacleReference::kPlane:
+      return "plane";
+    case ObstacleReference::kLocalGround:
+      return "local_ground";
+  }
+  return "?";
 }
 
 PointLabel ClassifyPoint(const Plane& plane, double gamma, double obstacle_threshold,
@@ -520,13 +531,26 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
   r.obstacle_threshold = threshold * r.unit;
   r.labelled.reserve(voxel_pts.size());
   const float unit_f = static_cast<float>(r.unit);
-  for (size_t i = 0; i < voxel_pts.size(); ++i) {
+  // Heights are measured from the plane, or from the local ground (a height above the plane per
+  // kept point, in kept_pts order).
+  std::vector<float> local_ground;
+  if (o.obstacle_reference == ObstacleReference::kLocalGround) {
+    std::vector<float> heights(kept_pts.size());
+    for (size_t i = 0; i < kept_pts.size(); ++i)
+      heights[i] = static_cast<float>(plane_units.SignedHeight(kept_pts[i].cast<double>()));
+    local_ground = LocalGroundHeights(kept_pts, heights, plane_units, o.local_ground);
+  }
+  for (size_t i = 0, kept_i = 0; i < voxel_pts.size(); ++i) {
     const Eigen::Vector3f& p = voxel_pts[i];
     if (!is_kept[i]) {
       r.labelled.push_back({p * unit_f, PointLabel::kFiltered});
       continue;
     }
-    const PointLabel label = ClassifyPoint(plane_units, gamma, threshold, p);
+    const Plane reference = local_ground.empty()
+                                ? plane_units
+                                : Plane{plane_units.normal, plane_units.d - local_ground[kept_i]};
+    ++kept_i;
+    const PointLabel label = ClassifyPoint(reference, gamma, threshold, p);
     r.labelled.push_back({p * unit_f, label});
     if (label == PointLabel::kObstacle) r.obstacle_points.push_back(p * unit_f);
     if (label == PointLabel::kGround) ++r.ground_points;

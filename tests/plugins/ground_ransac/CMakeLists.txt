@@ -6,6 +6,7 @@ set(ground_ransac_tests
     keyframe_cloud_test
     keyframe_accumulator_test
     ground_segmenter_test
+    local_ground_test
     obstacle_mask_test
     ground_ransac_test
     edge_test)

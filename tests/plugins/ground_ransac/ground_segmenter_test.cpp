@@ -230,6 +230,8 @@ TEST(GroundSegmenterTest, AbsoluteUnitsEqualRelativeUnitsTimesMedianDepth) {
   o.don_small_radius *= u;
   o.don_large_radius *= u;
   o.obstacle_margin *= u;
+  o.local_ground.cell *= u;
+  o.local_ground.max_offset *= u;
   // PCL's normal-plane distance is w·θ + (1 − w)·d, mixing radians with cloud units. Relative
   // units compare w·θ + (1 − w)·d/u with t; the same test in absolute units needs
   // w' = w·u / (w·u + 1 − w) and t' = t·u·(1 − w')/(1 − w).
@@ -346,6 +348,62 @@ TEST(GroundSegmenterTest, GridGivesTheKdTreeLabelsOnAnAccumulatedCloud) {
       b.obstacle_points_count);
 }
 
+// Flat ground that rises into a 0.3 m crest (trailsim's `slope` undulates by 0.25 m over 10 m),
+// with a 0.6 m box on the flat part. RANSAC fits the flat part, so measured from the plane the
+// crest is "obstacle"; measured from the local ground only the box is.
+TEST(GroundSegmenterTest, UndulatingGroundIsNotAnObstacleAboveTheLocalGround) {
+  std::vector<Eigen::Vector3f> cloud;
+  auto ground_z = [](double x) {
+    const double s = x > 5.0 ? std::sin(M_PI * (x - 5.0) / 6.0) : 0.0;
+    return 0.3 * s * s;
+  };
+  for (int i = 0; i < 275; ++i)
+    for (int j = 0; j < 100; ++j) {
+      const double x = 0.04 * i, y = -2.0 + 0.04 * j;
+      cloud.emplace_back(x, y, ground_z(x));
+    }
+  const size_t ground_count = cloud.size();
+  const double box_x = 2.0, box_floor = 0.0;
+  for (int i = 0; i < 15; ++i)
+    for (int j = 0; j < 15; ++j) {
+      cloud.emplace_back(box_x + 0.04 * i, 0.04 * j, box_floor + 0.6);  // top
+      cloud.emplace_back(box_x, 0.04 * j, box_floor + 0.04 * i);        // front face
+    }
+  SegmenterOptions o;
+  o.units = DistanceUnits::kAbsolute;
+  o.up_axis = Eigen::Vector3d(0.0, 0.0, 1.0);
+  o.require_camera_above_plane = false;
+  o.voxel_leaf = 0.03;
+  o.distance_threshold = 0.05;
+  o.obstacle_margin = 0.15;
+  o.local_ground.cell = 0.3;
+  o.local_ground.max_offset = 0.4;
+  auto obstacle_counts = [&](ObstacleReference reference) {
+    o.obstacle_reference = reference;
+    const SegmentationResult r = Segment(cloud, o);
+    EXPECT_TRUE(r.valid) << r.reason;
+    int on_ground = 0, on_box_top = 0, box_top = 0;
+    for (const LabelledPoint& p : r.labelled) {
+      const bool is_box = p.position.x() >= box_x - 0.01 && p.position.x() <= box_x + 0.6 &&
+                          p.position.y() >= -0.01 && p.position.y() <= 0.6 &&
+                          p.position.z() > ground_z(p.position.x()) + 0.05;
+      const bool is_top = is_box && p.position.z() > box_floor + 0.55;
+      box_top += is_top && p.label != PointLabel::kFiltered;
+      if (p.label != PointLabel::kObstacle) continue;
+      if (!is_box) ++on_ground;
+      on_box_top += is_top;
+    }
+    EXPECT_GT(box_top, 20);
+    EXPECT_EQ(on_box_top, box_top);  // both keep the box
+    return std::make_pair(on_ground, static_cast<int>(r.labelled.size()));
+  };
+  const auto [plane_false, n_plane] = obstacle_counts(ObstacleReference::kPlane);
+  const auto [local_false, n_local] = obstacle_counts(ObstacleReference::kLocalGround);
+  EXPECT_GT(plane_false, n_plane / 10) << "the crests are above the plane's obstacle threshold";
+  EXPECT_EQ(local_false, 0);
+  EXPECT_GT(ground_count, 0u);
+}
+
 TEST(GroundSegmenterTest, OptionsValidation) {
   SegmenterOptions o;
   std::string error;
@@ -353,6 +411,10 @@ TEST(GroundSegmenterTest, OptionsValidation) {
   o.don_large_radius = 0.01;  // below the small radius
   EXPECT_FALSE(o.IsValid(&error));
   EXPECT_THROW(GroundSegmenter{o}, std::invalid_argument);
+  o = {};
+  o.local_ground.quantile = 2.0;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("local ground quantile"), std::string::npos) << error;
 }
 
 }  // namespace

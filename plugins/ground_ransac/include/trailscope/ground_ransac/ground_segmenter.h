@@ -12,6 +12,7 @@
 
 #include "trailscope/ground_ransac/geometry.h"
 #include "trailscope/ground_ransac/keyframe_view.h"
+#include "trailscope/ground_ransac/local_ground.h"
 #include "trailscope/ground_ransac/neighbour_grid.h"
 #include "trailscope/ground_ransac/voxel_grid.h"
 #include "trailscope/types/point_label.h"
@@ -41,6 +42,14 @@ enum class NeighbourSearch {
   kKdTree,  // PCL: pcl::StatisticalOutlierRemoval and pcl::KdTreeFLANN radius searches
 };
 const char* ToString(NeighbourSearch search);
+
+// What an obstacle's height is measured from.
+enum class ObstacleReference {
+  kPlane,        // the RANSAC plane (the paper)
+  kLocalGround,  // the ground around the point (local_ground.h): ground that undulates or bends
+                 // away from the plane is not an obstacle
+};
+const char* ToString(ObstacleReference reference);
 
 struct SegmenterOptions {
   DistanceUnits units = DistanceUnits::kRelativeToMedianDepth;
@@ -93,6 +102,9 @@ struct SegmenterOptions {
   // after outlier removal (the paper's A'), not from the DoN-filtered ground candidates (A''):
   // A'' holds only flat up-facing surfaces, which would leave out every trunk and bush.
   double obstacle_margin = 0.07;
+  // Heights above the plane (the paper) or above the local ground, with its grid options.
+  ObstacleReference obstacle_reference = ObstacleReference::kLocalGround;
+  LocalGroundOptions local_ground;
 
   // --- Failure thresholds --------------------------------------------------------------------
   int min_points = 50;         // finite points needed at all
