@@ -376,6 +376,14 @@ const OptionBinder<W>& wedge_binder() {
         "wedge_one_sided_weight", [](W& o) -> double& { return o.score.one_sided_weight; }, 0, 1,
         "score factor when only one side is seen");
     b.real(
+        "wedge_verge_similarity_weight",
+        [](W& o) -> double& { return o.score.verge_similarity_weight; }, 0, 100,
+        "contrast times 1 + this x likeness of the two verges (0: off)");
+    b.real(
+        "wedge_one_sided_verge_similarity",
+        [](W& o) -> double& { return o.score.one_sided_verge_similarity; }, 0, 1,
+        "the verges' likeness taken for a wedge with one side seen");
+    b.real(
         "wedge_min_area", [](W& o) -> double& { return o.score.min_area; }, 0, 0.99,
         "wedges covering less of the image are scaled down in proportion");
     b.real(

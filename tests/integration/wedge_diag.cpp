@@ -59,6 +59,8 @@ std::map<std::string, std::function<void(WedgeDetectorOptions&, double)>> Setter
   REAL("smoothness_weight", score.smoothness_weight);
   REAL("min_flank_fraction", score.min_flank_fraction);
   REAL("one_sided_weight", score.one_sided_weight);
+  REAL("verge_similarity_weight", score.verge_similarity_weight);
+  REAL("one_sided_verge_similarity", score.one_sided_verge_similarity);
   REAL("min_area", score.min_area);
   REAL("obstacle_exponent", score.obstacle_exponent);
   FLAG("relative_obstacles", score.relative_obstacles);

@@ -66,6 +66,9 @@ bool ScoreOptions::IsValid(std::string* why) const {
     return fail("one_sided_weight must be in [0, 1]");
   if (min_area < 0 || min_area >= 1) return fail("min_area must be in [0, 1)");
   if (obstacle_exponent < 0) return fail("obstacle_exponent must be >= 0");
+  if (verge_similarity_weight < 0) return fail("verge_similarity_weight must be >= 0");
+  if (one_sided_verge_similarity < 0 || one_sided_verge_similarity > 1)
+    return fail("one_sided_verge_similarity must be in [0, 1]");
   if (memory_weight < 0) return fail("memory_weight must be >= 0");
   return true;
 }
@@ -138,6 +141,20 @@ WedgeScore ScoreWedge(const FeatureImage& f, const Wedge& w, const ScoreOptions&
     total = std::min(s.left, s.right);
   else if (s.left_seen || s.right_seen)
     total = o.one_sided_weight * (s.left_seen ? s.left : s.right);
+
+  if (o.verge_similarity_weight > 0 && (s.left_seen || s.right_seen)) {
+    if (s.left_seen && s.right_seen) {
+      double sum = 0, n = 0;
+      for (int b = 0; b < bands; ++b) {
+        if (left[b].used < 1 || right[b].used < 1) continue;
+        sum += std::exp(-0.25 * Contrast(left[b], right[b], o)), n += 1;
+      }
+      s.verge_similarity = n > 0 ? sum / n : 0.0;
+    } else {
+      s.verge_similarity = o.one_sided_verge_similarity;
+    }
+    total *= 1.0 + o.verge_similarity_weight * s.verge_similarity;
+  }
 
   if (memory && memory->valid && o.memory_weight > 0) {
     double d = 0;

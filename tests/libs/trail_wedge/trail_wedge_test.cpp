@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -124,6 +125,41 @@ TEST(ScoreWedge, TheTrueWedgeBeatsShiftedWidenedAndComplementWedges) {
         MakeWedge(80, 30, 60, 100), MakeWedge(140, 30, 110, 170)})
     EXPECT_LT(ScoreWedge(f, other, o, nullptr).total, s)
         << other.apex_u << " " << other.bottom_left << " " << other.bottom_right;
+}
+
+// A strip of grass between the trail and something else (grey rock on the left of the image) has
+// unlike verges; the trail between two grass verges has like ones. The contrast score is
+// multiplied by 1 + weight · likeness.
+TEST(ScoreWedge, LikeVergesFavourTheTrailOverAStripBesideIt) {
+  const Wedge trail = MakeWedge(110, 30, 85, 135);
+  cv::Mat img = Scene(trail, 3);
+  std::mt19937 rng(4);
+  std::normal_distribution<double> n(0, 1);
+  for (int v = 100; v < img.rows; ++v)
+    for (int u = 0; u < 120; ++u)  // working columns 0-29: rock
+      img.at<cv::Vec3b>(v, u) = cv::Vec3b::all(cv::saturate_cast<uchar>(160 + 8 * n(rng)));
+  FeatureImage f;
+  f.Compute(img, {}, {});
+  const Wedge strip = MakeWedge(55, 30, 36, 80);
+  ScoreOptions with, without;
+  without.verge_similarity_weight = 0;
+  const WedgeScore t = ScoreWedge(f, trail, with, nullptr);
+  const WedgeScore g = ScoreWedge(f, strip, with, nullptr);
+  std::printf("verges: trail %.3f strip %.3f\n", t.verge_similarity, g.verge_similarity);
+  EXPECT_GT(t.verge_similarity, 0.6);
+  EXPECT_LT(g.verge_similarity, t.verge_similarity - 0.3);
+  EXPECT_NEAR(t.total,
+              ScoreWedge(f, trail, without, nullptr).total *
+                  (1 + with.verge_similarity_weight * t.verge_similarity),
+              1e-9);
+  EXPECT_NEAR(g.total,
+              ScoreWedge(f, strip, without, nullptr).total *
+                  (1 + with.verge_similarity_weight * g.verge_similarity),
+              1e-9);
+  // One side seen: the stated constant.
+  const WedgeScore edge = ScoreWedge(f, MakeWedge(150, 30, 140, 200), with, nullptr);
+  ASSERT_NE(edge.left_seen, edge.right_seen);
+  EXPECT_EQ(edge.verge_similarity, with.one_sided_verge_similarity);
 }
 
 TEST(ScoreWedge, ObstaclesInsideCostTheDocumentedFactor) {

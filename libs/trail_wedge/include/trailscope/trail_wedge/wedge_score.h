@@ -55,6 +55,13 @@ struct ScoreOptions {
   // one_sided_weight times that side's (a trail at the image border shows one verge).
   double min_flank_fraction = 0.05;
   double one_sided_weight = 0.7;
+  // Weight of the verges' likeness: both sides of a trail are the same kind of vegetation, while a
+  // strip of grass beside the trail has the trail on one side and something else on the other.
+  // The contrast score is multiplied by 1 + weight · (mean over the bands of
+  // exp(−D_B(left flank, right flank))), so like verges amplify a contrast but never make one; a
+  // wedge with one side seen gets one_sided_verge_similarity in its place. 0 disables.
+  double verge_similarity_weight = 0.3;
+  double one_sided_verge_similarity = 0.5;
   // A wedge covering less than this fraction of the image is scaled down in proportion.
   double min_area = 0.04;
   // Obstacles seen in 3-D: score times (1 − excess)^obstacle_exponent, where excess is the
@@ -77,6 +84,7 @@ struct WedgeScore {
   double area_fraction = 0;      // interior pixels / image pixels
   double obstacle_excess = 0;    // in [0, 1]
   double memory_similarity = 0;  // in [0, 1], 0 without memory
+  double verge_similarity = 0;   // in [0, 1]
   SpanStats interior, left_flank, right_flank;
 };
 
