@@ -14,7 +14,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
@@ -23,6 +22,7 @@
 #include <vector>
 
 #include "trailscope/eval/baseline_region.h"
+#include "trailscope/eval/frames_jsonl.h"
 #include "trailscope/eval/trail_success.h"
 #include "trailscope/trail_wedge/wedge_tracker.h"
 #include "trailscope/trailsim/sequence_reader.h"
@@ -128,20 +128,22 @@ bool FitGtWedge(const cv::Mat& gt_full, cv::Size work, trail_wedge::Wedge* w) {
   return true;
 }
 
-// Per frame of a run's frames.jsonl, the horizon row of its valid ground plane, or kNoHorizon.
+// Per frame (by seq) of a run's frames.jsonl, the horizon row of its valid ground plane, or
+// kNoHorizon. eval's reader checks the file and throws naming the line.
 std::vector<double> RunHorizons(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    std::fprintf(stderr, "cannot read %s\n", path.c_str());
+  std::vector<eval::FrameRecord> records;
+  try {
+    records = eval::ReadFramesJsonl(path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "--horizon: %s\n", e.what());
     std::exit(2);
   }
   std::vector<double> rows;
-  for (std::string line; std::getline(in, line);) {
-    double h = trail_wedge::WedgeTracker::kNoHorizon;
-    const auto g = line.find("\"ground\":{\"valid\":true");
-    const auto k = line.find("\"horizon_row\":", g);
-    if (g != std::string::npos && k != std::string::npos) h = std::atof(line.c_str() + k + 14);
-    rows.push_back(h);
+  for (const eval::FrameRecord& r : records) {
+    if (r.seq < 0) continue;
+    if (static_cast<size_t>(r.seq) >= rows.size())
+      rows.resize(r.seq + 1, trail_wedge::WedgeTracker::kNoHorizon);
+    if (r.ground && r.ground->valid) rows[r.seq] = r.ground->horizon_row;
   }
   return rows;
 }

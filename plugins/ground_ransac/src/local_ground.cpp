@@ -46,16 +46,17 @@ std::vector<float> LocalGroundHeights(const std::vector<Eigen::Vector3f>& points
   forward.normalize();
   const Eigen::Vector3d side = up.cross(forward);
 
-  // Each point's cell, and the points of each cell (indices sorted by cell).
+  // Each point's cell (coordinates and key), and the heights of each cell.
   const double inv_cell = 1.0 / options.cell;
-  std::vector<int64_t> ca(n), cb(n);
+  std::vector<int64_t> ca(n), cb(n), key(n);
+  std::unordered_map<int64_t, std::vector<float>> cell_heights;
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d p = points[i].cast<double>();
     ca[i] = static_cast<int64_t>(std::floor(forward.dot(p) * inv_cell));
     cb[i] = static_cast<int64_t>(std::floor(side.dot(p) * inv_cell));
+    key[i] = CellKey(ca[i], cb[i]);
+    cell_heights[key[i]].push_back(heights[i]);
   }
-  std::unordered_map<int64_t, std::vector<float>> cell_heights;
-  for (size_t i = 0; i < n; ++i) cell_heights[CellKey(ca[i], cb[i])].push_back(heights[i]);
 
   // One reference per occupied cell, from the heights of its 3x3 neighbourhood.
   std::unordered_map<int64_t, float> cell_reference;
@@ -63,8 +64,7 @@ std::vector<float> LocalGroundHeights(const std::vector<Eigen::Vector3f>& points
   std::vector<float> pooled;
   const float max_offset = static_cast<float>(options.max_offset);
   for (size_t i = 0; i < n; ++i) {
-    const int64_t key = CellKey(ca[i], cb[i]);
-    if (cell_reference.count(key)) continue;
+    if (cell_reference.count(key[i])) continue;
     pooled.clear();
     for (int64_t da = -1; da <= 1; ++da)
       for (int64_t db = -1; db <= 1; ++db) {
@@ -79,9 +79,9 @@ std::vector<float> LocalGroundHeights(const std::vector<Eigen::Vector3f>& points
       std::nth_element(pooled.begin(), pooled.begin() + k, pooled.end());
       ref = std::clamp(pooled[k], 0.0f, max_offset);
     }
-    cell_reference.emplace(key, ref);
+    cell_reference.emplace(key[i], ref);
   }
-  for (size_t i = 0; i < n; ++i) reference[i] = cell_reference.at(CellKey(ca[i], cb[i]));
+  for (size_t i = 0; i < n; ++i) reference[i] = cell_reference.at(key[i]);
   return reference;
 }
 
