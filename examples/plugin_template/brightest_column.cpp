@@ -56,4 +56,9 @@ class BrightestColumn : public Node {
   double band_ = 0.2;
 };
 
-TRAILSCOPE_PLUGIN("brightest_column", "0.1.0", TRAILSCOPE_NODE_CLASS(BrightestColumn))
+// Name (the file must be libtrailscope_<name>.so), version, a one-line description, and an SPDX
+// licence identifier for your plugin such as "MIT" (empty here: the template states no licence of
+// its own). `trailscope plugins` and `trailscope inspect` show the last two.
+TRAILSCOPE_PLUGIN_WITH_INFO("brightest_column", "0.1.0",
+                            "toy detector: the brightest band of the lower half", "",
+                            TRAILSCOPE_NODE_CLASS(BrightestColumn))

@@ -252,6 +252,9 @@ int cmd_plugins(const Args& a) {
   std::cout << "plugins:\n";
   for (const auto* p : plugins) {
     std::cout << "  " << p->name << " " << p->version << "  (" << p->path << ")\n";
+    if (!p->description.empty() || !p->licence.empty())
+      std::cout << "    " << (p->description.empty() ? "(no description)" : p->description)
+                << (p->licence.empty() ? "" : "  [licence " + p->licence + "]") << "\n";
     for (const auto& c : p->classes)
       std::cout << "      " << c.contract.name << ": " << c.contract.doc << "\n";
   }
@@ -277,6 +280,8 @@ int cmd_inspect(const Args& a) {
     return kExitFailure;
   }
   std::cout << "plugin " << p->name << " " << p->version << "\n  file: " << p->path
+            << "\n  description: " << (p->description.empty() ? "(none)" : p->description)
+            << "\n  licence: " << (p->licence.empty() ? "(not stated)" : p->licence)
             << "\n  ABI: " << p->abi_major << "." << p->abi_minor
             << "\n  fingerprint: " << p->fingerprint << "\n";
   for (const auto& c : p->classes) {

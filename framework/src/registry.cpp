@@ -9,6 +9,7 @@
 
 #include <cctype>
 #include <csignal>
+#include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -120,11 +121,18 @@ std::string Demangled(const std::string& message) {
   return out;
 }
 
+// The size of ABI 2.0's descriptor and node class: the least a plugin of this major may give.
+// Fields of later minors lie past these and are read only when the plugin's sizes cover them.
+constexpr size_t kMinDescriptorSize =
+    offsetof(TrailscopePluginDescriptor, node_classes) + sizeof(void*);
+constexpr size_t kMinNodeClassSize = offsetof(TrailscopeNodeClass, destroy) + sizeof(void*);
+
 // What a plugin file's descriptor says of its ABI and build, read with lazy binding in a child
 // process: a file whose C++ symbols do not all resolve (another libstdc++ ABI, another SDK) fails
 // dlopen(RTLD_NOW) before its descriptor can be read, but its descriptor and fingerprint are plain
 // C data, so the refusal can name the ABI or build difference instead of a mangled symbol. The
-// child keeps the half-loaded file away from the host; nothing when it cannot be read.
+// child keeps the half-loaded file away from the host; nothing when it cannot be read. Only the
+// ABI numbers are read from a descriptor of another major: the rest of its layout is unknown.
 struct DescriptorHeader {
   uint32_t abi_major = 0, abi_minor = 0;
   std::string fingerprint;
@@ -145,8 +153,10 @@ std::optional<DescriptorHeader> ReadDescriptorLazily(const std::string& path) {
     const TrailscopePluginDescriptor* d =
         sym ? reinterpret_cast<TrailscopePluginEntry>(sym)() : nullptr;
     if (!d) _exit(1);
-    const std::string msg = std::to_string(d->abi_major) + " " + std::to_string(d->abi_minor) +
-                            " " + (d->fingerprint ? d->fingerprint : "");
+    std::string msg = std::to_string(d->abi_major) + " " + std::to_string(d->abi_minor) + " ";
+    if (d->abi_major == TRAILSCOPE_ABI_MAJOR && d->struct_size >= kMinDescriptorSize &&
+        d->fingerprint)
+      msg += d->fingerprint;
     const ssize_t n = write(fds[1], msg.data(), msg.size());
     _exit(n == static_cast<ssize_t>(msg.size()) ? 0 : 1);
   }
@@ -171,16 +181,44 @@ std::optional<DescriptorHeader> ReadDescriptorLazily(const std::string& path) {
   return h;
 }
 
-// Empty when the plugin's ABI and build match the host's; else the refusal, naming the differing
-// ABI number or every differing fingerprint field with both values and what to change.
-std::string CheckAbiAndBuild(uint32_t abi_major, uint32_t abi_minor, const std::string& fp) {
-  if (abi_major != TRAILSCOPE_ABI_MAJOR)
+// Where a plugin author finds this host's SDK: the CMake package next to the running
+// libtrailscope_core.so, when it is an installed one.
+std::string SdkHint() {
+  Dl_info info;
+  if (dladdr(reinterpret_cast<void*>(&host_fingerprint), &info) == 0 || !info.dli_fname) return {};
+  std::error_code ec;
+  const fs::path dir =
+      fs::weakly_canonical(info.dli_fname, ec).parent_path() / "cmake" / "trailscope";
+  if (!fs::exists(dir / "trailscopeConfig.cmake", ec)) return {};
+  return " (cmake -Dtrailscope_DIR=" + dir.string() + ")";
+}
+
+// Empty when the plugin's ABI numbers suit this host; else the refusal, with the fix.
+std::string CheckAbi(uint32_t abi_major, uint32_t abi_minor) {
+  const std::string host_abi =
+      std::to_string(TRAILSCOPE_ABI_MAJOR) + "." + std::to_string(TRAILSCOPE_ABI_MINOR);
+  if (abi_major < TRAILSCOPE_ABI_MAJOR)
     return "ABI major " + std::to_string(abi_major) + " differs from the host's " +
-           std::to_string(TRAILSCOPE_ABI_MAJOR) + ": rebuild the plugin against this SDK";
+           std::to_string(TRAILSCOPE_ABI_MAJOR) +
+           " (the plugin was built against an older SDK): rebuild the plugin against this SDK, "
+           "trailscope ABI " +
+           host_abi + SdkHint();
+  if (abi_major > TRAILSCOPE_ABI_MAJOR)
+    return "ABI major " + std::to_string(abi_major) + " differs from the host's " +
+           std::to_string(TRAILSCOPE_ABI_MAJOR) +
+           " (the plugin was built against a newer SDK): use a trailscope of ABI major " +
+           std::to_string(abi_major) + ", or rebuild the plugin against this SDK, trailscope ABI " +
+           host_abi + SdkHint();
   if (abi_minor > TRAILSCOPE_ABI_MINOR)
     return "ABI minor " + std::to_string(abi_minor) + " is newer than the host's " +
            std::to_string(TRAILSCOPE_ABI_MINOR) +
            ": use a trailscope at least as new as the SDK the plugin was built with";
+  return {};
+}
+
+// Empty when the plugin's build matches the host's; else the refusal, naming every differing
+// fingerprint field with both values and what to change.
+std::string CheckBuild(const std::string& fp) {
   const std::string host = TRAILSCOPE_BUILD_FINGERPRINT;
   if (fp == host) return {};
   const auto plugin_fields = FingerprintFields(fp), host_fields = FingerprintFields(host);
@@ -195,6 +233,11 @@ std::string CheckAbiAndBuild(uint32_t abi_major, uint32_t abi_minor, const std::
   }
   if (diff.empty()) diff = "\n    (the fields are equal; their order or spelling differs)";
   return "build fingerprint differs:" + diff + "\n  plugin '" + fp + "'\n  host   '" + host + "'";
+}
+
+std::string CheckAbiAndBuild(const DescriptorHeader& h) {
+  if (std::string bad = CheckAbi(h.abi_major, h.abi_minor); !bad.empty()) return bad;
+  return CheckBuild(h.fingerprint);
 }
 
 }  // namespace
@@ -265,9 +308,7 @@ const PluginInfo* PluginRegistry::load_file(const std::string& path, std::string
     // flags: its descriptor (C data) says which, and that is the refusal worth reading.
     if (why.find("undefined symbol") != std::string::npos)
       if (auto header = ReadDescriptorLazily(canon))
-        if (std::string bad =
-                CheckAbiAndBuild(header->abi_major, header->abi_minor, header->fingerprint);
-            !bad.empty())
+        if (std::string bad = CheckAbiAndBuild(*header); !bad.empty())
           return refuse(bad + "\n  (and so dlopen failed: " + why + ")");
     return refuse("dlopen failed: " + why);
   }
@@ -276,9 +317,16 @@ const PluginInfo* PluginRegistry::load_file(const std::string& path, std::string
   if (!sym) return refuse(std::string("missing symbol '") + TRAILSCOPE_PLUGIN_SYMBOL_NAME + "'");
   const TrailscopePluginDescriptor* d = reinterpret_cast<TrailscopePluginEntry>(sym)();
   if (!d) return refuse("descriptor function returned null");
+  // The ABI numbers first: they are the only fields at known offsets in a descriptor of another
+  // major (plugin.h).
+  if (std::string bad = CheckAbi(d->abi_major, d->abi_minor); !bad.empty()) return refuse(bad);
+  if (d->struct_size < kMinDescriptorSize)
+    return refuse("descriptor is " + std::to_string(d->struct_size) + " bytes, less than ABI " +
+                  std::to_string(TRAILSCOPE_ABI_MAJOR) + ".0's " +
+                  std::to_string(kMinDescriptorSize) +
+                  ": it was not made by TRAILSCOPE_PLUGIN; rebuild the plugin against this SDK");
   const std::string fp = d->fingerprint ? d->fingerprint : "";
-  if (std::string bad = CheckAbiAndBuild(d->abi_major, d->abi_minor, fp); !bad.empty())
-    return refuse(bad);
+  if (std::string bad = CheckBuild(fp); !bad.empty()) return refuse(bad);
   if (!d->name || !*d->name) return refuse("descriptor has no plugin name");
   const std::string stem = fs::path(canon).filename().string();
   const std::string expected = "libtrailscope_" + std::string(d->name) + ".so";
@@ -288,10 +336,19 @@ const PluginInfo* PluginRegistry::load_file(const std::string& path, std::string
 
   auto info = std::make_unique<PluginInfo>();
   info->name = d->name, info->version = d->version ? d->version : "", info->path = canon;
+  info->description = d->description ? d->description : "";
+  info->licence = d->licence ? d->licence : "";
   info->fingerprint = fp, info->abi_major = d->abi_major, info->abi_minor = d->abi_minor;
   if (d->num_node_classes == 0 || !d->node_classes) return refuse("exports no node classes");
+  if (d->node_class_size < kMinNodeClassSize)
+    return refuse(
+        "node classes are " + std::to_string(d->node_class_size) + " bytes each, less than ABI " +
+        std::to_string(TRAILSCOPE_ABI_MAJOR) + ".0's " + std::to_string(kMinNodeClassSize) +
+        ": it was not made by TRAILSCOPE_NODE_CLASS; rebuild the plugin against this SDK");
   for (uint32_t i = 0; i < d->num_node_classes; ++i) {
-    const TrailscopeNodeClass cls = d->node_classes[i];
+    // Stepped by the plugin's own node_class_size: a later minor's node class is longer.
+    const TrailscopeNodeClass cls = *reinterpret_cast<const TrailscopeNodeClass*>(
+        reinterpret_cast<const char*>(d->node_classes) + size_t{i} * d->node_class_size);
     if (!cls.describe || !cls.create || !cls.destroy)
       return refuse("node class " + std::to_string(i) + " is incomplete");
     NodeClassInfo nc;

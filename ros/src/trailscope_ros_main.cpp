@@ -10,6 +10,7 @@
 #include <trailscope/host/log.h>
 #include <trailscope/host/registry.h>
 #include <trailscope/host/runner.h>
+#include <trailscope/plugin.h>
 #include <trailscope/ros/result_messages.h>
 #include <trailscope/ros/topic_input.h>
 
@@ -169,7 +170,8 @@ int main(int argc, char** argv) {
   host::register_builtins(&registry);
   host::PluginInfo live;
   live.name = "publish_ros", live.version = "built-in", live.path = "built-in";
-  live.fingerprint = host::host_fingerprint(), live.abi_major = 1, live.abi_minor = 0;
+  live.fingerprint = host::host_fingerprint();
+  live.abi_major = TRAILSCOPE_ABI_MAJOR, live.abi_minor = TRAILSCOPE_ABI_MINOR;
   host::NodeClassInfo publish;
   publish.contract = PublishRos::contract();
   publish.create = [](std::string*) -> Node* { return new PublishRos(); };

@@ -7,7 +7,7 @@ set_target_properties(trailscope_test_nodes PROPERTIES PREFIX lib OUTPUT_NAME tr
 target_link_libraries(trailscope_test_nodes PRIVATE trailscope_core opencv_imgproc)
 set(broken_plugins "")
 foreach(kind_name 1:bad_abi 2:new_minor 3:bad_fingerprint 4:no_symbol 5:throw_create 7:old_string_abi
-        8:undefined_symbol)
+        8:undefined_symbol 9:short_descriptor 10:short_node_class)
   string(REPLACE ":" ";" parts ${kind_name})
   list(GET parts 0 kind)
   list(GET parts 1 name)
@@ -29,6 +29,22 @@ set_target_properties(trailscope_broken_crash_init PROPERTIES PREFIX lib OUTPUT_
 target_compile_definitions(trailscope_broken_crash_init PRIVATE BROKEN_KIND=6 PLUGIN_NAME=crash_init)
 target_link_libraries(trailscope_broken_crash_init PRIVATE trailscope_core)
 list(APPEND broken_plugins trailscope_broken_crash_init)
+# Plugins built against frozen copies of earlier SDKs' plugin.h (frozen_sdk/README.md): the copy's
+# folder comes before the framework's headers on the include path.
+foreach(spec abi_1_0:abi_1_0:RESOLVED abi_1_0_unresolved:abi_1_0:UNRESOLVED abi_2_0:abi_2_0:RESOLVED)
+  string(REPLACE ":" ";" parts "${spec}")
+  list(GET parts 0 name)
+  list(GET parts 1 headers)
+  list(GET parts 2 define)
+  add_library(trailscope_frozen_${name} MODULE plugins/versioned_plugin.cpp)
+  set_target_properties(trailscope_frozen_${name} PROPERTIES PREFIX lib OUTPUT_NAME trailscope_${name}
+                        LIBRARY_OUTPUT_DIRECTORY "${TEST_PLUGIN_DIR}/frozen_sdk" CXX_VISIBILITY_PRESET hidden)
+  target_include_directories(trailscope_frozen_${name} BEFORE PRIVATE
+                             ${CMAKE_CURRENT_SOURCE_DIR}/frozen_sdk/${headers})
+  target_compile_definitions(trailscope_frozen_${name} PRIVATE PLUGIN_NAME=${name} ${define})
+  target_link_libraries(trailscope_frozen_${name} PRIVATE trailscope_core)
+  list(APPEND broken_plugins trailscope_frozen_${name})
+endforeach()
 
 set(framework_tests back_edge_test camera_test graph_validation_test loader_test replay_test realtime_test bad_input_test cli_test option_binder_test reliability_test)
 foreach(t ${framework_tests})

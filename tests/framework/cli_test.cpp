@@ -1,6 +1,7 @@
 // The command line: help everywhere, exit codes, validate output with positions, run, inspect.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <trailscope/plugin.h>
 
 #include <array>
 #include <cstdio>
@@ -87,10 +88,17 @@ TEST(Cli, InspectAndPlugins) {
   o = sh(std::string("inspect test_nodes --plugin-path ") + TEST_PLUGIN_DIR);
   EXPECT_EQ(o.code, 0) << o.text;
   EXPECT_NE(o.text.find("node class slow_node  [slow"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("\n  description: nodes for the framework tests\n  licence: MIT\n  ABI: " +
+                        std::to_string(TRAILSCOPE_ABI_MAJOR) + "." +
+                        std::to_string(TRAILSCOPE_ABI_MINOR) + "\n"),
+            std::string::npos)
+      << o.text;
   EXPECT_EQ(sh("inspect no_such_plugin").code, 1);
   o = sh(std::string("plugins --plugin-path ") + TEST_PLUGIN_DIR);
   EXPECT_EQ(o.code, 0);
   EXPECT_NE(o.text.find("test_nodes 1.2.3"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("    nodes for the framework tests  [licence MIT]\n"), std::string::npos)
+      << o.text;
 }
 
 }  // namespace

@@ -29,6 +29,9 @@ TEST(Loader, GoodPluginLoadsWithItsNodeClasses) {
   const PluginInfo* p = reg.find("test_nodes", &err);
   ASSERT_NE(p, nullptr) << err;
   EXPECT_EQ(p->version, "1.2.3");
+  EXPECT_EQ(p->description, "nodes for the framework tests");
+  EXPECT_EQ(p->licence, "MIT");
+  EXPECT_EQ(p->abi_major, uint32_t{TRAILSCOPE_ABI_MAJOR});
   EXPECT_EQ(p->fingerprint, host_fingerprint());
   ASSERT_EQ(p->classes.size(), 8u);
   EXPECT_TRUE(p->find_class("feedback_source")->contract.is_source());  // inputs, no trigger
@@ -49,6 +52,89 @@ TEST(Loader, WrongAbiMajorIsRefusedNamingPathAndBothValues) {
   EXPECT_NE(e.find("ABI major " + std::to_string(TRAILSCOPE_ABI_MAJOR + 1)), std::string::npos)
       << e;
   EXPECT_NE(e.find("host's " + std::to_string(TRAILSCOPE_ABI_MAJOR)), std::string::npos) << e;
+  EXPECT_NE(
+      e.find("(the plugin was built against a newer SDK): use a trailscope of ABI major " +
+             std::to_string(TRAILSCOPE_ABI_MAJOR + 1) + ", or rebuild the plugin against this SDK"),
+      std::string::npos)
+      << e;
+}
+
+std::string frozen(const std::string& name) {
+  return std::string(TEST_PLUGIN_DIR) + "/frozen_sdk/libtrailscope_" + name + ".so";
+}
+
+// The fix for a plugin of an older major, as the refusal must say it.
+const std::string kRebuildAbi1 =
+    "ABI major 1 differs from the host's " + std::to_string(TRAILSCOPE_ABI_MAJOR) +
+    " (the plugin was built against an older SDK): rebuild the plugin against this SDK, "
+    "trailscope ABI " +
+    std::to_string(TRAILSCOPE_ABI_MAJOR) + "." + std::to_string(TRAILSCOPE_ABI_MINOR);
+
+TEST(Loader, APluginOfAbiMajor1IsRefusedWithTheFixNotACrash) {
+  // Built against tests/framework/frozen_sdk/abi_1_0: the descriptor has no struct_size, and its
+  // name, version and fingerprint sit where major 2 has other fields. Only the ABI numbers may be
+  // read from it.
+  PluginRegistry reg({});
+  std::string err;
+  EXPECT_EQ(reg.load_file(frozen("abi_1_0"), &err), nullptr);
+  EXPECT_EQ(err, "plugin " + frozen("abi_1_0") + " refused: " + kRebuildAbi1) << err;
+}
+
+TEST(Loader, APluginOfAbiMajor1WhoseSymbolsDoNotResolveIsRefusedForItsMajor) {
+  // dlopen(RTLD_NOW) fails; the descriptor read lazily in a child names the major, and reads none
+  // of the fields whose offsets major 1 does not share.
+  PluginRegistry reg({});
+  std::string err;
+  EXPECT_EQ(reg.load_file(frozen("abi_1_0_unresolved"), &err), nullptr);
+  EXPECT_EQ(err.rfind("plugin " + frozen("abi_1_0_unresolved") + " refused: " + kRebuildAbi1, 0),
+            0u)
+      << err;
+  EXPECT_NE(err.find("\n  (and so dlopen failed: "), std::string::npos) << err;
+  EXPECT_NE(err.find("(trailscope::NotInTheHost("), std::string::npos) << err;
+}
+
+TEST(Loader, APluginOfAbi2_0LoadsWithItsDescriptionAndLicence) {
+  // Built against tests/framework/frozen_sdk/abi_2_0: every later minor of major 2 must load it.
+  PluginRegistry reg({});
+  std::string err;
+  const PluginInfo* p = reg.load_file(frozen("abi_2_0"), &err);
+  ASSERT_NE(p, nullptr) << err;
+  EXPECT_EQ(p->name, "abi_2_0");
+  EXPECT_EQ(p->version, "0.2.0");
+  EXPECT_EQ(p->description, "built from a frozen SDK header");
+  EXPECT_EQ(p->licence, "MIT");
+  EXPECT_EQ(p->abi_major, 2u);
+  EXPECT_EQ(p->abi_minor, 0u);
+  ASSERT_EQ(p->classes.size(), 1u);
+  EXPECT_EQ(p->classes[0].contract.name, "versioned");
+  std::string cerr;
+  Node* n = p->classes[0].create(&cerr);
+  ASSERT_NE(n, nullptr) << cerr;
+  p->classes[0].destroy(n);
+}
+
+TEST(Loader, AShortDescriptorOrNodeClassIsRefusedNotRead) {
+  std::string e = refuse_message("short_descriptor");
+  EXPECT_NE(e.find("refused: descriptor is 8 bytes, less than ABI " +
+                   std::to_string(TRAILSCOPE_ABI_MAJOR) +
+                   ".0's 72: it was not made by "
+                   "TRAILSCOPE_PLUGIN; rebuild the plugin against this SDK"),
+            std::string::npos)
+      << e;
+  e = refuse_message("short_node_class");
+  EXPECT_NE(e.find("refused: node classes are 8 bytes each, less than ABI " +
+                   std::to_string(TRAILSCOPE_ABI_MAJOR) + ".0's 24"),
+            std::string::npos)
+      << e;
+}
+
+TEST(Loader, APluginWithoutDescriptionOrLicenceLoadsWithBothEmpty) {
+  PluginRegistry reg({});
+  std::string err;
+  const PluginInfo* p = reg.load_file(broken("throw_create"), &err);  // null description, licence
+  ASSERT_NE(p, nullptr) << err;
+  EXPECT_EQ(p->description, "");
+  EXPECT_EQ(p->licence, "");
 }
 
 TEST(Loader, NewerMinorIsRefused) {
@@ -157,8 +243,9 @@ TEST(Loader, DiscoverReportsRefusedFilesWithoutStopping) {
     has_test_nodes |= p->name == "test_nodes", has_source |= p->name == "source_video";
   EXPECT_TRUE(has_test_nodes);
   EXPECT_TRUE(has_source);
-  // bad_abi, new_minor, bad_fingerprint, no_symbol, old_string_abi, undefined_symbol
-  EXPECT_EQ(errors.size(), 6u);
+  // bad_abi, new_minor, bad_fingerprint, no_symbol, old_string_abi, undefined_symbol,
+  // short_descriptor, short_node_class
+  EXPECT_EQ(errors.size(), 8u);
 }
 
 }  // namespace

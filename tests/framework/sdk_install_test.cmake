@@ -30,8 +30,18 @@ if(NOT EXISTS "${WORK_DIR}/build/brightest_column_test")
 endif()
 run("${WORK_DIR}/build/brightest_column_test")
 run("${WORK_DIR}/prefix/bin/trailscope" inspect brightest_column --plugin-path "${WORK_DIR}/build")
-if(NOT LAST_OUTPUT MATCHES "node class brightest_column")
-  message(FATAL_ERROR "the template plugin did not load:\n${LAST_OUTPUT}")
+if(NOT LAST_OUTPUT MATCHES "node class brightest_column" OR
+   NOT LAST_OUTPUT MATCHES "description: toy detector: the brightest band of the lower half")
+  message(FATAL_ERROR "the template plugin did not load with its description:\n${LAST_OUTPUT}")
+endif()
+# A plugin of the previous ABI major is refused by the installed trailscope with the fix: rebuild
+# against this SDK, whose CMake package it names.
+execute_process(COMMAND "${WORK_DIR}/prefix/bin/trailscope" inspect abi_1_0 --plugin-path
+                        "${BUILD_DIR}/tests/framework/test_plugins/frozen_sdk"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT "${out}${err}" MATCHES
+   "ABI major 1 differs from the host's [0-9]+ \\(the plugin was built against an older SDK\\): rebuild the plugin against this SDK, trailscope ABI [0-9.]+ \\(cmake -Dtrailscope_DIR=${WORK_DIR}/prefix/lib/cmake/trailscope\\)")
+  message(FATAL_ERROR "an ABI 1 plugin was not refused with the fix (${rc}):\n${out}\n${err}")
 endif()
 # And it runs in a graph with the installed built-ins.
 file(WRITE "${WORK_DIR}/frames/000.png" "")

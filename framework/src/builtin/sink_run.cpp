@@ -10,6 +10,7 @@
 #include <trailscope/eval/tum_trajectory.h>
 #include <trailscope/host/output_file.h>
 #include <trailscope/packets.h>
+#include <trailscope/plugin.h>
 
 #include <cmath>
 #include <cstdio>
@@ -380,7 +381,8 @@ void register_builtins(PluginRegistry* registry) {
   for (auto cls : {builtin::source_video_class(), builtin::sink_run_class()}) {
     PluginInfo info;
     info.name = cls.contract.name, info.version = "built-in", info.path = "built-in";
-    info.fingerprint = host_fingerprint(), info.abi_major = 1, info.abi_minor = 0;
+    info.fingerprint = host_fingerprint();
+    info.abi_major = TRAILSCOPE_ABI_MAJOR, info.abi_minor = TRAILSCOPE_ABI_MINOR;
     info.classes.push_back(std::move(cls));
     registry->add_builtin(std::move(info));
   }

@@ -70,6 +70,7 @@ extern "C" __attribute__((visibility("default"))) int not_the_descriptor(void) {
 extern "C" __attribute__((visibility("default"))) const TrailscopePluginDescriptor*
 trailscope_plugin_descriptor(void) {
   static const TrailscopeNodeClass classes[] = {TRAILSCOPE_NODE_CLASS(Passthrough)};
+  uint32_t size = sizeof(TrailscopePluginDescriptor), class_size = sizeof(TrailscopeNodeClass);
 #if BROKEN_KIND == 1
   const uint32_t major = TRAILSCOPE_ABI_MAJOR + 1, minor = 0;
   const char* fp = TRAILSCOPE_BUILD_FINGERPRINT;
@@ -83,8 +84,13 @@ trailscope_plugin_descriptor(void) {
   const uint32_t major = TRAILSCOPE_ABI_MAJOR, minor = TRAILSCOPE_ABI_MINOR;
   const char* fp = TRAILSCOPE_BUILD_FINGERPRINT;
 #endif
-  static const TrailscopePluginDescriptor d = {major,   minor, STR(PLUGIN_NAME), "0.0.1", fp,
-                                               classes, 1};
+#if BROKEN_KIND == 9
+  size = 8;  // a hand-made descriptor that stops after the ABI numbers
+#elif BROKEN_KIND == 10
+  class_size = 8;  // node classes shorter than three function pointers
+#endif
+  static const TrailscopePluginDescriptor d = {
+      major, minor, size, class_size, 1, STR(PLUGIN_NAME), "0.0.1", nullptr, nullptr, fp, classes};
   return &d;
 }
 #endif

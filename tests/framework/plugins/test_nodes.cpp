@@ -259,8 +259,11 @@ class FeedbackSource : public Node {
 
 }  // namespace
 
-TRAILSCOPE_PLUGIN("test_nodes", "1.2.3", TRAILSCOPE_NODE_CLASS(SyntheticSource),
-                  TRAILSCOPE_NODE_CLASS(RandomEstimator), TRAILSCOPE_NODE_CLASS(Sleeper<true>),
-                  TRAILSCOPE_NODE_CLASS(Sleeper<false>), TRAILSCOPE_NODE_CLASS(Joiner<false>),
-                  TRAILSCOPE_NODE_CLASS(Joiner<true>), TRAILSCOPE_NODE_CLASS(Thrower),
-                  TRAILSCOPE_NODE_CLASS(FeedbackSource))
+TRAILSCOPE_PLUGIN_WITH_INFO("test_nodes", "1.2.3", "nodes for the framework tests", "MIT",
+                            TRAILSCOPE_NODE_CLASS(SyntheticSource),
+                            TRAILSCOPE_NODE_CLASS(RandomEstimator),
+                            TRAILSCOPE_NODE_CLASS(Sleeper<true>),
+                            TRAILSCOPE_NODE_CLASS(Sleeper<false>),
+                            TRAILSCOPE_NODE_CLASS(Joiner<false>),
+                            TRAILSCOPE_NODE_CLASS(Joiner<true>), TRAILSCOPE_NODE_CLASS(Thrower),
+                            TRAILSCOPE_NODE_CLASS(FeedbackSource))

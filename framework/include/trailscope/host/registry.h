@@ -20,7 +20,8 @@ struct NodeClassInfo {
 };
 
 struct PluginInfo {
-  std::string name, version, path;  // path is "built-in" for the framework's own nodes
+  std::string name, version, path;   // path is "built-in" for the framework's own nodes
+  std::string description, licence;  // empty when the plugin states none
   std::string fingerprint;
   uint32_t abi_major = 0, abi_minor = 0;
   std::vector<NodeClassInfo> classes;
