@@ -14,9 +14,11 @@ nodes:
     # 0.7% depth error and a ground plane on 588/600 frames on curved 640x480 (tests/integration/README.md).
     # Compare with --set depth.initialization=random.
     params: { initialization: two_view }
-    # --realtime: at most 4 frames wait for the depth source (the oldest gives way, counted in its
-    # dropped), so its poses and keyframes lag by at most 4 calls. Replay keeps every frame.
-    inputs: { frames: { from: video/frames, queue_size: 4 } }
+    # --realtime: at most 25 frames (0.5 s at 50 fps) wait for the depth source; the oldest gives
+    # way, counted in its dropped. Tracking takes a few ms a frame and catches up, but frames come
+    # in bursts longer than 4 (the start, when every node makes its first call at once; load
+    # spikes): docs/notes/2026-12-22-realtime-depth.md. Replay keeps every frame.
+    inputs: { frames: { from: video/frames, queue_size: 25 } }
   - id: ground
     plugin: ground_ransac
     inputs: { frames: video/frames, keyframes: depth/keyframes, poses: depth/poses }

@@ -67,6 +67,7 @@ void LsdSlam::PublishView() {
   v->active_src_id = active_src_id_, v->active_seq = active_seq_;
   v->T_src_active = T_src_active_, v->active_f = active_f_;
   v->served_seq = served_seq_;
+  v->start_seq = start_seq_, v->T_start_frame_kf = T_start_frame_kf_;
   std::lock_guard<std::mutex> lock(view_mutex_);
   view_ = std::move(v);
 }
@@ -173,7 +174,60 @@ bool LsdSlam::TryTwoViewInit(const cv::Mat& input_grey8, const cv::Mat& grey8,
     r->reason = "two-view: " + tv.reason;
     return false;
   }
-  // Keyframe 0 is the first frame; its depth comes from epipolar stereo with the estimated pose.
+  auto start = std::make_shared<TwoViewStart>();
+  start->tv = tv;
+  start->first_pyr = first_pyr_, start->pyr = pyr;
+  start->first_input_grey = first_input_grey_;
+  start->first_seq = first_seq_, start->first_t_ns = first_t_ns_, start->seq = seq;
+  if (mapping_thread_.joinable()) {
+    // The map's stereo (one depth map per candidate motion) is mapping's work: this frame goes
+    // on without a pose, and tracking starts on the map when mapping has published it.
+    MapJob job;
+    job.seq = seq, job.t_ns = t_ns, job.kf_id = -1;
+    job.make_keyframe = job.force_keyframe = false;
+    job.two_view = start;
+    two_view_pending_seq_ = seq;
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      queue_.push_back(std::move(job));
+    }
+    queue_cv_.notify_all();
+    r->reason = "two-view: motion found (" + std::to_string(tv.inliers) +
+                " inliers); the map is being made";
+    return false;
+  }
+  SE3 T;
+  if (!BuildTwoViewMap(*start, r, &T)) return false;
+  StartOnTwoViewMap(active_id_, seq, T);
+  r->state = TrackingState::kOk;
+  r->pose_valid = true;
+  r->T_world_cam = Sim3(T.Inverse());
+  r->keyframe_id = active_id_;
+  return true;
+}
+
+// Tracking's side of the two-view start: the frame that gave the motion is tracked at T against
+// the new keyframe, the first frame.
+void LsdSlam::StartOnTwoViewMap(int kf_id, int seq, const SE3& T) {
+  adopted_id_ = kf_id, frames_on_kf_ = 0, last_seq_ = seq;
+  last_T_frame_kf_ = T;
+  have_last_ = true, have_prev_ = false;
+  last_kf_id_ = kf_id;
+  state_ = TrackingState::kOk;
+  last_T_world_cam_ = Sim3(T.Inverse());
+  have_last_world_ = true;
+  two_view_pending_seq_ = -1;
+  two_view_.reset();
+  first_pyr_.reset();
+  first_input_grey_.release();
+}
+
+// The map of the two-view start: keyframe 0 is the first frame, its depth from epipolar stereo
+// with the estimated motion; *T is the start frame's pose against it. Mapping's side: inline, or
+// on the mapping thread.
+bool LsdSlam::BuildTwoViewMap(const TwoViewStart& s, TrackResult* r, SE3* T_frame_kf) {
+  const TwoViewResult& tv = s.tv;
+  const std::shared_ptr<ImagePyramid>& pyr = s.pyr;
   // The motion is chosen photometrically among the well-supported candidates (planar ambiguity,
   // see TwoViewOptions): the one under which the largest fraction of searched keyframe pixels
   // finds its epipolar match.
@@ -185,9 +239,9 @@ bool LsdSlam::TryTwoViewInit(const cv::Mat& input_grey8, const cv::Mat& grey8,
   for (size_t c = 0; c < tv.candidates.size(); ++c) {
     if (tv.candidate_support[c] < tvo.candidate_min_support * tv.inliers) continue;
     cand_maps[c] = DepthMap(K_, o_);
-    cand_maps[c].SetKeyframeImage(*first_pyr_);
+    cand_maps[c].SetKeyframeImage(*s.first_pyr);
     const StereoStats& st = cand_stats[c] =
-        cand_maps[c].Update(*first_pyr_, *pyr, tv.candidates[c], o_.stereo.init_max_epl_length);
+        cand_maps[c].Update(*s.first_pyr, *pyr, tv.candidates[c], o_.stereo.init_max_epl_length);
     if (st.created + st.failed_match == 0) continue;
     score[c] = static_cast<double>(st.created) / (st.created + st.failed_match);
     if (best < 0 || score[c] > score[best]) best = static_cast<int>(c);
@@ -214,10 +268,10 @@ bool LsdSlam::TryTwoViewInit(const cv::Mat& input_grey8, const cv::Mat& grey8,
   const SE3 T_frame_first = tv.candidates[best];
   auto k = std::make_unique<Keyframe>();
   k->id = next_kf_id_++;
-  k->seq = first_seq_, k->t_ns = first_t_ns_;
-  k->input_grey = first_input_grey_;
-  k->grey = first_input_grey_(window_.rect);
-  k->pyramid = *first_pyr_;
+  k->seq = s.first_seq, k->t_ns = s.first_t_ns;
+  k->input_grey = s.first_input_grey;
+  k->grey = s.first_input_grey(window_.rect);
+  k->pyramid = *s.first_pyr;
   k->depth = std::move(cand_maps[best]);
   const StereoStats st = cand_stats[best];
   k->depth.Regularize();
@@ -235,7 +289,6 @@ bool LsdSlam::TryTwoViewInit(const cv::Mat& input_grey8, const cv::Mat& grey8,
   active_id_ = id;
   graph_.AddVertex(id, Sim3(), true);
   PublishReference(&kf(id));
-  PublishView();
   kf(id).revision = -1;
   MarkChanged(id, r);
   // Refine the frame's pose against the new depth (units: mean depth 1).
@@ -243,24 +296,13 @@ bool LsdSlam::TryTwoViewInit(const cv::Mat& input_grey8, const cv::Mat& grey8,
   const SE3AlignmentResult a =
       AlignSE3(*kf(id).ref, *pyr, T, o_.tracker, o_.stereo.camera_pixel_noise);
   if (a.good) T = a.T_frame_ref;
-  adopted_id_ = id, frames_on_kf_ = 0, last_seq_ = seq;
-  last_T_frame_kf_ = T;
-  have_last_ = true, have_prev_ = false;
-  last_kf_id_ = id;
-  state_ = TrackingState::kOk;
-  r->state = TrackingState::kOk;
+  start_seq_ = s.seq, T_start_frame_kf_ = T;
+  PublishView();
   r->reason = "two-view initialised (" + std::to_string(tv.inliers) + " inliers, parallax " +
               std::to_string(tv.median_parallax_px) + " px, " +
               std::to_string(tv.translation_parallax_px) + " px of it from translation)";
-  r->pose_valid = true;
-  r->T_world_cam = Sim3(T.Inverse());
-  r->keyframe_id = id;
   r->residuals = a.stats;
-  last_T_world_cam_ = r->T_world_cam;
-  have_last_world_ = true;
-  two_view_.reset();
-  first_pyr_.reset();
-  first_input_grey_.release();
+  *T_frame_kf = T;
   return true;
 }
 
@@ -326,12 +368,21 @@ TrackResult LsdSlam::Track(const cv::Mat& grey, int64_t t_ns, int seq) {
   r.timings.pyramid_ms = Ms(t0, t1);
 
   const std::shared_ptr<const TrackingView> view = View();
+  if (view && two_view_pending_seq_ >= 0)
+    StartOnTwoViewMap(view->active_id, view->start_seq, view->T_start_frame_kf);
   if (!view) {
-    // No map yet: the initialising frames build it here (no mapping job exists before).
-    if (two_view_)
+    // No map yet: the initialising frames build it here (no mapping job exists before), but for
+    // the two-view start's map, which a mapping thread makes.
+    if (two_view_ && two_view_pending_seq_ >= 0 && !TwoViewMapFailed(&r)) {
+      r.state = TrackingState::kInitializing;
+      r.pose_valid = false;
+      r.reason =
+          "two-view: waiting for the map from frame " + std::to_string(two_view_pending_seq_);
+    } else if (two_view_) {
       TryTwoViewInit(input_grey8, grey8, pyr, t_ns, seq, &r);
-    else
+    } else {
       InitializeFirstFrame(input_grey8, grey8, pyr, t_ns, seq, &r);
+    }
     r.timings.tracking_ms = Ms(t1, Clock::now());
     return r;
   }
@@ -452,8 +503,29 @@ void LsdSlam::Map(TrackResult* r) {
   }
 }
 
+// The mapping thread could not make the two-view map tracking asked for: tracking goes on
+// waiting for parallax with the next frame, as inline.
+bool LsdSlam::TwoViewMapFailed(TrackResult* r) {
+  std::lock_guard<std::mutex> lock(queue_mutex_);
+  if (two_view_failed_seq_ != two_view_pending_seq_) return false;
+  r->reason = two_view_failure_;
+  two_view_pending_seq_ = -1;
+  return true;
+}
+
 void LsdSlam::MapOne(const MapJob& job, TrackResult* r) {
   ++n_jobs_;
+  if (job.two_view) {
+    const auto t0 = Clock::now();
+    SE3 T;
+    if (!BuildTwoViewMap(*job.two_view, r, &T)) {  // published the view when it succeeded
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      two_view_failed_seq_ = job.seq;
+      two_view_failure_ = r->reason;
+    }
+    r->timings.keyframe_ms += Ms(t0, Clock::now());
+    return;
+  }
   if (job.make_keyframe || job.force_keyframe) {
     const auto t0 = Clock::now();
     CreateKeyframe(job, r);
@@ -518,7 +590,9 @@ void LsdSlam::MappingLoop() {
     queue_.pop_front();
     // Behind: a depth update gives way to a newer tracked frame of the same keyframe already
     // waiting (more baseline, and mapping catches up). Keyframe requests are always carried out.
-    const auto plain = [](const MapJob& j) { return !j.make_keyframe && !j.force_keyframe; };
+    const auto plain = [](const MapJob& j) {
+      return !j.make_keyframe && !j.force_keyframe && !j.two_view;
+    };
     const bool skip =
         plain(job) && !queue_.empty() && plain(queue_.front()) && queue_.front().kf_id == job.kf_id;
     lock.unlock();

@@ -1,6 +1,7 @@
 // LsdSlam with mapping on a thread of its own (realtime): a mapping thread that keeps up gives the
-// inline results bit for bit; tracking never waits for mapping; what mapping falls behind on it
-// skips, and keyframes still come out in revision order.
+// inline results bit for bit (but the two-view start's frame, whose map the thread makes); tracking
+// never waits for mapping; what mapping falls behind on it skips, every keyframe asked for is
+// made, and keyframes still come out in revision order.
 #include <gtest/gtest.h>
 
 #include <condition_variable>
@@ -48,17 +49,31 @@ TEST(MappingThreadTest, AThreadWaitedForAfterEveryFrameGivesTheInlineResults) {
   Collected got;
   std::map<int, KeyframeSnapshot> latest;
   slam.StartMappingThread([&](MapUpdate u) { got.Add(u); });
+  int start = -1;  // the frame the two-view start's motion came from
   for (int i = 0; i < kFrames; ++i) {
     const TrackResult r = slam.Track(seq.view(i).grey, static_cast<int64_t>(i) * 33333333, i);
-    for (int id : r.changed_keyframes) latest[id] = slam.Snapshot(id);  // the initialising frame
+    EXPECT_TRUE(r.changed_keyframes.empty()) << "frame " << i;  // the map is mapping's
     slam.WaitUntilMapped();
     const TrackResult& want = inline_run.results[i];
+    if (start < 0 && want.pose_valid) {
+      // Inline this frame is posed against the map made in the same call; threaded the map is
+      // the mapping thread's job, and tracking starts on it with the next frame.
+      start = i;
+      EXPECT_EQ(want.state, TrackingState::kOk);
+      EXPECT_EQ(r.state, TrackingState::kInitializing) << r.reason;
+      EXPECT_FALSE(r.pose_valid);
+      continue;
+    }
     ASSERT_EQ(r.pose_valid, want.pose_valid) << "frame " << i;
     EXPECT_EQ(r.state, want.state) << "frame " << i;
     EXPECT_EQ(r.is_new_keyframe, want.is_new_keyframe) << "frame " << i;
     EXPECT_TRUE(r.T_world_cam.Matrix() == want.T_world_cam.Matrix()) << "frame " << i;
   }
   slam.StopMappingThread();
+  ASSERT_GT(start, 0);
+  ASSERT_FALSE(got.snapshots.empty());
+  EXPECT_EQ(got.snapshots.front().revision, 0);  // the two-view start's keyframe, first
+  EXPECT_LT(got.snapshots.front().seq, start);
   for (const auto& s : got.snapshots) {
     auto it = latest.find(s.id);
     if (it != latest.end()) EXPECT_GT(s.revision, it->second.revision) << "keyframe " << s.id;
@@ -96,7 +111,12 @@ TEST(MappingThreadTest, TrackingDoesNotWaitForABlockedMappingThread) {
   std::condition_variable cv;
   bool held = false, release = false;
   Collected got;
+  int updates = 0;  // mapping thread only
   slam.StartMappingThread([&](MapUpdate u) {
+    if (++updates == 1) {  // the two-view start's map goes through
+      got.Add(u);
+      return;
+    }
     std::unique_lock<std::mutex> lock(m);
     held = true;
     cv.notify_all();
@@ -104,12 +124,18 @@ TEST(MappingThreadTest, TrackingDoesNotWaitForABlockedMappingThread) {
     lock.unlock();
     got.Add(u);
   });
+  std::vector<int> asked;  // frames that asked for a keyframe
+  const auto track = [&](int i) {
+    const TrackResult r = slam.Track(seq.view(i).grey, static_cast<int64_t>(i) * 33333333, i);
+    if (r.is_new_keyframe) asked.push_back(i);
+    return r;
+  };
   int i = 0;
-  for (; i <= first_ok; ++i) slam.Track(seq.view(i).grey, static_cast<int64_t>(i) * 33333333, i);
+  for (; i <= first_ok; ++i) track(i);
+  slam.WaitUntilMapped();  // the two-view start's map
   // The first tracked frame's depth update reaches the callback and holds the thread there.
   const int blocked_from = i;
-  for (; i < blocked_from + 2; ++i)
-    slam.Track(seq.view(i).grey, static_cast<int64_t>(i) * 33333333, i);
+  for (; i < blocked_from + 2; ++i) EXPECT_TRUE(track(i).pose_valid) << "frame " << i;
   {
     std::unique_lock<std::mutex> lock(m);
     cv.wait(lock, [&] { return held; });
@@ -118,7 +144,7 @@ TEST(MappingThreadTest, TrackingDoesNotWaitForABlockedMappingThread) {
   int valid = 0;
   constexpr int kWhileHeld = 12;
   for (; i < held_at + kWhileHeld; ++i) {
-    const TrackResult r = slam.Track(seq.view(i).grey, static_cast<int64_t>(i) * 33333333, i);
+    const TrackResult r = track(i);
     valid += r.pose_valid;
     if (r.pose_valid) {
       // Within a few centimetres of the inline pose (same keyframe, no depth updates meanwhile).
@@ -133,11 +159,19 @@ TEST(MappingThreadTest, TrackingDoesNotWaitForABlockedMappingThread) {
     release = true;
   }
   cv.notify_all();
-  for (; i < kFrames; ++i) slam.Track(seq.view(i).grey, static_cast<int64_t>(i) * 33333333, i);
+  for (; i < kFrames; ++i) track(i);
   slam.StopMappingThread();
   const MappingCounts c = slam.mapping_counts();
   EXPECT_GE(c.skipped_behind + c.stale, kWhileHeld - 2);
   EXPECT_GE(c.keyframes, 1);
+  // No keyframe lost behind the held thread: each request became a keyframe of its frame.
+  ASSERT_FALSE(asked.empty());
+  EXPECT_EQ(c.keyframes, static_cast<int64_t>(asked.size()));
+  for (int f : asked) {
+    bool made = false;
+    for (const auto& s : got.snapshots) made |= s.seq == f && s.revision == 0;
+    EXPECT_TRUE(made) << "no keyframe from frame " << f;
+  }
   std::map<int, int> revision;
   for (const auto& s : got.snapshots) {
     auto it = revision.find(s.id);

@@ -10,7 +10,9 @@
 // run back to back. With StartMappingThread() (realtime) Map runs on a thread of its own, as
 // LSD-SLAM runs tracking and mapping (ECCV14 §3): Track() returns as soon as the frame is tracked,
 // tracking moves onto a new keyframe when mapping has made it, and mapping skips depth updates it
-// has fallen behind on.
+// has fallen behind on. The two-view start's map (a depth map per candidate motion) is mapping's
+// work too: the frame whose motion it uses gets no pose then, and tracking starts on the map once
+// mapping has published it.
 #pragma once
 
 #include <atomic>
@@ -100,8 +102,9 @@ class LsdSlam {
 
   // The two halves of Process() (see the header comment). With a mapping thread, Track()'s result
   // holds the tracking half only: `is_new_keyframe` says a keyframe was asked for (mapping always
-  // makes it), `changed_keyframes` is filled only by the frames that initialise the map (no mapping
-  // job exists yet then, so Snapshot() may be called for them).
+  // makes it), `changed_keyframes` is filled only by the frame that initialises the map with
+  // random depth (no mapping job exists yet then, so Snapshot() may be called for it); the
+  // two-view start's keyframe comes through on_update.
   TrackResult Track(const cv::Mat& grey, int64_t t_ns, int seq);
   void Map(TrackResult* result);  // not with a mapping thread (std::logic_error)
 
@@ -125,6 +128,16 @@ class LsdSlam {
   const PoseGraph& graph() const { return graph_; }
 
  private:
+  // The two-view start's motion and the frames it is between: what its map needs (inline, or a
+  // mapping job).
+  struct TwoViewStart {
+    TwoViewResult tv;
+    std::shared_ptr<ImagePyramid> first_pyr, pyr;  // the first frame's, and this frame's
+    cv::Mat first_input_grey;
+    int first_seq = -1, seq = -1;
+    int64_t first_t_ns = 0;
+  };
+
   struct MapJob {
     int seq;
     int64_t t_ns;
@@ -134,7 +147,8 @@ class LsdSlam {
     SE3 T_frame_kf;  // tracked pose against the active keyframe
     int kf_id;
     bool make_keyframe;
-    bool force_keyframe;  // after a relocalisation onto an older keyframe
+    bool force_keyframe;                           // after a relocalisation onto an older keyframe
+    std::shared_ptr<const TwoViewStart> two_view;  // set: make the two-view start's map
   };
 
   // What tracking reads of the map, published by mapping after every job (and by the initialising
@@ -156,6 +170,10 @@ class LsdSlam {
     SE3 T_src_active;
     double active_f = 1.0;
     int served_seq = -1;  // the newest frame whose keyframe request mapping has carried out
+    // The two-view start: the frame that gave the motion, tracked at T_start_frame_kf against
+    // the first keyframe.
+    int start_seq = -1;
+    SE3 T_start_frame_kf;
     const Entry& Find(int id) const;
   };
 
@@ -164,6 +182,9 @@ class LsdSlam {
                             TrackResult* r);
   bool TryTwoViewInit(const cv::Mat& input_grey8, const cv::Mat& grey8,
                       std::shared_ptr<ImagePyramid> pyr, int64_t t_ns, int seq, TrackResult* r);
+  bool BuildTwoViewMap(const TwoViewStart& s, TrackResult* r, SE3* T_frame_kf);
+  void StartOnTwoViewMap(int kf_id, int seq, const SE3& T);
+  bool TwoViewMapFailed(TrackResult* r);
   bool Relocalize(const TrackingView& v, const ImagePyramid& pyr, bool tried_current,
                   TrackResult* r, SE3* T_frame_kf, int* kf_id);
   double KeyframeScore(const TrackingView& v, const SE3& T_frame_kf, double usage) const;
@@ -197,6 +218,8 @@ class LsdSlam {
   int active_src_id_ = -1, active_seq_ = -1, served_seq_ = -1;
   SE3 T_src_active_;
   double active_f_ = 1.0;
+  int start_seq_ = -1;  // the two-view start (mapping side; copied into the view)
+  SE3 T_start_frame_kf_;
 
   // The map's side of tracking: the published view.
   mutable std::mutex view_mutex_;
@@ -215,13 +238,17 @@ class LsdSlam {
   Sim3 last_T_world_cam_;
   bool have_last_world_ = false;
   int reloc_cursor_ = 0;
+  int two_view_pending_seq_ =
+      -1;  // the two-view start's frame, its map asked of the mapping thread
 
   // The queue between the two, and the mapping thread.
   std::mutex queue_mutex_;
   std::condition_variable queue_cv_;
   std::deque<MapJob> queue_;
   bool stop_mapping_ = false;
-  bool mapping_busy_ = false;  // the mapping thread is working on a job it took off the queue
+  bool mapping_busy_ = false;     // the mapping thread is working on a job it took off the queue
+  int two_view_failed_seq_ = -1;  // a two-view map the mapping thread could not make, and why
+  std::string two_view_failure_;
   std::thread mapping_thread_;
   std::function<void(MapUpdate)> on_update_;
   std::atomic<int64_t> n_jobs_{0}, n_depth_updates_{0}, n_keyframes_{0}, n_skipped_{0}, n_stale_{0};
