@@ -283,6 +283,7 @@ struct Runner::Impl {
       if (n.errors == 5) host::log_warning(who(i) + ": further errors are counted, not shown");
       FrameworkAccess::Emitted(&out).clear();
     }
+    FrameworkAccess::StampFromTrigger(&out, in);
     deliver(i, FrameworkAccess::Emitted(&out), avail);
     return true;
   }
@@ -379,6 +380,7 @@ struct Runner::Impl {
         if (n.errors == 5) host::log_warning(who(i) + ": further errors are counted, not shown");
         FrameworkAccess::Emitted(&out).clear();
       }
+      FrameworkAccess::StampFromTrigger(&out, in);
       deliver(i, FrameworkAccess::Emitted(&out), current_seq.load());
       n.busy = false;
       graph_cv.notify_all();

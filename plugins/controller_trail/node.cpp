@@ -84,7 +84,7 @@ class ControllerTrailNode final : public Node {
   Status configure(const Params& p, NodeContext& ctx) override {
     const O o = binder().apply(p);
     std::string err;
-    if (!o.IsValid(&err)) return Status::Error(err);
+    if (!binder().IsValid(o, p, &err)) return Status::Error(err);
     core_ = std::make_unique<TrailController>(o);
     straight_ = p.get_bool("straight");
     ctx_ = &ctx;

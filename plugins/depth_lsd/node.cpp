@@ -194,7 +194,7 @@ class DepthLsdNode final : public Node {
   Status configure(const Params& p, NodeContext& ctx) override {
     options_ = binder().apply(p);
     std::string err;
-    if (!options_.IsValid(&err)) return Status::Error(err);
+    if (!binder().IsValid(options_, p, &err)) return Status::Error(err);
     width_ = static_cast<int>(p.get_int("width")), height_ = static_cast<int>(p.get_int("height"));
     if ((width_ > 0 && width_ < 16) || (height_ > 0 && height_ < 16))
       return Status::Error("width and height must be 0 (the frames' size) or at least 16");

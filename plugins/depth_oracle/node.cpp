@@ -121,7 +121,7 @@ class DepthOracleNode final : public Node {
   Status make_oracle(const Params& p, NodeContext& ctx) {
     const O o = binder().apply(p);
     std::string err;
-    if (!o.IsValid(&err)) return Status::Error(err);
+    if (!binder().IsValid(o, p, &err)) return Status::Error(err);
     oracle_ = std::make_unique<DepthOracle>(o, ctx.seed());
     return Status::Ok();
   }

@@ -121,7 +121,7 @@ class DepthSfmNode final : public Node {
   trailscope::Status configure(const Params& p, NodeContext& ctx) override {
     options_ = Binder().apply(p);
     std::string err;
-    if (!options_.IsValid(&err)) return trailscope::Status::Error(err);
+    if (!Binder().IsValid(options_, p, &err)) return trailscope::Status::Error(err);
     if (!ctx.camera())
       return trailscope::Status::Error(
           "depth_sfm needs a camera: pass --camera, set camera: in the graph, or put camera.yaml "

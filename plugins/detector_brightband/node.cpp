@@ -49,7 +49,7 @@ class DetectorBrightbandNode final : public Node {
   Status configure(const Params& params, NodeContext&) override {
     options_ = binder().apply(params);
     std::string error;
-    if (!options_.IsValid(&error)) return Status::Error(error);
+    if (!binder().IsValid(options_, params, &error)) return Status::Error(error);
     return Status::Ok();
   }
 

@@ -487,11 +487,11 @@ class DetectorSwarmNode final : public Node {
     std::string err;
     if (p.get_string("model") == "paper") {
       const SwarmOptions o = binder().apply(p);
-      if (!o.IsValid(&err)) return Status::Error(err);
+      if (!binder().IsValid(o, p, &err)) return Status::Error(err);
       detector_ = std::make_unique<SwarmDetector>(o, ctx.seed());
     } else {
       const W o = wedge_binder().apply(p);
-      if (!o.IsValid(&err)) return Status::Error("wedge model: " + err);
+      if (!wedge_binder().IsValid(o, p, &err)) return Status::Error("wedge model: " + err);
       wedge_ = std::make_unique<trail_wedge::WedgeTracker>(o, ctx.seed());
     }
     return Status::Ok();

@@ -207,7 +207,7 @@ class GroundRansacNode final : public Node {
   Status configure(const Params& p, NodeContext& ctx) override {
     const O o = binder().apply(p);
     std::string err;
-    if (!o.IsValid(&err)) return Status::Error(err);
+    if (!binder().IsValid(o, p, &err)) return Status::Error(err);
     core_ = std::make_unique<GroundRansac>(o, ctx.seed());
     ctx_ = &ctx;
     reproject_ = p.get_bool("reproject_every_frame");

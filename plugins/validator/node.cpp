@@ -77,7 +77,7 @@ class ValidatorNode final : public Node {
   trailscope::Status configure(const Params& p, NodeContext& ctx) override {
     const O o = binder().apply(p);
     std::string err;
-    if (!o.IsValid(&err)) return trailscope::Status::Error(err);
+    if (!binder().IsValid(o, p, &err)) return trailscope::Status::Error(err);
     core_ = std::make_unique<Validator>(o);
     if (p.get_bool("appearance_check")) {
       AppearanceCheckOptions a;

@@ -67,6 +67,17 @@ target_compile_definitions(node_harness_test PRIVATE TEST_PLUGIN_DIR="${TEST_PLU
 add_dependencies(node_harness_test trailscope_test_nodes ${broken_plugins})
 gtest_discover_tests(node_harness_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS framework)
 
+# Typed ports: a packet of the wrong type on a typed port does not compile. The object is not built
+# with the tree, nor listed in compile_commands.json (clang-tidy would report its error); the test
+# builds it and expects the failure with static_assert's reason.
+add_library(typed_port_mismatch OBJECT EXCLUDE_FROM_ALL typed_port_mismatch.cpp)
+set_target_properties(typed_port_mismatch PROPERTIES EXPORT_COMPILE_COMMANDS OFF)
+target_link_libraries(typed_port_mismatch PRIVATE trailscope_core)
+add_test(NAME typed_port_mismatch_does_not_compile
+         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target typed_port_mismatch)
+set_tests_properties(typed_port_mismatch_does_not_compile PROPERTIES LABELS framework
+                     PASS_REGULAR_EXPRESSION "the packet's type is not the port's")
+
 # The PNG decoder is private to the core library: its test builds it in.
 add_executable(png_decoder_test png_decoder_test.cpp ${PROJECT_SOURCE_DIR}/framework/src/builtin/png_decoder.cpp)
 target_include_directories(png_decoder_test PRIVATE ${LIBDEFLATE_INCLUDE_DIR})

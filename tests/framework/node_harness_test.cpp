@@ -70,7 +70,55 @@ class Probe final : public Node {
   std::thread worker_;
 };
 
+// Typed ports (port.h) on both sides, and emit's stamping: `mine` is left unstamped, `other` is
+// stamped by the node with a frame of its own.
+class Typed final : public Node {
+ public:
+  static constexpr InputPort<Frame> kFrames{"frames"};
+  static constexpr InputPort<GroundEstimate> kGround{"ground"};
+  static constexpr OutputPort<Validation> kMine{"mine"};
+  static constexpr OutputPort<Validation> kOther{"other"};
+  static NodeContract contract() {
+    NodeContract c;
+    c.name = "typed";
+    c.doc = "typed ports";
+    c.input(kFrames, "the trigger", SyncPolicy::kTrigger);
+    c.input(kGround, "held", SyncPolicy::kLatestBefore, false);
+    c.output(kMine, "about the trigger's frame, seq left unset");
+    c.output(kOther, "about frame 100");
+    return c;
+  }
+  Status configure(const Params&, NodeContext&) override { return Status::Ok(); }
+  Status process(Inputs& in, Outputs& out) override {
+    const std::shared_ptr<const Frame> frame = in.get(kFrames);  // typed by the port
+    if (!frame) return Status::Error("no frame");
+    auto mine = std::make_shared<Validation>();
+    mine->confidence = in.get(kGround) ? in.age_ms(kGround) : -1;
+    out.emit(kMine, mine);
+    auto other = std::make_shared<Validation>();
+    other->seq = 100, other->t_ns = 7;
+    out.emit(kOther, other);
+    return Status::Ok();
+  }
+};
+
 PacketPtr MakeFrame(int64_t seq, int64_t t_ns) { return NodeHarness::Make<Frame>(seq, t_ns); }
+
+TEST(NodeHarness, TypedPortsAndEmitStampsAnUnsetSeqFromTheTrigger) {
+  auto h = NodeHarness::Of<Typed>();
+  ASSERT_TRUE(h.Configure().ok());
+  ASSERT_TRUE(h.Push("ground", NodeHarness::Make<GroundEstimate>(3, 30 * kMs)).ok());
+  ASSERT_TRUE(h.Push("frames", MakeFrame(4, 45 * kMs)).ok());
+  const auto mine = h.EmittedAs<Validation>("mine");
+  ASSERT_EQ(mine.size(), 1u);
+  EXPECT_EQ(mine[0]->seq, 4);
+  EXPECT_EQ(mine[0]->t_ns, 45 * kMs);
+  EXPECT_DOUBLE_EQ(mine[0]->confidence, 15);  // the typed age_ms of the held input
+  const auto other = h.EmittedAs<Validation>("other");
+  ASSERT_EQ(other.size(), 1u);
+  EXPECT_EQ(other[0]->seq, 100);  // set by the node: left alone
+  EXPECT_EQ(other[0]->t_ns, 7);
+}
 
 TEST(NodeHarness, ParametersComeFromYamlOverTheDefaults) {
   auto h = NodeHarness::Of<Probe>();

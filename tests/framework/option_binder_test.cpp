@@ -14,6 +14,12 @@ struct Opts {
   int agents = 20;
   bool clip = false;
   Mode mode = Mode::kB;
+  // The core's own rule, in its own field names.
+  bool IsValid(std::string* why) const {
+    if (field.tau >= 0.9) return *why = "field.tau must be < 0.9", false;
+    if (clip && agents > 100) return *why = "clip needs at most 100 agents", false;
+    return true;
+  }
 };
 
 OptionBinder<Opts> make() {
@@ -53,6 +59,48 @@ TEST(OptionBinder, ApplyFillsEveryBoundField) {
   EXPECT_EQ(o.agents, 7);
   EXPECT_TRUE(o.clip);
   EXPECT_EQ(o.mode, Mode::kA);
+}
+
+TEST(OptionBinder, AnInvalidValueIsRefusedNamingTheParameterAndItsValue) {
+  const OptionBinder<Opts> b = make();
+  Params p;
+  p.set("tau", 0.95);
+  p.set("agents", int64_t{7});
+  p.set("clip", false);
+  p.set("mode", std::string("a"));
+  const Opts o = b.apply(p);
+  std::string why;
+  EXPECT_FALSE(b.IsValid(o, p, &why));
+  EXPECT_EQ(why, "parameter 'tau' = 0.95: field.tau must be < 0.9");
+}
+
+TEST(OptionBinder, ARuleBetweenTwoParametersNamesBoth) {
+  const OptionBinder<Opts> b = make();
+  Params p;
+  p.set("tau", 0.5);
+  p.set("agents", int64_t{500});
+  p.set("clip", true);
+  p.set("mode", std::string("b"));
+  std::string why;
+  EXPECT_FALSE(b.IsValid(b.apply(p), p, &why));
+  EXPECT_EQ(why, "parameters 'agents' = 500, 'clip' = true: clip needs at most 100 agents");
+}
+
+TEST(OptionBinder, ValidOptionsPassAndAMessageNotFromTheParametersIsLeftAsItIs) {
+  const OptionBinder<Opts> b = make();
+  Params p;
+  p.set("tau", 0.5);
+  p.set("agents", int64_t{500});
+  p.set("clip", false);
+  p.set("mode", std::string("b"));
+  std::string why = "untouched";
+  EXPECT_TRUE(b.IsValid(b.apply(p), p, &why));
+  EXPECT_EQ(why, "untouched");
+  // The node changed o after apply: no parameter is to blame.
+  Opts o = b.apply(p);
+  o.field.tau = 2;
+  EXPECT_FALSE(b.IsValid(o, p, &why));
+  EXPECT_EQ(why, "field.tau must be < 0.9");
 }
 
 }  // namespace

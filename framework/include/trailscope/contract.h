@@ -3,6 +3,7 @@
 #pragma once
 
 #include <trailscope/params.h>
+#include <trailscope/port.h>
 
 #include <cstdint>
 #include <string>
@@ -55,6 +56,16 @@ class NodeContract {
   OutputSpec& output(const std::string& port, const std::string& doc_line) {
     outputs.push_back({port, T::kTypeKey, doc_line});
     return outputs.back();
+  }
+  // The same, from a typed port constant (port.h): the name and type come from one declaration.
+  template <class T>
+  InputSpec& input(InputPort<T> port, const std::string& doc_line,
+                   SyncPolicy sync = SyncPolicy::kExact, bool required = true) {
+    return input<T>(port.name, doc_line, sync, required);
+  }
+  template <class T>
+  OutputSpec& output(OutputPort<T> port, const std::string& doc_line) {
+    return output<T>(port.name, doc_line);
   }
   void param_bool(const std::string& n, bool def, const std::string& doc_line);
   void param_int(const std::string& n, int64_t def, std::optional<double> lo,

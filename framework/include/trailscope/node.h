@@ -17,6 +17,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -58,6 +59,23 @@ class Inputs {
   }
   double age_ms(const std::string& port) const { return slot(port).age_ms; }
   bool stale(const std::string& port) const { return slot(port).stale; }
+  // The same, from a typed port constant (port.h).
+  template <class T>
+  std::shared_ptr<const T> get(InputPort<T> port) const {
+    return get<T>(port.name);
+  }
+  template <class T>
+  std::vector<std::shared_ptr<const T>> queue(InputPort<T> port) const {
+    return queue<T>(port.name);
+  }
+  template <class T>
+  double age_ms(InputPort<T> port) const {
+    return age_ms(port.name);
+  }
+  template <class T>
+  bool stale(InputPort<T> port) const {
+    return stale(port.name);
+  }
 
  private:
   // The framework fills the slots (host/framework_access.h); a node only reads them.
@@ -85,13 +103,21 @@ class Inputs {
   std::map<std::string, Slot> slots_;
 };
 
-// Where a node puts what it produces during one call.
+// Where a node puts what it produces during one call. A packet emitted with its seq unset (-1, as
+// made) describes the trigger's frame: the framework gives it the trigger's seq and t_ns. Set seq
+// and t_ns yourself for a packet about another frame (a keyframe's, a source's own).
 class Outputs {
  public:
   template <class T>
   void emit(const std::string& port, std::shared_ptr<T> packet) {
     static_assert(!std::is_const<T>::value, "emit a freshly made packet; the framework stamps it");
     emitted_.emplace_back(port, std::static_pointer_cast<Packet>(std::move(packet)));
+  }
+  // The same on a typed port (port.h): the packet must be of the port's type.
+  template <class T, class U>
+  void emit(OutputPort<T> port, std::shared_ptr<U> packet) {
+    static_assert(std::is_same<T, U>::value, "the packet's type is not the port's");
+    emit(std::string(port.name), std::move(packet));
   }
 
  private:
@@ -118,6 +144,12 @@ class NodeContext {
   // Thread-safe emission from a node's own worker threads; delivered at the start of the next
   // frame.
   virtual void emit_async(const std::string& port, std::shared_ptr<Packet> packet) = 0;
+  // The same on a typed port (port.h): the packet must be of the port's type.
+  template <class T, class U>
+  void emit_async(OutputPort<T> port, std::shared_ptr<U> packet) {
+    static_assert(std::is_same<T, U>::value, "the packet's type is not the port's");
+    emit_async(std::string(port.name), std::static_pointer_cast<Packet>(std::move(packet)));
+  }
   // Sources: how many frames are expected, for the progress line and ETA (0 = unknown).
   virtual void set_expected_frames(int64_t n) = 0;
   // Per-node processing time (ms) spent on frame `seq` so far, for run outputs (`timings_ms`).

@@ -11,7 +11,9 @@
 //     }();
 //     return b;
 //   }
-//   contract(): binder().declare(&c);      configure(): SwarmOptions o = binder().apply(params);
+//   contract(): binder().declare(&c);
+//   configure(): SwarmOptions o = binder().apply(params);
+//                if (!binder().IsValid(o, params, &why)) return Status::Error(why);
 #pragma once
 
 #include <trailscope/contract.h>
@@ -90,6 +92,37 @@ class OptionBinder {
     for (const auto& a : applies_) a(base, params);
     return base;
   }
+  // Whether o, made by apply(params, base), passes the core's own rule (O's `bool
+  // IsValid(std::string* why) const`). When it does not, *why is the core's message led by the node
+  // parameters it is about, because a user writes the graph's keys, not the core's field names:
+  //   parameter 'nu' = 1: trail_fraction_of_max must be in [0, 1)
+  // A parameter is named when putting it alone back to its value in base silences that message or
+  // turns it into another. base (the defaults) is valid, so a single bad value names just that one;
+  // a rule between two (lo < hi) names each that alone fixes it. Nothing is named when the message
+  // does not come from the parameters alone (the node changed o after apply) or no single one
+  // silences it: then *why is the core's message as it is.
+  bool IsValid(const O& o, const Params& params, std::string* why, const O& base = O()) const {
+    std::string message;
+    if (o.IsValid(&message)) return true;
+    *why = message;
+    std::string from_params;
+    if (apply(params, base).IsValid(&from_params) || from_params != message) return false;
+    std::string named;
+    int count = 0;
+    for (size_t i = 0; i < applies_.size(); ++i) {
+      O other = base;
+      for (size_t j = 0; j < applies_.size(); ++j)
+        if (j != i) applies_[j](other, params);
+      std::string other_message;
+      if (!other.IsValid(&other_message) && other_message == message) continue;
+      const std::string& name = specs_[i].name;
+      named += std::string(count++ ? ", " : "") + "'" + name + "'";
+      if (params.has(name)) named += " = " + format_param(params.values().at(name));
+    }
+    if (count) *why = (count == 1 ? "parameter " : "parameters ") + named + ": " + message;
+    return false;
+  }
+
   const std::vector<ParamSpec>& specs() const { return specs_; }
 
  private:

@@ -116,6 +116,7 @@ struct NodeHarness::Impl {
     last_inputs = in;
     // A failed call's emissions are dropped, as the runner drops them (on_error: skip).
     if (!st.ok() && !st.end_of_stream()) return st;
+    FrameworkAccess::StampFromTrigger(&out, in);
     if (Status c = Collect(&FrameworkAccess::Emitted(&out), seq); !c.ok()) return c;
     return st;
   }

@@ -44,9 +44,17 @@ TEST(ValidatorNode, ABadParameterIsRejectedWithItsName) {
   const Status st = h.Configure("nu: 2");
   EXPECT_NE(st.message().find("parameter 'nu' must be in [0, 1], got 2"), std::string::npos)
       << st.message();
+}
+
+TEST(ValidatorNode, ACoresRefusalNamesTheGraphKeyAndValue) {
+  // In the contract's range but refused by the core's own rule, which names its own field: the
+  // message leads with the graph's key (OptionBinder::IsValid).
   auto even = NodeHarness::FromPlugin(PLUGIN_FILE);
-  EXPECT_NE(even.Configure("median: 4").message().find("median_kernel must be odd"),
-            std::string::npos);
+  EXPECT_EQ(even.Configure("median: 4").message(),
+            "configure failed: parameter 'median' = 4: median_kernel must be odd >= 1");
+  auto one = NodeHarness::FromPlugin(PLUGIN_FILE);
+  EXPECT_EQ(one.Configure("nu: 1").message(),
+            "configure failed: parameter 'nu' = 1: trail_fraction_of_max must be in [0, 1)");
 }
 
 TEST(ValidatorNode, WithoutTheOptionalInputsItSaysNo3d) {

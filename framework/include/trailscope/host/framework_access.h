@@ -22,6 +22,14 @@ class FrameworkAccess {
   // The slot of input `port`, made when it is not there yet.
   static Inputs::Slot& Slot(Inputs* in, const std::string& port) { return in->slot_mut(port); }
   static Emissions& Emitted(Outputs* out) { return out->emitted(); }
+  // emit's promise (node.h): a packet emitted with its seq unset (-1) describes the trigger's
+  // frame and gets the trigger's seq and t_ns. A source's call has no trigger: it stamps its own.
+  static void StampFromTrigger(Outputs* out, const Inputs& in) {
+    if (!in.trigger()) return;
+    for (auto& emission : out->emitted())
+      if (emission.second && emission.second->seq < 0)
+        emission.second->seq = in.seq(), emission.second->t_ns = in.t_ns();
+  }
 };
 
 }  // namespace trailscope::host
