@@ -75,20 +75,25 @@ Sim3 to_sim3(const Eigen::Isometry3d& T) {
 
 class DepthOracleNode final : public Node {
  public:
+  // The ports (trailscope/port.h): declared once, used by the contract and process().
+  static constexpr InputPort<Frame> kFrames{"frames"};
+  static constexpr InputPort<CameraPose> kGtPoses{"gt_poses"};
+  static constexpr InputPort<DepthImage> kGtDepth{"gt_depth"};
+  static constexpr OutputPort<CameraPose> kPoses{"poses"};
+  static constexpr OutputPort<Keyframe> kKeyframes{"keyframes"};
   static NodeContract contract() {
     NodeContract c;
     c.name = "depth_oracle";
     c.doc =
         "ground-truth poses and depth as a depth source (needs the ground-truth folder; not "
         "monocular)";
-    c.input<Frame>("frames", "frames of the ground-truth sequence", SyncPolicy::kTrigger);
-    c.input<CameraPose>("gt_poses", "with from_ports: the true pose of each frame (a gt_* port)",
-                        SyncPolicy::kExact, false);
-    c.input<DepthImage>("gt_depth", "with from_ports: the true depth of each frame (a gt_* port)",
-                        SyncPolicy::kExact, false);
-    c.output<CameraPose>("poses", "the true pose of every frame (scaled when scale != 1)");
-    c.output<Keyframe>("keyframes",
-                       "true inverse depth every keyframe_every frames, degraded as configured");
+    c.input(kFrames, "frames of the ground-truth sequence", SyncPolicy::kTrigger);
+    c.input(kGtPoses, "with from_ports: the true pose of each frame (a gt_* port)",
+            SyncPolicy::kExact, false);
+    c.input(kGtDepth, "with from_ports: the true depth of each frame (a gt_* port)",
+            SyncPolicy::kExact, false);
+    c.output(kPoses, "the true pose of every frame (scaled when scale != 1)");
+    c.output(kKeyframes, "true inverse depth every keyframe_every frames, degraded as configured");
     c.param_path("ground_truth", "", "folder with depth/ and groundtruth.txt (default: --input)");
     c.param_bool("from_ports", false,
                  "take the ground truth from gt_poses and gt_depth (a closed-loop source) instead "
@@ -127,12 +132,12 @@ class DepthOracleNode final : public Node {
   }
 
   Status process(Inputs& in, Outputs& out) override {
-    auto frame = in.get<Frame>("frames");
+    auto frame = in.get(kFrames);
     OracleInput oi;
     oi.seq = frame->seq, oi.t_ns = frame->t_ns, oi.bgr = frame->bgr;
     if (from_ports_) {
-      auto pose = in.get<CameraPose>("gt_poses");
-      auto depth = in.get<DepthImage>("gt_depth");
+      auto pose = in.get(kGtPoses);
+      auto depth = in.get(kGtDepth);
       if (!pose || !depth)
         return Status::Error("frame " + std::to_string(frame->seq) +
                              ": from_ports needs gt_poses and gt_depth connected and present for "
@@ -161,7 +166,7 @@ class DepthOracleNode final : public Node {
     pose->reason = r.ok ? "" : r.reason;
     pose->T_world_cam = to_sim3(r.T_world_cam);
     pose->keyframe = r.is_keyframe;
-    out.emit("poses", pose);
+    out.emit(kPoses, pose);
     if (r.is_keyframe) {
       auto kf = std::make_shared<Keyframe>();
       kf->seq = frame->seq, kf->t_ns = frame->t_ns, kf->id = r.keyframe.id, kf->revision = 0,
@@ -170,7 +175,7 @@ class DepthOracleNode final : public Node {
       kf->density = r.keyframe.density;
       kf->bgr = frame->bgr, kf->grey = frame->grey, kf->camera = frame->camera;
       kf->idepth = r.keyframe.idepth, kf->idepth_var = r.keyframe.variance;
-      out.emit("keyframes", kf);
+      out.emit(kKeyframes, kf);
     }
     return Status::Ok();
   }

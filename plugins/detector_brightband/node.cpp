@@ -34,14 +34,17 @@ const OptionBinder<O>& binder() {
 
 class DetectorBrightbandNode final : public Node {
  public:
+  // The ports (trailscope/port.h): declared once, used by the contract and process().
+  static constexpr InputPort<Frame> kFrames{"frames"};
+  static constexpr OutputPort<TrailEstimate> kTrail{"trail"};
   static NodeContract contract() {
     NodeContract c;
     c.name = "detector_brightband";
     c.doc =
         "baseline: the trail is the brightest vertical band of the lower half of the image (no "
         "texture, geometry or memory; issue 14)";
-    c.input<Frame>("frames", "frames to guess the trail in", SyncPolicy::kTrigger);
-    c.output<TrailEstimate>("trail", "the band as the hypothesis region (at image size)");
+    c.input(kFrames, "frames to guess the trail in", SyncPolicy::kTrigger);
+    c.output(kTrail, "the band as the hypothesis region (at image size)");
     binder().declare(&c);
     return c;
   }
@@ -54,7 +57,7 @@ class DetectorBrightbandNode final : public Node {
   }
 
   Status process(Inputs& in, Outputs& out) override {
-    auto frame = in.get<Frame>("frames");
+    auto frame = in.get(kFrames);
     if (!frame || frame->grey.empty()) return Status::Error("frame without a grey image");
     const BrightBand b = FindBrightestBand(frame->grey, options_);
     auto t = std::make_shared<TrailEstimate>();
@@ -72,7 +75,7 @@ class DetectorBrightbandNode final : public Node {
     t->direction_rad = 0;  // a vertical band points up the image
     t->peak = 1;
     t->area_px = b.band.area();
-    out.emit("trail", t);
+    out.emit(kTrail, t);
     return Status::Ok();
   }
 

@@ -33,12 +33,13 @@ std::string Quoted(const std::string& s) {
 
 class FlightScorerNode final : public Node {
  public:
+  // The ports (trailscope/port.h): declared once, used by the contract and process().
+  static constexpr InputPort<FlightState> kGtFlight{"gt_flight"};
   static NodeContract contract() {
     NodeContract c;
     c.name = "flight_scorer";
     c.doc = "scores a closed-loop flight from its ground truth: flight.json and flight.jsonl";
-    c.input<FlightState>("gt_flight", "the flight's ground truth of every frame",
-                         SyncPolicy::kTrigger);
+    c.input(kGtFlight, "the flight's ground truth of every frame", SyncPolicy::kTrigger);
     c.param_path("path", "", "flight.json to write (default: ${output}/flight.json)");
     c.param_string("scenario", "", "recorded in flight.json");
     c.param_int("world_seed", -1, -1, 1e15, "recorded in flight.json (-1: not recorded)");
@@ -63,7 +64,7 @@ class FlightScorerNode final : public Node {
   }
 
   Status process(Inputs& in, Outputs&) override {
-    auto f = in.get<FlightState>("gt_flight");
+    auto f = in.get(kGtFlight);
     last_ = f;
     trace_ << "{\"seq\":" << f->seq << ",\"t_s\":" << Num(f->t_s) << ",\"x\":" << Num(f->x_m)
            << ",\"y\":" << Num(f->y_m) << ",\"z\":" << Num(f->z_m) << ",\"yaw\":" << Num(f->yaw_rad)

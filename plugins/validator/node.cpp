@@ -44,23 +44,27 @@ const OptionBinder<O>& binder() {
 
 class ValidatorNode final : public Node {
  public:
+  // The ports (trailscope/port.h): declared once, used by the contract and process().
+  static constexpr InputPort<TrailEstimate> kTrail{"trail"};
+  static constexpr InputPort<trailscope::ObstacleMask> kObstacles{"obstacles"};
+  static constexpr InputPort<Frame> kFrames{"frames"};
+  static constexpr InputPort<GroundEstimate> kGround{"ground"};
+  static constexpr OutputPort<Validation> kValidation{"validation"};
   static NodeContract contract() {
     NodeContract c;
     c.name = "validator";
     c.doc =
         "flags frames whose trail hypothesis overlaps obstacles: ok | compromised | no_3d, with a "
         "confidence";
-    c.input<TrailEstimate>("trail", "the detector's estimate (its neural field)",
-                           SyncPolicy::kTrigger);
-    c.input<trailscope::ObstacleMask>("obstacles", "the latest obstacle mask",
-                                      SyncPolicy::kLatestBefore, false)
-        .max_age_ms = 2000;
-    c.input<Frame>("frames", "the frames, for the appearance check (absent: obstacle overlap only)",
-                   SyncPolicy::kExact, false);
-    c.input<GroundEstimate>("ground",
-                            "ground plane: its horizon bounds the appearance check's wedge as it "
-                            "does the detector's",
-                            SyncPolicy::kLatestBefore, false)
+    c.input(kTrail, "the detector's estimate (its neural field)", SyncPolicy::kTrigger);
+    c.input(kObstacles, "the latest obstacle mask", SyncPolicy::kLatestBefore, false).max_age_ms =
+        2000;
+    c.input(kFrames, "the frames, for the appearance check (absent: obstacle overlap only)",
+            SyncPolicy::kExact, false);
+    c.input(kGround,
+            "ground plane: its horizon bounds the appearance check's wedge as it "
+            "does the detector's",
+            SyncPolicy::kLatestBefore, false)
         .max_age_ms = 2000;
     c.param_bool("appearance_check", true,
                  "with frames connected: compromised also when the hypothesis lies off the trail "
@@ -69,7 +73,7 @@ class ValidatorNode final : public Node {
                    "the hypothesis agrees when this fraction of it lies inside that wedge");
     c.param_double("appearance_margin", AppearanceCheckOptions().margin, 0, 2,
                    "that wedge is widened by this fraction of its width on each side");
-    c.output<Validation>("validation", "status, confidence, conflict fraction and rectangles");
+    c.output(kValidation, "status, confidence, conflict fraction and rectangles");
     binder().declare(&c);
     return c;
   }
@@ -90,8 +94,8 @@ class ValidatorNode final : public Node {
   }
 
   trailscope::Status process(Inputs& in, Outputs& out) override {
-    auto trail = in.get<TrailEstimate>("trail");
-    auto mask = in.get<trailscope::ObstacleMask>("obstacles");
+    auto trail = in.get(kTrail);
+    auto mask = in.get(kObstacles);
     std::optional<ObstacleMaskInput> m;
     if (mask && !mask->detector.empty() && !trail->field.empty()) {
       ObstacleMaskInput mi;
@@ -112,10 +116,10 @@ class ValidatorNode final : public Node {
       v->confidence = r.confidence, v->conflict_fraction = r.conflict_fraction,
       v->conflicts = r.conflict_rects;
       v->grid_size = trail->field.size();
-      auto frame = in.get<Frame>("frames");
+      auto frame = in.get(kFrames);
       if (appearance_ && frame) {
         double horizon = trail_wedge::WedgeTracker::kNoHorizon;
-        if (auto g = in.get<GroundEstimate>("ground"); g && g->valid) horizon = g->horizon_row;
+        if (auto g = in.get(kGround); g && g->valid) horizon = g->horizon_row;
         const AppearanceVerdict a = appearance_->Judge(frame->bgr, core_->TrailRegion(trail->field),
                                                        m ? m->mask : cv::Mat(), horizon);
         if (a.judged) {
@@ -131,7 +135,7 @@ class ValidatorNode final : public Node {
         }
       }
     }
-    out.emit("validation", v);
+    out.emit(kValidation, v);
     return trailscope::Status::Ok();
   }
 
