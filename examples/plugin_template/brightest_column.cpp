@@ -1,6 +1,6 @@
 // A minimal trail "detector" as a plugin template: the trail is taken to be the brightest vertical
-// band of the image's lower half. It shows the whole plugin surface: a contract with ports and
-// parameters, configure/process, an output packet, and the exported descriptor.
+// band of the image's lower half. It shows the whole plugin surface: typed ports, a contract with
+// ports and parameters, configure/process, an output packet, and the exported descriptor.
 #include <trailscope/packets.h>
 #include <trailscope/plugin.h>
 
@@ -10,12 +10,17 @@ using namespace trailscope;
 
 class BrightestColumn : public Node {
  public:
+  // Each port once, with its name and packet type (trailscope/port.h): a misspelt port or a packet
+  // of the wrong type is a compile error, not a run-time one.
+  static constexpr InputPort<Frame> kFrames{"frames"};
+  static constexpr OutputPort<TrailEstimate> kTrail{"trail"};
+
   static NodeContract contract() {
     NodeContract c;
     c.name = "brightest_column";
     c.doc = "toy detector: the brightest vertical band of the lower half of the image";
-    c.input<Frame>("frames", "frames to look at", SyncPolicy::kTrigger);
-    c.output<TrailEstimate>("trail", "a band-shaped hypothesis");
+    c.input(kFrames, "frames to look at", SyncPolicy::kTrigger);
+    c.output(kTrail, "a band-shaped hypothesis");
     c.param_double("band_fraction", 0.2, 0.01, 1.0, "band width as a fraction of the image width");
     return c;
   }
@@ -26,7 +31,7 @@ class BrightestColumn : public Node {
   }
 
   Status process(Inputs& in, Outputs& out) override {
-    auto frame = in.get<Frame>("frames");
+    auto frame = in.get(kFrames);
     cv::Mat small;
     cv::resize(frame->grey, small, cv::Size(80, 60), 0, 0, cv::INTER_AREA);
     cv::Mat columns;
@@ -39,7 +44,7 @@ class BrightestColumn : public Node {
       if (s > best_sum) best_sum = s, best = x;
     }
     auto t = std::make_shared<TrailEstimate>();
-    t->seq = frame->seq, t->t_ns = frame->t_ns, t->image_size = frame->bgr.size();
+    t->image_size = frame->bgr.size();  // seq and t_ns left unset: emit stamps the trigger's
     t->field = cv::Mat::zeros(60, 80, CV_32F);
     t->region = cv::Mat::zeros(60, 80, CV_8U);
     t->field(cv::Rect(best, 30, w, 30)).setTo(1.0f);
@@ -48,7 +53,7 @@ class BrightestColumn : public Node {
     t->bbox = cv::Rect2d(best * sx, 30 * sy, w * sx, 30 * sy);
     t->centroid = {t->bbox.x + t->bbox.width / 2, t->bbox.y + t->bbox.height / 2};
     t->peak = 1, t->area_px = t->bbox.area(), t->valid = true;
-    out.emit("trail", t);
+    out.emit(kTrail, t);
     return Status::Ok();
   }
 

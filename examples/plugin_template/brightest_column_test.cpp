@@ -19,7 +19,7 @@ TEST(BrightestColumn, ABadParameterIsRejectedWithItsName) {
 TEST(BrightestColumn, FindsTheBrightBand) {
   auto h = NodeHarness::FromPlugin(PLUGIN_FILE);
   ASSERT_TRUE(h.Configure("band_fraction: 0.25").ok());
-  auto frame = NodeHarness::Make<trailscope::Frame>(0, 0);
+  auto frame = NodeHarness::Make<trailscope::Frame>(3, 3000);
   frame->grey = cv::Mat(60, 80, CV_8U, cv::Scalar(10));
   frame->grey.colRange(40, 60).setTo(250);  // the 20-column band [40, 60)
   cv::cvtColor(frame->grey, frame->bgr, cv::COLOR_GRAY2BGR);
@@ -27,4 +27,6 @@ TEST(BrightestColumn, FindsTheBrightBand) {
   auto trail = h.EmittedAs<trailscope::TrailEstimate>("trail");
   ASSERT_EQ(trail.size(), 1u);
   EXPECT_EQ(trail[0]->bbox, cv::Rect2d(40, 30, 20, 30));
+  EXPECT_EQ(trail[0]->seq, 3);  // the frame's, stamped by emit
+  EXPECT_EQ(trail[0]->t_ns, 3000);
 }
