@@ -450,24 +450,30 @@ const OptionBinder<W>& wedge_binder() {
 
 class DetectorSwarmNode final : public Node {
  public:
+  // The ports (trailscope/port.h): declared once, used by the contract and process().
+  static constexpr InputPort<Frame> kFrames{"frames"};
+  static constexpr InputPort<ObstacleMask> kObstacles{"obstacles"};
+  static constexpr InputPort<GroundEstimate> kGround{"ground"};
+  static constexpr InputPort<CameraPose> kPoses{"poses"};
+  static constexpr OutputPort<TrailEstimate> kTrail{"trail"};
   static NodeContract contract() {
     NodeContract c;
     c.name = "detector_swarm";
     c.doc =
         "saliency swarm trail detector (Santana et al. 2013) with the 3-D extensions of Silva et "
         "al.";
-    c.input<Frame>("frames", "frames to detect the trail in", SyncPolicy::kTrigger);
-    c.input<ObstacleMask>("obstacles", "obstacle mask; absent or stale = the original 2-D detector",
-                          SyncPolicy::kLatestBefore, false)
+    c.input(kFrames, "frames to detect the trail in", SyncPolicy::kTrigger);
+    c.input(kObstacles, "obstacle mask; absent or stale = the original 2-D detector",
+            SyncPolicy::kLatestBefore, false)
         .max_age_ms = 2000;
-    c.input<GroundEstimate>("ground",
-                            "ground plane: h_max from the camera pitch (paper), the horizon that "
-                            "bounds the wedge's apex (wedge)",
-                            SyncPolicy::kLatestBefore, false)
+    c.input(kGround,
+            "ground plane: h_max from the camera pitch (paper), the horizon that "
+            "bounds the wedge's apex (wedge)",
+            SyncPolicy::kLatestBefore, false)
         .max_age_ms = 2000;
-    c.input<CameraPose>("poses", "the depth source's poses; needed with trigger: keyframes",
-                        SyncPolicy::kExact, false);
-    c.output<TrailEstimate>("trail", "the neural field, the hypothesis region and its geometry");
+    c.input(kPoses, "the depth source's poses; needed with trigger: keyframes", SyncPolicy::kExact,
+            false);
+    c.output(kTrail, "the neural field, the hypothesis region and its geometry");
     c.param_enum("trigger", "every_frame", {"every_frame", "keyframes"},
                  "run on every frame, or only where the depth source made a keyframe (the paper's "
                  "evaluation)");
@@ -498,9 +504,9 @@ class DetectorSwarmNode final : public Node {
   }
 
   Status process(Inputs& in, Outputs& out) override {
-    auto frame = in.get<Frame>("frames");
+    auto frame = in.get(kFrames);
     if (keyframes_only_) {
-      auto pose = in.get<CameraPose>("poses");
+      auto pose = in.get(kPoses);
       if (!pose)
         return Status::Error(
             "trigger: keyframes needs the 'poses' input connected to a depth source");
@@ -510,9 +516,9 @@ class DetectorSwarmNode final : public Node {
     Obstacles3D aid;
     bool have_aid = false;
     if (use_3d_) {
-      if (auto m = in.get<ObstacleMask>("obstacles"); m && !m->detector.empty())
+      if (auto m = in.get(kObstacles); m && !m->detector.empty())
         aid.mask = m->detector, have_aid = true;
-      if (auto g = in.get<GroundEstimate>("ground"); g && g->valid) {
+      if (auto g = in.get(kGround); g && g->valid) {
         aid.pitch_rad = g->pitch_rad, aid.horizon_row = g->horizon_row, have_aid = true;
       }
     }
@@ -524,7 +530,7 @@ class DetectorSwarmNode final : public Node {
     t->peak = r.peak;
     t->area_px = r.area_px, t->used_3d = r.used_3d, t->learning = r.learning;
     if (!r.obstacle_mask.empty()) t->used_obstacles = r.obstacle_mask * 255;
-    out.emit("trail", t);
+    out.emit(kTrail, t);
     return Status::Ok();
   }
 
@@ -533,8 +539,8 @@ class DetectorSwarmNode final : public Node {
     cv::Mat mask;
     double horizon = trail_wedge::WedgeTracker::kNoHorizon;
     if (use_3d_) {
-      if (auto m = in.get<ObstacleMask>("obstacles"); m && !m->detector.empty()) mask = m->detector;
-      if (auto g = in.get<GroundEstimate>("ground"); g && g->valid) horizon = g->horizon_row;
+      if (auto m = in.get(kObstacles); m && !m->detector.empty()) mask = m->detector;
+      if (auto g = in.get(kGround); g && g->valid) horizon = g->horizon_row;
     }
     const W& o = wedge_->options();
     features_.Compute(frame.bgr, mask, o.features);
@@ -558,7 +564,7 @@ class DetectorSwarmNode final : public Node {
     if (t->used_3d)
       cv::resize(features_.obstacles() * 255, t->used_obstacles, kFieldSize, 0, 0,
                  cv::INTER_NEAREST);
-    out.emit("trail", t);
+    out.emit(kTrail, t);
     return Status::Ok();
   }
 
