@@ -57,6 +57,12 @@ const OptionBinder<O>& binder() {
 
 class ControllerTrailNode final : public Node {
  public:
+  // The ports (trailscope/port.h): declared once, used by the contract and process().
+  static constexpr InputPort<Frame> kFrames{"frames"};
+  static constexpr InputPort<TrailEstimate> kTrail{"trail"};
+  static constexpr InputPort<GroundEstimate> kGround{"ground"};
+  static constexpr InputPort<Validation> kValidation{"validation"};
+  static constexpr OutputPort<DroneCommand> kCommands{"commands"};
   static NodeContract contract() {
     NodeContract c;
     c.name = "controller_trail";
@@ -64,16 +70,15 @@ class ControllerTrailNode final : public Node {
         "drone commands (yaw rate, lateral velocity, forward speed) from the trail estimate, "
         "ground "
         "plane and validation";
-    c.input<Frame>("frames", "every frame (runs the node; its camera gives the intrinsics)",
-                   SyncPolicy::kTrigger);
-    c.input<TrailEstimate>("trail", "the detector's estimate (absent: no trail seen)",
-                           SyncPolicy::kExact, false);
-    c.input<GroundEstimate>("ground", "the ground plane, for the pitch of the camera",
-                            SyncPolicy::kLatestBefore, false)
+    c.input(kFrames, "every frame (runs the node; its camera gives the intrinsics)",
+            SyncPolicy::kTrigger);
+    c.input(kTrail, "the detector's estimate (absent: no trail seen)", SyncPolicy::kExact, false);
+    c.input(kGround, "the ground plane, for the pitch of the camera", SyncPolicy::kLatestBefore,
+            false)
         .max_age_ms = 2000;
-    c.input<Validation>("validation", "the validator's verdict: compromised slows the drone",
-                        SyncPolicy::kExact, false);
-    c.output<DroneCommand>("commands", "the commands for the next frame period");
+    c.input(kValidation, "the validator's verdict: compromised slows the drone", SyncPolicy::kExact,
+            false);
+    c.output(kCommands, "the commands for the next frame period");
     c.param_bool("straight", false,
                  "ignore the trail and fly straight ahead at cruise speed (the no-detector "
                  "baseline; trailscope fly sets it for a config without a detector)");
@@ -92,13 +97,13 @@ class ControllerTrailNode final : public Node {
   }
 
   Status process(Inputs& in, Outputs& out) override {
-    auto frame = in.get<Frame>("frames");
+    auto frame = in.get(kFrames);
     std::shared_ptr<const CameraModel> cam = frame->camera ? frame->camera : ctx_->camera();
     Intrinsics k;
     if (cam) k = {cam->fx, cam->fy, cam->cx, cam->cy};
     TrailObservation t;
     t.connected = !straight_;
-    if (auto trail = in.get<TrailEstimate>("trail")) {
+    if (auto trail = in.get(kTrail)) {
       t.valid = trail->valid;
       t.u = trail->centroid.x, t.v = trail->centroid.y, t.direction_rad = trail->direction_rad;
       // Estimates at another size than the frame (none today) would be scaled to it.
@@ -110,7 +115,7 @@ class ControllerTrailNode final : public Node {
     GroundObservation g;
     if (auto ground = in.get<GroundEstimate>("ground")) g.valid = ground->valid, g.n = ground->n;
     Verdict verdict = Verdict::kNone;
-    if (auto v = in.get<Validation>("validation"))
+    if (auto v = in.get(kValidation))
       verdict = v->status == ValidationStatus::kOk            ? Verdict::kOk
                 : v->status == ValidationStatus::kCompromised ? Verdict::kCompromised
                                                               : Verdict::kNo3d;
@@ -119,7 +124,7 @@ class ControllerTrailNode final : public Node {
     cmd->seq = frame->seq, cmd->t_ns = frame->t_ns;
     cmd->forward_mps = c.forward_mps, cmd->lateral_mps = c.lateral_mps;
     cmd->yaw_rate_rps = c.yaw_rate_rps, cmd->mode = c.mode;
-    out.emit("commands", cmd);
+    out.emit(kCommands, cmd);
     return Status::Ok();
   }
 

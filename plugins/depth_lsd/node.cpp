@@ -170,6 +170,10 @@ trailscope::Sim3 to_packet(const depth_lsd::Sim3& s) {
 
 class DepthLsdNode final : public Node {
  public:
+  // The ports (trailscope/port.h): declared once, used by the contract and process().
+  static constexpr InputPort<Frame> kFrames{"frames"};
+  static constexpr OutputPort<CameraPose> kPoses{"poses"};
+  static constexpr OutputPort<trailscope::Keyframe> kKeyframes{"keyframes"};
   ~DepthLsdNode() override {
     if (slam_) slam_->StopMappingThread();  // before the members the callback uses go
   }
@@ -178,10 +182,10 @@ class DepthLsdNode final : public Node {
     NodeContract c;
     c.name = "depth_lsd";
     c.doc = "semi-dense direct monocular SLAM in the manner of LSD-SLAM (the paper's 3-D source)";
-    c.input<Frame>("frames", "every frame; tracking needs them all", SyncPolicy::kTrigger);
-    c.output<CameraPose>("poses", "a pose and tracking state for every frame");
-    c.output<trailscope::Keyframe>(
-        "keyframes", "semi-dense keyframes: a packet per revision, final when it stops changing");
+    c.input(kFrames, "every frame; tracking needs them all", SyncPolicy::kTrigger);
+    c.output(kPoses, "a pose and tracking state for every frame");
+    c.output(kKeyframes,
+             "semi-dense keyframes: a packet per revision, final when it stops changing");
     c.param_int("width", 0, 0, 8192,
                 "resize frames to this width first (0 = the frames' width; any size works: the "
                 "core crops to the centred multiple-of-16 window)");
@@ -209,7 +213,7 @@ class DepthLsdNode final : public Node {
   }
 
   Status process(Inputs& in, Outputs& out) override {
-    auto frame = in.get<Frame>("frames");
+    auto frame = in.get(kFrames);
     if (!frame->camera)
       return Status::Error("frame " + std::to_string(frame->seq) + " carries no camera");
     if (!slam_) {
@@ -226,7 +230,7 @@ class DepthLsdNode final : public Node {
         slam_->StartMappingThread([this](MapUpdate u) {
           RecordStages(u.timings);
           for (const KeyframeSnapshot& s : u.changed)
-            ctx_->emit_async("keyframes", ToPacket(s, TakeColour(s)));
+            ctx_->emit_async(kKeyframes, ToPacket(s, TakeColour(s)));
         });
     }
     cv::Mat grey = frame->grey;
@@ -244,7 +248,7 @@ class DepthLsdNode final : public Node {
     pose->reason = r.reason;
     if (r.pose_valid) pose->T_world_cam = to_packet(r.T_world_cam);
     pose->keyframe = r.is_new_keyframe;
-    out.emit("poses", pose);
+    out.emit(kPoses, pose);
     RecordStages(r.timings);
     // Threaded, the frame's keyframe (if it asked for one) is made later: its colour waits here.
     if (threaded_ && r.is_new_keyframe && r.changed_keyframes.empty()) {
@@ -255,7 +259,7 @@ class DepthLsdNode final : public Node {
       const KeyframeSnapshot s = slam_->Snapshot(id);
       cv::Mat bgr;
       if (s.seq == frame->seq) bgr = frame->bgr;
-      out.emit("keyframes", ToPacket(s, bgr));
+      out.emit(kKeyframes, ToPacket(s, bgr));
     }
     return Status::Ok();
   }

@@ -105,15 +105,19 @@ trailscope::Sim3 ToPacket(const Sim3Pose& p) {
 
 class DepthSfmNode final : public Node {
  public:
+  // The ports (trailscope/port.h): declared once, used by the contract and process().
+  static constexpr InputPort<Frame> kFrames{"frames"};
+  static constexpr OutputPort<CameraPose> kPoses{"poses"};
+  static constexpr OutputPort<trailscope::Keyframe> kKeyframes{"keyframes"};
   static NodeContract contract() {
     NodeContract c;
     c.name = "depth_sfm";
     c.doc =
         "sparse SfM: FAST+KLT, OpenGV 5-point init and P3P tracking, Ceres local bundle adjustment";
-    c.input<Frame>("frames", "every frame; tracking needs them all", SyncPolicy::kTrigger);
-    c.output<CameraPose>("poses", "a pose and tracking state for every frame");
-    c.output<trailscope::Keyframe>(
-        "keyframes", "sparse keyframes: a packet per revision, final when out of the BA window");
+    c.input(kFrames, "every frame; tracking needs them all", SyncPolicy::kTrigger);
+    c.output(kPoses, "a pose and tracking state for every frame");
+    c.output(kKeyframes,
+             "sparse keyframes: a packet per revision, final when out of the BA window");
     Binder().declare(&c);
     return c;
   }
@@ -131,7 +135,7 @@ class DepthSfmNode final : public Node {
   }
 
   trailscope::Status process(Inputs& in, Outputs& out) override {
-    auto frame = in.get<Frame>("frames");
+    auto frame = in.get(kFrames);
     if (!frame->camera)
       return trailscope::Status::Error("frame " + std::to_string(frame->seq) +
                                        " carries no camera");
@@ -148,7 +152,7 @@ class DepthSfmNode final : public Node {
     pose->reason = r.reason;
     if (r.pose_valid) pose->T_world_cam = ToPacket(r.T_world_cam);
     pose->keyframe = r.is_new_keyframe;
-    out.emit("poses", pose);
+    out.emit(kPoses, pose);
     for (const auto& s : r.keyframes) emit(out, s, frame.get());
     return trailscope::Status::Ok();
   }
@@ -169,7 +173,7 @@ class DepthSfmNode final : public Node {
     kf->grey = s.grey, kf->idepth = s.inverse_depth, kf->idepth_var = s.variance,
     kf->camera = camera_;
     if (frame && frame->seq == s.seq) kf->bgr = frame->bgr;
-    out.emit("keyframes", kf);
+    out.emit(kKeyframes, kf);
   }
 
   SfmOptions options_;

@@ -176,6 +176,13 @@ PinholeCamera to_core(const CameraModel& c) { return {c.fx, c.fy, c.cx, c.cy, c.
 
 class GroundRansacNode final : public Node {
  public:
+  // The ports (trailscope/port.h): declared once, used by the contract and process().
+  static constexpr InputPort<Frame> kFrames{"frames"};
+  static constexpr InputPort<trailscope::Keyframe> kKeyframes{"keyframes"};
+  static constexpr InputPort<CameraPose> kPoses{"poses"};
+  static constexpr OutputPort<GroundEstimate> kGround{"ground"};
+  static constexpr OutputPort<trailscope::ObstacleMask> kObstacles{"obstacles"};
+  static constexpr OutputPort<PointCloud> kClouds{"clouds"};
   static NodeContract contract() {
     NodeContract c;
     c.name = "ground_ransac";
@@ -183,17 +190,14 @@ class GroundRansacNode final : public Node {
         "ground plane, camera pitch/roll and obstacle masks from keyframe depth (PCL); masks "
         "re-projected every frame";
     c.slow = true;
-    c.input<Frame>("frames", "every frame (runs the node; the mask is re-projected into it)",
-                   SyncPolicy::kTrigger);
-    c.input<trailscope::Keyframe>("keyframes", "keyframe revisions from a depth source",
-                                  SyncPolicy::kQueue)
-        .queue_size = 256;
-    c.input<CameraPose>("poses", "the tracked pose of each frame", SyncPolicy::kExact);
-    c.output<GroundEstimate>("ground",
-                             "the ground plane in the frame's camera, pitch, roll, horizon row");
-    c.output<trailscope::ObstacleMask>("obstacles",
-                                       "obstacle mask at frame size and the detector's 80x60");
-    c.output<PointCloud>("clouds", "each keyframe's accumulated cloud with ground/obstacle labels");
+    c.input(kFrames, "every frame (runs the node; the mask is re-projected into it)",
+            SyncPolicy::kTrigger);
+    c.input(kKeyframes, "keyframe revisions from a depth source", SyncPolicy::kQueue).queue_size =
+        256;
+    c.input(kPoses, "the tracked pose of each frame", SyncPolicy::kExact);
+    c.output(kGround, "the ground plane in the frame's camera, pitch, roll, horizon row");
+    c.output(kObstacles, "obstacle mask at frame size and the detector's 80x60");
+    c.output(kClouds, "each keyframe's accumulated cloud with ground/obstacle labels");
     c.param_int("segment_every_revisions", 5, 1, 1000000,
                 "re-segment a revised keyframe after this many revisions (new and final keyframes "
                 "always are)");
@@ -216,12 +220,12 @@ class GroundRansacNode final : public Node {
   }
 
   Status process(Inputs& in, Outputs& out) override {
-    auto frame = in.get<Frame>("frames");
+    auto frame = in.get(kFrames);
     bool keyframe_here = false;
     // Only the newest revision of each keyframe in the queue matters (a newer one replaces an
     // older).
     std::map<int64_t, std::shared_ptr<const trailscope::Keyframe>> newest;
-    for (const auto& kf : in.queue<trailscope::Keyframe>("keyframes"))
+    for (const auto& kf : in.queue(kKeyframes))
       if (kf->camera && !kf->idepth.empty() &&
           (!newest.count(kf->id) || newest[kf->id]->revision <= kf->revision))
         newest[kf->id] = kf;
@@ -255,11 +259,11 @@ class GroundRansacNode final : public Node {
         cloud->points.push_back(lp.position);
         cloud->labels.push_back(lp.label);
       }
-      out.emit("clouds", cloud);
+      out.emit(kClouds, cloud);
       keyframe_here |= kf->seq == frame->seq;
       kf_times_[kf->id] = {kf->seq, kf->t_ns};
     }
-    auto pose = in.get<CameraPose>("poses");
+    auto pose = in.get(kPoses);
     if (!reproject_ || keyframe_here || !pose || pose->tracking != TrackingState::kOk ||
         !frame->camera)
       return Status::Ok();
@@ -273,7 +277,7 @@ class GroundRansacNode final : public Node {
     g->seq = frame->seq, g->t_ns = frame->t_ns, g->keyframe_id = f.source_keyframe_id,
     g->valid = true;
     fill_plane(g.get(), f.plane, f.attitude);
-    out.emit("ground", g);
+    out.emit(kGround, g);
     emit_mask(out, frame->seq, frame->t_ns, src.first, src.second, f.mask, true, frame->bgr.size());
     return Status::Ok();
   }
@@ -329,7 +333,7 @@ class GroundRansacNode final : public Node {
     g->seq = kf.seq, g->t_ns = kf.t_ns, g->keyframe_id = kf.id, g->valid = valid,
     g->reason = reason, g->inliers = inliers;
     if (valid) fill_plane(g.get(), plane, a);
-    out.emit("ground", g);
+    out.emit(kGround, g);
   }
   static void emit_mask(Outputs& out, int64_t seq, int64_t t_ns, int64_t data_seq,
                         int64_t data_t_ns, const ground_ransac::ObstacleMask& m, bool reprojected,
@@ -343,7 +347,7 @@ class GroundRansacNode final : public Node {
       cv::resize(m.binary, p->full, frame_size, 0, 0, cv::INTER_NEAREST);
       cv::resize(m.graded, p->graded, frame_size, 0, 0, cv::INTER_NEAREST);
     }
-    out.emit("obstacles", p);
+    out.emit(kObstacles, p);
   }
 
   std::unique_ptr<GroundRansac> core_;

@@ -23,22 +23,26 @@ namespace {
 
 class SourceTrailsimLiveNode final : public Node {
  public:
+  // The ports (trailscope/port.h): declared once, used by the contract and process().
+  static constexpr InputPort<trailscope::DroneCommand> kCommands{"commands"};
+  static constexpr OutputPort<Frame> kFrames{"frames"};
+  static constexpr OutputPort<CameraPose> kGtPoses{"gt_poses"};
+  static constexpr OutputPort<DepthImage> kGtDepth{"gt_depth"};
+  static constexpr OutputPort<FlightState> kGtFlight{"gt_flight"};
   static NodeContract contract() {
     NodeContract c;
     c.name = "source_trailsim_live";
     c.doc =
         "closed-loop trailsim flight: renders the frame at the pose the controller's commands "
         "fly to; ground truth on gt_* ports";
-    c.input<trailscope::DroneCommand>(
-        "commands",
-        "the controller's commands (connect as a back edge); absent: keep the "
-        "last, at first straight ahead at speed_mps",
-        SyncPolicy::kExact, false);
-    c.output<Frame>("frames", "the rendered frame (image effects of the scenario applied)");
-    c.output<CameraPose>("gt_poses", "ground truth: the camera pose T_world_cam of the frame");
-    c.output<DepthImage>("gt_depth", "ground truth: depth along the optical axis, metres");
-    c.output<FlightState>("gt_flight",
-                          "ground truth: progress, offset, clearance and the end of the flight");
+    c.input(kCommands,
+            "the controller's commands (connect as a back edge); absent: keep the "
+            "last, at first straight ahead at speed_mps",
+            SyncPolicy::kExact, false);
+    c.output(kFrames, "the rendered frame (image effects of the scenario applied)");
+    c.output(kGtPoses, "ground truth: the camera pose T_world_cam of the frame");
+    c.output(kGtDepth, "ground truth: depth along the optical axis, metres");
+    c.output(kGtFlight, "ground truth: progress, offset, clearance and the end of the flight");
     c.param_string("scenario", "curved", "trailsim scenario (straight, curved, fork, ...)");
     c.param_int("seed", 1, 0, 1e15, "world seed");
     c.param_double("length_m", 100, 0.5, 1e5, "flight length along the trail: the world's end");
@@ -139,7 +143,7 @@ class SourceTrailsimLiveNode final : public Node {
     if (next_ > 0) {
       // The command the controller gave for the previous frame (a back edge), or the last one.
       VelocityCommand next = command_;
-      if (auto c = in.get<trailscope::DroneCommand>("commands")) {
+      if (auto c = in.get(kCommands)) {
         next.forward_mps = c->forward_mps;
         next.lateral_mps = c->lateral_mps;
         next.yaw_rate_rps = c->yaw_rate_rps;
@@ -197,16 +201,16 @@ class SourceTrailsimLiveNode final : public Node {
     frame->bgr = f.bgr;
     cv::cvtColor(f.bgr, frame->grey, cv::COLOR_BGR2GRAY);
     frame->camera = frame_camera_;
-    out.emit("frames", frame);
+    out.emit(kFrames, frame);
     auto pose = std::make_shared<CameraPose>();
     pose->seq = next_, pose->t_ns = t_ns;
     pose->T_world_cam = Sim3(Eigen::Quaterniond(T.linear()), T.translation(), 1.0);
     pose->tracking = TrackingState::kOk;
-    out.emit("gt_poses", pose);
+    out.emit(kGtPoses, pose);
     auto depth = std::make_shared<DepthImage>();
     depth->seq = next_, depth->t_ns = t_ns;
     depth->depth_m = f.depth_m;
-    out.emit("gt_depth", depth);
+    out.emit(kGtDepth, depth);
     auto fs = std::make_shared<FlightState>();
     fs->seq = next_, fs->t_ns = t_ns;
     const DroneState& d = drone_->state();
@@ -219,7 +223,7 @@ class SourceTrailsimLiveNode final : public Node {
     fs->skipped = skipped_;
     fs->mean_latency_ms = next_ > 0 ? 1000.0 * latency_sum_s_ / next_ : 0.0;
     fs->end_reason = EndReasonName(st.end);
-    out.emit("gt_flight", fs);
+    out.emit(kGtFlight, fs);
     ++next_;
     return Status::Ok();
   }
