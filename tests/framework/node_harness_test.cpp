@@ -107,9 +107,10 @@ PacketPtr MakeFrame(int64_t seq, int64_t t_ns) { return NodeHarness::Make<Frame>
 TEST(NodeHarness, TypedPortsAndEmitStampsAnUnsetSeqFromTheTrigger) {
   auto h = NodeHarness::Of<Typed>();
   ASSERT_TRUE(h.Configure().ok());
-  ASSERT_TRUE(h.Push("ground", NodeHarness::Make<GroundEstimate>(3, 30 * kMs)).ok());
-  ASSERT_TRUE(h.Push("frames", MakeFrame(4, 45 * kMs)).ok());
-  const auto mine = h.EmittedAs<Validation>("mine");
+  // The test side may name the ports by the node's constants too.
+  ASSERT_TRUE(h.Push(Typed::kGround, NodeHarness::Make<GroundEstimate>(3, 30 * kMs)).ok());
+  ASSERT_TRUE(h.Push(Typed::kFrames, NodeHarness::Make<Frame>(4, 45 * kMs)).ok());
+  const auto mine = h.EmittedAs(Typed::kMine);
   ASSERT_EQ(mine.size(), 1u);
   EXPECT_EQ(mine[0]->seq, 4);
   EXPECT_EQ(mine[0]->t_ns, 45 * kMs);

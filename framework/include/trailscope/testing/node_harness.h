@@ -28,6 +28,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -99,6 +100,14 @@ class NodeHarness {
   // node throws becomes an error Status, as in a run). A packet of another type than the port's, or
   // an emission on a port the contract does not declare with that type, fails the call.
   Status Push(const std::string& port, PacketPtr packet);
+  // The same with a linked node's typed port constant (port.h): a packet of another type does not
+  // compile.
+  template <class T, class U>
+  Status Push(InputPort<T> port, std::shared_ptr<U> packet) {
+    static_assert(std::is_same<T, std::remove_const_t<U>>::value,
+                  "the packet's type is not the port's");
+    return Push(std::string(port.name), std::static_pointer_cast<const Packet>(std::move(packet)));
+  }
   // A source (no trigger input): one call of process(), its back edges holding what was pushed to
   // them for the frame it emitted last. EndOfStream when the source is done.
   Status Step();
@@ -115,6 +124,11 @@ class NodeHarness {
       if (std::strcmp(p->type_key(), T::kTypeKey) == 0)
         out.push_back(std::static_pointer_cast<const T>(p));
     return out;
+  }
+  // What came out on a linked node's typed output port (port.h).
+  template <class T>
+  std::vector<std::shared_ptr<const T>> EmittedAs(OutputPort<T> port) const {
+    return EmittedAs<T>(port.name);
   }
   void ClearEmitted();
   // What the node saw in its last call of process(): ages, staleness and queues per input.
