@@ -131,6 +131,7 @@ class DepthSfmNode final : public Node {
           "depth_sfm needs a camera: pass --camera, set camera: in the graph, or put camera.yaml "
           "in the input folder");
     seed_ = ctx.seed();
+    ctx_ = &ctx;
     return trailscope::Status::Ok();
   }
 
@@ -154,6 +155,7 @@ class DepthSfmNode final : public Node {
     pose->keyframe = r.is_new_keyframe;
     out.emit(kPoses, pose);
     for (const auto& s : r.keyframes) emit(out, s, frame.get());
+    RecordStages(r.timings);
     return trailscope::Status::Ok();
   }
 
@@ -176,6 +178,18 @@ class DepthSfmNode final : public Node {
     out.emit(kKeyframes, kf);
   }
 
+  // --profile: the core's stage times (wall ms), each stage counted in the calls that ran it.
+  void RecordStages(const StageTimings& t) {
+    if (!ctx_->profiling()) return;
+    const std::pair<const char*, double> stages[] = {
+        {"pyramid", t.pyramid_ms},  {"tracking", t.tracking_ms}, {"pose", t.pose_ms},
+        {"init", t.init_ms},        {"mapping", t.mapping_ms},   {"ba", t.ba_ms},
+        {"snapshot", t.snapshot_ms}};
+    for (const auto& [name, ms] : stages)
+      if (ms > 0) ctx_->record_stage(name, ms);
+  }
+
+  NodeContext* ctx_ = nullptr;
   SfmOptions options_;
   uint64_t seed_ = 0;
   std::shared_ptr<const CameraModel> camera_;

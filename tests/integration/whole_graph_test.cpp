@@ -210,7 +210,23 @@ TEST_P(SlamPipeline, TracksCurvedAndKeepsTheTrajectory) {
   const std::string config = GetParam();
   const std::string name = fs::path(config).stem().string() + "_curved";
   const std::string seq = Sequence("curved", 120);
-  ASSERT_TRUE(RunGraph(config, seq, name, {}, true).ok);
+  RunSpec spec;
+  spec.config = config, spec.input = seq, spec.output = RunDir(name);
+  spec.save_keyframes = true;
+  spec.profile = true;
+  const RunReport run = RunConfig(spec);
+  ASSERT_TRUE(run.ok) << run.error;
+  // --profile: the depth source's core stages, each counted once in a call that ran it.
+  const host::NodeStats* depth = nullptr;
+  for (const auto& n : run.result.nodes)
+    if (n.id == "depth") depth = &n;
+  ASSERT_NE(depth, nullptr);
+  for (const char* stage : {"pyramid", "tracking"}) {
+    ASSERT_TRUE(depth->stages.count(stage)) << stage;
+    EXPECT_GE(depth->stages.at(stage).calls, depth->calls / 2) << stage;
+    EXPECT_LE(depth->stages.at(stage).calls, depth->calls) << stage;
+    EXPECT_GT(depth->stages.at(stage).total_ms, 0.0) << stage;
+  }
   const TrajectoryScores t = ScoreTrajectory(RunDir(name), seq);
   const DepthScores d = ScoreKeyframeDepth(RunDir(name), seq);
   const GroundScores g = ScoreGround(RunDir(name), seq);
