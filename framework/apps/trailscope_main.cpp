@@ -9,6 +9,9 @@
 #include <trailscope/host/runner.h>
 #include <trailscope/host/stop_signals.h>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <cstdio>
 #include <cstdlib>
@@ -504,9 +507,22 @@ int cmd_fly(Args a) {
   return rc;
 }
 
+// Frames, keyframe images and their copies (0.3-2.5 MB each) come and go every frame. With glibc's
+// defaults each is a fresh mmap, or the heap top is given back and faulted in again, and the page
+// faults cost more than some of the work done on them
+// (docs/notes/2026-12-22-realtime-page-faults.md). They stay in the heap instead: no mmap below 32
+// MB, trimmed only past 256 MB free at the top.
+void KeepImageBuffersInTheHeap() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  KeepImageBuffersInTheHeap();
 #ifdef TRAILSCOPE_HAS_ROS
   trailscope::ros1::RegisterBagFormat();  // source_video reads --input flight.bag
 #endif

@@ -217,9 +217,13 @@ struct SparseSfm::State {
     s.final = final;
     s.T_world_cam = ToSim3(kf.T_cam_world().inverse());
     s.density = DepthDensity::kSparse;
+    // Filled with std::fill_n: OpenCV's fill with a non-zero scalar (cv::Mat(..., cv::Scalar))
+    // copies it 48 bytes at a time and took most of a snapshot's time.
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    s.inverse_depth = cv::Mat(K.height, K.width, CV_32F, cv::Scalar(nan));
-    s.variance = cv::Mat(K.height, K.width, CV_32F, cv::Scalar(nan));
+    s.inverse_depth.create(K.height, K.width, CV_32F);
+    s.variance.create(K.height, K.width, CV_32F);
+    std::fill_n(s.inverse_depth.ptr<float>(), s.inverse_depth.total(), nan);
+    std::fill_n(s.variance.ptr<float>(), s.variance.total(), nan);
     s.grey = kf.grey.clone();
     for (const PixelDepth& d : depths) {
       float& cell_var = s.variance.at<float>(d.v, d.u);

@@ -7,6 +7,7 @@
 // (a crop moves the principal point, not the camera).
 #pragma once
 
+#include <algorithm>
 #include <opencv2/core.hpp>
 #include <stdexcept>
 #include <string>
@@ -49,7 +50,12 @@ struct WorkWindow {
 
   // A work-sized CV_32F image placed into an input-sized one filled with `outside`.
   cv::Mat Embed(const cv::Mat& work_image, float outside) const {
-    cv::Mat out(input.height, input.width, CV_32F, cv::Scalar(outside));
+    cv::Mat out(input.height, input.width, CV_32F);
+    // std::fill_n, not a cv::Scalar fill (OpenCV copies a non-zero scalar 48 bytes at a time),
+    // and only when the copy below leaves pixels unwritten.
+    if (rect.size() != out.size() || work_image.size() != rect.size() ||
+        work_image.type() != CV_32F)
+      std::fill_n(out.ptr<float>(), out.total(), outside);
     work_image.copyTo(out(rect));
     return out;
   }
