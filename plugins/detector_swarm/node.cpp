@@ -336,6 +336,11 @@ const OptionBinder<W>& wedge_binder() {
     b.flag(
         "wedge_exclude_obstacles", [](W& o) -> bool& { return o.features.exclude_obstacles; },
         "appearance statistics over non-obstacle pixels only");
+    b.integer(
+        "wedge_appearance_bins", [](W& o) -> int& { return o.features.appearance_bins; }, 0,
+        trail_wedge::kMaxAppearanceBins,
+        "bins per L*, a*, b* channel of the rarity histograms, edges at the frame's quantiles "
+        "(0: none; 1 is refused)");
     b.real(
         "wedge_flank_width", [](W& o) -> double& { return o.score.flank_width; }, 0.01, 4,
         "each flank's width, fraction of the interior's width on its row");
@@ -383,6 +388,13 @@ const OptionBinder<W>& wedge_binder() {
         "wedge_one_sided_verge_similarity",
         [](W& o) -> double& { return o.score.one_sided_verge_similarity; }, 0, 1,
         "the verges' likeness taken for a wedge with one side seen");
+    b.real(
+        "wedge_rarity_exponent", [](W& o) -> double& { return o.score.rarity_exponent; }, 0, 100,
+        "score times rarity^this, rarity = 1 - Bhattacharyya coefficient of the interior's and "
+        "the rest of its rows' appearance histograms (0: off)");
+    b.integer(
+        "wedge_rarity_row_step", [](W& o) -> int& { return o.score.rarity_row_step; }, 1, 64,
+        "the rarity histograms from every this-th row");
     b.real(
         "wedge_min_area", [](W& o) -> double& { return o.score.min_area; }, 0, 0.99,
         "wedges covering less of the image are scaled down in proportion");

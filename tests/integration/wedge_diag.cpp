@@ -61,6 +61,9 @@ std::map<std::string, std::function<void(WedgeDetectorOptions&, double)>> Setter
   REAL("one_sided_weight", score.one_sided_weight);
   REAL("verge_similarity_weight", score.verge_similarity_weight);
   REAL("one_sided_verge_similarity", score.one_sided_verge_similarity);
+  REAL("rarity_exponent", score.rarity_exponent);
+  INT("appearance_bins", features.appearance_bins);
+  INT("rarity_row_step", score.rarity_row_step);
   REAL("min_area", score.min_area);
   REAL("obstacle_exponent", score.obstacle_exponent);
   FLAG("relative_obstacles", score.relative_obstacles);
@@ -148,6 +151,31 @@ std::vector<double> RunHorizons(const std::string& path) {
   return rows;
 }
 
+// --draw DIR: DIR/<seq>_<frame>.png, the frame with the ground-truth trail's outline (blue), the
+// whole wedge (yellow; red when not valid), the horizon (green) and the score.
+void DrawFrame(const std::string& dir, const std::string& name, int frame, const cv::Mat& bgr,
+               const cv::Mat& gt, const trail_wedge::WedgeResult& r,
+               const trail_wedge::FeatureImage& f, double horizon) {
+  cv::Mat im = bgr.clone();
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(gt > 0, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::drawContours(im, contours, -1, {255, 0, 0}, 2);
+  const cv::Mat whole = trail_wedge::RasteriseRegion(
+      r.wedge, {f.width(), f.height()}, trail_wedge::RegionOptions{1.0, 0.0}, bgr.size());
+  contours.clear();
+  cv::findContours(whole, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::drawContours(im, contours, -1, r.valid ? cv::Scalar{0, 255, 255} : cv::Scalar{0, 0, 255}, 2);
+  if (std::isfinite(horizon))
+    cv::line(im, {0, static_cast<int>(horizon)}, {im.cols, static_cast<int>(horizon)}, {0, 255, 0});
+  char text[128];
+  std::snprintf(text, sizeof text, "%d s=%.2f L=%.2f R=%.2f v=%.2f r=%.2f", frame, r.score.total,
+                r.score.left, r.score.right, r.score.verge_similarity, r.score.rarity);
+  cv::putText(im, text, {8, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.7, {255, 255, 255}, 2);
+  char path[512];
+  std::snprintf(path, sizeof path, "%s/%s_%06d.png", dir.c_str(), name.c_str(), frame);
+  cv::imwrite(path, im);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -156,7 +184,7 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   bool gt_horizon = false;
   bool verbose = false, photo = false;
-  std::string obstacles = "none", hypotheses, horizon_run;
+  std::string obstacles = "none", hypotheses, horizon_run, draw;
   std::vector<std::string> seqs;
   const auto setters = Setters();
   for (int i = 1; i < argc; ++i) {
@@ -177,6 +205,8 @@ int main(int argc, char** argv) {
       photo = true;
     else if (a == "--hypotheses" && i + 1 < argc)
       hypotheses = argv[++i];
+    else if (a == "--draw" && i + 1 < argc)
+      draw = argv[++i];
     else if (a == "-v")
       verbose = true;
     else if (a == "--set" && i + 1 < argc) {
@@ -269,23 +299,25 @@ int main(int argc, char** argv) {
         }
       }
       ++scored, hits += s.hit, fixed_hits += sf.hit;
+      if (!draw.empty()) DrawFrame(draw, Base(dir), i, bgr, gt, r, features, horizon);
       trail_wedge::Wedge gw;
       if (verbose && FitGtWedge(gt, {features.width(), features.height()}, &gw)) {
         const auto gs = trail_wedge::ScoreWedge(features, gw, options.score, &tracker.memory());
         std::printf(
-            "  gt wedge score=%.2f L=%.2f R=%.2f seen=%d%d obst=%.2f mem=%.2f "
+            "  gt wedge score=%.2f L=%.2f R=%.2f seen=%d%d obst=%.2f mem=%.2f rar=%.2f "
             "apex=(%.0f,%.0f) bottom=[%.0f,%.0f]\n",
             gs.total, gs.left, gs.right, gs.left_seen, gs.right_seen, gs.obstacle_excess,
-            gs.memory_similarity, gw.apex_u, gw.apex_v, gw.bottom_left, gw.bottom_right);
+            gs.memory_similarity, gs.rarity, gw.apex_u, gw.apex_v, gw.bottom_left, gw.bottom_right);
       }
       if (verbose)
         std::printf(
-            "  %d %s in=%.2f score=%.2f L=%.2f R=%.2f seen=%d%d obst=%.2f mem=%.2f "
+            "  %d %s in=%.2f score=%.2f L=%.2f R=%.2f seen=%d%d obst=%.2f mem=%.2f rar=%.2f "
             "apex=(%.0f,%.0f) bottom=[%.0f,%.0f] evals=%d%s\n",
             i, s.hit ? "hit " : "MISS", s.inside_fraction, r.score.total, r.score.left,
             r.score.right, r.score.left_seen, r.score.right_seen, r.score.obstacle_excess,
-            r.score.memory_similarity, r.wedge.apex_u, r.wedge.apex_v, r.wedge.bottom_left,
-            r.wedge.bottom_right, r.evaluations, r.searched_globally ? " global" : "");
+            r.score.memory_similarity, r.score.rarity, r.wedge.apex_u, r.wedge.apex_v,
+            r.wedge.bottom_left, r.wedge.bottom_right, r.evaluations,
+            r.searched_globally ? " global" : "");
     }
     if (!hypotheses.empty())
       for (int mi = 0; mi < 3; ++mi)

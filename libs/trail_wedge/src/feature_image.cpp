@@ -6,6 +6,9 @@
 #include <stdexcept>
 
 namespace trailscope::trail_wedge {
+namespace {
+constexpr uint16_t kNoBin = 0xFFFF;
+}  // namespace
 
 bool FeatureOptions::IsValid(std::string* why) const {
   auto fail = [why](const std::string& m) {
@@ -19,6 +22,8 @@ bool FeatureOptions::IsValid(std::string* why) const {
   if (texture_window < 2) return fail("texture_window must be >= 2");
   if (obstacle_median < 1 || obstacle_median % 2 == 0)
     return fail("obstacle_median must be odd and >= 1");
+  if (appearance_bins < 0 || appearance_bins == 1 || appearance_bins > kMaxAppearanceBins)
+    return fail("appearance_bins must be 0 or in 2..8");
   return true;
 }
 
@@ -105,6 +110,85 @@ void FeatureImage::Compute(const cv::Mat& bgr, const cv::Mat& obstacles,
       }
     }
   }
+  ComputeBins(options.appearance_bins, exclude);
+}
+
+void FeatureImage::ComputeBins(int per_channel, bool exclude) {
+  histogram_bins_ = per_channel * per_channel * per_channel;
+  if (per_channel == 0) return;
+  bin_.create(height_, width_, CV_16U);
+  bin_.setTo(0);
+  const cv::Mat used = exclude ? (obstacles_ == 0) : cv::Mat();
+  // Per channel, each of 256 levels between the used pixels' min and max goes to the bin that
+  // holds its mid-quantile: bins of about equal counts, without a sort.
+  for (int c = 0, stride = 1; c < 3; ++c, stride *= per_channel) {
+    double lo = 0, hi = 0;
+    cv::minMaxLoc(channels_[c], &lo, &hi, nullptr, nullptr, used);
+    if (!(hi > lo)) continue;  // one value (or no used pixel): everything in bin 0
+    channels_[c].convertTo(level_, CV_8U, 255.0 / (hi - lo), -lo * 255.0 / (hi - lo));
+    std::array<int, 256> count{};
+    for (int v = 0; v < height_; ++v) {
+      const uint8_t* level = level_.ptr<uint8_t>(v);
+      const uint8_t* obstacle = obstacles_.ptr<uint8_t>(v);
+      if (exclude)
+        for (int u = 0; u < width_; ++u) count[level[u]] += obstacle[u] == 0;
+      else
+        for (int u = 0; u < width_; ++u) ++count[level[u]];
+    }
+    double total = 0;
+    for (int n : count) total += n;
+    std::array<uint16_t, 256> to_bin{};
+    double below = 0;
+    for (int l = 0; l < 256; ++l) {
+      const double mid = (below + 0.5 * count[l]) / total;
+      to_bin[l] = static_cast<uint16_t>(
+          std::min(per_channel - 1, static_cast<int>(mid * per_channel)) * stride);
+      below += count[l];
+    }
+    for (int v = 0; v < height_; ++v) {
+      const uint8_t* level = level_.ptr<uint8_t>(v);
+      uint16_t* bin = bin_.ptr<uint16_t>(v);
+      for (int u = 0; u < width_; ++u) bin[u] = static_cast<uint16_t>(bin[u] + to_bin[level[u]]);
+    }
+  }
+  rows_below_.clear();
+  row_counts_.assign(static_cast<size_t>(height_) * histogram_bins_, 0);
+  for (int v = 0; v < height_; ++v) {
+    uint16_t* bin = bin_.ptr<uint16_t>(v);
+    const uint8_t* obstacle = obstacles_.ptr<uint8_t>(v);
+    uint16_t* counts = &row_counts_[static_cast<size_t>(v) * histogram_bins_];
+    for (int u = 0; u < width_; ++u) {
+      if (exclude && obstacle[u])
+        bin[u] = kNoBin;
+      else if (u % kBinColumnStep == 0)
+        ++counts[bin[u]];
+    }
+  }
+}
+
+void FeatureImage::AddBins(int v, int u0, int u1, float* counts) const {
+  if (histogram_bins_ == 0 || v < 0 || v >= height_) return;
+  u0 = std::max(u0, 0), u1 = std::min(u1, width_);
+  u0 += (kBinColumnStep - u0 % kBinColumnStep) % kBinColumnStep;  // the counted columns
+  const uint16_t* bin = bin_.ptr<uint16_t>(v);
+  for (int u = u0; u < u1; u += kBinColumnStep)
+    if (bin[u] != kNoBin) counts[bin[u]] += 1.0f;
+}
+
+const uint32_t* FeatureImage::RowBins(int v0, int step) const {
+  if (histogram_bins_ == 0 || step < 1 || v0 >= height_) return nullptr;
+  v0 = std::max(v0, 0);
+  if (rows_below_.size() <= static_cast<size_t>(step)) rows_below_.resize(step + 1);
+  std::vector<uint32_t>& table = rows_below_[step];
+  const size_t bins = histogram_bins_;
+  if (table.empty()) {
+    table.assign(height_ * bins, 0);
+    for (int v = height_ - 1; v >= 0; --v)
+      for (size_t b = 0; b < bins; ++b)
+        table[v * bins + b] =
+            row_counts_[v * bins + b] + (v + step < height_ ? table[(v + step) * bins + b] : 0);
+  }
+  return &table[v0 * bins];
 }
 
 void FeatureImage::AddSpan(int v, int u0, int u1, SpanStats* stats) const {

@@ -30,6 +30,20 @@ double SignedSeparation(const SpanStats& a, const SpanStats& b, int c) {
   return std::clamp((b.Mean(c) - a.Mean(c)) / pooled, -2.0, 2.0);
 }
 
+// 1 − the Bhattacharyya coefficient of the inside histogram and (row − inside); 0 when either
+// side is empty (nothing to tell the inside from).
+double Rarity(const float* inside, const uint32_t* row, int bins) {
+  if (row == nullptr) return 0.0;
+  float n_in = 0, n_row = 0, bc = 0;
+  for (int b = 0; b < bins; ++b) {
+    n_row += row[b];
+    if (inside[b] > 0) n_in += inside[b], bc += std::sqrt(inside[b] * (row[b] - inside[b]));
+  }
+  const double n_out = n_row - n_in;
+  if (n_in <= 0 || n_out <= 0) return 0.0;
+  return std::clamp(1.0 - bc / std::sqrt(n_in * n_out), 0.0, 1.0);
+}
+
 }  // namespace
 
 void AppearanceMemory::Blend(const SpanStats& interior, double rate) {
@@ -69,6 +83,8 @@ bool ScoreOptions::IsValid(std::string* why) const {
   if (verge_similarity_weight < 0) return fail("verge_similarity_weight must be >= 0");
   if (one_sided_verge_similarity < 0 || one_sided_verge_similarity > 1)
     return fail("one_sided_verge_similarity must be in [0, 1]");
+  if (rarity_exponent < 0) return fail("rarity_exponent must be >= 0");
+  if (rarity_row_step < 1) return fail("rarity_row_step must be >= 1");
   if (memory_weight < 0) return fail("memory_weight must be >= 0");
   return true;
 }
@@ -93,6 +109,9 @@ WedgeScore ScoreWedge(const FeatureImage& f, const Wedge& w, const ScoreOptions&
   const int bands = o.bands;
   std::array<SpanStats, kMaxBands> interior, left, right;
   const int v0 = static_cast<int>(std::ceil(first));
+  const int hist_bins = o.rarity_exponent > 0 ? f.histogram_bins() : 0;
+  std::array<float, kMaxHistogramBins> inside_bins;
+  std::fill_n(inside_bins.begin(), hist_bins, 0.0f);
   for (int v = v0; v < h; v += o.row_step) {
     const double l = w.LeftAt(v, h), r = w.RightAt(v, h);
     if (r <= l) continue;
@@ -103,6 +122,11 @@ WedgeScore ScoreWedge(const FeatureImage& f, const Wedge& w, const ScoreOptions&
     f.AddSpan(v, static_cast<int>(std::ceil(l - flank)), il, &left[b]);
     f.AddSpan(v, ir, static_cast<int>(std::floor(r + flank)) + 1, &right[b]);
   }
+  // The histograms from every rarity_row_step-th row: a histogram needs fewer pixels than
+  // the moments do.
+  for (int v = v0; hist_bins > 0 && v < h; v += o.rarity_row_step)
+    f.AddBins(v, static_cast<int>(std::ceil(w.LeftAt(v, h))),
+              static_cast<int>(std::floor(w.RightAt(v, h))) + 1, inside_bins.data());
   for (int b = 0; b < bands; ++b) {
     s.interior.Add(interior[b]);
     s.left_flank.Add(left[b]);
@@ -154,6 +178,11 @@ WedgeScore ScoreWedge(const FeatureImage& f, const Wedge& w, const ScoreOptions&
       s.verge_similarity = o.one_sided_verge_similarity;
     }
     total *= 1.0 + o.verge_similarity_weight * s.verge_similarity;
+  }
+
+  if (hist_bins > 0 && total > 0) {
+    s.rarity = Rarity(inside_bins.data(), f.RowBins(v0, o.rarity_row_step), hist_bins);
+    total *= std::pow(s.rarity, o.rarity_exponent);
   }
 
   if (memory && memory->valid && o.memory_weight > 0) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -84,6 +85,56 @@ TEST(FeatureImage, SpanStatisticsMatchDirectComputation) {
   EXPECT_EQ(c.pixels, 5);
 }
 
+// Appearance bins: edges at the frame's quantiles, so each channel's bins hold about equal
+// counts; row counts and span counts add up to the used (non-obstacle) pixels of the counted
+// (every kBinColumnStep-th) columns.
+TEST(FeatureImage, AppearanceBinsAreEquallyFilledAndCountUsedPixels) {
+  cv::Mat img(480, 640, CV_8UC3);
+  cv::randu(img, 0, 255);
+  cv::Mat obstacles = cv::Mat::zeros(120, 160, CV_8U);
+  obstacles(cv::Rect(40, 20, 30, 50)) = 255;
+  FeatureOptions o;
+  o.obstacle_median = 1;
+  o.appearance_bins = 4;
+  FeatureImage f;
+  f.Compute(img, obstacles, o);
+  ASSERT_EQ(f.histogram_bins(), 64);
+  ASSERT_EQ(FeatureImage::kBinColumnStep, 2);
+  std::vector<float> all(64, 0.0f), odd(64, 0.0f);
+  double used = 0;
+  for (int v = 0; v < f.height(); ++v) {
+    std::vector<float> span(64, 0.0f);
+    const uint32_t* sums = f.RowBins(v, f.height());  // a step past the bottom: row v alone
+    ASSERT_NE(sums, nullptr);
+    const std::vector<float> row(sums, sums + 64);
+    f.AddBins(v, -5, f.width() + 5, span.data());  // clipped to the row
+    double n = 0;
+    for (int b = 0; b < 64; ++b) n += row[b], all[b] += row[b];
+    EXPECT_EQ(row, span) << "row " << v;
+    EXPECT_EQ(n, v >= 20 && v < 70 ? 80 - 15 : 80) << "row " << v;  // even columns 40-68 masked
+    if (v % 2 == 1)
+      for (int b = 0; b < 64; ++b) odd[b] += row[b];
+    used += n;
+    std::vector<float> one(64, 0.0f);
+    f.AddBins(v, 3, 4, one.data());  // column 3 is not counted
+    EXPECT_EQ(std::accumulate(one.begin(), one.end(), 0.0f), 0.0f);
+  }
+  EXPECT_EQ(used, 120 * 80 - 50 * 15);
+  const uint32_t* odd_rows = f.RowBins(1, 2);  // rows 1, 3, 5, ...
+  EXPECT_EQ(std::vector<float>(odd_rows, odd_rows + 64), odd);
+  for (int c = 0, stride = 1; c < 3; ++c, stride *= 4)
+    for (int k = 0; k < 4; ++k) {
+      double in_bin = 0;
+      for (int b = 0; b < 64; ++b)
+        if ((b / stride) % 4 == k) in_bin += all[b];
+      EXPECT_NEAR(in_bin / used, 0.25, 0.03) << "channel " << c << " bin " << k;
+    }
+  o.appearance_bins = 0;
+  f.Compute(img, obstacles, o);
+  EXPECT_EQ(f.histogram_bins(), 0);
+  EXPECT_EQ(f.RowBins(0, 1), nullptr);
+}
+
 TEST(FeatureImage, RefusesWrongTypesAndOptions) {
   FeatureImage f;
   EXPECT_THROW(f.Compute(cv::Mat(10, 10, CV_8UC1), {}, {}), std::invalid_argument);
@@ -92,6 +143,14 @@ TEST(FeatureImage, RefusesWrongTypesAndOptions) {
   std::string why;
   EXPECT_FALSE(bad.IsValid(&why));
   EXPECT_NE(why.find("obstacle_median"), std::string::npos);
+  bad = {};
+  bad.appearance_bins = 1;
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("appearance_bins"), std::string::npos);
+  ScoreOptions score;
+  score.rarity_exponent = -1;
+  EXPECT_FALSE(score.IsValid(&why));
+  EXPECT_NE(why.find("rarity_exponent"), std::string::npos);
 }
 
 TEST(Contrast, ZeroForIdenticalSetsAndGrowsWithSeparation) {
@@ -160,6 +219,34 @@ TEST(ScoreWedge, LikeVergesFavourTheTrailOverAStripBesideIt) {
   const WedgeScore edge = ScoreWedge(f, MakeWedge(150, 30, 140, 200), with, nullptr);
   ASSERT_NE(edge.left_seen, edge.right_seen);
   EXPECT_EQ(edge.verge_similarity, with.one_sided_verge_similarity);
+}
+
+// A strip of grass between the trail and a birch trunk differs from both of its flanks, but it
+// looks like the grass everywhere else in its rows; the trail's look is found nowhere else. The
+// score is multiplied by rarity^rarity_exponent.
+TEST(ScoreWedge, RarityFavoursTheTrailOverAStripOfCommonGrass) {
+  const Wedge trail = MakeWedge(80, 30, 50, 110);
+  cv::Mat img = Scene(trail, 5);
+  std::mt19937 rng(6);
+  std::normal_distribution<double> n(0, 1);
+  for (int v = 100; v < img.rows; ++v)
+    for (int u = 500; u < 580; ++u)  // working columns 125-144: a white trunk
+      img.at<cv::Vec3b>(v, u) = cv::Vec3b::all(cv::saturate_cast<uchar>(230 + 6 * n(rng)));
+  FeatureImage f;
+  f.Compute(img, {}, {});
+  const Wedge strip = MakeWedge(118, 30, 113, 124);
+  ScoreOptions with, without;
+  with.rarity_exponent = 1.0;
+  without.rarity_exponent = 0.0;
+  const WedgeScore t = ScoreWedge(f, trail, with, nullptr);
+  const WedgeScore g = ScoreWedge(f, strip, with, nullptr);
+  std::printf("rarity: trail %.3f strip %.3f\n", t.rarity, g.rarity);
+  EXPECT_GT(t.rarity, 0.8);
+  EXPECT_LT(g.rarity, 0.3);
+  EXPECT_GT(t.total, g.total);
+  EXPECT_NEAR(t.total, ScoreWedge(f, trail, without, nullptr).total * t.rarity, 1e-9);
+  EXPECT_NEAR(g.total, ScoreWedge(f, strip, without, nullptr).total * g.rarity, 1e-9);
+  EXPECT_EQ(ScoreWedge(f, trail, without, nullptr).rarity, 0.0);  // not computed
 }
 
 TEST(ScoreWedge, ObstaclesInsideCostTheDocumentedFactor) {

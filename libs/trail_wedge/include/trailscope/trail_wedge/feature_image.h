@@ -16,6 +16,9 @@ namespace trailscope::trail_wedge {
 
 enum Channel { kLightness = 0, kColourA, kColourB, kTexture, kChroma, kNumChannels };
 
+constexpr int kMaxAppearanceBins = 8;  // per channel
+constexpr int kMaxHistogramBins = kMaxAppearanceBins * kMaxAppearanceBins * kMaxAppearanceBins;
+
 struct FeatureOptions {
   int work_width = 160;  // every channel is computed at this size
   int work_height = 120;
@@ -32,6 +35,10 @@ struct FeatureOptions {
   // Span statistics over non-obstacle pixels only: a wedge next to a bush is then compared with
   // the ground beside it, not with the bush.
   bool exclude_obstacles = true;
+  // Appearance bins per channel of L*, a*, b* for the rarity histograms (wedge_score.h), with the
+  // bin edges at this frame's quantiles of each channel, so that every bin holds about as many
+  // pixels whatever the camera's exposure and white balance. 0: no histograms.
+  int appearance_bins = 5;
 
   bool IsValid(std::string* why) const;
 };
@@ -62,7 +69,20 @@ class FeatureImage {
   // Adds the pixels u in [u0, u1) of row v (clipped to the image; an empty span adds nothing).
   void AddSpan(int v, int u0, int u1, SpanStats* stats) const;
 
+  // Appearance histograms (0 bins when FeatureOptions::appearance_bins is 0), over every
+  // kBinColumnStep-th column (a histogram needs fewer pixels than the moments do). AddBins adds
+  // one count per counted used pixel u in [u0, u1) of row v to counts[bin] (counts has
+  // histogram_bins() entries). RowBins: the counts of whole rows v0, v0 + step, v0 + 2 step, ... to
+  // the bottom, histogram_bins() entries (null without histograms or for v0 below the image); a
+  // table of such sums per step is built on the first call with that step (not safe to call
+  // concurrently).
+  static constexpr int kBinColumnStep = 2;
+  int histogram_bins() const { return histogram_bins_; }
+  void AddBins(int v, int u0, int u1, float* counts) const;
+  const uint32_t* RowBins(int v0, int step) const;
+
  private:
+  void ComputeBins(int per_channel, bool exclude);
   // Per row, per column boundary: used, obstacles, then sum and sum_sq of each channel.
   static constexpr int kStride = 2 + 2 * kNumChannels;
   int width_ = 0, height_ = 0;
@@ -71,6 +91,12 @@ class FeatureImage {
   std::array<cv::Mat, kNumChannels> channels_;
   cv::Mat obstacles_;
   std::vector<double> prefix_;
+  int histogram_bins_ = 0;
+  cv::Mat bin_;                       // CV_16U bin per pixel, kNoBin where not used
+  cv::Mat level_;                     // scratch: one channel in 256 levels
+  std::vector<uint16_t> row_counts_;  // height x histogram_bins_
+  // Per step: rows_below[v * bins + b] = Σ row_counts_ over rows v, v + step, ... (lazy).
+  mutable std::vector<std::vector<uint32_t>> rows_below_;
   cv::Mat small_, lab_, grey_, grey_f_, mean_, mean_sq_;  // scratch
 };
 

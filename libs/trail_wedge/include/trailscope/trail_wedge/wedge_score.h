@@ -62,6 +62,14 @@ struct ScoreOptions {
   // wedge with one side seen gets one_sided_verge_similarity in its place. 0 disables.
   double verge_similarity_weight = 0.3;
   double one_sided_verge_similarity = 0.5;
+  // Rarity: a trail's look is rare in the scene around it, while a strip of grass between the
+  // trail and a trunk looks like the grass everywhere else, however much it differs from its two
+  // flanks (global contrast; Cheng et al., "Global contrast based salient region detection",
+  // CVPR 2011, on colour histograms). rarity = 1 − Bhattacharyya coefficient of the interior's
+  // appearance histogram (FeatureOptions::appearance_bins) and that of the rest of the same rows;
+  // the score is multiplied by rarity^rarity_exponent. 0 disables.
+  double rarity_exponent = 1.0;
+  int rarity_row_step = 4;  // the histograms from every this-th row (fewer than the moments need)
   // A wedge covering less than this fraction of the image is scaled down in proportion.
   double min_area = 0.04;
   // Obstacles seen in 3-D: score times (1 − excess)^obstacle_exponent, where excess is the
@@ -85,6 +93,7 @@ struct WedgeScore {
   double obstacle_excess = 0;    // in [0, 1]
   double memory_similarity = 0;  // in [0, 1], 0 without memory
   double verge_similarity = 0;   // in [0, 1]
+  double rarity = 0;             // in [0, 1], 0 when not computed
   SpanStats interior, left_flank, right_flank;
 };
 
