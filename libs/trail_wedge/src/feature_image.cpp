@@ -177,7 +177,9 @@ void FeatureImage::AddBins(int v, int u0, int u1, float* counts) const {
 
 const uint32_t* FeatureImage::RowBins(int v0, int step) const {
   if (histogram_bins_ == 0 || step < 1 || v0 >= height_) return nullptr;
-  v0 = std::max(v0, 0);
+  step = std::min(step, height_);                    // every step past the bottom sums one row
+  if (v0 < 0) v0 += (-v0 + step - 1) / step * step;  // the first of v0 + k·step in the image
+  if (v0 >= height_) return nullptr;
   if (rows_below_.size() <= static_cast<size_t>(step)) rows_below_.resize(step + 1);
   std::vector<uint32_t>& table = rows_below_[step];
   const size_t bins = histogram_bins_;

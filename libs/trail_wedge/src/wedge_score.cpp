@@ -34,14 +34,18 @@ double SignedSeparation(const SpanStats& a, const SpanStats& b, int c) {
 // side is empty (nothing to tell the inside from).
 double Rarity(const float* inside, const uint32_t* row, int bins) {
   if (row == nullptr) return 0.0;
-  float n_in = 0, n_row = 0, bc = 0;
+  double n_in = 0, n_row = 0, bc = 0;
   for (int b = 0; b < bins; ++b) {
     n_row += row[b];
-    if (inside[b] > 0) n_in += inside[b], bc += std::sqrt(inside[b] * (row[b] - inside[b]));
+    if (inside[b] > 0) {
+      n_in += inside[b];
+      bc += std::sqrt(std::max(0.0, (double(row[b]) - inside[b]) * inside[b]));
+    }
   }
   const double n_out = n_row - n_in;
   if (n_in <= 0 || n_out <= 0) return 0.0;
-  return std::clamp(1.0 - bc / std::sqrt(n_in * n_out), 0.0, 1.0);
+  bc /= std::sqrt(n_in * n_out);
+  return std::isfinite(bc) ? std::clamp(1.0 - bc, 0.0, 1.0) : 0.0;
 }
 
 }  // namespace

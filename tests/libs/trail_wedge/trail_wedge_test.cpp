@@ -122,6 +122,9 @@ TEST(FeatureImage, AppearanceBinsAreEquallyFilledAndCountUsedPixels) {
   EXPECT_EQ(used, 120 * 80 - 50 * 15);
   const uint32_t* odd_rows = f.RowBins(1, 2);  // rows 1, 3, 5, ...
   EXPECT_EQ(std::vector<float>(odd_rows, odd_rows + 64), odd);
+  EXPECT_EQ(f.RowBins(-3, 2), odd_rows);                    // -3 + 2k in the image: rows 1, 3, ...
+  EXPECT_EQ(f.RowBins(5, 1000), f.RowBins(5, f.height()));  // past the bottom: row 5 alone
+  EXPECT_EQ(f.RowBins(f.height(), 1), nullptr);
   for (int c = 0, stride = 1; c < 3; ++c, stride *= 4)
     for (int k = 0; k < 4; ++k) {
       double in_bin = 0;
@@ -151,6 +154,10 @@ TEST(FeatureImage, RefusesWrongTypesAndOptions) {
   score.rarity_exponent = -1;
   EXPECT_FALSE(score.IsValid(&why));
   EXPECT_NE(why.find("rarity_exponent"), std::string::npos);
+  score = {};
+  score.rarity_row_step = 0;
+  EXPECT_FALSE(score.IsValid(&why));
+  EXPECT_NE(why.find("rarity_row_step"), std::string::npos);
 }
 
 TEST(Contrast, ZeroForIdenticalSetsAndGrowsWithSeparation) {

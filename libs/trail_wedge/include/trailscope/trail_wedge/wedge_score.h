@@ -67,7 +67,8 @@ struct ScoreOptions {
   // flanks (global contrast; Cheng et al., "Global contrast based salient region detection",
   // CVPR 2011, on colour histograms). rarity = 1 − Bhattacharyya coefficient of the interior's
   // appearance histogram (FeatureOptions::appearance_bins) and that of the rest of the same rows;
-  // the score is multiplied by rarity^rarity_exponent. 0 disables.
+  // the contrast score (before the memory term is added) is multiplied by rarity^rarity_exponent.
+  // A wedge whose histogram rows hold no used pixel gets rarity 0. 0 disables.
   double rarity_exponent = 1.0;
   int rarity_row_step = 4;  // the histograms from every this-th row (fewer than the moments need)
   // A wedge covering less than this fraction of the image is scaled down in proportion.
