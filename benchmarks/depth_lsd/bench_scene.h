@@ -14,7 +14,7 @@ namespace trailscope::depth_lsd::bench {
 
 struct Scene {
   ts::PinholeK k;
-  Intrinsics K;
+  PinholeCamera K;
   LsdOptions o;
   Eigen::Isometry3d T0, T1;
   ts::RenderedView v0, v1;

@@ -43,7 +43,7 @@ bool Truth(const Pair& P, const cv::Point2f& p, cv::Point2f* q) {
   const Eigen::Vector3d Xa(z * (p.x - K.cx) / K.fx, z * (p.y - K.cy) / K.fy, z);
   const Eigen::Vector3d Xb = P.b.T_world_cam.inverse() * (P.a.T_world_cam * Xa);
   if (Xb.z() <= 0) return false;
-  const Eigen::Vector2d uv = K.project(Xb);
+  const Eigen::Vector2d uv = K.Project(Xb);
   *q = cv::Point2f(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
   return true;
 }

@@ -37,7 +37,7 @@ const std::vector<st::FlightFrame>& Flight() {
 void BM_Sequence(benchmark::State& state) {
   cv::setNumThreads(1);
   const auto& frames = Flight();
-  const Intrinsics K = st::IntrinsicsOf(st::Pinhole());
+  const PinholeCamera K = st::IntrinsicsOf(st::Pinhole());
   double track_ms = 0, kf_ms = 0, ba_ms = 0, track_cpu = 0, kf_cpu = 0;
   int tracked = 0, kfs = 0, points = 0, snapshots = 0;
   for (auto _ : state) {
@@ -70,7 +70,7 @@ BENCHMARK(BM_Sequence)->Unit(benchmark::kMillisecond)->Iterations(3);
 void BM_TrackingFrame(benchmark::State& state) {
   cv::setNumThreads(1);
   const auto& frames = Flight();
-  const Intrinsics K = st::IntrinsicsOf(st::Pinhole());
+  const PinholeCamera K = st::IntrinsicsOf(st::Pinhole());
   SfmOptions o;
   o.keyframes.max_frames_between = 0;
   // Replay frames 30..31 back and forth after warm-up: never enough parallax for a keyframe, so
@@ -90,7 +90,7 @@ void BM_TrackingFrame(benchmark::State& state) {
 BENCHMARK(BM_TrackingFrame)->Unit(benchmark::kMillisecond);
 
 void BM_BundleAdjustment(benchmark::State& state) {
-  const Intrinsics K;
+  const PinholeCamera K{500, 500, 319.5, 239.5, 640, 480};  // the 640x480 test camera
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(0, 1);
   std::normal_distribution<double> g(0, 1);
@@ -109,7 +109,7 @@ void BM_BundleAdjustment(benchmark::State& state) {
     for (int c = 0; c < 6; ++c) {
       const Eigen::Vector3d Xc =
           truth.cameras[c].q_cam_world * truth.points.back().X_world + truth.cameras[c].t_cam_world;
-      truth.observations.push_back({c, p, K.project(Xc) + 0.5 * Eigen::Vector2d(g(rng), g(rng))});
+      truth.observations.push_back({c, p, K.Project(Xc) + 0.5 * Eigen::Vector2d(g(rng), g(rng))});
     }
   }
   BaProblem noisy = truth;

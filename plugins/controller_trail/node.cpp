@@ -99,8 +99,8 @@ class ControllerTrailNode final : public Node {
   Status process(Inputs& in, Outputs& out) override {
     auto frame = in.get(kFrames);
     std::shared_ptr<const CameraModel> cam = frame->camera ? frame->camera : ctx_->camera();
-    Intrinsics k;
-    if (cam) k = {cam->fx, cam->fy, cam->cx, cam->cy};
+    PinholeCamera k;
+    if (cam) k = cam->pinhole();
     TrailObservation t;
     t.connected = !straight_;
     if (auto trail = in.get(kTrail)) {

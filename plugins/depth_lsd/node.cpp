@@ -222,10 +222,7 @@ class DepthLsdNode final : public Node {
         return Status::Error("frame " + std::to_string(frame->seq) + " is " + std::to_string(w) +
                              "x" + std::to_string(h) + "; depth_lsd needs at least 16x16");
       camera_ = std::make_shared<CameraModel>(frame->camera->scaled(w, h));
-      Intrinsics K;
-      K.fx = camera_->fx, K.fy = camera_->fy, K.cx = camera_->cx, K.cy = camera_->cy, K.width = w,
-      K.height = h;
-      slam_ = std::make_unique<LsdSlam>(options_, K, seed_);
+      slam_ = std::make_unique<LsdSlam>(options_, camera_->pinhole(), seed_);
       if (threaded_)
         slam_->StartMappingThread([this](MapUpdate u) {
           RecordStages(u.timings);

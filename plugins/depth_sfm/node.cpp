@@ -142,10 +142,7 @@ class DepthSfmNode final : public Node {
                                        " carries no camera");
     if (!sfm_) {
       camera_ = frame->camera;
-      Intrinsics K;
-      K.fx = camera_->fx, K.fy = camera_->fy, K.cx = camera_->cx, K.cy = camera_->cy;
-      K.width = camera_->width, K.height = camera_->height;
-      sfm_ = std::make_unique<SparseSfm>(options_, K, seed_);
+      sfm_ = std::make_unique<SparseSfm>(options_, camera_->pinhole(), seed_);
     }
     const FrameResult r = sfm_->Process(frame->grey, frame->t_ns, static_cast<int>(frame->seq));
     auto pose = std::make_shared<CameraPose>();

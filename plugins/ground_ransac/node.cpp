@@ -172,7 +172,6 @@ Similarity3 to_core(const Sim3& s) {
   out.rotation = s.rotation(), out.translation = s.t, out.scale = s.s;
   return out;
 }
-PinholeCamera to_core(const CameraModel& c) { return {c.fx, c.fy, c.cx, c.cy, c.width, c.height}; }
 
 class GroundRansacNode final : public Node {
  public:
@@ -240,7 +239,7 @@ class GroundRansacNode final : public Node {
       KeyframeView view;
       view.id = kf->id, view.revision = kf->revision, view.density = kf->density;
       view.inverse_depth = kf->idepth, view.variance = kf->idepth_var;
-      view.camera = to_core(*kf->camera), view.T_world_cam = to_core(kf->T_world_cam);
+      view.camera = kf->camera->pinhole(), view.T_world_cam = to_core(kf->T_world_cam);
       if (!NeedsSegmentation(*kf) || (only_id >= 0 && id != only_id)) {
         core_->AddKeyframe(view);
         continue;
@@ -268,7 +267,7 @@ class GroundRansacNode final : public Node {
         !frame->camera)
       return Status::Ok();
     const FrameMaskResult f =
-        core_->ReprojectForFrame(to_core(pose->T_world_cam), to_core(*frame->camera));
+        core_->ReprojectForFrame(to_core(pose->T_world_cam), frame->camera->pinhole());
     if (!f.valid) return Status::Ok();
     const auto src = kf_times_.count(f.source_keyframe_id)
                          ? kf_times_[f.source_keyframe_id]

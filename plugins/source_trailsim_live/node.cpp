@@ -231,7 +231,7 @@ class SourceTrailsimLiveNode final : public Node {
  private:
   NodeContext* ctx_ = nullptr;
   std::unique_ptr<trailsim::World> world_;
-  trailsim::PinholeCamera camera_;
+  trailscope::PinholeCamera camera_;
   std::shared_ptr<const CameraModel> frame_camera_;
   std::unique_ptr<trailsim::Renderer> renderer_;
   std::unique_ptr<DroneModel> drone_;

@@ -36,7 +36,7 @@ inline Flight RenderRealisticFlight(const std::string& scenario, uint64_t seed, 
   p.effects.jpeg_quality = 80;
   const int frames = (fed_frames - 1) * step + 1;
   const trailsim::World world = trailsim::make_world(p, seed, frames);
-  const trailsim::PinholeCamera cam = trailsim::camera_for_size(width, height);
+  const trailscope::PinholeCamera cam = trailsim::camera_for_size(width, height);
   const trailsim::Renderer renderer(world, cam);
   Flight f;
   f.fx = cam.fx, f.fy = cam.fy, f.cx = cam.cx, f.cy = cam.cy;

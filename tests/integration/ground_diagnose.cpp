@@ -112,8 +112,8 @@ int main(int argc, char** argv) {
   const sim::World world =
       sim::make_world(sim::scenario_by_name(seq.scenario_name()), seq.seed(), seq.size());
 
-  const sim::PinholeCamera& sc = seq.camera();
-  const g::PinholeCamera cam{sc.fx, sc.fy, sc.cx, sc.cy, sc.width, sc.height};
+  const trailscope::PinholeCamera& sc = seq.camera();
+  const trailscope::PinholeCamera cam{sc.fx, sc.fy, sc.cx, sc.cy, sc.width, sc.height};
   const cv::Size det(80, 60);
   Mean kf_iou, kf_p, kf_r, kf_iou_med, kf_p_med, kf_r_med, bt_iou, bt_iou_med, full_iou;
   Mean unit, leaf, thr, gamma, ms;

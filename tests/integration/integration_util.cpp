@@ -84,7 +84,7 @@ std::string CachedSequence(const std::string& scenario, uint64_t seed, int frame
   if (fs::exists(dir / ".complete")) return dir.string();
   const trailsim::World world =
       trailsim::make_world(trailsim::scenario_by_name(scenario), seed, frames);
-  const trailsim::PinholeCamera cam = trailsim::camera_for_size(width, height);
+  const trailscope::PinholeCamera cam = trailsim::camera_for_size(width, height);
   return Publish(dir, [&](const std::string& tmp) {
     return trailsim::write_sequence(world, cam, frames, tmp).ok();
   });

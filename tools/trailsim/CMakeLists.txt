@@ -12,7 +12,7 @@ add_library(trailscope_sim STATIC
   src/sequence_reader.cpp
   src/photo_sequence.cpp)
 target_include_directories(trailscope_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(trailscope_sim PUBLIC Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads
+target_link_libraries(trailscope_sim PUBLIC trailscope_types Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads
                       PRIVATE yaml-cpp)
 set_target_properties(trailscope_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(trailscope_sim PRIVATE -Wall -Wextra -fno-math-errno)

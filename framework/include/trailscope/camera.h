@@ -3,6 +3,8 @@
 // ROS camera_info YAML, and undistortion / rectification to a target size.
 #pragma once
 
+#include <trailscope/types/pinhole_camera.h>
+
 #include <array>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -11,7 +13,9 @@
 namespace trailscope {
 
 struct CameraModel {
-  static constexpr double kMinFocalPerSize = 0.1, kMaxFocalPerSize = 100, kMaxDistortion = 1000;
+  // The focal range is the vocabulary camera's (PinholeCamera::IsValid checks the same bounds).
+  static constexpr double kMinFocalPerSize = PinholeCamera::kMinFocalPerSide,
+                          kMaxFocalPerSize = PinholeCamera::kMaxFocalPerSide, kMaxDistortion = 1000;
   int width = 0, height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0;
   // k1 k2 p1 p2 k3 k4 k5 k6 (OpenCV order); k4-k6 non-zero only in the rational model.
@@ -21,6 +25,9 @@ struct CameraModel {
   bool has_distortion() const;
   bool rational() const;  // k4, k5 or k6 non-zero: the 8-coefficient model
   cv::Matx33d K() const;
+  // The undistorted part: the vocabulary's camera (trailscope/types/pinhole_camera.h) the cores
+  // take.
+  PinholeCamera pinhole() const { return {fx, fy, cx, cy, width, height}; }
   // Empty when the values make sense; otherwise a message naming what is wrong, with the values:
   // sizes, focal lengths within [kMinFocalPerSize, kMaxFocalPerSize] x the larger image side (a
   // field of view between ~0.6 and ~160 degrees), fx/fy within [1/4, 4], the principal point near

@@ -27,7 +27,7 @@ bool ControllerOptions::IsValid(std::string* error) const {
 }
 
 Command TrailController::Step(const TrailObservation& trail, const GroundObservation& ground,
-                              const Intrinsics& cam, Verdict verdict) const {
+                              const PinholeCamera& cam, Verdict verdict) const {
   Command c;
   if (!trail.connected) {  // the baseline: straight ahead at cruise speed
     c.forward_mps = o_.cruise_speed_mps;

@@ -23,7 +23,7 @@ inline void Fuse(float* mu, float* var, float z, float var_z) {
 }
 }  // namespace
 
-DepthMap::DepthMap(const Intrinsics& K, const LsdOptions& options)
+DepthMap::DepthMap(const PinholeCamera& K, const LsdOptions& options)
     : K_(K), o_(options), h_(static_cast<size_t>(K.width) * K.height) {}
 
 void DepthMap::SetKeyframeImage(const ImagePyramid& keyframe) {
@@ -595,8 +595,8 @@ int DepthMap::FillHoles(const ImagePyramid& keyframe) {
   return static_cast<int>(fill.size());
 }
 
-DepthMap DepthMap::FromImages(const Intrinsics& K, const LsdOptions& options, const cv::Mat& idepth,
-                              const cv::Mat& var) {
+DepthMap DepthMap::FromImages(const PinholeCamera& K, const LsdOptions& options,
+                              const cv::Mat& idepth, const cv::Mat& var) {
   DepthMap m(K, options);
   for (int y = 0; y < K.height; ++y)
     for (int x = 0; x < K.width; ++x) {
@@ -616,7 +616,7 @@ DepthMap DepthMap::Propagate(const DepthMap& old_map, const cv::Mat& old_image,
                              PropagationStats* stats) {
   DepthMap out(old_map.K_, old_map.o_);
   PropagationStats st;
-  const Intrinsics& K = old_map.K_;
+  const PinholeCamera& K = old_map.K_;
   const KeyframeOptions& ko = old_map.o_.keyframe;
   const Eigen::Matrix3f R = T_new_old.rotation().cast<float>();
   const Eigen::Vector3f t = T_new_old.translation().cast<float>();

@@ -274,7 +274,7 @@ SE3AlignmentResult AlignSE3(const TrackingReference& ref, const ImagePyramid& fr
     max_pts = std::max(max_pts, ref.points[l].size());
   buf.Reserve(max_pts);
   auto eval = [&](int level, const SE3& T, AlignmentStats* st) {
-    const Intrinsics Kl = ref.K.AtLevel(level);
+    const PinholeCamera Kl = AtLevel(ref.K, level);
     const float fx = static_cast<float>(Kl.fx), fy = static_cast<float>(Kl.fy);
     const float cx = static_cast<float>(Kl.cx), cy = static_cast<float>(Kl.cy);
     const Eigen::Matrix3f Rm = T.rotation().cast<float>();
@@ -330,7 +330,7 @@ SE3AlignmentResult AlignSE3(const TrackingReference& ref, const ImagePyramid& fr
   auto apply = [](const Eigen::Matrix<double, 6, 1>& d, const SE3& T) { return SE3::Exp(d) * T; };
   res.reason = RunLm<6>(o, o.coarsest_level, o.finest_level, &res.T_frame_ref, eval, build, apply,
                         &res.stats, &res.iterations);
-  const Intrinsics Kf = ref.K.AtLevel(o.finest_level);
+  const PinholeCamera Kf = AtLevel(ref.K, o.finest_level);
   res.finest_level_pixels = Kf.width * Kf.height;
   const double good_per_pixel = static_cast<double>(res.stats.good) / res.finest_level_pixels;
   if (res.reason.rfind("too few", 0) == 0 || res.reason.rfind("singular", 0) == 0) {
@@ -364,7 +364,7 @@ Sim3AlignmentResult AlignSim3(const TrackingReference& source, const TrackingRef
   std::vector<Row> rows;
   auto eval = [&](int level, const Sim3& S, AlignmentStats* st) {
     rows.clear();
-    const Intrinsics Kl = target.K.AtLevel(level);
+    const PinholeCamera Kl = AtLevel(target.K, level);
     const float fx = static_cast<float>(Kl.fx), fy = static_cast<float>(Kl.fy);
     const float cx = static_cast<float>(Kl.cx), cy = static_cast<float>(Kl.cy);
     const float sc = static_cast<float>(S.scale());

@@ -32,7 +32,7 @@ void FillGradients(const cv::Mat& img, cv::Mat* igg) {
 
 }  // namespace
 
-ImagePyramid BuildPyramid(const cv::Mat& grey, const Intrinsics& K) {
+ImagePyramid BuildPyramid(const cv::Mat& grey, const PinholeCamera& K) {
   if (grey.empty() || grey.channels() != 1 || (grey.depth() != CV_8U && grey.depth() != CV_32F))
     throw std::invalid_argument("lsd::BuildPyramid: need a one-channel CV_8U or CV_32F image");
   if (grey.cols != K.width || grey.rows != K.height)

@@ -18,7 +18,7 @@ SE3 ScaleTranslation(const SE3& T, double f) { return SE3(T.quaternion(), T.tran
 
 }  // namespace
 
-LsdSlam::LsdSlam(const LsdOptions& options, const Intrinsics& intrinsics, uint64_t seed)
+LsdSlam::LsdSlam(const LsdOptions& options, const PinholeCamera& intrinsics, uint64_t seed)
     : o_(options),
       window_(WorkWindow::For(intrinsics)),
       K_(window_.work),
@@ -26,7 +26,7 @@ LsdSlam::LsdSlam(const LsdOptions& options, const Intrinsics& intrinsics, uint64
       graph_(options.graph) {
   std::string err;
   if (!o_.IsValid(&err)) throw std::invalid_argument("lsd::LsdOptions: " + err);
-  if (!K_.IsValid(&err)) throw std::invalid_argument(err);
+  if (!IsUsableByLsd(K_, &err)) throw std::invalid_argument(err);
   if (o_.initialization == Initialization::kTwoView)
     two_view_ = std::make_unique<TwoViewInitializer>(o_.two_view, K_, seed);
 }

@@ -6,7 +6,7 @@
 namespace trailscope::depth_lsd {
 
 std::shared_ptr<const TrackingReference> BuildTrackingReference(int keyframe_id,
-                                                                const Intrinsics& K,
+                                                                const PinholeCamera& K,
                                                                 const ImagePyramid& keyframe,
                                                                 const DepthMap& depth,
                                                                 int finest_level) {
@@ -45,7 +45,7 @@ std::shared_ptr<const TrackingReference> BuildTrackingReference(int keyframe_id,
   for (int l = 0; l < kPyramidLevels; ++l) {
     ref->igg[l] = keyframe.igg[l];
     if (l < finest_level) continue;  // not tracked on: skip the point list
-    const Intrinsics Kl = K.AtLevel(l);
+    const PinholeCamera Kl = AtLevel(K, l);
     const float fxi = static_cast<float>(1.0 / Kl.fx), fyi = static_cast<float>(1.0 / Kl.fy);
     const float cx = static_cast<float>(Kl.cx), cy = static_cast<float>(Kl.cy);
     auto& pts = ref->points[l];

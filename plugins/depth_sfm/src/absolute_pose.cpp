@@ -29,14 +29,14 @@ double HuberCost(double r, double delta) {
 double HuberWeight(double r, double delta) { return r <= delta ? 1.0 : delta / r; }
 
 double RobustCost(const std::vector<Eigen::Vector2d>& px, const std::vector<Eigen::Vector3d>& X,
-                  const std::vector<unsigned char>& use, const Intrinsics& K,
+                  const std::vector<unsigned char>& use, const PinholeCamera& K,
                   const Eigen::Isometry3d& T_cw, double delta) {
   double c = 0;
   for (size_t i = 0; i < px.size(); ++i) {
     if (!use.empty() && !use[i]) continue;
     const Eigen::Vector3d Xc = T_cw * X[i];
     // A point behind the camera costs as much as a far outlier (it cannot be an inlier).
-    const double r = Xc.z() > 1e-9 ? (K.project(Xc) - px[i]).norm() : 1e3;
+    const double r = Xc.z() > 1e-9 ? (K.Project(Xc) - px[i]).norm() : 1e3;
     c += HuberCost(r, delta);
   }
   return c;
@@ -45,7 +45,7 @@ double RobustCost(const std::vector<Eigen::Vector2d>& px, const std::vector<Eige
 
 RefinementResult RefinePose(const std::vector<Eigen::Vector2d>& pixels,
                             const std::vector<Eigen::Vector3d>& points_world,
-                            const std::vector<unsigned char>& use, const Intrinsics& K,
+                            const std::vector<unsigned char>& use, const PinholeCamera& K,
                             const Eigen::Isometry3d& T_world_cam, int max_iterations,
                             double huber_delta_px) {
   RefinementResult out;
@@ -60,7 +60,7 @@ RefinementResult RefinePose(const std::vector<Eigen::Vector2d>& pixels,
       if (!use.empty() && !use[i]) continue;
       const Eigen::Vector3d Xc = T_cw * points_world[i];
       if (Xc.z() <= 1e-9) continue;
-      const Eigen::Vector2d r = K.project(Xc) - pixels[i];
+      const Eigen::Vector2d r = K.Project(Xc) - pixels[i];
       const double w = HuberWeight(r.norm(), huber_delta_px);
       const double iz = 1.0 / Xc.z();
       Eigen::Matrix<double, 2, 3> Jp;
@@ -97,7 +97,7 @@ RefinementResult RefinePose(const std::vector<Eigen::Vector2d>& pixels,
 
 AbsolutePoseResult EstimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixels,
                                         const std::vector<Eigen::Vector3d>& points_world,
-                                        const Intrinsics& K, const TrackingOptions& options,
+                                        const PinholeCamera& K, const TrackingOptions& options,
                                         uint64_t seed) {
   if (pixels.size() != points_world.size())
     throw std::invalid_argument("estimate_absolute_pose: pixels and points differ in size");
@@ -115,7 +115,7 @@ AbsolutePoseResult EstimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixe
   bearings.reserve(n);
   points.reserve(n);
   for (int i = 0; i < n; ++i) {
-    bearings.push_back(K.bearing(pixels[i].x(), pixels[i].y()));
+    bearings.push_back(K.Bearing(pixels[i].x(), pixels[i].y()));
     points.push_back(points_world[i]);
   }
   opengv::absolute_pose::CentralAbsoluteAdapter adapter(bearings, points);
@@ -125,7 +125,7 @@ AbsolutePoseResult EstimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixe
   internal::SeedOpengvProblem(*problem, seed);
   opengv::sac::Ransac<Problem> ransac;
   ransac.sac_model_ = problem;
-  ransac.threshold_ = K.AngularThreshold(options.ransac_threshold_px);
+  ransac.threshold_ = AngularThreshold(K, options.ransac_threshold_px);
   ransac.max_iterations_ = options.ransac_max_iterations;
   ransac.probability_ = options.ransac_probability;
   if (!ransac.computeModel(0)) {
@@ -148,7 +148,7 @@ AbsolutePoseResult EstimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixe
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d Xc = T_cw * points_world[i];
     if (Xc.z() <= 1e-9) continue;
-    const double e = (K.project(Xc) - pixels[i]).norm();
+    const double e = (K.Project(Xc) - pixels[i]).norm();
     if (e < options.inlier_threshold_px) {
       out.inlier[i] = 1;
       ++out.num_inliers;

@@ -15,7 +15,7 @@ namespace {
 // Pixel reprojection residual of one observation; parameters: quaternion (x, y, z, w, Eigen's
 // storage order, as EigenQuaternionManifold expects), translation, point.
 struct ReprojectionCost {
-  ReprojectionCost(const Eigen::Vector2d& pixel, const Intrinsics& K) : u(pixel), K(K) {}
+  ReprojectionCost(const Eigen::Vector2d& pixel, const PinholeCamera& K) : u(pixel), K(K) {}
   template <typename T>
   bool operator()(const T* q, const T* t, const T* X, T* residual) const {
     const Eigen::Map<const Eigen::Quaternion<T>> rotation(q);
@@ -29,14 +29,15 @@ struct ReprojectionCost {
     return true;
   }
   Eigen::Vector2d u;
-  Intrinsics K;
+  PinholeCamera K;
 };
 
-double ReprojectionError(const Intrinsics& K, const Eigen::Quaterniond& q, const Eigen::Vector3d& t,
-                         const Eigen::Vector3d& X, const Eigen::Vector2d& u) {
+double ReprojectionError(const PinholeCamera& K, const Eigen::Quaterniond& q,
+                         const Eigen::Vector3d& t, const Eigen::Vector3d& X,
+                         const Eigen::Vector2d& u) {
   const Eigen::Vector3d Xc = q * X + t;
   if (Xc.z() <= 1e-9) return 1e3;
-  return (K.project(Xc) - u).norm();
+  return (K.Project(Xc) - u).norm();
 }
 
 }  // namespace
@@ -49,7 +50,8 @@ double InverseDepthVariance(const Eigen::Matrix3d& cov_world, const Eigen::Quate
   return g.dot(cov_world * g);
 }
 
-BundleSummary BundleAdjust(BaProblem* problem, const Intrinsics& K, const BundleOptions& options) {
+BundleSummary BundleAdjust(BaProblem* problem, const PinholeCamera& K,
+                           const BundleOptions& options) {
   BundleSummary out;
   const int nc = static_cast<int>(problem->cameras.size());
   const int np = static_cast<int>(problem->points.size());

@@ -23,7 +23,7 @@ double Median(std::vector<double> v) {
 }  // namespace
 
 TwoViewResult InitializeTwoView(const std::vector<Eigen::Vector2d>& px_ref,
-                                const std::vector<Eigen::Vector2d>& px_cur, const Intrinsics& K,
+                                const std::vector<Eigen::Vector2d>& px_cur, const PinholeCamera& K,
                                 const InitOptions& init, const TriangulationOptions& tri,
                                 uint64_t seed) {
   if (px_ref.size() != px_cur.size())
@@ -40,8 +40,8 @@ TwoViewResult InitializeTwoView(const std::vector<Eigen::Vector2d>& px_ref,
   b_ref.reserve(n);
   b_cur.reserve(n);
   for (int i = 0; i < n; ++i) {
-    b_ref.push_back(K.bearing(px_ref[i].x(), px_ref[i].y()));
-    b_cur.push_back(K.bearing(px_cur[i].x(), px_cur[i].y()));
+    b_ref.push_back(K.Bearing(px_ref[i].x(), px_ref[i].y()));
+    b_cur.push_back(K.Bearing(px_cur[i].x(), px_cur[i].y()));
   }
   opengv::relative_pose::CentralRelativeAdapter adapter(b_ref, b_cur);
   auto problem = std::make_shared<Problem>(
@@ -52,7 +52,7 @@ TwoViewResult InitializeTwoView(const std::vector<Eigen::Vector2d>& px_ref,
   opengv::sac::Ransac<Problem> ransac;
   ransac.sac_model_ = problem;
   // OpenGV's relative-pose distance sums the angular errors of both views.
-  ransac.threshold_ = 2.0 * K.AngularThreshold(init.ransac_threshold_px);
+  ransac.threshold_ = 2.0 * AngularThreshold(K, init.ransac_threshold_px);
   ransac.max_iterations_ = init.ransac_max_iterations;
   ransac.probability_ = init.ransac_probability;
   if (!ransac.computeModel(0)) {

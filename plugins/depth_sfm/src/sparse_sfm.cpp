@@ -86,11 +86,11 @@ Sim3Pose ToSim3(const Eigen::Isometry3d& T_world_cam) {
 }  // namespace
 
 struct SparseSfm::State {
-  State(const SfmOptions& o, const Intrinsics& k, uint64_t seed)
+  State(const SfmOptions& o, const PinholeCamera& k, uint64_t seed)
       : opt(o), K(k), tracker(o.features), rng(seed) {}
 
   SfmOptions opt;
-  Intrinsics K;
+  PinholeCamera K;
   FeatureTracker tracker;
   std::mt19937_64 rng;  // every random choice (RANSAC seeds) comes from here
 
@@ -158,10 +158,10 @@ struct SparseSfm::State {
         auto it = t.point >= 0 ? points.find(t.point) : points.end();
         if (it != points.end()) {
           const Eigen::Vector3d Xc = T_cw_pred * it->second.X;
-          if (Xc.z() > 1e-9) guess = K.project(Xc);
+          if (Xc.z() > 1e-9) guess = K.Project(Xc);
         } else {
-          const Eigen::Vector3d b = R_rel * K.bearing(t.px.x, t.px.y);
-          if (b.z() > 1e-9) guess = K.project(b);
+          const Eigen::Vector3d b = R_rel * K.Bearing(t.px.x, t.px.y);
+          if (b.z() > 1e-9) guess = K.Project(b);
         }
         if (!(guess.x() >= 0 && guess.y() >= 0 && guess.x() < K.width && guess.y() < K.height))
           guess = ToEigen(t.px);
@@ -657,7 +657,7 @@ struct SparseSfm::State {
       if (t.kf_obs.empty() || t.kf_obs.back().first != last.id) continue;
       const Eigen::Vector2d& pk = t.kf_obs.back().second;
       parallax.push_back(
-          RayAngleDeg(R_wk * K.bearing(pk.x(), pk.y()), R_wc * K.bearing(t.px.x, t.px.y)));
+          RayAngleDeg(R_wk * K.Bearing(pk.x(), pk.y()), R_wc * K.Bearing(t.px.x, t.px.y)));
     }
     const double med_parallax = Median(parallax);
     const KeyframeOptions& ko = opt.keyframes;
@@ -679,10 +679,10 @@ struct SparseSfm::State {
 };
 
 // -----------------------------------------------------------------------------------------------
-SparseSfm::SparseSfm(const SfmOptions& options, const Intrinsics& intrinsics, uint64_t seed) {
+SparseSfm::SparseSfm(const SfmOptions& options, const PinholeCamera& intrinsics, uint64_t seed) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("SparseSfm: " + error);
-  if (!intrinsics.IsValid(&error)) throw std::invalid_argument("SparseSfm: " + error);
+  if (!intrinsics.IsValid(&error)) throw std::invalid_argument("SparseSfm: camera: " + error);
   s_ = std::make_unique<State>(options, intrinsics, seed);
 }
 SparseSfm::~SparseSfm() = default;
@@ -742,6 +742,6 @@ int SparseSfm::NumKeyframes() const { return static_cast<int>(s_->keyframes.size
 int SparseSfm::NumMapPoints() const { return static_cast<int>(s_->points.size()); }
 int SparseSfm::MapId() const { return s_->map_id; }
 const SfmOptions& SparseSfm::options() const { return s_->opt; }
-const Intrinsics& SparseSfm::intrinsics() const { return s_->K; }
+const PinholeCamera& SparseSfm::intrinsics() const { return s_->K; }
 
 }  // namespace trailscope::depth_sfm

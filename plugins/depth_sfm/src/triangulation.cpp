@@ -27,7 +27,7 @@ double RayAngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
 }
 
-TriangulationResult Triangulate(const std::vector<TriangulationView>& views, const Intrinsics& K,
+TriangulationResult Triangulate(const std::vector<TriangulationView>& views, const PinholeCamera& K,
                                 const TriangulationOptions& options) {
   TriangulationResult r;
   if (views.size() < 2) return r;
@@ -35,7 +35,7 @@ TriangulationResult Triangulate(const std::vector<TriangulationView>& views, con
   Eigen::MatrixXd A(2 * views.size(), 4);
   std::vector<Eigen::Vector3d> rays_world;
   for (size_t i = 0; i < views.size(); ++i) {
-    const Eigen::Vector3d b = K.bearing(views[i].pixel.x(), views[i].pixel.y());
+    const Eigen::Vector3d b = K.Bearing(views[i].pixel.x(), views[i].pixel.y());
     Eigen::Matrix<double, 3, 4> P = views[i].T_cam_world.matrix().topRows<3>();
     A.row(2 * i) = b.x() * P.row(2) - b.z() * P.row(0);
     A.row(2 * i + 1) = b.y() * P.row(2) - b.z() * P.row(1);
@@ -57,7 +57,7 @@ TriangulationResult Triangulate(const std::vector<TriangulationView>& views, con
       continue;
     }
     r.max_reprojection_error_px =
-        std::max(r.max_reprojection_error_px, (K.project(Xc) - v.pixel).norm());
+        std::max(r.max_reprojection_error_px, (K.Project(Xc) - v.pixel).norm());
   }
   if (behind)
     r.status = TriangulationStatus::kBehindCamera;

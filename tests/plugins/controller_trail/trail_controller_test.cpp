@@ -12,7 +12,7 @@ namespace ctl = trailscope::controller;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-const ctl::Intrinsics kCam{250, 250, 160, 120};  // trailsim's 320x240 camera
+const trailscope::PinholeCamera kCam{250, 250, 160, 120, 320, 240};  // trailsim's 320x240 camera
 
 ctl::TrailObservation At(double u, double v, double dir = 0) {
   ctl::TrailObservation t;

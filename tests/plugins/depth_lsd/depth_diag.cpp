@@ -47,8 +47,8 @@ double Pct(std::vector<double> v, double p) {
   return v[k];
 }
 
-lsd::Intrinsics K(const sim::SequenceReader& s) {
-  lsd::Intrinsics k;
+trailscope::PinholeCamera K(const sim::SequenceReader& s) {
+  trailscope::PinholeCamera k;
   k.fx = s.camera().fx, k.fy = s.camera().fy, k.cx = s.camera().cx, k.cy = s.camera().cy;
   k.width = s.camera().width, k.height = s.camera().height;
   return k;
@@ -143,7 +143,7 @@ void ErrorPng(const std::string& path, const cv::Mat& grey, const cv::Mat& id, c
 
 int GtPose(const std::string& dir, int kf, int n, const std::string& init, const std::string& png) {
   const sim::SequenceReader s(dir);
-  const lsd::Intrinsics k = K(s);
+  const trailscope::PinholeCamera k = K(s);
   lsd::LsdOptions o;
   const cv::Mat kg = Grey(s, kf);
   const lsd::ImagePyramid kp = lsd::BuildPyramid(kg, k);
@@ -204,7 +204,7 @@ int GtPose(const std::string& dir, int kf, int n, const std::string& init, const
 // Two-view initialiser against ground truth: rotation error and translation direction error.
 int TwoView(const std::string& dir, int first, bool stereo) {
   const sim::SequenceReader s(dir);
-  const lsd::Intrinsics k = K(s);
+  const trailscope::PinholeCamera k = K(s);
   lsd::LsdOptions o;
   lsd::TwoViewInitializer tv(o.two_view, k, 1);
   tv.SetFirstFrame(Grey(s, first));
@@ -248,7 +248,7 @@ int TwoView(const std::string& dir, int first, bool stereo) {
 int Slam(const std::string& dir, int frames, const std::string& init,
          const std::vector<int>& detail) {
   const sim::SequenceReader s(dir);
-  const lsd::Intrinsics k = K(s);
+  const trailscope::PinholeCamera k = K(s);
   lsd::LsdOptions o;
   o.initialization =
       init == "two_view" ? lsd::Initialization::kTwoView : lsd::Initialization::kRandom;

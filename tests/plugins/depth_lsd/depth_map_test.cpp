@@ -23,7 +23,7 @@ double Coverage(const DepthMap& d) {
 
 // The small keyframes of the hand-built tests below: 64x48, f = 50, centred principal point.
 constexpr int kSmallW = 64, kSmallH = 48;
-Intrinsics SmallK() { return Intrinsics{50, 50, 31.5, 23.5, kSmallW, kSmallH}; }
+PinholeCamera SmallK() { return PinholeCamera{50, 50, 31.5, 23.5, kSmallW, kSmallH}; }
 
 // Flat grey (128, gradient 0) with seeded uniform noise from column `first_textured` to the right
 // edge.
@@ -45,7 +45,7 @@ cv::Mat StepEdge() {
 TEST(DepthMapTest, StereoOnExactViewsConvergesToTrueInverseDepth) {
   const auto scene = ts::make_corridor_scene(21);
   const auto k = MakeK(320, 240);
-  const Intrinsics K = ToIntrinsics(k);
+  const PinholeCamera K = ToIntrinsics(k);
   const LsdOptions o;
   const auto T0 = Pose({0, 0, 0}, 0);
   const auto v0 = ts::render_rects(scene, k, T0);
@@ -86,7 +86,7 @@ TEST(DepthMapTest, StereoOnExactViewsConvergesToTrueInverseDepth) {
 TEST(DepthMapTest, OneAndTwoLibraryThreadsGiveTheSameUpdate) {
   const auto scene = ts::make_corridor_scene(21);
   const auto k = MakeK(320, 240);
-  const Intrinsics K = ToIntrinsics(k);
+  const PinholeCamera K = ToIntrinsics(k);
   const LsdOptions o;
   const auto T0 = Pose({0, 0, 0}, 0);
   const ImagePyramid p0 = BuildPyramid(ts::render_rects(scene, k, T0).grey, K);
@@ -126,7 +126,7 @@ TEST(DepthMapTest, OneAndTwoLibraryThreadsGiveTheSameUpdate) {
 
 TEST(DepthMapTest, TinyBaselineSkipsTheUpdate) {
   const auto k = MakeK(320, 240);
-  const Intrinsics K = ToIntrinsics(k);
+  const PinholeCamera K = ToIntrinsics(k);
   const LsdOptions o;
   const auto v0 = ts::render_rects(ts::make_corridor_scene(21), k, Pose({0, 0, 0}, 0));
   const ImagePyramid p0 = BuildPyramid(v0.grey, K);
@@ -140,7 +140,7 @@ TEST(DepthMapTest, TinyBaselineSkipsTheUpdate) {
 TEST(DepthMapTest, PropagationCarriesExactDepthToTheNextView) {
   const auto scene = ts::make_corridor_scene(22);
   const auto k = MakeK(320, 240);
-  const Intrinsics K = ToIntrinsics(k);
+  const PinholeCamera K = ToIntrinsics(k);
   const LsdOptions o;
   const auto T0 = Pose({0, 0, 0}, 0), T1 = Pose({0.1, 0, 0.3}, 0.05);
   const auto v0 = ts::render_rects(scene, k, T0), v1 = ts::render_rects(scene, k, T1);
@@ -164,7 +164,7 @@ TEST(DepthMapTest, PropagationCarriesExactDepthToTheNextView) {
 
 TEST(DepthMapTest, ScaleIdepthNormalisesTheMean) {
   const auto k = MakeK(320, 240);
-  const Intrinsics K = ToIntrinsics(k);
+  const PinholeCamera K = ToIntrinsics(k);
   const LsdOptions o;
   const auto v0 = ts::render_rects(ts::make_corridor_scene(23), k, Pose({0, 0, 0}, 0));
   const cv::Mat gt = testing::InverseDepth(v0.depth);
@@ -177,7 +177,7 @@ TEST(DepthMapTest, ScaleIdepthNormalisesTheMean) {
 
 TEST(DepthMapTest, RandomInitIsDeterministicGivenTheSeed) {
   const auto k = MakeK(320, 240);
-  const Intrinsics K = ToIntrinsics(k);
+  const PinholeCamera K = ToIntrinsics(k);
   const LsdOptions o;
   const auto v0 = ts::render_rects(ts::make_corridor_scene(23), k, Pose({0, 0, 0}, 0));
   const ImagePyramid p0 = BuildPyramid(v0.grey, K);
@@ -201,7 +201,7 @@ namespace {
 // up over keyframes (stale, uncorrectable). Propagation drops them; 0 keeps the old behaviour.
 TEST(DepthMapTest, PropagationDropsDepthsLandingOnFlatPixels) {
   const int W = kSmallW, H = kSmallH;
-  const Intrinsics K = SmallK();
+  const PinholeCamera K = SmallK();
   const ImagePyramid pyr = BuildPyramid(GreyWithNoiseFrom(W / 2, 3), K);
   for (double min_grad : {5.0, 0.0}) {
     LsdOptions o;
@@ -237,7 +237,7 @@ namespace {
 // exactly the dense pass's result.
 TEST(DepthMapTest, SparseAndDenseRegularisationAgreeExactly) {
   const int W = 96, H = 64;
-  Intrinsics K{80, 80, 47.5, 31.5, W, H};
+  PinholeCamera K{80, 80, 47.5, 31.5, W, H};
   for (double density : {0.05, 0.3, 0.9}) {
     cv::Mat id(H, W, CV_32F, cv::Scalar(NAN)), var(H, W, CV_32F, cv::Scalar(NAN));
     cv::RNG rng(11);
@@ -276,7 +276,7 @@ namespace {
 // Candidate pixels: own gradient (radius 0) or LSD-SLAM's 3x3 maximum (radius 1, the default).
 TEST(DepthMapTest, CandidateGradientRadiusSelectsTheEdgeNeighbourhood) {
   const int W = kSmallW, H = kSmallH;
-  const Intrinsics K = SmallK();
+  const PinholeCamera K = SmallK();
   const ImagePyramid pyr = BuildPyramid(StepEdge(), K);
   for (int r : {0, 1}) {
     LsdOptions o;
@@ -305,7 +305,7 @@ namespace {
 // second pass does not grow the map through filled pixels (validity 0).
 TEST(DepthMapTest, HoleFillingUsesTheWindowAndDoesNotCascade) {
   const int W = kSmallW, H = kSmallH;
-  const Intrinsics K = SmallK();
+  const PinholeCamera K = SmallK();
   const ImagePyramid pyr = BuildPyramid(GreyWithNoiseFrom(16, 5), K);
   LsdOptions o;
   cv::Mat id(H, W, CV_32F, cv::Scalar(NAN)), var(H, W, CV_32F, cv::Scalar(NAN));
@@ -356,7 +356,7 @@ TEST(DepthMapTest, HoleFillingUsesTheWindowAndDoesNotCascade) {
 // pixel's own central-difference gradient is 0, as LSD-SLAM tests its max-gradient image.
 TEST(DepthMapTest, PropagationTestsTheWindowMaximumGradient) {
   const int W = kSmallW, H = kSmallH;
-  const Intrinsics K = SmallK();
+  const PinholeCamera K = SmallK();
   const ImagePyramid pyr = BuildPyramid(StepEdge(), K);
   LsdOptions o;
   cv::Mat id(H, W, CV_32F, cv::Scalar(1.f)), var(H, W, CV_32F, cv::Scalar(0.01f));
@@ -381,7 +381,7 @@ namespace {
 // (propagation_min_validity 1); with 0 every hypothesis is.
 TEST(DepthMapTest, PropagationDropsNeverConfirmedFills) {
   const int W = kSmallW, H = kSmallH;
-  const Intrinsics K = SmallK();
+  const PinholeCamera K = SmallK();
   const ImagePyramid pyr = BuildPyramid(GreyWithNoiseFrom(0, 9), K);
   for (int min_validity : {1, 0}) {
     LsdOptions o;

@@ -13,7 +13,7 @@ using testing::ToIntrinsics;
 
 // Reference from exact depth on the keyframe's high-gradient pixels.
 std::shared_ptr<const TrackingReference> ExactReference(const ts::RenderedView& view,
-                                                        const Intrinsics& K, const LsdOptions& o,
+                                                        const PinholeCamera& K, const LsdOptions& o,
                                                         const ImagePyramid& pyr,
                                                         double idepth_scale) {
   cv::Mat id = testing::InverseDepth(view.depth) * idepth_scale;
@@ -29,7 +29,7 @@ std::shared_ptr<const TrackingReference> ExactReference(const ts::RenderedView& 
 TEST(DirectAlignmentTest, SE3RecoversKnownSmallMotionFromExactDepth) {
   const auto scene = ts::make_corridor_scene(11);
   const auto k = MakeK(640, 480);
-  const Intrinsics K = ToIntrinsics(k);
+  const PinholeCamera K = ToIntrinsics(k);
   const LsdOptions o;
   const auto T0 = Pose({0, 0, 0}, 0);
   const auto T1 = Pose({0.08, -0.03, 0.15}, 0.02, -0.01, 0.005);
@@ -52,7 +52,7 @@ TEST(DirectAlignmentTest, SE3RecoversKnownSmallMotionFromExactDepth) {
 
 TEST(DirectAlignmentTest, SE3FailsOnUnrelatedImage) {
   const auto k = MakeK(320, 240);
-  const Intrinsics K = ToIntrinsics(k);
+  const PinholeCamera K = ToIntrinsics(k);
   const LsdOptions o;
   const auto v0 = ts::render_rects(ts::make_corridor_scene(11), k, Pose({0, 0, 0}, 0));
   const auto v1 = ts::render_rects(ts::make_corridor_scene(99), k, Pose({0, 0, 0}, 0));
@@ -66,7 +66,7 @@ TEST(DirectAlignmentTest, SE3FailsOnUnrelatedImage) {
 TEST(DirectAlignmentTest, Sim3RecoversScaleBetweenKeyframes) {
   const auto scene = ts::make_corridor_scene(12);
   const auto k = MakeK(320, 240);
-  const Intrinsics K = ToIntrinsics(k);
+  const PinholeCamera K = ToIntrinsics(k);
   const LsdOptions o;
   const auto T0 = Pose({0, 0, 0}, 0), T1 = Pose({0.05, 0.02, 0.2}, -0.02);
   const auto v0 = ts::render_rects(scene, k, T0), v1 = ts::render_rects(scene, k, T1);

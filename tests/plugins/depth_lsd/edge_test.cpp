@@ -53,7 +53,7 @@ int ExpectClean(LsdSlam& slam, const TrackResult& r, const std::string& what) {
 
 // Runs `frames` of the corridor flight rendered at (w, h), handing the core `K` (which need not be
 // the camera the frames were rendered with). Returns the number of valid poses.
-int RunCorridor(int w, int h, int frames, const Intrinsics& K, const LsdOptions& o,
+int RunCorridor(int w, int h, int frames, const PinholeCamera& K, const LsdOptions& o,
                 const std::string& what) {
   const auto& seq = CorridorSequence(w, h, frames, 0.02 * frames);
   LsdSlam slam(o, K, 1);
@@ -64,7 +64,7 @@ int RunCorridor(int w, int h, int frames, const Intrinsics& K, const LsdOptions&
 }
 
 TEST(DepthLsdEdges, IntrinsicsOutsideTheDeclaredRangeAreRefusedWithTheirValues) {
-  const Intrinsics good = ToIntrinsics(testing::MakeK(64, 48));
+  const PinholeCamera good = ToIntrinsics(testing::MakeK(64, 48));
   struct Case {
     double fx, fy, cx;
     const char* says;
@@ -77,7 +77,7 @@ TEST(DepthLsdEdges, IntrinsicsOutsideTheDeclaredRangeAreRefusedWithTheirValues) 
       {50, 50, kNaN, "principal point (nan"}, {50, 50, 1e9, "principal point (1e+09"}};
   for (const Case& c : cases)
     for (Initialization init : {Initialization::kRandom, Initialization::kTwoView}) {
-      Intrinsics K = good;
+      PinholeCamera K = good;
       K.fx = c.fx, K.fy = c.fy, K.cx = c.cx;
       try {
         LsdSlam slam(WithInit(init), K, 1);
@@ -89,9 +89,9 @@ TEST(DepthLsdEdges, IntrinsicsOutsideTheDeclaredRangeAreRefusedWithTheirValues) 
 }
 
 TEST(DepthLsdEdges, FocalLengthsAtTheDeclaredBoundsRunClean) {
-  for (double per_side : {Intrinsics::kMinFocalPerSide, Intrinsics::kMaxFocalPerSide})
+  for (double per_side : {PinholeCamera::kMinFocalPerSide, PinholeCamera::kMaxFocalPerSide})
     for (Initialization init : {Initialization::kRandom, Initialization::kTwoView}) {
-      Intrinsics K = ToIntrinsics(testing::MakeK(64, 48));
+      PinholeCamera K = ToIntrinsics(testing::MakeK(64, 48));
       K.fx = K.fy = per_side * 64;
       RunCorridor(64, 48, 30, K, WithInit(init), "f=" + std::to_string(K.fx));
     }
@@ -99,22 +99,22 @@ TEST(DepthLsdEdges, FocalLengthsAtTheDeclaredBoundsRunClean) {
 
 TEST(DepthLsdEdges, SixteenBySixteenFramesRunClean) {
   for (Initialization init : {Initialization::kRandom, Initialization::kTwoView}) {
-    const Intrinsics K = ToIntrinsics(testing::MakeK(16, 16));
+    const PinholeCamera K = ToIntrinsics(testing::MakeK(16, 16));
     RunCorridor(16, 16, 30, K, WithInit(init), "16x16");
     // The smallest frames the core takes with the smallest focal length of their range.
-    Intrinsics tiny = K;
-    tiny.fx = tiny.fy = Intrinsics::kMinFocalPerSide * 16;
+    PinholeCamera tiny = K;
+    tiny.fx = tiny.fy = PinholeCamera::kMinFocalPerSide * 16;
     RunCorridor(16, 16, 30, tiny, WithInit(init), "16x16 f=1.6");
   }
   // Below 16 pixels a side: refused by name.
-  Intrinsics K = ToIntrinsics(testing::MakeK(15, 16));
+  PinholeCamera K = ToIntrinsics(testing::MakeK(15, 16));
   EXPECT_THROW(LsdSlam(LsdOptions(), K, 1), std::invalid_argument);
 }
 
 TEST(DepthLsdEdges, ConstantFramesGiveNoPoseAndNoDepth) {
   for (int value : {0, 128, 255})
     for (Initialization init : {Initialization::kRandom, Initialization::kTwoView}) {
-      const Intrinsics K = ToIntrinsics(testing::MakeK(64, 48));
+      const PinholeCamera K = ToIntrinsics(testing::MakeK(64, 48));
       LsdSlam slam(WithInit(init), K, 1);
       const cv::Mat flat(48, 64, CV_8U, cv::Scalar(value));
       for (int i = 0; i < 20; ++i) {
@@ -194,7 +194,7 @@ TEST(DepthLsdEdges, GeometryThatIsNotFiniteInFloatRejectsEveryCandidate) {
       {"1e300 translation", k.fx, SE3(rel.quaternion(), Vec3(1e300, -1e300, 1e300))},
   };
   for (const Case& c : cases) {
-    Intrinsics K = ToIntrinsics(k);
+    PinholeCamera K = ToIntrinsics(k);
     K.fx = K.fy = c.fx;
     const LsdOptions o;
     const ImagePyramid p0 = BuildPyramid(img0, K), p1 = BuildPyramid(img1, K);

@@ -5,14 +5,14 @@
 namespace trailscope::depth_lsd {
 namespace {
 
-Intrinsics K640() {
-  Intrinsics K;
+PinholeCamera K640() {
+  PinholeCamera K;
   K.fx = K.fy = 500, K.cx = 319.5, K.cy = 239.5, K.width = 640, K.height = 480;
   return K;
 }
 
 TEST(ImagePyramidTest, LevelsHaveHalvedSizesAndExactRampGradients) {
-  const Intrinsics K = K640();
+  const PinholeCamera K = K640();
   cv::Mat img(480, 640, CV_32F);
   for (int y = 0; y < 480; ++y)
     for (int x = 0; x < 640; ++x) img.at<float>(y, x) = 0.2f * x + 0.1f * y;
@@ -29,19 +29,19 @@ TEST(ImagePyramidTest, LevelsHaveHalvedSizesAndExactRampGradients) {
 }
 
 TEST(ImagePyramidTest, LevelIntrinsicsKeepPixelCentres) {
-  const Intrinsics K = K640();
-  const Intrinsics K1 = K.AtLevel(1);
+  const PinholeCamera K = K640();
+  const PinholeCamera K1 = AtLevel(K, 1);
   // The level-1 pixel (u1) covers level-0 pixels 2u1, 2u1+1: centre 2u1 + 0.5.
   EXPECT_DOUBLE_EQ(2 * K1.cx + 0.5, K.cx);
   EXPECT_DOUBLE_EQ(K1.fx, 250);
-  EXPECT_EQ(K.AtLevel(4).width, 40);
+  EXPECT_EQ(AtLevel(K, 4).width, 40);
 }
 
 TEST(ImagePyramidTest, RefusesSizesThatAreNotMultiplesOf16) {
-  Intrinsics K = K640();
+  PinholeCamera K = K640();
   K.width = 630;
   std::string why;
-  EXPECT_FALSE(K.IsValid(&why));
+  EXPECT_FALSE(IsUsableByLsd(K, &why));
   EXPECT_EQ(why, "lsd::Intrinsics: width and height must be positive multiples of 16, got 630x480");
   EXPECT_THROW(BuildPyramid(cv::Mat(480, 630, CV_8U, cv::Scalar(0)), K), std::invalid_argument);
   EXPECT_THROW(BuildPyramid(cv::Mat(480, 640, CV_8U, cv::Scalar(0)), K), std::invalid_argument);

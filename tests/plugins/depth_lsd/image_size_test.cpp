@@ -13,7 +13,7 @@ namespace trailscope::depth_lsd {
 namespace {
 
 TEST(WorkWindowTest, CentredMultipleOf16WindowAndShiftedPrincipalPoint) {
-  Intrinsics K;
+  PinholeCamera K;
   K.fx = 707.1, K.fy = 707.1, K.cx = 601.9, K.cy = 183.1, K.width = 1226, K.height = 370;
   const WorkWindow w = WorkWindow::For(K);
   EXPECT_EQ(w.rect, cv::Rect(5, 1, 1216, 368));
@@ -22,7 +22,7 @@ TEST(WorkWindowTest, CentredMultipleOf16WindowAndShiftedPrincipalPoint) {
   EXPECT_DOUBLE_EQ(w.work.cx, 601.9 - 5);
   EXPECT_DOUBLE_EQ(w.work.cy, 183.1 - 1);
   EXPECT_DOUBLE_EQ(w.work.fx, K.fx);
-  EXPECT_TRUE(w.work.IsValid(nullptr));
+  EXPECT_TRUE(IsUsableByLsd(w.work, nullptr));
 
   K.width = 1241, K.height = 376;
   EXPECT_EQ(WorkWindow::For(K).rect, cv::Rect(4, 4, 1232, 368));
@@ -33,7 +33,7 @@ TEST(WorkWindowTest, CentredMultipleOf16WindowAndShiftedPrincipalPoint) {
 }
 
 TEST(WorkWindowTest, CropIsAViewAndEmbedPutsItBackWithNanOutside) {
-  Intrinsics K;
+  PinholeCamera K;
   K.fx = K.fy = 500, K.cx = 20, K.cy = 10, K.width = 37, K.height = 19;
   const WorkWindow w = WorkWindow::For(K);  // 32x16 at (2, 1)
   cv::Mat img(19, 37, CV_32F);
@@ -130,7 +130,7 @@ TEST(ImageSizeTest, Kitti1226x370) { FlyAtSize(1226, 370, 707.1, 601.9, 183.1); 
 TEST(ImageSizeTest, Kitti1241x376) { FlyAtSize(1241, 376, 718.9, 607.2, 185.2); }
 
 TEST(ImageSizeTest, FrameOfAnotherSizeIsRefused) {
-  Intrinsics K;
+  PinholeCamera K;
   K.fx = K.fy = 700, K.cx = 600, K.cy = 180, K.width = 1226, K.height = 370;
   LsdSlam slam(LsdOptions(), K, 1);
   EXPECT_THROW(slam.Process(cv::Mat(370, 1216, CV_8U, cv::Scalar(0)), 0, 0), std::invalid_argument);

@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   const int w = s.camera.width, h = s.camera.height;
   const trailscope::Rectifier rect(s.camera, w, h);
   const trailscope::CameraModel& cam = rect.output_camera();
-  lsd::Intrinsics K;
+  trailscope::PinholeCamera K;
   K.fx = cam.fx, K.fy = cam.fy, K.cx = cam.cx, K.cy = cam.cy, K.width = w, K.height = h;
   std::printf("camera %dx%d fx %.2f fy %.2f cx %.2f cy %.2f (rectified)\n", w, h, K.fx, K.fy, K.cx,
               K.cy);

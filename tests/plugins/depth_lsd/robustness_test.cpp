@@ -158,11 +158,11 @@ TEST(RobustnessTest, FastMotionIsLostOrTrackedAndRecovers) {
 
 TEST(RobustnessTest, BadInputThrowsInvalidArgument) {
   const auto& f = Flight();
-  Intrinsics K = ToIntrinsics(f.k);
+  PinholeCamera K = ToIntrinsics(f.k);
   LsdSlam slam(LsdOptions(), K, 5);
   EXPECT_THROW(slam.Process(cv::Mat(100, 100, CV_8U, cv::Scalar(0)), 0, 0), std::invalid_argument);
   EXPECT_THROW(slam.Process(cv::Mat(), 0, 0), std::invalid_argument);
-  Intrinsics bad = K;
+  PinholeCamera bad = K;
   bad.width = 10;  // any size of at least 16x16 works (image_size_test.cpp); smaller cannot
   EXPECT_THROW(LsdSlam(LsdOptions(), bad, 1), std::invalid_argument);
   bad = K;

@@ -49,7 +49,7 @@ struct SharedRun {
   eval::AteResult al;
 };
 
-SharedRun RunTum(const TumSequence& s, const Intrinsics& K, const LsdOptions& o, double resize,
+SharedRun RunTum(const TumSequence& s, const PinholeCamera& K, const LsdOptions& o, double resize,
                  int max_frames) {
   LsdSlam slam(o, K, 1);
   SharedRun out;
@@ -84,9 +84,10 @@ TEST(SharedDataTest, NewTsukuba) {
   TRAILSCOPE_REQUIRE_SHARED_DATA("new_tsukuba_150");
   const TumSequence s = ReadTum(::trailscope::testing::shared_data("new_tsukuba_150"));
   ASSERT_GE(s.images.size(), 100u);
-  Intrinsics K;  // camera.yaml: fx = fy = 615, (320, 240) at 640x480; halved (pixel-centre aware)
+  PinholeCamera
+      K;  // camera.yaml: fx = fy = 615, (320, 240) at 640x480; halved (pixel-centre aware)
   K.fx = K.fy = 615, K.cx = 320, K.cy = 240, K.width = 640, K.height = 480;
-  K = K.AtLevel(1);
+  K = AtLevel(K, 1);
   LsdOptions o;
   o.initialization = Initialization::kTwoView;  // random init measured 9.3% ATE here (report)
   const SharedRun r = RunTum(s, K, o, 0.5, 150);
@@ -101,7 +102,7 @@ TEST(SharedDataTest, VispCastle) {
   TRAILSCOPE_REQUIRE_SHARED_DATA("visp_castle_simu");
   const TumSequence s = ReadTum(::trailscope::testing::shared_data("visp_castle_simu"));
   ASSERT_GE(s.images.size(), 30u);
-  Intrinsics K;  // Config/chateau_depth.xml: px = py = 700, (320, 240)
+  PinholeCamera K;  // Config/chateau_depth.xml: px = py = 700, (320, 240)
   K.fx = K.fy = 700, K.cx = 320, K.cy = 240, K.width = 640, K.height = 480;
   LsdOptions o;
   o.initialization = Initialization::kTwoView;

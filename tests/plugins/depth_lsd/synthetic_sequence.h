@@ -26,8 +26,8 @@ inline ts::PinholeK MakeK(int width, int height) {
   return K;
 }
 
-inline Intrinsics ToIntrinsics(const ts::PinholeK& k) {
-  Intrinsics K;
+inline PinholeCamera ToIntrinsics(const ts::PinholeK& k) {
+  PinholeCamera K;
   K.fx = k.fx, K.fy = k.fy, K.cx = k.cx, K.cy = k.cy, K.width = k.width, K.height = k.height;
   return K;
 }

@@ -17,7 +17,7 @@ namespace {
 struct Rendered {
   std::vector<cv::Mat> grey, depth;
   std::vector<Eigen::Isometry3d> poses;
-  Intrinsics K;
+  PinholeCamera K;
 };
 
 const Rendered& Render(const std::string& scenario, int frames) {
@@ -27,7 +27,7 @@ const Rendered& Render(const std::string& scenario, int frames) {
   slot = std::make_unique<Rendered>();
   const trailsim::World world =
       trailsim::make_world(trailsim::scenario_by_name(scenario), 1, frames);
-  const trailsim::PinholeCamera cam = trailsim::camera_for_size(320, 240);
+  const trailscope::PinholeCamera cam = trailsim::camera_for_size(320, 240);
   const trailsim::Renderer renderer(world, cam);
   for (int i = 0; i < frames; ++i) {
     const trailsim::RenderedFrame f = renderer.render(i);

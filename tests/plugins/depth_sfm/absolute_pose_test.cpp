@@ -7,6 +7,9 @@
 namespace trailscope::depth_sfm {
 namespace {
 
+// The 640x480 test camera: fx = fy = 500, the principal point at the image centre.
+const PinholeCamera kCamera{500, 500, 319.5, 239.5, 640, 480};
+
 struct Scene {
   std::vector<Eigen::Vector2d> px;
   std::vector<Eigen::Vector3d> X;
@@ -24,7 +27,7 @@ Eigen::Isometry3d TruePose() {
 
 Scene MakeScene(const Eigen::Isometry3d& T_world_cam, double noise_px, double outlier_fraction,
                 uint32_t seed, int n = 200) {
-  const Intrinsics K;
+  const PinholeCamera K = kCamera;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   std::normal_distribution<double> g(0, noise_px);
@@ -50,7 +53,7 @@ void ExpectRecovers(AbsolutePoseAlgorithm algorithm) {
   const Scene s = MakeScene(TruePose(), 0.5, 0.3, 1);
   TrackingOptions o;
   o.algorithm = algorithm;
-  const AbsolutePoseResult r = EstimateAbsolutePose(s.px, s.X, Intrinsics(), o, 5);
+  const AbsolutePoseResult r = EstimateAbsolutePose(s.px, s.X, kCamera, o, 5);
   ASSERT_TRUE(r.ok) << r.reason;
   EXPECT_LT(RotErrDeg(r.T_world_cam, TruePose()), 0.1);
   EXPECT_LT((r.T_world_cam.translation() - TruePose().translation()).norm(), 0.01);
@@ -70,7 +73,7 @@ TEST(AbsolutePose, RefinementConvergesFromPerturbedPose) {
       start.linear() *
       Eigen::AngleAxisd(0.02, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   start.translation() += Eigen::Vector3d(0.05, -0.03, 0.04);
-  const RefinementResult r = RefinePose(s.px, s.X, {}, Intrinsics(), start, 20, 2.45);
+  const RefinementResult r = RefinePose(s.px, s.X, {}, kCamera, start, 20, 2.45);
   EXPECT_LT(r.final_cost, 1e-8 * (1 + r.initial_cost));
   EXPECT_LT(RotErrDeg(r.T_world_cam, TruePose()), 1e-5);
   EXPECT_LT((r.T_world_cam.translation() - TruePose().translation()).norm(), 1e-6);
@@ -78,22 +81,21 @@ TEST(AbsolutePose, RefinementConvergesFromPerturbedPose) {
 
 TEST(AbsolutePose, FailsHonestlyOnTooFewPointsOrGarbage) {
   const Scene few = MakeScene(TruePose(), 0.0, 0.0, 3, 10);
-  const AbsolutePoseResult a =
-      EstimateAbsolutePose(few.px, few.X, Intrinsics(), TrackingOptions(), 1);
+  const AbsolutePoseResult a = EstimateAbsolutePose(few.px, few.X, kCamera, TrackingOptions(), 1);
   EXPECT_FALSE(a.ok);
   EXPECT_NE(a.reason.find("too few"), std::string::npos) << a.reason;
   const Scene garbage = MakeScene(TruePose(), 0.0, 1.0, 4);  // every pixel random
   const AbsolutePoseResult b =
-      EstimateAbsolutePose(garbage.px, garbage.X, Intrinsics(), TrackingOptions(), 1);
+      EstimateAbsolutePose(garbage.px, garbage.X, kCamera, TrackingOptions(), 1);
   EXPECT_FALSE(b.ok) << "inliers " << b.num_inliers;
-  EXPECT_THROW(EstimateAbsolutePose(few.px, garbage.X, Intrinsics(), TrackingOptions(), 1),
+  EXPECT_THROW(EstimateAbsolutePose(few.px, garbage.X, kCamera, TrackingOptions(), 1),
                std::invalid_argument);
 }
 
 TEST(AbsolutePose, SameSeedSameResult) {
   const Scene s = MakeScene(TruePose(), 0.5, 0.4, 5);
-  const auto a = EstimateAbsolutePose(s.px, s.X, Intrinsics(), TrackingOptions(), 9);
-  const auto b = EstimateAbsolutePose(s.px, s.X, Intrinsics(), TrackingOptions(), 9);
+  const auto a = EstimateAbsolutePose(s.px, s.X, kCamera, TrackingOptions(), 9);
+  const auto b = EstimateAbsolutePose(s.px, s.X, kCamera, TrackingOptions(), 9);
   ASSERT_TRUE(a.ok && b.ok);
   EXPECT_EQ(a.T_world_cam.matrix(), b.T_world_cam.matrix());
   EXPECT_EQ(a.inlier, b.inlier);

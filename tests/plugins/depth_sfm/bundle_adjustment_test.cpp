@@ -7,13 +7,16 @@
 namespace trailscope::depth_sfm {
 namespace {
 
+// The 640x480 test camera: fx = fy = 500, the principal point at the image centre.
+const PinholeCamera kCamera{500, 500, 319.5, 239.5, 640, 480};
+
 // Five cameras moving sideways past 200 points 3..7 m away; the truth and a perturbed copy.
 struct Truth {
   BaProblem truth, noisy;
 };
 
 Truth MakeProblem(double pixel_noise, uint32_t seed) {
-  const Intrinsics K;
+  const PinholeCamera K = kCamera;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   std::normal_distribution<double> g(0, 1);
@@ -34,7 +37,7 @@ Truth MakeProblem(double pixel_noise, uint32_t seed) {
     for (int c = 0; c < 5; ++c) {
       const BaCamera& cam = t.truth.cameras[c];
       const Eigen::Vector3d Xc = cam.q_cam_world * t.truth.points[p].X_world + cam.t_cam_world;
-      const Eigen::Vector2d px = K.project(Xc);
+      const Eigen::Vector2d px = K.Project(Xc);
       if (px.x() < 0 || px.y() < 0 || px.x() >= K.width || px.y() >= K.height) continue;
       t.truth.observations.push_back({c, p, px + pixel_noise * Eigen::Vector2d(g(rng), g(rng))});
     }
@@ -60,7 +63,7 @@ TEST(BundleAdjustment, ReducesReprojectionErrorAndRecoversPosesAndPoints) {
   BundleOptions o;
   o.max_iterations = 50;
   BaProblem p = t.noisy;
-  const BundleSummary s = BundleAdjust(&p, Intrinsics(), o);
+  const BundleSummary s = BundleAdjust(&p, kCamera, o);
   ASSERT_TRUE(s.ok) << s.reason;
   EXPECT_GT(s.initial_rmse_px, 5.0);
   EXPECT_LT(s.final_rmse_px, 0.3);  // ~ the 0.2 px noise per axis (x sqrt(2) for the 2-vector)
@@ -86,7 +89,7 @@ TEST(BundleAdjustment, RobustLossKeepsOutliersVisible) {
     p.observations[i].pixel += Eigen::Vector2d(25, -15);
   BundleOptions o;
   o.max_iterations = 50;
-  const BundleSummary s = BundleAdjust(&p, Intrinsics(), o);
+  const BundleSummary s = BundleAdjust(&p, kCamera, o);
   ASSERT_TRUE(s.ok);
   int flagged = 0, total = 0;
   for (size_t i = 0; i < p.observations.size(); i += 37) {
@@ -109,8 +112,8 @@ TEST(BundleAdjustment, PointCovarianceShrinksWithMoreViews) {
   few.observations = obs;
   BundleOptions o;
   o.max_iterations = 0;  // covariance at the truth
-  const BundleSummary sf = BundleAdjust(&few, Intrinsics(), o);
-  const BundleSummary sm = BundleAdjust(&many, Intrinsics(), o);
+  const BundleSummary sf = BundleAdjust(&few, kCamera, o);
+  const BundleSummary sm = BundleAdjust(&many, kCamera, o);
   ASSERT_TRUE(sf.covariance_valid[0] && sm.covariance_valid[0]);
   EXPECT_GT(sf.point_covariance[0].trace(), sm.point_covariance[0].trace());
   const BaCamera& cam = t.truth.cameras[0];
@@ -119,7 +122,7 @@ TEST(BundleAdjustment, PointCovarianceShrinksWithMoreViews) {
   EXPECT_GT(v, 0);
   // Scales with the pixel noise squared.
   o.pixel_noise_px = 2.0;
-  const BundleSummary s2 = BundleAdjust(&many, Intrinsics(), o);
+  const BundleSummary s2 = BundleAdjust(&many, kCamera, o);
   EXPECT_NEAR(s2.point_covariance[0].trace(), 4 * sm.point_covariance[0].trace(),
               1e-9 * sm.point_covariance[0].trace() + 1e-15);
 }
@@ -127,7 +130,7 @@ TEST(BundleAdjustment, PointCovarianceShrinksWithMoreViews) {
 // With the cameras fixed, sigma^2 (J^T J)^-1 is the covariance of the least-squares point: compare
 // it with the scatter of the estimates over many noise draws.
 TEST(BundleAdjustment, PointCovarianceMatchesMonteCarlo) {
-  const Intrinsics K;
+  const PinholeCamera K = kCamera;
   const Eigen::Vector3d X(0.4, -0.3, 5.0);
   BaProblem base;
   for (int c = 0; c < 3; ++c) {
@@ -151,7 +154,7 @@ TEST(BundleAdjustment, PointCovarianceMatchesMonteCarlo) {
     BaProblem p = base;
     for (int c = 0; c < 3; ++c)
       p.observations.push_back(
-          {c, 0, K.project(p.cameras[c].t_cam_world + X) + Eigen::Vector2d(g(rng), g(rng))});
+          {c, 0, K.Project(p.cameras[c].t_cam_world + X) + Eigen::Vector2d(g(rng), g(rng))});
     const BundleSummary s = BundleAdjust(&p, K, o);
     ASSERT_TRUE(s.ok && s.covariance_valid[0]);
     est.push_back(p.points[0].X_world);
@@ -175,7 +178,7 @@ TEST(BundleAdjustment, PointCovarianceMatchesMonteCarlo) {
 TEST(BundleAdjustment, RejectsBadIndices) {
   Truth t = MakeProblem(0.0, 4);
   t.noisy.observations.push_back({9, 0, {0, 0}});
-  EXPECT_THROW(BundleAdjust(&t.noisy, Intrinsics(), BundleOptions()), std::invalid_argument);
+  EXPECT_THROW(BundleAdjust(&t.noisy, kCamera, BundleOptions()), std::invalid_argument);
 }
 
 TEST(BundleAdjustment, InverseDepthVarianceFirstOrder) {

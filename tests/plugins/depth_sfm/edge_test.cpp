@@ -35,8 +35,8 @@ std::vector<cv::Mat> SmallFlight(int w = 160, int h = 120) {
   return out;
 }
 
-Intrinsics SmallK(int w = 160, int h = 120) {
-  Intrinsics K;
+PinholeCamera SmallK(int w = 160, int h = 120) {
+  PinholeCamera K;
   K.width = w, K.height = h, K.fx = K.fy = 125.0 * w / 160, K.cx = (w - 1) * 0.5,
   K.cy = (h - 1) * 0.5;
   return K;
@@ -44,7 +44,7 @@ Intrinsics SmallK(int w = 160, int h = 120) {
 
 // Runs the frames; every valid pose finite, every keyframe's inverse depth finite and > 0 or NaN.
 // Returns the number of frames with a valid pose.
-int RunClean(const std::vector<cv::Mat>& frames, const Intrinsics& K, const SfmOptions& o,
+int RunClean(const std::vector<cv::Mat>& frames, const PinholeCamera& K, const SfmOptions& o,
              const std::string& what) {
   SparseSfm sfm(o, K, 3);
   int valid = 0;
@@ -85,9 +85,9 @@ TEST(DepthSfmEdges, IntrinsicsOutsideTheDeclaredRangeAreRefusedWithTheirValues) 
                                                   {1e-300, "fx=1e-300"},
                                                   {15.9, "fx=15.9"},
                                                   {16000.5, "fx=16000.5"},
-                                                  {inf, "fx, fy must be > 0"}};
+                                                  {inf, "fx=inf"}};
   for (const auto& [f, says] : cases) {
-    Intrinsics K = SmallK();
+    PinholeCamera K = SmallK();
     K.fx = K.fy = f;
     try {
       SparseSfm sfm(SfmOptions(), K, 3);
@@ -99,8 +99,8 @@ TEST(DepthSfmEdges, IntrinsicsOutsideTheDeclaredRangeAreRefusedWithTheirValues) 
 }
 
 TEST(DepthSfmEdges, FocalLengthsAtTheDeclaredBoundsRunClean) {
-  for (double per_side : {Intrinsics::kMinFocalPerSide, Intrinsics::kMaxFocalPerSide}) {
-    Intrinsics K = SmallK();
+  for (double per_side : {PinholeCamera::kMinFocalPerSide, PinholeCamera::kMaxFocalPerSide}) {
+    PinholeCamera K = SmallK();
     K.fx = K.fy = per_side * 160;
     RunClean(SmallFlight(), K, SfmOptions(), "f=" + std::to_string(K.fx));
   }
@@ -108,8 +108,8 @@ TEST(DepthSfmEdges, FocalLengthsAtTheDeclaredBoundsRunClean) {
 
 TEST(DepthSfmEdges, SixteenBySixteenFramesRunClean) {
   RunClean(SmallFlight(16, 16), SmallK(16, 16), SfmOptions(), "16x16");
-  Intrinsics tiny = SmallK(16, 16);
-  tiny.fx = tiny.fy = Intrinsics::kMinFocalPerSide * 16;
+  PinholeCamera tiny = SmallK(16, 16);
+  tiny.fx = tiny.fy = PinholeCamera::kMinFocalPerSide * 16;
   RunClean(SmallFlight(16, 16), tiny, SfmOptions(), "16x16 f=1.6");
 }
 

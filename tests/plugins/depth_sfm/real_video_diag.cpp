@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   const int w = s.camera.width, h = s.camera.height;
   const trailscope::Rectifier rect(s.camera, w, h);
   const trailscope::CameraModel& cam = rect.output_camera();
-  sfm::Intrinsics K;
+  trailscope::PinholeCamera K;
   K.fx = cam.fx, K.fy = cam.fy, K.cx = cam.cx, K.cy = cam.cy, K.width = w, K.height = h;
   sfm::SparseSfm sf(sfm::SfmOptions(), K, 5);
   std::vector<Eigen::Vector3d> est, gt;

@@ -33,7 +33,7 @@ ts::RunSummary RunTum(const std::string& name, eval::AteResult* al) {
   const ts::TumSequence s = ts::ReadTumSequence(ts::shared_data(name));
   const trailscope::Rectifier rect(s.camera, s.camera.width, s.camera.height);
   const CameraModel& cam = rect.output_camera();
-  Intrinsics K;
+  PinholeCamera K;
   K.fx = cam.fx, K.fy = cam.fy, K.cx = cam.cx, K.cy = cam.cy;
   K.width = s.camera.width, K.height = s.camera.height;
   SparseSfm sf(SfmOptions(), K, 5);
@@ -58,7 +58,7 @@ class TenHertzStart : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(TenHertzStart, OkWithinOneSecondWithCameraEffects) {
   const ts::Flight f = ts::RenderRealisticFlight(GetParam(), 1, 40, 5, 320, 240);
-  Intrinsics K;
+  PinholeCamera K;
   K.fx = f.fx, K.fy = f.fy, K.cx = f.cx, K.cy = f.cy, K.width = f.width, K.height = f.height;
   SparseSfm sf(SfmOptions(), K, 5);
   ts::RunSummary sum;

@@ -7,6 +7,9 @@
 namespace trailscope::depth_sfm {
 namespace {
 
+// The 640x480 test camera: fx = fy = 500, the principal point at the image centre.
+const PinholeCamera kCamera{500, 500, 319.5, 239.5, 640, 480};
+
 struct TwoViews {
   std::vector<Eigen::Vector2d> a, b;
   std::vector<Eigen::Vector3d> X_ref;  // ground-truth points in the reference camera
@@ -17,7 +20,7 @@ struct TwoViews {
 // fraction of correspondences replaced by random pixels.
 TwoViews MakeViews(const Eigen::Isometry3d& T_ref_cur, double noise_px, double outlier_fraction,
                    uint32_t seed, int n = 300) {
-  const Intrinsics K;
+  const PinholeCamera K = kCamera;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   std::normal_distribution<double> g(0, noise_px);
@@ -28,7 +31,7 @@ TwoViews MakeViews(const Eigen::Isometry3d& T_ref_cur, double noise_px, double o
     const Eigen::Vector3d X((u(rng) - 0.5) * 1.2 * z, (u(rng) - 0.5) * 0.9 * z, z);
     const Eigen::Vector3d Xc = T_cur_ref * X;
     if (Xc.z() < 0.5) continue;
-    const Eigen::Vector2d pa = K.project(X), pb = K.project(Xc);
+    const Eigen::Vector2d pa = K.Project(X), pb = K.Project(Xc);
     if (pb.x() < 0 || pb.y() < 0 || pb.x() >= K.width || pb.y() >= K.height) continue;
     const bool out = u(rng) < outlier_fraction;
     v.a.push_back(pa + Eigen::Vector2d(g(rng), g(rng)));
@@ -59,8 +62,7 @@ void ExpectRecovers(RelativePoseAlgorithm algorithm) {
   InitOptions init;
   init.algorithm = algorithm;
   init.min_inlier_ratio = 0.6;  // 20% outliers by construction
-  const TwoViewResult r =
-      InitializeTwoView(v.a, v.b, Intrinsics(), init, TriangulationOptions(), 42);
+  const TwoViewResult r = InitializeTwoView(v.a, v.b, kCamera, init, TriangulationOptions(), 42);
   ASSERT_TRUE(r.ok) << r.reason;
   EXPECT_LT(RotationErrorDeg(r.T_ref_cur.linear(), truth.linear()), 0.2);
   const double dir_err = std::acos(std::clamp(
@@ -95,7 +97,7 @@ TEST(RelativePose, SteweniusRecoversKnownMotionUpToScale) {
 TEST(RelativePose, MapScaleIsMedianDepthOne) {
   const TwoViews v = MakeViews(Motion(2.0, {0.4, 0, 0.1}), 0.2, 0.0, 6);
   const TwoViewResult r =
-      InitializeTwoView(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 1);
+      InitializeTwoView(v.a, v.b, kCamera, InitOptions(), TriangulationOptions(), 1);
   ASSERT_TRUE(r.ok) << r.reason;
   std::vector<double> z;
   for (const auto& X : r.points_ref) z.push_back(X.z());
@@ -106,7 +108,7 @@ TEST(RelativePose, MapScaleIsMedianDepthOne) {
 TEST(RelativePose, PureRotationIsRejectedForParallax) {
   const TwoViews v = MakeViews(Motion(5.0, {0, 0, 0}), 0.3, 0.0, 7);
   const TwoViewResult r =
-      InitializeTwoView(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 3);
+      InitializeTwoView(v.a, v.b, kCamera, InitOptions(), TriangulationOptions(), 3);
   EXPECT_FALSE(r.ok);
   EXPECT_FALSE(r.reason.empty());
 }
@@ -114,7 +116,7 @@ TEST(RelativePose, PureRotationIsRejectedForParallax) {
 TEST(RelativePose, TooFewCorrespondences) {
   const TwoViews v = MakeViews(Motion(2.0, {0.3, 0, 0}), 0.0, 0.0, 8, 20);
   const TwoViewResult r =
-      InitializeTwoView(v.a, v.b, Intrinsics(), InitOptions(), TriangulationOptions(), 3);
+      InitializeTwoView(v.a, v.b, kCamera, InitOptions(), TriangulationOptions(), 3);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.reason.find("too few"), std::string::npos) << r.reason;
 }
@@ -124,9 +126,9 @@ TEST(RelativePose, SameSeedSameResultDifferentSeedStillCorrect) {
   const TwoViews v = MakeViews(truth, 0.5, 0.25, 9);
   InitOptions init;
   init.min_inlier_ratio = 0.6;
-  const auto a = InitializeTwoView(v.a, v.b, Intrinsics(), init, TriangulationOptions(), 77);
-  const auto b = InitializeTwoView(v.a, v.b, Intrinsics(), init, TriangulationOptions(), 77);
-  const auto c = InitializeTwoView(v.a, v.b, Intrinsics(), init, TriangulationOptions(), 78);
+  const auto a = InitializeTwoView(v.a, v.b, kCamera, init, TriangulationOptions(), 77);
+  const auto b = InitializeTwoView(v.a, v.b, kCamera, init, TriangulationOptions(), 77);
+  const auto c = InitializeTwoView(v.a, v.b, kCamera, init, TriangulationOptions(), 78);
   ASSERT_TRUE(a.ok && b.ok && c.ok);
   EXPECT_EQ(a.T_ref_cur.matrix(), b.T_ref_cur.matrix());
   EXPECT_EQ(a.point_index, b.point_index);

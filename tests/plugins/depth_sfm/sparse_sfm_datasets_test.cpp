@@ -1,5 +1,5 @@
 // SparseSfm on the third-party sequences with ground-truth poses in ../shared/data (each test skips
-// with a message when its folder is absent). Intrinsics as the folders' READMEs give them.
+// with a message when its folder is absent). PinholeCamera as the folders' READMEs give them.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -54,7 +54,7 @@ struct DatasetRun {
   double ate_fraction = -1, path = 0, points_per_keyframe = 0, tracking_ms = 0;
 };
 
-DatasetRun RunDataset(const std::string& name, const std::string& gt_file, const Intrinsics& K,
+DatasetRun RunDataset(const std::string& name, const std::string& gt_file, const PinholeCamera& K,
                       const cv::Mat& distortion = cv::Mat(),
                       std::map<int64_t, KeyframeSnapshot>* latest = nullptr) {
   const auto dir = trailscope::testing::shared_data(name);
@@ -120,8 +120,8 @@ DatasetRun RunDataset(const std::string& name, const std::string& gt_file, const
 
 TEST(SparseSfmDatasets, NewTsukuba) {
   TRAILSCOPE_REQUIRE_SHARED_DATA("new_tsukuba_150");
-  Intrinsics K;  // README: fx = fy = 615, cx = 320, cy = 240
-  K.fx = K.fy = 615, K.cx = 320, K.cy = 240;
+  PinholeCamera K;  // README: fx = fy = 615, cx = 320, cy = 240
+  K.fx = K.fy = 615, K.cx = 320, K.cy = 240, K.width = 640, K.height = 480;
   const DatasetRun r = RunDataset("new_tsukuba_150", "groundtruth_tum.txt", K);
   EXPECT_GE(r.ok, 120);
   EXPECT_GE(r.ate_fraction, 0);
@@ -130,8 +130,8 @@ TEST(SparseSfmDatasets, NewTsukuba) {
 
 TEST(SparseSfmDatasets, VispCastle) {
   TRAILSCOPE_REQUIRE_SHARED_DATA("visp_castle_simu");
-  Intrinsics K;  // README: px = py = 700, u0 = 320, v0 = 240
-  K.fx = K.fy = 700, K.cx = 320, K.cy = 240;
+  PinholeCamera K;  // README: px = py = 700, u0 = 320, v0 = 240
+  K.fx = K.fy = 700, K.cx = 320, K.cy = 240, K.width = 640, K.height = 480;
   const DatasetRun r = RunDataset("visp_castle_simu", "groundtruth_tum.txt", K);
   // Only ~16% of each image is textured (the castle): report, and require honesty, not accuracy.
   EXPECT_EQ(r.frames, 40);
@@ -140,8 +140,8 @@ TEST(SparseSfmDatasets, VispCastle) {
 
 TEST(SparseSfmDatasets, TumDesk9Frames) {
   TRAILSCOPE_REQUIRE_SHARED_DATA("tum_fr1_desk_9frames");
-  Intrinsics K;  // README (freiburg1): fx 517.3, fy 516.5, cx 318.6, cy 255.3 + distortion
-  K.fx = 517.3, K.fy = 516.5, K.cx = 318.6, K.cy = 255.3;
+  PinholeCamera K;  // README (freiburg1): fx 517.3, fy 516.5, cx 318.6, cy 255.3 + distortion
+  K.fx = 517.3, K.fy = 516.5, K.cx = 318.6, K.cy = 255.3, K.width = 640, K.height = 480;
   const cv::Mat d = (cv::Mat_<double>(1, 5) << 0.2624, -0.9531, -0.0054, 0.0026, 1.1633);
   std::map<int64_t, KeyframeSnapshot> latest;
   const DatasetRun r = RunDataset("tum_fr1_desk_9frames", "groundtruth.txt", K, d, &latest);

@@ -199,7 +199,7 @@ TEST(SparseSfm, DifferentSeedStillAccurate) {
 }
 
 TEST(SparseSfm, TwoInstancesInterleavedEqualAlone) {
-  const Intrinsics K = testing::IntrinsicsOf(testing::Pinhole());
+  const PinholeCamera K = testing::IntrinsicsOf(testing::Pinhole());
   constexpr int kInterleaved = 50;
   SparseSfm a(SfmOptions(), K, 7), b(SfmOptions(), K, 99);
   RunLog la, lb;
@@ -214,7 +214,7 @@ TEST(SparseSfm, TwoInstancesInterleavedEqualAlone) {
 }
 
 TEST(SparseSfm, RejectsBadInput) {
-  const Intrinsics K = testing::IntrinsicsOf(testing::Pinhole());
+  const PinholeCamera K = testing::IntrinsicsOf(testing::Pinhole());
   SparseSfm sfm(SfmOptions(), K, 1);
   EXPECT_THROW(sfm.Process(cv::Mat(), 0, 0), std::invalid_argument);
   EXPECT_THROW(sfm.Process(cv::Mat(480, 640, CV_8UC3, cv::Scalar(0)), 0, 0), std::invalid_argument);
@@ -225,7 +225,7 @@ TEST(SparseSfm, RejectsBadInput) {
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_NE(error.find("window_keyframes"), std::string::npos) << error;
   EXPECT_THROW(SparseSfm(bad, K, 1), std::invalid_argument);
-  Intrinsics badK = K;
+  PinholeCamera badK = K;
   badK.fx = 0;
   EXPECT_THROW(SparseSfm(SfmOptions(), badK, 1), std::invalid_argument);
 }

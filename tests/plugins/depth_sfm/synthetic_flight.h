@@ -26,8 +26,8 @@ struct FlightFrame {
 
 inline trailscope::testing::PinholeK Pinhole() { return {}; }
 
-inline Intrinsics IntrinsicsOf(const trailscope::testing::PinholeK& k) {
-  Intrinsics K;
+inline PinholeCamera IntrinsicsOf(const trailscope::testing::PinholeK& k) {
+  PinholeCamera K;
   K.fx = k.fx, K.fy = k.fy, K.cx = k.cx, K.cy = k.cy, K.width = k.width, K.height = k.height;
   return K;
 }

@@ -5,7 +5,10 @@
 namespace trailscope::depth_sfm {
 namespace {
 
-Intrinsics K() { return Intrinsics(); }
+// The 640x480 test camera: fx = fy = 500, the principal point at the image centre.
+const PinholeCamera kCamera{500, 500, 319.5, 239.5, 640, 480};
+
+PinholeCamera K() { return kCamera; }
 
 // Camera at centre c looking down +z (identity rotation): T_cam_world = translation(-c).
 Eigen::Isometry3d CamAt(const Eigen::Vector3d& c) {
@@ -15,7 +18,7 @@ Eigen::Isometry3d CamAt(const Eigen::Vector3d& c) {
 }
 
 TriangulationView View(const Eigen::Isometry3d& T_cw, const Eigen::Vector3d& X) {
-  return {T_cw, K().project(T_cw * X)};
+  return {T_cw, K().Project(T_cw * X)};
 }
 
 TEST(Triangulation, RecoversExactPoint) {

@@ -60,9 +60,9 @@ TEST(GroundRansacEdges, CamerasOutsideTheDeclaredRangeAreRefusedWithTheirValues)
   const double inf = std::numeric_limits<double>::infinity(),
                nan = std::numeric_limits<double>::quiet_NaN();
   // 0.1 and 100 x the larger side (64): 6.4 to 6400 pixels.
-  const std::pair<double, const char*> cases[] = {{1e200, "fx=1e+200"}, {1e-300, "fx=1e-300"},
-                                                  {6.3, "fx=6.3"},      {6401, "fx=6401"},
-                                                  {inf, "fx=inf"},      {nan, "fx, fy > 0"}};
+  const std::pair<double, const char*> cases[] = {
+      {1e200, "fx=1e+200"}, {1e-300, "fx=1e-300"}, {6.3, "fx=6.3"},
+      {6401, "fx=6401"},    {inf, "fx=inf"},       {nan, "fx, fy must be > 0"}};
   for (const auto& [f, says] : cases) {
     KeyframeView v = kf.view;
     v.camera.fx = v.camera.fy = f;

@@ -24,7 +24,7 @@ constexpr int kSeeds[] = {1, 2, 3, 4, 5};
 }  // namespace
 
 TEST(BenchmarkScenarios, WanderDefeatsTheFixedRegionButKeepsTheTrailInView) {
-  const sim::PinholeCamera cam = sim::camera_for_size(160, 120);
+  const trailscope::PinholeCamera cam = sim::camera_for_size(160, 120);
   int hits = 0, positives = 0, negatives = 0;
   for (int seed : kSeeds) {
     const sim::World w = sim::make_world(sim::scenario_by_name("wander"), seed, kFrames);
@@ -43,7 +43,7 @@ TEST(BenchmarkScenarios, WanderDefeatsTheFixedRegionButKeepsTheTrailInView) {
 }
 
 TEST(BenchmarkScenarios, LitterTrailIsNoBrighterThanTheGroundAroundIt) {
-  const sim::PinholeCamera cam = sim::camera_for_size(160, 120);
+  const trailscope::PinholeCamera cam = sim::camera_for_size(160, 120);
   int frames = 0, not_brighter = 0;
   ev::TrailSuccessEvaluator band_hits;
   for (int seed : kSeeds) {

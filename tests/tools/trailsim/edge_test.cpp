@@ -17,8 +17,8 @@ namespace sim = trailscope::trailsim;
 
 namespace {
 
-void ExpectClean(const sim::RenderedFrame& f, const sim::PinholeCamera& cam, double max_range,
-                 const std::string& what) {
+void ExpectClean(const sim::RenderedFrame& f, const trailscope::PinholeCamera& cam,
+                 double max_range, const std::string& what) {
   ASSERT_EQ(f.bgr.cols, cam.width) << what;
   ASSERT_EQ(f.bgr.rows, cam.height) << what;
   ASSERT_EQ(f.bgr.type(), CV_8UC3) << what;
@@ -33,7 +33,7 @@ void ExpectClean(const sim::RenderedFrame& f, const sim::PinholeCamera& cam, dou
   EXPECT_TRUE(f.T_world_cam.matrix().allFinite()) << what;
 }
 
-void RenderSome(const sim::ScenarioParams& p, const sim::PinholeCamera& cam,
+void RenderSome(const sim::ScenarioParams& p, const trailscope::PinholeCamera& cam,
                 const std::string& what, int frames = 3) {
   const sim::World w = sim::make_world(p, 1, frames);
   const sim::Renderer r(w, cam);
@@ -61,7 +61,7 @@ TEST(TrailsimEdges, CamerasOutsideTheDeclaredRangeAreRefusedWithTheirValues) {
                                                   {6.3, "fx=6.3"},      {6401, "fx=6401"},
                                                   {inf, "fx=inf"},      {nan, "fx=nan"}};
   for (const auto& [f, says] : cases) {
-    sim::PinholeCamera cam = sim::camera_for_size(64, 48);
+    trailscope::PinholeCamera cam = sim::camera_for_size(64, 48);
     cam.fx = cam.fy = f;
     try {
       sim::Renderer r(w, cam);
@@ -74,7 +74,7 @@ TEST(TrailsimEdges, CamerasOutsideTheDeclaredRangeAreRefusedWithTheirValues) {
 
 TEST(TrailsimEdges, FocalLengthsAtTheDeclaredBoundsRenderClean) {
   for (double per_side : {0.1, 100.0}) {
-    sim::PinholeCamera cam = sim::camera_for_size(64, 48);
+    trailscope::PinholeCamera cam = sim::camera_for_size(64, 48);
     cam.fx = cam.fy = per_side * 64;
     RenderSome(sim::scenario_by_name("fork"), cam, "f=" + std::to_string(cam.fx));
   }

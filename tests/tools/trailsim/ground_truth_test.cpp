@@ -20,7 +20,7 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-Eigen::Vector3d back_project(const sim::PinholeCamera& c, int u, int v, double z) {
+Eigen::Vector3d back_project(const trailscope::PinholeCamera& c, int u, int v, double z) {
   return {(u - c.cx) / c.fx * z, (v - c.cy) / c.fy * z, z};
 }
 
@@ -38,7 +38,7 @@ struct WarpStats {
 };
 
 // Warps frame a into frame b with a's depth and both poses; compares on unoccluded pixels.
-WarpStats warp_error(const sim::PinholeCamera& cam, const sim::RenderedFrame& a,
+WarpStats warp_error(const trailscope::PinholeCamera& cam, const sim::RenderedFrame& a,
                      const sim::RenderedFrame& b) {
   cv::Mat ga, gb;
   cv::cvtColor(a.bgr, ga, cv::COLOR_BGR2GRAY);
@@ -82,7 +82,7 @@ class GroundTruthTest : public ::testing::TestWithParam<const char*> {};
 TEST_P(GroundTruthTest, WarpWithTrueDepthAndPosesReproducesTheNextFrame) {
   const auto p = sim::scenario_by_name(GetParam());
   const sim::World w = sim::make_world(p, 11, 60);
-  const sim::PinholeCamera cam = sim::camera_for_size(320, 240);
+  const trailscope::PinholeCamera cam = sim::camera_for_size(320, 240);
   const sim::Renderer r(w, cam);
   for (int k : {0, 37}) {
     const auto a = r.render(k), b = r.render(k + 1);
@@ -100,7 +100,7 @@ TEST_P(GroundTruthTest, WarpWithTrueDepthAndPosesReproducesTheNextFrame) {
 
 TEST_P(GroundTruthTest, WarpOverSeveralFramesStillMatches) {
   const sim::World w = sim::make_world(sim::scenario_by_name(GetParam()), 3, 60);
-  const sim::PinholeCamera cam = sim::camera_for_size(320, 240);
+  const trailscope::PinholeCamera cam = sim::camera_for_size(320, 240);
   const sim::Renderer r(w, cam);
   const WarpStats s = warp_error(cam, r.render(10), r.render(20));  // 0.2 s apart
   EXPECT_LT(s.warp_median, 6.0);
@@ -116,7 +116,7 @@ class FlatScenarioTest : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(FlatScenarioTest, TrailPixelsLieOnTheGroundPlaneAndObstaclesAboveIt) {
   const sim::World w = sim::make_world(sim::scenario_by_name(GetParam()), 5, 100);
-  const sim::PinholeCamera cam = sim::camera_for_size(320, 240);
+  const trailscope::PinholeCamera cam = sim::camera_for_size(320, 240);
   const sim::Renderer r(w, cam);
   size_t obstacle_pixels = 0;
   for (int k : {0, 50, 99}) {
@@ -195,7 +195,7 @@ namespace {
 
 TEST(GroundTruthFullSize, WarpAt640x480) {
   const sim::World w = sim::make_world(sim::scenario_by_name("curved"), 1, 20);
-  const sim::PinholeCamera cam = sim::camera_for_size(640, 480);
+  const trailscope::PinholeCamera cam = sim::camera_for_size(640, 480);
   const sim::Renderer r(w, cam);
   const WarpStats s = warp_error(cam, r.render(4), r.render(5));
   std::printf(

@@ -10,7 +10,7 @@ namespace {
 
 struct Fixture {
   sim::World world;
-  sim::PinholeCamera cam = sim::camera_for_size(160, 120);
+  trailscope::PinholeCamera cam = sim::camera_for_size(160, 120);
   explicit Fixture(const sim::EffectParams& e) {
     auto p = sim::scenario_by_name("straight");
     p.effects = e;

@@ -118,7 +118,7 @@ cv::Mat Tile(const sim::RenderedFrame& f, const cv::Mat& bgr, const cv::Mat& fix
 int main(int argc, char** argv) {
   const Args a = Parse(argc, argv);
   const sim::ScenarioParams params = sim::scenario_by_name(a.scenario);
-  const sim::PinholeCamera cam = sim::camera_for_size(a.width, a.height);
+  const trailscope::PinholeCamera cam = sim::camera_for_size(a.width, a.height);
   std::vector<double> baseline_rates, band_rates, luma_rates, negatives_all;
   std::vector<cv::Mat> tiles;
   std::printf("%s, %d frames %dx%d, scored from frame %d\n", a.scenario.c_str(), a.frames, a.width,

@@ -177,7 +177,7 @@ int main(int argc, char** argv) {
     if (a.jpeg >= 0) p.effects.jpeg_quality = a.jpeg;
     std::string err;
     if (!p.IsValid(&err)) usage_error(err);
-    const sim::PinholeCamera cam = sim::camera_for_size(a.width, a.height);
+    const trailscope::PinholeCamera cam = sim::camera_for_size(a.width, a.height);
     const sim::World world = sim::make_world(p, static_cast<uint64_t>(a.seed), a.frames);
     sim::WriteOptions wo;
     wo.png_compression = a.png_level;

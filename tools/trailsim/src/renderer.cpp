@@ -35,11 +35,9 @@ struct Visible {
 
 Renderer::Renderer(const World& world, const PinholeCamera& camera)
     : world_(world), camera_(camera), gamma_lut_(kLutSize) {
-  // The declared range: the camera file's plausibility bounds (trailscope::CameraModel::check),
-  // focal lengths 0.1 to 100 x the larger side; a principal point that is finite.
-  const double side = std::max(camera.width, camera.height);
-  if (camera.width < 1 || camera.height < 1 || !(camera.fx >= 0.1 * side) ||
-      !(camera.fx <= 100 * side) || !(camera.fy >= 0.1 * side) || !(camera.fy <= 100 * side) ||
+  // The declared range: the camera file's plausibility bounds (PinholeCamera::kMinFocalPerSide to
+  // kMaxFocalPerSide x the larger side); a principal point that is finite.
+  if (camera.width < 1 || camera.height < 1 || !camera.FocalInDeclaredRange() ||
       !std::isfinite(camera.cx) || !std::isfinite(camera.cy)) {
     char buf[200];
     std::snprintf(buf, sizeof buf,

@@ -17,6 +17,8 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "trailscope/types/pinhole_camera.h"
+
 namespace trailscope::controller {
 
 struct ControllerOptions {
@@ -46,9 +48,6 @@ struct GroundObservation {
   bool valid = false;
   Eigen::Vector3d n = Eigen::Vector3d(0, -1, 0);  // plane normal in camera coordinates, up
 };
-struct Intrinsics {
-  double fx = 0, fy = 0, cx = 0, cy = 0;
-};
 enum class Verdict { kNone, kOk, kCompromised, kNo3d };
 
 struct Command {
@@ -64,7 +63,7 @@ class TrailController {
  public:
   explicit TrailController(ControllerOptions options) : o_(options) {}
   Command Step(const TrailObservation& trail, const GroundObservation& ground,
-               const Intrinsics& camera, Verdict verdict) const;
+               const PinholeCamera& camera, Verdict verdict) const;
   const ControllerOptions& options() const { return o_; }
 
  private:

@@ -46,7 +46,7 @@ struct PropagationStats {
 class DepthMap {
  public:
   DepthMap() = default;
-  DepthMap(const Intrinsics& K, const LsdOptions& options);
+  DepthMap(const PinholeCamera& K, const LsdOptions& options);
 
   // Selects the keyframe's candidate pixels (level-0 gradient ≥ min_use_grad, maximum over the
   // candidate window, inside the border) and keeps the window-maximum gradient image.
@@ -76,8 +76,8 @@ class DepthMap {
 
   // A map from idepth/variance images (NaN = none), e.g. of a keyframe whose hypotheses were
   // released; validity starts at validity_initial.
-  static DepthMap FromImages(const Intrinsics& K, const LsdOptions& options, const cv::Mat& idepth,
-                             const cv::Mat& var);
+  static DepthMap FromImages(const PinholeCamera& K, const LsdOptions& options,
+                             const cv::Mat& idepth, const cv::Mat& var);
 
   // Mean of valid inverse depths (raw); 0 when none.
   double MeanIdepth(int* count = nullptr) const;
@@ -114,7 +114,7 @@ class DepthMap {
   StereoOutcome StereoSearch(const ImagePyramid& keyframe, const ImagePyramid& frame,
                              const StereoBatch& g, int c, float* out_idepth, float* out_var) const;
 
-  Intrinsics K_;
+  PinholeCamera K_;
   LsdOptions o_;
   std::vector<DepthHypothesis> h_;
   std::vector<int> candidates_;

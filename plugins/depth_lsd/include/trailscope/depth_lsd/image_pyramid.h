@@ -22,7 +22,7 @@ struct ImagePyramid {
 
 // Builds the pyramid of a grey image (CV_8U or CV_32F, one channel) whose size must equal the
 // intrinsics' size, a multiple of 16. Throws std::invalid_argument otherwise.
-ImagePyramid BuildPyramid(const cv::Mat& grey, const Intrinsics& K);
+ImagePyramid BuildPyramid(const cv::Mat& grey, const PinholeCamera& K);
 
 // Bilinear sample of a CV_32FC4 image at (x, y); the caller guarantees 0 ≤ x < cols−1, 0 ≤ y <
 // rows−1.

@@ -90,7 +90,7 @@ class LsdSlam {
   // Throws std::invalid_argument for invalid options or intrinsics. Any frame size of at least
   // 16x16: the core works on the centred multiple-of-16 window (WorkWindow) and returns keyframe
   // images at the intrinsics' size.
-  LsdSlam(const LsdOptions& options, const Intrinsics& intrinsics, uint64_t seed);
+  LsdSlam(const LsdOptions& options, const PinholeCamera& intrinsics, uint64_t seed);
 
   ~LsdSlam();  // stops the mapping thread (maps what is queued first)
   LsdSlam(const LsdSlam&) = delete;
@@ -202,7 +202,7 @@ class LsdSlam {
 
   LsdOptions o_;
   WorkWindow window_;
-  Intrinsics K_;  // the work window's camera
+  PinholeCamera K_;  // the work window's camera
   std::mt19937_64 rng_;
   std::map<int, std::unique_ptr<Keyframe>> keyframes_;
   int active_id_ = -1;

@@ -30,7 +30,7 @@ struct ReferencePointArrays {
 
 struct TrackingReference {
   int keyframe_id = -1;
-  Intrinsics K;  // level 0
+  PinholeCamera K;  // level 0
   std::array<std::vector<ReferencePoint>, kPyramidLevels> points;
   std::array<ReferencePointArrays, kPyramidLevels> arrays;  // = points, as arrays
   std::array<cv::Mat, kPyramidLevels> idepth;  // CV_32F, NaN = none (for Sim(3) depth residuals)
@@ -41,7 +41,7 @@ struct TrackingReference {
 // Builds the reference from the keyframe image pyramid and its (regularised) depth map. Coarser
 // levels combine 2x2 blocks of valid inverse depths by inverse-variance weighting.
 std::shared_ptr<const TrackingReference> BuildTrackingReference(int keyframe_id,
-                                                                const Intrinsics& K,
+                                                                const PinholeCamera& K,
                                                                 const ImagePyramid& keyframe,
                                                                 const DepthMap& depth,
                                                                 int finest_level);

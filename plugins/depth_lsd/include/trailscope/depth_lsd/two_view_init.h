@@ -42,7 +42,7 @@ int TwoViewSupport(const SE3& T_1_0, const std::vector<Eigen::Vector2d>& x0,
 
 class TwoViewInitializer {
  public:
-  TwoViewInitializer(const TwoViewOptions& options, const Intrinsics& K, uint64_t seed)
+  TwoViewInitializer(const TwoViewOptions& options, const PinholeCamera& K, uint64_t seed)
       : o_(options), K_(K), seed_(seed) {}
 
   void SetFirstFrame(const cv::Mat& grey8);
@@ -51,7 +51,7 @@ class TwoViewInitializer {
 
  private:
   TwoViewOptions o_;
-  Intrinsics K_;
+  PinholeCamera K_;
   uint64_t seed_;
   cv::Mat first_, prev_;
   std::vector<cv::Point2f> first_pts_, prev_pts_;

@@ -17,12 +17,12 @@
 namespace trailscope::depth_lsd {
 
 struct WorkWindow {
-  Intrinsics input;  // the frames' camera and size
-  Intrinsics work;   // the cropped camera: principal point shifted by the offset, sides % 16 = 0
-  cv::Rect rect;     // the window in input pixels
+  PinholeCamera input;  // the frames' camera and size
+  PinholeCamera work;   // the cropped camera: principal point shifted by the offset, sides % 16 = 0
+  cv::Rect rect;        // the window in input pixels
 
   // Throws std::invalid_argument when fx, fy are not positive or a side is shorter than 16.
-  static WorkWindow For(const Intrinsics& input) {
+  static WorkWindow For(const PinholeCamera& input) {
     if (!(input.fx > 0 && input.fy > 0))
       throw std::invalid_argument("lsd::Intrinsics: fx, fy must be > 0");
     if (input.width < 16 || input.height < 16)

@@ -29,7 +29,7 @@ struct AbsolutePoseResult {
 // or the refined inliers are below TrackingOptions::min_inliers / min_inlier_ratio.
 AbsolutePoseResult EstimateAbsolutePose(const std::vector<Eigen::Vector2d>& pixels,
                                         const std::vector<Eigen::Vector3d>& points_world,
-                                        const Intrinsics& K, const TrackingOptions& options,
+                                        const PinholeCamera& K, const TrackingOptions& options,
                                         uint64_t seed);
 
 struct RefinementResult {
@@ -42,7 +42,7 @@ struct RefinementResult {
 // starting from `T_world_cam`, using correspondences with use[i] != 0 (all when empty).
 RefinementResult RefinePose(const std::vector<Eigen::Vector2d>& pixels,
                             const std::vector<Eigen::Vector3d>& points_world,
-                            const std::vector<unsigned char>& use, const Intrinsics& K,
+                            const std::vector<unsigned char>& use, const PinholeCamera& K,
                             const Eigen::Isometry3d& T_world_cam, int max_iterations,
                             double huber_delta_px);
 

@@ -51,7 +51,8 @@ struct BundleSummary {
 
 // Optimises problem->cameras (except fixed ones) and problem->points in place. Throws
 // std::invalid_argument on indices out of range.
-BundleSummary BundleAdjust(BaProblem* problem, const Intrinsics& K, const BundleOptions& options);
+BundleSummary BundleAdjust(BaProblem* problem, const PinholeCamera& K,
+                           const BundleOptions& options);
 
 // Variance of the inverse depth 1/z of X_world in a camera, from the point covariance:
 // d(1/z)/dX = -(1/z^2) r3 with r3 the third row of R_cam_world (first-order propagation).

@@ -30,7 +30,7 @@ struct TwoViewResult {
 
 // px_ref[i] and px_cur[i] are one correspondence. The RANSAC draws from `seed` only.
 TwoViewResult InitializeTwoView(const std::vector<Eigen::Vector2d>& px_ref,
-                                const std::vector<Eigen::Vector2d>& px_cur, const Intrinsics& K,
+                                const std::vector<Eigen::Vector2d>& px_cur, const PinholeCamera& K,
                                 const InitOptions& init, const TriangulationOptions& tri,
                                 uint64_t seed);
 

@@ -35,7 +35,7 @@ namespace trailscope::depth_sfm {
 class SparseSfm {
  public:
   // Throws std::invalid_argument when options or intrinsics are invalid (with IsValid's message).
-  SparseSfm(const SfmOptions& options, const Intrinsics& intrinsics, uint64_t seed);
+  SparseSfm(const SfmOptions& options, const PinholeCamera& intrinsics, uint64_t seed);
   ~SparseSfm();
   SparseSfm(SparseSfm&&) noexcept;
   SparseSfm& operator=(SparseSfm&&) noexcept;
@@ -51,7 +51,7 @@ class SparseSfm {
   int NumMapPoints() const;  // points of the current map
   int MapId() const;         // -1 before the first map
   const SfmOptions& options() const;
-  const Intrinsics& intrinsics() const;
+  const PinholeCamera& intrinsics() const;
 
  private:
   struct State;

@@ -38,7 +38,7 @@ struct TriangulationResult {
 
 // Triangulates from >= 2 views. Checks run in the order cheirality, reprojection, parallax; the
 // first failing one is the status (the point is still returned, for diagnostics).
-TriangulationResult Triangulate(const std::vector<TriangulationView>& views, const Intrinsics& K,
+TriangulationResult Triangulate(const std::vector<TriangulationView>& views, const PinholeCamera& K,
                                 const TriangulationOptions& options);
 
 // Angle in degrees between two rays given in world orientation.

@@ -8,10 +8,9 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
 #include <optional>
+
+#include "trailscope/types/pinhole_camera.h"
 
 namespace trailscope::ground_ransac {
 
@@ -30,47 +29,6 @@ struct Similarity3 {
   // True when scale > 0 and finite, the entries finite and rotation orthonormal with det +1;
   // otherwise false with the reason in *why (when not null).
   bool IsValid(std::string* why) const;
-};
-
-// Pinhole intrinsics of an undistorted image of width x height pixels.
-struct PinholeCamera {
-  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
-  int width = 0, height = 0;
-
-  // The declared range: the camera file's plausibility bounds (trailscope::CameraModel::check),
-  // focal lengths within [kMinFocalPerSide, kMaxFocalPerSide] x the larger side.
-  static constexpr double kMinFocalPerSide = 0.1, kMaxFocalPerSide = 100;
-
-  // True when the size is positive, fx, fy are in the declared range and the principal point is
-  // finite; otherwise false with the reason in *why.
-  bool IsValid(std::string* why) const {
-    const double side = std::max(width, height);
-    if (!(fx > 0 && fy > 0 && width > 0 && height > 0)) {
-      if (why) *why = "intrinsics need fx, fy > 0 and a positive size";
-      return false;
-    }
-    if (!(fx >= kMinFocalPerSide * side && fx <= kMaxFocalPerSide * side &&
-          fy >= kMinFocalPerSide * side && fy <= kMaxFocalPerSide * side) ||
-        !std::isfinite(cx) || !std::isfinite(cy)) {
-      if (why) {
-        char buf[200];
-        std::snprintf(buf, sizeof buf,
-                      "intrinsics fx=%g fy=%g cx=%g cy=%g: focal lengths must be %g to %g pixels "
-                      "for a %dx%d image, the principal point finite",
-                      fx, fy, cx, cy, kMinFocalPerSide * side, kMaxFocalPerSide * side, width,
-                      height);
-        *why = buf;
-      }
-      return false;
-    }
-    return true;
-  }
-  // Pixel of a camera point with z > 0 (no bounds check).
-  Eigen::Vector2d Project(const Eigen::Vector3d& x) const {
-    return {fx * x.x() / x.z() + cx, fy * x.y() / x.z() + cy};
-  }
-  // K⁻¹(u, v, 1): the ray through a pixel, with z = 1.
-  Eigen::Vector3d Ray(double u, double v) const { return {(u - cx) / fx, (v - cy) / fy, 1.0}; }
 };
 
 // A plane n·X + d = 0 with unit n.

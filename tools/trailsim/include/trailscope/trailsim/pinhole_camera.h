@@ -1,20 +1,13 @@
-// Pinhole intrinsics of rendered sequences (no distortion) and their ROS camera_info YAML.
+// The camera of rendered sequences (trailscope/types/pinhole_camera.h, no distortion) and its ROS
+// camera_info YAML.
 #pragma once
 
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "trailscope/types/pinhole_camera.h"
+
 namespace trailscope::trailsim {
-
-struct PinholeCamera {
-  int width = 640;
-  int height = 480;
-  double fx = 500.0, fy = 500.0;  // focal lengths in pixels
-  double cx = 320.0,
-         cy = 240.0;  // principal point; pixel (0, 0) is the centre of the top-left pixel
-
-  cv::Matx33d K() const { return {fx, 0, cx, 0, fy, cy, 0, 0, 1}; }
-};
 
 // Intrinsics for a WxH render: the 640x480 camera (fx = fy = 500, cx = 320, cy = 240, about 65 deg
 // horizontal field of view) scaled with the width; square pixels, principal point at (W/2, H/2).
