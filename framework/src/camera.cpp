@@ -143,23 +143,23 @@ bool read_ros(const std::string& path, CameraModel* cam, std::string* error) {
   return true;
 }
 
-bool read_opencv(const std::string& path, CameraModel* cam, std::string* error) {
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(path, cv::FileStorage::READ)) {
-      *error = path + ": cannot be read as OpenCV FileStorage";
-      return false;
-    }
-  } catch (const cv::Exception& e) {
-    *error = path + ": not valid OpenCV FileStorage: " + e.msg;
-    return false;
-  }
+// Reads the keys of an open FileStorage into *cam. FileStorage throws cv::Exception on values it
+// cannot parse (a stray byte in a matrix's data list, a string where a number is expected);
+// *reading names the key being read when it does.
+bool read_opencv_keys(const std::string& path, const cv::FileStorage& fs, CameraModel* cam,
+                      std::string* error, std::string* reading) {
   cv::Mat K, D;
   std::string k_key = "camera_matrix";
-  for (const char* key : {"camera_matrix", "K", "cameraMatrix"})
+  for (const char* key : {"camera_matrix", "K", "cameraMatrix"}) {
+    *reading = key;
     if (!fs[key].empty()) fs[key] >> K, k_key = key;
-  for (const char* key : {"distortion_coefficients", "D", "dist_coeffs", "distCoeffs"})
-    if (!fs[key].empty()) fs[key] >> D;
+  }
+  std::string d_key = "distortion_coefficients";
+  for (const char* key : {"distortion_coefficients", "D", "dist_coeffs", "distCoeffs"}) {
+    *reading = key;
+    if (!fs[key].empty()) fs[key] >> D, d_key = key;
+  }
+  *reading = "Camera.*";
   if (K.empty() && !fs["Camera.fx"].empty()) {  // ORB-SLAM style settings files
     K = (cv::Mat_<double>(3, 3) << static_cast<double>(fs["Camera.fx"]), 0,
          static_cast<double>(fs["Camera.cx"]), 0, static_cast<double>(fs["Camera.fy"]),
@@ -177,11 +177,13 @@ bool read_opencv(const std::string& path, CameraModel* cam, std::string* error) 
              std::to_string(K.cols);
     return false;
   }
+  *reading = k_key;
   K.convertTo(K, CV_64F);
   cam->fx = K.at<double>(0, 0), cam->cx = K.at<double>(0, 2);
   cam->fy = K.at<double>(1, 1), cam->cy = K.at<double>(1, 2);
   cam->dist = {};
   if (!D.empty()) {
+    *reading = d_key;
     D.convertTo(D, CV_64F);
     std::vector<double> values;
     for (size_t i = 0; i < D.total(); ++i) values.push_back(D.at<double>(static_cast<int>(i)));
@@ -190,15 +192,39 @@ bool read_opencv(const std::string& path, CameraModel* cam, std::string* error) 
       return false;
     }
   }
-  for (const char* key : {"image_width", "width", "Camera.width"})
+  for (const char* key : {"image_width", "width", "Camera.width"}) {
+    *reading = key;
     if (!fs[key].empty()) cam->width = static_cast<int>(fs[key]);
-  for (const char* key : {"image_height", "height", "Camera.height"})
+  }
+  for (const char* key : {"image_height", "height", "Camera.height"}) {
+    *reading = key;
     if (!fs[key].empty()) cam->height = static_cast<int>(fs[key]);
+  }
   if (cam->width <= 0 || cam->height <= 0) {
     *error = path + ": missing key 'image_width' / 'image_height'";
     return false;
   }
   return true;
+}
+
+bool read_opencv(const std::string& path, CameraModel* cam, std::string* error) {
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(path, cv::FileStorage::READ)) {
+      *error = path + ": cannot be read as OpenCV FileStorage";
+      return false;
+    }
+  } catch (const cv::Exception& e) {
+    *error = path + ": not valid OpenCV FileStorage: " + e.msg;
+    return false;
+  }
+  std::string reading;
+  try {
+    return read_opencv_keys(path, fs, cam, error, &reading);
+  } catch (const cv::Exception& e) {
+    *error = path + ": bad value of '" + reading + "': " + e.msg;
+    return false;
+  }
 }
 
 }  // namespace

@@ -198,6 +198,48 @@ TEST(Camera, AMatrixOfTheWrongShapeIsNamedWithItsShape) {
   EXPECT_NE(err.find("'camera_matrix' must be a 3x3 matrix, got 2x4"), std::string::npos) << err;
 }
 
+// Found by fuzzing (tests/fuzz/regressions/camera_reader): a stray byte inside an !!opencv-matrix
+// data list makes FileStorage throw cv::Exception while the matrix is read. load_camera's contract
+// is false and a message naming the file and the key, never an exception.
+TEST(Camera, AnOpenCvMatrixFileStorageCannotParseIsRefusedNamingTheKey) {
+  TempDir dir;
+  const std::string f = dir.file("stray.yaml",
+                                 "%YAML:1.0\n---\nimage_width: 640\n"
+                                 "image_height: 480\n"
+                                 "camera_matrix: !!opencv-matrix\n"
+                                 "   rows: 3\n   cols: 3\n   dt: d\n"
+                                 "   data: [ 500., 0., 320., 0., 500., 240., 0., 0., 1. ]\n"
+                                 "distortion_coefficients: !!opencv-matrix\n"
+                                 "   rows: 1\n   cols: 5\n   dt: d\n"
+                                 "   data: [ -0.2, 0.05, 0., 0.,\xa0 0.01 ]\n");
+  CameraModel c;
+  std::string err;
+  bool loaded = true;
+  EXPECT_NO_THROW(loaded = load_camera(f, &c, &err));
+  EXPECT_FALSE(loaded);
+  EXPECT_NE(err.find(f + ": bad value of 'distortion_coefficients': "), std::string::npos) << err;
+  // The same file without the stray byte is a camera.
+  const std::string good = dir.file("good.yaml",
+                                    "%YAML:1.0\n---\nimage_width: 640\n"
+                                    "image_height: 480\n"
+                                    "camera_matrix: !!opencv-matrix\n"
+                                    "   rows: 3\n   cols: 3\n   dt: d\n"
+                                    "   data: [ 500., 0., 320., 0., 500., 240., 0., 0., 1. ]\n"
+                                    "distortion_coefficients: !!opencv-matrix\n"
+                                    "   rows: 1\n   cols: 5\n   dt: d\n"
+                                    "   data: [ -0.2, 0.05, 0., 0., 0.01 ]\n");
+  ASSERT_TRUE(load_camera(good, &c, &err)) << err;
+  EXPECT_DOUBLE_EQ(c.dist[4], 0.01);
+  // The fuzzer's own input, as tests/fuzz/regressions keeps it.
+  const std::string found = std::string(TRAILSCOPE_SOURCE_DIR) +
+                            "/tests/fuzz/regressions/camera_reader/"
+                            "camera_reader-crash-a956210fb38a45029270bbf52c49f06328070978";
+  err.clear();
+  EXPECT_NO_THROW(loaded = load_camera(found, &c, &err));
+  EXPECT_FALSE(loaded);
+  EXPECT_NE(err.find("bad value of 'distortion_coefficients'"), std::string::npos) << err;
+}
+
 TEST(Camera, ImplausibleIntrinsicsAreRefusedWithTheValues) {
   CameraModel c;
   c.width = 640, c.height = 480, c.fx = 1e200, c.fy = 1e200, c.cx = 320, c.cy = 240;

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 
 #include "trailscope/trailsim/sequence_reader.h"
@@ -132,4 +133,60 @@ TEST(SequenceIo, TumLineAndFileNames) {
   EXPECT_EQ(sim::tum_line(0.5, T),
             "0.500000 1.000000000 2.000000000 3.000000000 0.000000000 "
             "0.000000000 0.000000000 1.000000000");
+}
+
+// Found by fuzzing (tests/fuzz/regressions/sequence_reader): a camera.yaml without
+// distortion_coefficients threw cv::Exception (an empty cv::Mat reshaped), though the key is
+// optional. Without it the camera has no distortion: five zeros.
+TEST(SequenceIo, CameraYamlWithoutDistortionCoefficientsHasNoDistortion) {
+  const fs::path dir = temp_dir("nodist");
+  fs::create_directories(dir);
+  const std::string path = (dir / "camera.yaml").string();
+  std::ofstream(path) << "image_width: 640\nimage_height: 480\ncamera_name: trailsim\n"
+                         "camera_matrix:\n  rows: 3\n  cols: 3\n"
+                         "  data: [500, 0, 320, 0, 500, 240, 0, 0, 1]\n"
+                         "distortion_model: plumb_bob\n"
+                         "distort: [500, 0, 217, 0, 0, 500, 240, 0, 0, 0, 1, 0]\n";
+  cv::Mat distortion;
+  trailscope::PinholeCamera cam;
+  ASSERT_NO_THROW(cam = sim::read_camera_yaml(path, &distortion));
+  EXPECT_EQ(cam.width, 640);
+  EXPECT_DOUBLE_EQ(cam.fx, 500);
+  EXPECT_DOUBLE_EQ(cam.cy, 240);
+  ASSERT_EQ(distortion.size(), cv::Size(5, 1));
+  EXPECT_EQ(cv::countNonZero(distortion), 0);
+  // Coefficients that are given are read as before.
+  std::ofstream(path, std::ios::app) << "distortion_coefficients:\n  rows: 1\n  cols: 5\n"
+                                        "  data: [0.1, -0.2, 0, 0, 0.05]\n";
+  sim::read_camera_yaml(path, &distortion);
+  ASSERT_EQ(distortion.total(), 5u);
+  EXPECT_DOUBLE_EQ(distortion.at<double>(0, 1), -0.2);
+  fs::remove_all(dir);
+}
+
+// The fuzzer's own input (tests/fuzz/regressions/sequence_reader: camera.yaml, NUL, times.txt):
+// the folder has no images, which the reader refuses with a std::runtime_error, its one kind of
+// refusal, instead of the cv::Exception the camera file used to throw first.
+TEST(SequenceIo, TheFuzzedFolderIsRefusedWithARuntimeError) {
+  std::ifstream in(std::string(TRAILSCOPE_SOURCE_DIR) +
+                       "/tests/fuzz/regressions/sequence_reader/"
+                       "sequence_reader-crash-840860307e9ec6995251c4444c786f49977876cb",
+                   std::ios::binary);
+  ASSERT_TRUE(in);
+  const std::string input((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t nul = input.find('\0');
+  ASSERT_NE(nul, std::string::npos);
+  const fs::path dir = temp_dir("fuzzed");
+  fs::create_directories(dir);
+  std::ofstream(dir / "camera.yaml") << input.substr(0, nul);
+  std::ofstream(dir / "times.txt") << input.substr(nul + 1);
+  try {
+    sim::SequenceReader r(dir.string());
+    ADD_FAILURE() << "a folder without images was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()), "");
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not a std::runtime_error: " << e.what();
+  }
+  fs::remove_all(dir);
 }

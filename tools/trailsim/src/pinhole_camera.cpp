@@ -61,9 +61,12 @@ PinholeCamera read_camera_yaml(const std::string& path, cv::Mat* distortion) {
     if (k.size() != 9) throw std::runtime_error("camera_matrix.data must have 9 numbers");
     c.fx = k[0], c.cx = k[2], c.fy = k[4], c.cy = k[5];
     if (distortion) {
+      // The key is optional: without it (or with no numbers) the camera has no distortion, five
+      // zeros (cv::Mat of an empty vector cannot be reshaped: it threw cv::Exception).
       std::vector<double> dist;
       if (root["distortion_coefficients"])
         dist = root["distortion_coefficients"]["data"].as<std::vector<double>>();
+      if (dist.empty()) dist.assign(5, 0.0);
       *distortion = cv::Mat(dist, true).reshape(1, 1);
     }
   } catch (const YAML::Exception& e) {

@@ -18,7 +18,8 @@ PinholeCamera camera_for_size(int width, int height);
 // distortion_model plumb_bob, distortion_coefficients, rectification_matrix, projection_matrix).
 std::string camera_info_yaml(const PinholeCamera& cam, const std::string& camera_name);
 // Reads a ROS camera_info or OpenCV-style (fx/fy/cx/cy keys absent -> camera_matrix) YAML file.
-// Throws std::runtime_error naming the file and the missing key when it cannot be read.
+// distortion_coefficients is optional: when absent, *distortion is 1x5 zeros. Throws
+// std::runtime_error naming the file and the missing key when it cannot be read.
 PinholeCamera read_camera_yaml(const std::string& path, cv::Mat* distortion = nullptr);
 
 }  // namespace trailscope::trailsim
