@@ -7,7 +7,6 @@ find_package(Ceres 2.0 REQUIRED)
 add_library(trailscope_sfm_core STATIC
     src/intrinsics.cpp
     src/sfm_options.cpp
-    src/sfm_types.cpp
     src/feature_tracker.cpp
     src/triangulation.cpp
     src/relative_pose.cpp

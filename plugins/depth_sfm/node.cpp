@@ -99,10 +99,6 @@ const OptionBinder<O>& Binder() {
   return b;
 }
 
-trailscope::Sim3 ToPacket(const Sim3Pose& p) {
-  return trailscope::Sim3(p.rotation, p.translation, p.scale);
-}
-
 class DepthSfmNode final : public Node {
  public:
   // The ports (trailscope/port.h): declared once, used by the contract and process().
@@ -148,7 +144,7 @@ class DepthSfmNode final : public Node {
     auto pose = std::make_shared<CameraPose>();
     pose->seq = frame->seq, pose->t_ns = frame->t_ns, pose->tracking = r.state,
     pose->reason = r.reason;
-    if (r.pose_valid) pose->T_world_cam = ToPacket(r.T_world_cam);
+    if (r.pose_valid) pose->T_world_cam = r.T_world_cam;
     pose->keyframe = r.is_new_keyframe;
     out.emit(kPoses, pose);
     for (const auto& s : r.keyframes) emit(out, s, frame.get());
@@ -167,7 +163,7 @@ class DepthSfmNode final : public Node {
     auto kf = std::make_shared<trailscope::Keyframe>();
     kf->seq = s.seq, kf->t_ns = s.t_ns, kf->id = s.id, kf->revision = s.revision,
     kf->final = s.final;
-    kf->T_world_cam = ToPacket(s.T_world_cam);
+    kf->T_world_cam = s.T_world_cam;
     kf->density = s.density;
     kf->grey = s.grey, kf->idepth = s.inverse_depth, kf->idepth_var = s.variance,
     kf->camera = camera_;

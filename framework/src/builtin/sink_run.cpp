@@ -37,19 +37,13 @@ std::string seq6(int64_t seq) {
 
 // The record types and writers of tools/eval define the file formats: the run writes exactly what
 // `trailscope eval` reads.
-eval::PoseRecord pose_record(const Sim3& p) {
-  eval::PoseRecord r;
-  r.t = p.t, r.q = p.q, r.s = p.s;
-  return r;
-}
-
 eval::FrameRecord frame_record(const Frame& frame, bool new_keyframe, const CameraPose* pose,
                                const GroundEstimate* ground, const TrailEstimate* trail,
                                const Validation* validation) {
   eval::FrameRecord f;
   f.seq = frame.seq, f.t_ns = frame.t_ns, f.keyframe = new_keyframe;
   if (pose) f.tracking = pose->tracking;
-  if (pose && pose->tracking == TrackingState::kOk) f.pose = pose_record(pose->T_world_cam);
+  if (pose && pose->tracking == TrackingState::kOk) f.pose = pose->T_world_cam;
   if (ground) {
     eval::GroundRecord g;
     g.valid = ground->valid, g.n = ground->n, g.d = ground->d;
@@ -196,7 +190,7 @@ class SinkRun final : public Node {
   bool write_keyframe(const Keyframe& kf, std::string* error) {
     eval::KeyframeRecord record;
     record.id = kf.id, record.revision = kf.revision, record.final = kf.final;
-    record.seq = kf.seq, record.t_ns = kf.t_ns, record.pose = pose_record(kf.T_world_cam);
+    record.seq = kf.seq, record.t_ns = kf.t_ns, record.pose = kf.T_world_cam;
     record.density = kf.density, record.points = kf.points();
     record.coverage = kf.coverage();
     std::ostringstream line;

@@ -75,12 +75,9 @@ struct Keyframe {
   }
 };
 
-Sim3Pose ToSim3(const Eigen::Isometry3d& T_world_cam) {
-  Sim3Pose p;
-  p.rotation = Eigen::Quaterniond(T_world_cam.linear()).normalized();
-  p.translation = T_world_cam.translation();
-  p.scale = 1.0;
-  return p;
+Sim3 ToSim3(const Eigen::Isometry3d& T_world_cam) {
+  return Sim3(Eigen::Quaterniond(T_world_cam.linear()).normalized(), T_world_cam.translation(),
+              1.0);
 }
 
 }  // namespace

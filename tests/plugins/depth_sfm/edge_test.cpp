@@ -50,7 +50,7 @@ int RunClean(const std::vector<cv::Mat>& frames, const PinholeCamera& K, const S
   int valid = 0;
   auto check_keyframes = [&](const std::vector<KeyframeSnapshot>& kfs) {
     for (const KeyframeSnapshot& s : kfs) {
-      EXPECT_TRUE(s.T_world_cam.translation.allFinite() && std::isfinite(s.T_world_cam.scale))
+      EXPECT_TRUE(s.T_world_cam.t.allFinite() && std::isfinite(s.T_world_cam.s))
           << what << " keyframe " << s.id;
       for (int y = 0; y < s.inverse_depth.rows; ++y)
         for (int x = 0; x < s.inverse_depth.cols; ++x) {
@@ -68,8 +68,8 @@ int RunClean(const std::vector<cv::Mat>& frames, const PinholeCamera& K, const S
     if (r.pose_valid) {
       ++valid;
       EXPECT_EQ(r.state, TrackingState::kOk) << what;
-      EXPECT_TRUE(r.T_world_cam.translation.allFinite() &&
-                  r.T_world_cam.rotation.coeffs().allFinite() && std::isfinite(r.T_world_cam.scale))
+      EXPECT_TRUE(r.T_world_cam.t.allFinite() && r.T_world_cam.q.coeffs().allFinite() &&
+                  std::isfinite(r.T_world_cam.s))
           << what << " frame " << i;
     }
     check_keyframes(r.keyframes);

@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
     }
     prev_gt = g;
     if (r.state == trailscope::TrackingState::kOk && g) {
-      est.push_back(r.T_world_cam.translation);
+      est.push_back(r.T_world_cam.t);
       gt.push_back(g->centre);
     }
     std::printf(

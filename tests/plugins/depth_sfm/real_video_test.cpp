@@ -45,7 +45,7 @@ ts::RunSummary RunTum(const std::string& name, eval::AteResult* al) {
     rect.apply(raw, &img);
     const FrameResult r = sf.Process(img, s.frames[i].t_ns, static_cast<int>(i));
     const ts::TumPose* g = s.PoseAt(s.frames[i].t_ns);
-    const Eigen::Vector3d c = r.T_world_cam.translation;
+    const Eigen::Vector3d c = r.T_world_cam.t;
     sum.Add(ToString(r.state), &c, g ? &g->centre : nullptr);
   }
   *al = eval::AteOfPositions(sum.est, sum.gt);
@@ -64,7 +64,7 @@ TEST_P(TenHertzStart, OkWithinOneSecondWithCameraEffects) {
   ts::RunSummary sum;
   for (size_t i = 0; i < f.grey.size(); ++i) {
     const FrameResult r = sf.Process(f.grey[i], f.t_ns[i], static_cast<int>(i));
-    const Eigen::Vector3d c = r.T_world_cam.translation;
+    const Eigen::Vector3d c = r.T_world_cam.t;
     sum.Add(ToString(r.state), &c, &f.centre[i]);
   }
   const eval::AteResult al = eval::AteOfPositions(sum.est, sum.gt);

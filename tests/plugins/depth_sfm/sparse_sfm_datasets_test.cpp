@@ -90,7 +90,7 @@ DatasetRun RunDataset(const std::string& name, const std::string& gt_file, const
     double dt = 0;
     const Eigen::Vector3d c = CentreAt(gt, images[i].t, &dt);
     if (dt > 0.02) continue;
-    per_map[r.map_id].first.push_back(r.T_world_cam.translation);
+    per_map[r.map_id].first.push_back(r.T_world_cam.t);
     per_map[r.map_id].second.push_back(c);
   }
   for (const KeyframeSnapshot& k : sfm.Finish()) {

@@ -60,7 +60,7 @@ void ExpectOkFramesAreRight(const RunLog& r, const std::vector<Frame>& frames, d
   for (const auto& [map, seqs] : by_map) {
     std::vector<Eigen::Vector3d> est, gt;
     for (int s : seqs) {
-      est.push_back(r.results[s].T_world_cam.translation);
+      est.push_back(r.results[s].T_world_cam.t);
       gt.push_back(frames[s].T_world_cam.translation());
     }
     double extent = 0;
@@ -158,13 +158,13 @@ TEST(SparseSfmRobustness, RotationAfterInitialisationIsTrackedHonestly) {
   // While the map is in view the rotation is tracked; every ok frame's rotation relative to the
   // last pre-rotation frame matches the truth.
   ASSERT_EQ(r.results[40].state, TrackingState::kOk);
-  const Eigen::Quaterniond q40 = r.results[40].T_world_cam.rotation;
+  const Eigen::Quaterniond q40 = r.results[40].T_world_cam.q;
   int ok = 0;
   for (size_t i = 41; i < frames.size(); ++i) {
     const FrameResult& f = r.results[i];
     if (f.state != TrackingState::kOk || f.map_id != r.results[40].map_id) continue;
     ++ok;
-    const Eigen::Quaterniond rel_est = q40.conjugate() * f.T_world_cam.rotation;
+    const Eigen::Quaterniond rel_est = q40.conjugate() * f.T_world_cam.q;
     const Eigen::Quaterniond rel_gt(frames[40].T_world_cam.linear().transpose() *
                                     frames[i].T_world_cam.linear());
     EXPECT_LT(rel_est.angularDistance(rel_gt) * 180 / M_PI, 0.5) << "frame " << i;

@@ -67,8 +67,8 @@ void ExpectIdentical(const RunLog& a, const RunLog& b) {
     const FrameResult &x = a.frames[i], &y = b.frames[i];
     ASSERT_EQ(x.state, y.state) << "frame " << i;
     ASSERT_EQ(x.is_new_keyframe, y.is_new_keyframe) << "frame " << i;
-    ASSERT_EQ(x.T_world_cam.translation, y.T_world_cam.translation) << "frame " << i;
-    ASSERT_EQ(x.T_world_cam.rotation.coeffs(), y.T_world_cam.rotation.coeffs()) << "frame " << i;
+    ASSERT_EQ(x.T_world_cam.t, y.T_world_cam.t) << "frame " << i;
+    ASSERT_EQ(x.T_world_cam.q.coeffs(), y.T_world_cam.q.coeffs()) << "frame " << i;
   }
   ASSERT_EQ(a.all.size(), b.all.size());
   for (size_t i = 0; i < a.all.size(); ++i) {
@@ -111,7 +111,7 @@ TEST(SparseSfm, CorridorFlightAccuracyAndKeyframeContract) {
     if (r.state == TrackingState::kOk && first_ok < 0) first_ok = r.seq;
     if (first_ok >= 0 && r.state != TrackingState::kOk) ++lost;
     if (r.state == TrackingState::kOk) {
-      est.push_back(r.T_world_cam.translation);
+      est.push_back(r.T_world_cam.t);
       gt.push_back(Poses()[r.seq].translation());
     }
   }

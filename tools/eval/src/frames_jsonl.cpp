@@ -10,8 +10,8 @@
 namespace trailscope::eval {
 namespace internal {
 
-PoseRecord ParsePoseRecord(const JsonObject& pose) {
-  PoseRecord p;
+Sim3 ParsePose(const JsonObject& pose) {
+  Sim3 p;
   pose.Numbers("t", p.t.data(), 3);
   double q[4];
   pose.Numbers("q", q, 4);
@@ -35,7 +35,7 @@ FrameRecord ParseFrame(const JsonObject& o) {
     f.tracking = ParseTrackingState(*tracking);
     if (!f.tracking) o.Fail("tracking", "must be \"ok\", \"lost\", \"initializing\" or null");
   }
-  if (const auto pose = o.OptionalObject("pose")) f.pose = internal::ParsePoseRecord(*pose);
+  if (const auto pose = o.OptionalObject("pose")) f.pose = internal::ParsePose(*pose);
   if (const auto g = o.OptionalObject("ground")) {
     GroundRecord r;
     r.valid = g->Bool("valid");
@@ -96,7 +96,7 @@ std::vector<FrameRecord> ReadFramesJsonl(const std::string& path) {
   return ParseFramesJsonl(in, path);
 }
 
-void WritePoseValue(JsonWriter& w, const std::optional<PoseRecord>& pose) {
+void WritePoseValue(JsonWriter& w, const std::optional<Sim3>& pose) {
   if (!pose) {
     w.Null();
     return;

@@ -20,7 +20,7 @@ std::vector<KeyframeRecord> ParseKeyframesJsonl(std::istream& in, const std::str
     k.final = o.Bool("final");
     k.seq = o.Int("seq");
     k.t_ns = o.Int("t_ns");
-    if (const auto pose = o.OptionalObject("pose")) k.pose = internal::ParsePoseRecord(*pose);
+    if (const auto pose = o.OptionalObject("pose")) k.pose = internal::ParsePose(*pose);
     const auto density = ParseDepthDensity(o.String("density"));
     if (!density) o.Fail("density", "must be \"dense\", \"semi_dense\" or \"sparse\"");
     k.density = *density;

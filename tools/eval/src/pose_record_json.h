@@ -6,6 +6,6 @@
 
 namespace trailscope::eval::internal {
 
-PoseRecord ParsePoseRecord(const JsonObject& pose);
+Sim3 ParsePose(const JsonObject& pose);
 
 }  // namespace trailscope::eval::internal

@@ -10,22 +10,10 @@
 #include <vector>
 
 #include "trailscope/types/depth_density.h"
+#include "trailscope/types/sim3.h"
 #include "trailscope/types/tracking_state.h"
 
 namespace trailscope::depth_sfm {
-
-// A similarity T_world_cam: X_world = scale * rotation * X_cam + translation. SfM keeps scale = 1
-// (each map fixes its scale once at initialisation: median scene depth 1).
-struct Sim3Pose {
-  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-  double scale = 1.0;
-
-  Eigen::Matrix4d matrix() const;
-  Eigen::Vector3d apply(const Eigen::Vector3d& X_cam) const {
-    return scale * (rotation * X_cam) + translation;
-  }
-};
 
 // One revision of a keyframe's depth, immutable once emitted (the images are not shared with the
 // core's state). Revision 0 is the first emission; a new revision follows every bundle adjustment
@@ -37,9 +25,9 @@ struct KeyframeSnapshot {
   bool final = false;
   int seq = 0;
   int64_t t_ns = 0;
-  int map_id = 0;  // increments at every re-initialisation: poses of different maps
-                   // live in frames that are only roughly aligned (see SparseSfm docs)
-  Sim3Pose T_world_cam;
+  int map_id = 0;    // increments at every re-initialisation: poses of different maps
+                     // live in frames that are only roughly aligned (see SparseSfm docs)
+  Sim3 T_world_cam;  // scale 1: each map fixes its scale once (median scene depth 1)
   DepthDensity density = DepthDensity::kSparse;
   cv::Mat inverse_depth;  // CV_32F, image-sized: 1/z at the feature pixels, NaN elsewhere
   cv::Mat variance;       // CV_32F, image-sized: variance of inverse_depth, NaN elsewhere
@@ -65,7 +53,7 @@ struct FrameResult {
   TrackingState state = TrackingState::kInitializing;
   // Pose of this frame. Valid only when state == kOk; otherwise the last good pose (or identity),
   // for display, and pose_valid is false.
-  Sim3Pose T_world_cam;
+  Sim3 T_world_cam;
   bool pose_valid = false;
   int map_id = 0;
   bool is_new_keyframe = false;

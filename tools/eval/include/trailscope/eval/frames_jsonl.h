@@ -25,6 +25,6 @@ std::vector<FrameRecord> ParseFramesJsonl(std::istream& in, const std::string& n
 void WriteFrameRecord(std::ostream& out, const FrameRecord& record, int timing_decimals = 3);
 
 // Writes a pose record as a JSON value ({t, q, s} or null) — shared with keyframes.jsonl.
-void WritePoseValue(JsonWriter& writer, const std::optional<PoseRecord>& pose);
+void WritePoseValue(JsonWriter& writer, const std::optional<Sim3>& pose);
 
 }  // namespace trailscope::eval

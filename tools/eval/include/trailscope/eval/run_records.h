@@ -12,17 +12,11 @@
 #include <string>
 
 #include "trailscope/types/depth_density.h"
+#include "trailscope/types/sim3.h"
 #include "trailscope/types/tracking_state.h"
 #include "trailscope/types/validation_status.h"
 
 namespace trailscope::eval {
-
-// `pose` {t, q [x, y, z, w], s}: T_world_cam as a similarity.
-struct PoseRecord {
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-  double s = 1.0;
-};
 
 // `ground` {valid, n [x, y, z], d, pitch_rad, roll_rad, horizon_row, age_frames[, reason]}.
 struct GroundRecord {
@@ -60,7 +54,7 @@ struct FrameRecord {
   int64_t t_ns = 0;
   bool keyframe = false;
   std::optional<TrackingState> tracking;
-  std::optional<PoseRecord> pose;
+  std::optional<Sim3> pose;  // `pose` {t, q [x, y, z, w], s}: T_world_cam
   std::optional<GroundRecord> ground;
   std::optional<TrailRecord> trail;
   std::optional<ValidationRecord> validation;
@@ -74,7 +68,7 @@ struct KeyframeRecord {
   bool final = false;
   int64_t seq = 0;
   int64_t t_ns = 0;
-  std::optional<PoseRecord> pose;
+  std::optional<Sim3> pose;  // `pose` {t, q [x, y, z, w], s}: T_world_cam
   DepthDensity density = DepthDensity::kSemiDense;
   int64_t points = 0;
   double coverage = 0.0;  // fraction of pixels with depth
