@@ -16,6 +16,14 @@ option(TRAILSCOPE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 set(TRAILSCOPE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "The shared/ folder with design docs and third-party data (tests skip when absent)")
 
+# Every target of the tree compiles with -Wall -Wextra (the house rule, issue 15 item 4);
+# TRAILSCOPE_WARNINGS_AS_ERRORS makes a warning fail the build.
+option(TRAILSCOPE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+add_compile_options(-Wall -Wextra)
+if(TRAILSCOPE_WARNINGS_AS_ERRORS)
+  add_compile_options(-Werror)
+endif()
+
 include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(Sanitizers)

@@ -87,7 +87,6 @@ target_include_directories(trailscope_ros_io PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(trailscope_ros_io PUBLIC trailscope_core trailscope_ros_deps opencv_imgcodecs
                       opencv_imgproc)
-target_compile_options(trailscope_ros_io PRIVATE -Wall -Wextra)
 
 # sink_rosbag: libtrailscope_sink_rosbag.so, loaded like any plugin (graph files, `trailscope run --bag`).
 trailscope_add_plugin(sink_rosbag SOURCES src/sink_rosbag.cpp LIBRARIES trailscope_ros_io)
@@ -109,7 +108,6 @@ configure_file(package.xml.in "${TRAILSCOPE_ROS_PACKAGE_DIR}/package.xml" @ONLY)
 configure_file(launch/paper.launch.in "${TRAILSCOPE_ROS_PACKAGE_DIR}/launch/paper.launch" @ONLY)
 add_executable(trailscope_ros src/trailscope_ros_main.cpp src/topic_input.cpp)
 target_link_libraries(trailscope_ros PRIVATE trailscope_ros_io)
-target_compile_options(trailscope_ros PRIVATE -Wall -Wextra)
 add_dependencies(trailscope_ros trailscope_plugins)
 set_target_properties(trailscope_ros PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${TRAILSCOPE_ROS_PACKAGE_DIR}")
 install(TARGETS trailscope_ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

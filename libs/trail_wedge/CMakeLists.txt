@@ -8,7 +8,6 @@ add_library(trailscope_trail_wedge STATIC
 target_include_directories(trailscope_trail_wedge PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(trailscope_trail_wedge PUBLIC opencv_core opencv_imgproc)
-target_compile_options(trailscope_trail_wedge PRIVATE -Wall -Wextra)
 
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/libs/trail_wedge ${CMAKE_CURRENT_BINARY_DIR}/tests)

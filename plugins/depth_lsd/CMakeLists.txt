@@ -19,7 +19,7 @@ target_include_directories(trailscope_depth_lsd_core PUBLIC ${OpenCV_INCLUDE_DIR
 # -fno-trapping-math so comparisons/selects can be if-converted, and -fno-math-errno so sqrt is an
 # instruction rather than a call that may set errno (nothing here reads errno). Results are IEEE
 # exact as written: no fast-math, no reassociation.
-target_compile_options(trailscope_depth_lsd_core PRIVATE -Wall -Wextra
+target_compile_options(trailscope_depth_lsd_core PRIVATE
   $<$<OR:$<CONFIG:Release>,$<CONFIG:RelWithDebInfo>>:-O3 -fno-trapping-math -fno-math-errno>)
 
 if(TRAILSCOPE_BUILD_TESTS)

@@ -4,7 +4,6 @@ add_library(trailscope_depth_oracle_core STATIC src/depth_oracle.cpp)
 target_include_directories(trailscope_depth_oracle_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(trailscope_depth_oracle_core PUBLIC trailscope_types Eigen3::Eigen opencv_core opencv_imgproc)
 set_target_properties(trailscope_depth_oracle_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(trailscope_depth_oracle_core PRIVATE -Wall -Wextra)
 
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/plugins/depth_oracle ${CMAKE_CURRENT_BINARY_DIR}/tests)

@@ -17,7 +17,6 @@ target_include_directories(trailscope_sfm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(trailscope_sfm_core
     PUBLIC trailscope_types Eigen3::Eigen opencv_core opencv_imgproc opencv_video opencv_features2d
     PRIVATE opengv Ceres::ceres)
-target_compile_options(trailscope_sfm_core PRIVATE -Wall -Wextra)
 
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/plugins/depth_sfm ${CMAKE_CURRENT_BINARY_DIR}/tests)

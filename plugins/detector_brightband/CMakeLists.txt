@@ -3,7 +3,6 @@ add_library(trailscope_detector_brightband_core STATIC src/bright_band.cpp)
 target_include_directories(trailscope_detector_brightband_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(trailscope_detector_brightband_core PUBLIC opencv_core)
-target_compile_options(trailscope_detector_brightband_core PRIVATE -Wall -Wextra)
 
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/plugins/detector_brightband

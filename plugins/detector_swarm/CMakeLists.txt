@@ -14,7 +14,6 @@ target_include_directories(trailscope_detector_swarm_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(trailscope_detector_swarm_core PUBLIC
   opencv_core opencv_imgproc opencv_video opencv_calib3d)
-target_compile_options(trailscope_detector_swarm_core PRIVATE -Wall -Wextra)
 
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/plugins/detector_swarm

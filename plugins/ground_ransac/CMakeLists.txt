@@ -21,7 +21,6 @@ target_link_libraries(trailscope_ground_ransac_core
 # PCL's headers (and flags) stay private to the library: no public header includes PCL.
 target_include_directories(trailscope_ground_ransac_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(trailscope_ground_ransac_core PRIVATE ${PCL_DEFINITIONS})
-target_compile_options(trailscope_ground_ransac_core PRIVATE -Wall -Wextra)
 # The neighbour search's inner loops take square roots of squared distances (never negative):
 # without errno semantics std::sqrt is one instruction and those loops vectorise. No other effect
 # on the results.

@@ -4,7 +4,6 @@ add_library(trailscope_trailsim_live_core STATIC src/drone_model.cpp src/flight_
 target_include_directories(trailscope_trailsim_live_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(trailscope_trailsim_live_core PUBLIC trailscope_sim)
 set_target_properties(trailscope_trailsim_live_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(trailscope_trailsim_live_core PRIVATE -Wall -Wextra)
 
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/plugins/source_trailsim_live ${CMAKE_CURRENT_BINARY_DIR}/tests)

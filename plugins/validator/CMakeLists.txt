@@ -3,7 +3,6 @@ add_library(trailscope_validator_core STATIC src/validator.cpp src/appearance_ch
 target_include_directories(trailscope_validator_core PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(trailscope_validator_core PUBLIC trailscope_types opencv_core opencv_imgproc trailscope_trail_wedge)
-target_compile_options(trailscope_validator_core PRIVATE -Wall -Wextra)
 
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/plugins/validator ${CMAKE_CURRENT_BINARY_DIR}/tests)

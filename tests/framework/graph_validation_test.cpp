@@ -175,8 +175,11 @@ nodes:
   EXPECT_TRUE(has(r.diagnostics, 9, "'width' must be an integer")) << dump(r.diagnostics);
   EXPECT_TRUE(has(r.diagnostics, 10, "unknown parameter 'colour'")) << dump(r.diagnostics);
   // Columns point at the value, not the key.
-  for (const auto& x : r.diagnostics)
-    if (x.line == 8) EXPECT_EQ(x.column, 12) << x.str();
+  for (const auto& x : r.diagnostics) {
+    if (x.line == 8) {
+      EXPECT_EQ(x.column, 12) << x.str();
+    }
+  }
 }
 
 TEST(GraphValidation, CyclesAreFound) {

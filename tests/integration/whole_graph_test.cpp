@@ -375,7 +375,9 @@ TEST(TrailPhotos, OriginalDetectorOnHoveringSequences) {
   std::cout << "[integration] photos: mean last-10 hit rate " << det / n << " baseline " << base / n
             << " over " << n << " photos\n";
   // Measured on the first two photos (rot_c, rot_l): 1.0 and 0.0, baseline the same.
-  if (limit == 2) EXPECT_GE(det / n, 0.5);
+  if (limit == 2) {
+    EXPECT_GE(det / n, 0.5);
+  }
   EXPECT_GE(det / n, base / n - 0.5);
 }
 

@@ -45,7 +45,6 @@ target_include_directories(trailscope_eval PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/s
 target_link_libraries(trailscope_eval
   PUBLIC trailscope_types opencv_core opencv_imgproc Eigen3::Eigen
   PRIVATE opencv_imgcodecs yaml-cpp)
-target_compile_options(trailscope_eval PRIVATE -Wall -Wextra)
 
 # The evaluation driver (`trailscope eval`): eval files, runs as `trailscope run` subprocesses,
 # the report. Separate from the metric library so the metrics stay free of trailsim.
@@ -66,7 +65,6 @@ add_library(trailscope_eval_driver STATIC
 target_link_libraries(trailscope_eval_driver
   PUBLIC trailscope_eval
   PRIVATE trailscope_sim opencv_imgcodecs yaml-cpp Threads::Threads)
-target_compile_options(trailscope_eval_driver PRIVATE -Wall -Wextra)
 # `trailscope eval` is linked in from here: the framework's folder is added before this one, and
 # target_link_libraries on a target of another directory is allowed (CMake >= 3.13).
 if(TARGET trailscope)

@@ -15,7 +15,7 @@ target_include_directories(trailscope_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(trailscope_sim PUBLIC trailscope_types Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads
                       PRIVATE yaml-cpp)
 set_target_properties(trailscope_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_compile_options(trailscope_sim PRIVATE -Wall -Wextra -fno-math-errno)
+target_compile_options(trailscope_sim PRIVATE -fno-math-errno)
 
 add_executable(trailscope-sim apps/trailscope_sim_main.cpp)
 target_link_libraries(trailscope-sim PRIVATE trailscope_sim)

@@ -275,7 +275,7 @@ namespace {
 
 // Candidate pixels: own gradient (radius 0) or LSD-SLAM's 3x3 maximum (radius 1, the default).
 TEST(DepthMapTest, CandidateGradientRadiusSelectsTheEdgeNeighbourhood) {
-  const int W = kSmallW, H = kSmallH;
+  const int W = kSmallW;
   const PinholeCamera K = SmallK();
   const ImagePyramid pyr = BuildPyramid(StepEdge(), K);
   for (int r : {0, 1}) {

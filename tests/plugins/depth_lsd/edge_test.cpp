@@ -208,7 +208,9 @@ TEST(DepthLsdEdges, GeometryThatIsNotFiniteInFloatRejectsEveryCandidate) {
     EXPECT_EQ(st.skipped_geometry, st.candidates) << c.name;
     for (size_t i = 0; i < before.size(); ++i) {
       ASSERT_EQ(before[i].valid, dm.hypotheses()[i].valid) << c.name;
-      if (before[i].valid) ASSERT_EQ(before[i].idepth, dm.hypotheses()[i].idepth) << c.name;
+      if (before[i].valid) {
+        ASSERT_EQ(before[i].idepth, dm.hypotheses()[i].idepth) << c.name;
+      }
     }
   }
 }

@@ -92,12 +92,20 @@ void FlyAtSize(int width, int height, double f, double cx, double cy) {
     ASSERT_EQ(s.variance.size(), cv::Size(width, height));
     ASSERT_EQ(s.grey.size(), cv::Size(width, height));
     for (int x = 0; x < width; ++x) {  // nothing outside the window
-      if (w.rect.y > 0) EXPECT_TRUE(std::isnan(s.idepth.at<float>(0, x)));
-      if (w.rect.y > 0) EXPECT_TRUE(std::isnan(s.idepth.at<float>(height - 1, x)));
+      if (w.rect.y > 0) {
+        EXPECT_TRUE(std::isnan(s.idepth.at<float>(0, x)));
+      }
+      if (w.rect.y > 0) {
+        EXPECT_TRUE(std::isnan(s.idepth.at<float>(height - 1, x)));
+      }
     }
     for (int y = 0; y < height; ++y) {
-      if (w.rect.x > 0) EXPECT_TRUE(std::isnan(s.idepth.at<float>(y, 0)));
-      if (w.rect.x > 0) EXPECT_TRUE(std::isnan(s.idepth.at<float>(y, width - 1)));
+      if (w.rect.x > 0) {
+        EXPECT_TRUE(std::isnan(s.idepth.at<float>(y, 0)));
+      }
+      if (w.rect.x > 0) {
+        EXPECT_TRUE(std::isnan(s.idepth.at<float>(y, width - 1)));
+      }
     }
     const cv::Mat gt = testing::InverseDepth(seq.view(s.seq).depth);
     cv::Mat shifted(gt.size(), CV_32F, cv::Scalar(NAN));

@@ -76,7 +76,9 @@ TEST(MappingThreadTest, AThreadWaitedForAfterEveryFrameGivesTheInlineResults) {
   EXPECT_LT(got.snapshots.front().seq, start);
   for (const auto& s : got.snapshots) {
     auto it = latest.find(s.id);
-    if (it != latest.end()) EXPECT_GT(s.revision, it->second.revision) << "keyframe " << s.id;
+    if (it != latest.end()) {
+      EXPECT_GT(s.revision, it->second.revision) << "keyframe " << s.id;
+    }
     latest[s.id] = s;
   }
   ASSERT_EQ(latest.size(), inline_run.latest.size());
@@ -175,7 +177,9 @@ TEST(MappingThreadTest, TrackingDoesNotWaitForABlockedMappingThread) {
   std::map<int, int> revision;
   for (const auto& s : got.snapshots) {
     auto it = revision.find(s.id);
-    if (it != revision.end()) EXPECT_GT(s.revision, it->second) << "keyframe " << s.id;
+    if (it != revision.end()) {
+      EXPECT_GT(s.revision, it->second) << "keyframe " << s.id;
+    }
     revision[s.id] = s.revision;
   }
   EXPECT_GE(revision.size(), 2u);

@@ -22,11 +22,6 @@ LsdOptions TwoView() {
   return o;
 }
 
-double RotationErrorDeg(const Sim3& est, const Eigen::Isometry3d& gt) {
-  const Eigen::Quaterniond q(gt.linear());
-  return est.quaternion().angularDistance(q) * 180.0 / M_PI;
-}
-
 TEST(RobustnessTest, PureRotationKeepsTracking) {
   const auto& f = Flight();
   // 30 frames of the flight to initialise, then rotate in place (yaw 0.6°/frame) for 40 frames.
@@ -86,7 +81,9 @@ TEST(RobustnessTest, BlankAndDarkFramesAreLostThenRecovered) {
   for (int i = 52; i < 70; ++i) {
     const TrackResult r = slam.Process(f.view(i).grey, 0, seq++);
     if (r.state == TrackingState::kOk && first_ok < 0) first_ok = i;
-    if (first_ok >= 0) EXPECT_EQ(r.state, TrackingState::kOk) << "frame " << i;
+    if (first_ok >= 0) {
+      EXPECT_EQ(r.state, TrackingState::kOk) << "frame " << i;
+    }
   }
   EXPECT_GE(first_ok, 52);
   EXPECT_LE(first_ok, 54);

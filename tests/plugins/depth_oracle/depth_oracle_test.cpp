@@ -148,9 +148,10 @@ TEST(DepthOracle, SparseKeepsAtMostNCorners) {
   cv::cornerMinEigenVal(grey, eig, 3);
   for (int v = 0; v < grey.rows; ++v)
     for (int u = 0; u < grey.cols; ++u)
-      if (std::isfinite(r.keyframe.idepth.at<float>(v, u)))
+      if (std::isfinite(r.keyframe.idepth.at<float>(v, u))) {
         EXPECT_NEAR(r.keyframe.idepth.at<float>(v, u), 1.0f / frame().depth_m.at<float>(v, u),
                     1e-6f);
+      }
 }
 
 TEST(DepthOracle, MonocularScaleAppliesToDepthAndTranslationsAlike) {

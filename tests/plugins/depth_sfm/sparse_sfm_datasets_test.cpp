@@ -135,7 +135,9 @@ TEST(SparseSfmDatasets, VispCastle) {
   const DatasetRun r = RunDataset("visp_castle_simu", "groundtruth_tum.txt", K);
   // Only ~16% of each image is textured (the castle): report, and require honesty, not accuracy.
   EXPECT_EQ(r.frames, 40);
-  if (r.ate_fraction >= 0) EXPECT_LE(r.ate_fraction, 0.05);
+  if (r.ate_fraction >= 0) {
+    EXPECT_LE(r.ate_fraction, 0.05);
+  }
 }
 
 TEST(SparseSfmDatasets, TumDesk9Frames) {

@@ -85,9 +85,9 @@ inline uint64_t FlightKey(const std::vector<Eigen::Isometry3d>& poses, uint32_t 
 inline std::vector<cv::Mat> RenderFlightGrey(const std::vector<Eigen::Isometry3d>& poses,
                                              uint32_t scene_seed = 3) {
   const auto K = Pinhole();
-  const size_t frame_bytes = static_cast<size_t>(K.width) * K.height;
   std::vector<cv::Mat> out;
 #ifdef TRAILSCOPE_BINARY_DIR
+  const size_t frame_bytes = static_cast<size_t>(K.width) * K.height;
   const std::filesystem::path dir = std::filesystem::path(TRAILSCOPE_BINARY_DIR) / "test_cache";
   char name[64];
   std::snprintf(name, sizeof(name), "sfm_flight_%016llx.raw",

@@ -37,7 +37,7 @@ TEST(Triangulation, RejectsPointBehindTheCameras) {
   // cheirality check must reject it.
   const Eigen::Vector3d X(0.2, 0.1, -5.0);
   std::vector<TriangulationView> views;
-  for (const Eigen::Vector3d c : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0)}) {
+  for (const Eigen::Vector3d& c : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0)}) {
     const Eigen::Vector3d Xc = CamAt(c) * X;
     views.push_back({CamAt(c), Eigen::Vector2d(K().fx * Xc.x() / Xc.z() + K().cx,
                                                K().fy * Xc.y() / Xc.z() + K().cy)});

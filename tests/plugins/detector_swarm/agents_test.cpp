@@ -215,7 +215,9 @@ TEST(AgentsTest, ObstacleModulationLowersTheDepositAsTheFormulaSays) {
     EXPECT_NEAR(aided.amount, 2.0 * expected_r / 255.0 + 2.0, 1e-9);
     // The deposited mass scales with Φ: exact ratio of the sums.
     EXPECT_NEAR(cv::sum(own1)[0] / cv::sum(own0)[0], aided.amount / plain.amount, 1e-5);
-    if (mode == ObstacleCombination::kMultiply) EXPECT_LT(aided.amount, plain.amount);
+    if (mode == ObstacleCombination::kMultiply) {
+      EXPECT_LT(aided.amount, plain.amount);
+    }
   }
   // A walk entirely on obstacles: R·0 = 0 < ε → no deposit at all.
   cv::Mat all = cv::Mat::ones(60, 80, CV_8U);

@@ -146,7 +146,9 @@ TEST(DetectorSwarmEdges, TheWedgeOnConstantFramesAndExtremeHorizons) {
         f.Compute(frame, cv::Mat(120, 160, CV_8U, cv::Scalar(value == 255 ? 1 : 0)), o.features);
         const trail_wedge::WedgeResult r = tracker.Track(f, horizon);
         ExpectCleanWedge(r, cv::Size(o.features.work_width, o.features.work_height), what);
-        if (value >= 0) EXPECT_FALSE(r.valid) << what << ": a trail in a constant frame";
+        if (value >= 0) {
+          EXPECT_FALSE(r.valid) << what << ": a trail in a constant frame";
+        }
       }
     }
 }

@@ -142,14 +142,20 @@ TEST(ValidatorTest, ConfidenceFallsSmoothlyWithConflictAndAge) {
     const double conf = v.Confidence(c, 300.0, 0);
     EXPECT_LT(conf, previous);
     // Smooth: no jump larger than the analytic slope allows.
-    if (previous <= 1.0) EXPECT_LT(previous - conf, 0.04);
+    if (previous <= 1.0) {
+      EXPECT_LT(previous - conf, 0.04);
+    }
     previous = conf;
   }
   previous = 2.0;
   for (double age = 0.0; age < 2000.0; age += 20.0) {
     const double conf = v.Confidence(0.1, age, 0);
-    if (age > 0.0) EXPECT_LT(conf, previous);
-    if (previous <= 1.0) EXPECT_LT(previous - conf, 0.02);
+    if (age > 0.0) {
+      EXPECT_LT(conf, previous);
+    }
+    if (previous <= 1.0) {
+      EXPECT_LT(previous - conf, 0.02);
+    }
     previous = conf;
   }
   // The validated confidence is the same formula.

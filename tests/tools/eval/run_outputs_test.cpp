@@ -63,7 +63,7 @@ class RunOutputsTest : public ::testing::Test {
     WriteTumTrajectory((dir_ / "trajectory.txt").string(), trajectory);
     SummaryRecord s;
     s.frames = 4;
-    s.nodes["detector"] = {"detector_swarm", 4, 0, 0, 3.5, 3.5, 4.85, 5.0};
+    s.nodes["detector"] = {"detector_swarm", 4, 0, 0, 3.5, 3.5, 4.85, 5.0, 0, 0, {}};
     std::ofstream summary(dir_ / "summary.json");
     WriteSummaryJson(summary, s);
   }

@@ -57,8 +57,8 @@ TEST(SummaryJsonTest, WriterRoundTrips) {
   s.wall_s = 0.5;
   s.ok = false;
   s.error = "node 'depth' (depth_lsd) failed at frame 3";
-  s.nodes["b"] = {"depth_lsd", 10, 2, 3, 1.5, 1.25, 2.75, 3.125, 40.5, 80.25};
-  s.nodes["a"] = {"", 10, 0, 0, 0.25, 0.25, 0.5, 0.75};
+  s.nodes["b"] = {"depth_lsd", 10, 2, 3, 1.5, 1.25, 2.75, 3.125, 40.5, 80.25, {}};
+  s.nodes["a"] = {"", 10, 0, 0, 0.25, 0.25, 0.5, 0.75, 0, 0, {}};
   s.nodes["b"].stages["tracking"] = {7, 2.5, 17.5};
   s.nodes["b"].stages["keyframe"] = {1, 40.125, 40.125};
   std::ostringstream out;

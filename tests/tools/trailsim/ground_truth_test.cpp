@@ -92,8 +92,9 @@ TEST_P(GroundTruthTest, WarpWithTrueDepthAndPosesReproducesTheNextFrame) {
     EXPECT_LT(s.warp_median, 6.0);
     // Under half of the error without motion. In the dark scenario most of both medians are 0-1
     // grey levels (8-bit quantisation of a dim image), so the ratio is taken on the means there.
-    if (s.still_median >= 3)
+    if (s.still_median >= 3) {
       EXPECT_LT(s.warp_median, 0.5 * s.still_median) << "still " << s.still_median;
+    }
     EXPECT_LT(s.warp_mean, 0.5 * s.still_mean) << "still " << s.still_mean;
   }
 }
