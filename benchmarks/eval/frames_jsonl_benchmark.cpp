@@ -17,7 +17,7 @@ FrameRecord Sample(int64_t seq) {
   f.keyframe = seq % 30 == 0;
   f.tracking = TrackingState::kOk;
   f.pose = Sim3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.1 * seq, -0.02, 1.5), 1.0);
-  f.ground = GroundRecord{true, Eigen::Vector3d(0.01, -0.99, -0.1), 1.2, 0.1, 0.01, -20.5, 3, ""};
+  f.ground = GroundRecord{true, {Eigen::Vector3d(0.01, -0.99, -0.1), 1.2}, 0.1, 0.01, -20.5, 3, ""};
   f.trail = TrailRecord{true, {320.5, 400.25}, {300, 350, 40, 100}, -0.25, 0.93, 4000};
   f.validation = ValidationRecord{ValidationStatus::kOk, 0.9, 0.05};
   f.timings_ms = {{"source", 1.2}, {"depth_lsd", 31.5}, {"ground", 12.2}, {"detector", 4.5}};

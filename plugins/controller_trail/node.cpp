@@ -113,7 +113,8 @@ class ControllerTrailNode final : public Node {
       }
     }
     GroundObservation g;
-    if (auto ground = in.get<GroundEstimate>("ground")) g.valid = ground->valid, g.n = ground->n;
+    if (auto ground = in.get<GroundEstimate>("ground"))
+      g.valid = ground->valid, g.n = ground->plane.n;
     Verdict verdict = Verdict::kNone;
     if (auto v = in.get(kValidation))
       verdict = v->status == ValidationStatus::kOk            ? Verdict::kOk

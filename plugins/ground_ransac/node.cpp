@@ -321,12 +321,12 @@ class GroundRansacNode final : public Node {
   }
 
   NodeContext* ctx_ = nullptr;
-  static void fill_plane(GroundEstimate* g, const Plane& plane, const CameraAttitude& a) {
-    g->n = plane.normal, g->d = plane.d, g->pitch_rad = a.pitch_rad, g->roll_rad = a.roll_rad;
+  static void fill_plane(GroundEstimate* g, const GroundPlane& plane, const CameraAttitude& a) {
+    g->plane = plane, g->pitch_rad = a.pitch_rad, g->roll_rad = a.roll_rad;
     g->horizon_row = a.horizon_row ? *a.horizon_row : std::numeric_limits<double>::quiet_NaN();
   }
   void emit_ground(Outputs& out, const trailscope::Keyframe& kf, bool valid,
-                   const std::string& reason, const Plane& plane, const CameraAttitude& a,
+                   const std::string& reason, const GroundPlane& plane, const CameraAttitude& a,
                    int inliers) {
     auto g = std::make_shared<GroundEstimate>();
     g->seq = kf.seq, g->t_ns = kf.t_ns, g->keyframe_id = kf.id, g->valid = valid,

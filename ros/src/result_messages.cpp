@@ -96,8 +96,8 @@ geometry_msgs::PoseStamped TrailDirectionMessage(const TrailEstimate& trail, int
 geometry_msgs::PoseStamped GroundPlaneMessage(const GroundEstimate& g, int64_t t_ns) {
   geometry_msgs::PoseStamped m;
   m.header = Header(t_ns, ResultTopics::kCameraFrame, g.seq);
-  const Eigen::Vector3d n = g.n.normalized();
-  const Eigen::Vector3d foot = -g.d * n;
+  const Eigen::Vector3d n = g.plane.n.normalized();
+  const Eigen::Vector3d foot = -g.plane.d * n;
   Eigen::Vector3d x = Eigen::Vector3d::UnitZ() - n * n.z();  // the optical axis on the plane
   if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX() - n * n.x();
   x.normalize();
@@ -212,7 +212,7 @@ void ResultMessages::Frame(const Inputs& in, MessageSink* sink) {
   }
   if (ground) {
     status.values.push_back(Kv("ground.valid", ground->valid ? "true" : "false"));
-    status.values.push_back(Kv("ground.d", ExactNumber(ground->d)));
+    status.values.push_back(Kv("ground.d", ExactNumber(ground->plane.d)));
     status.values.push_back(Kv("ground.pitch_rad", ExactNumber(ground->pitch_rad)));
     status.values.push_back(Kv("ground.roll_rad", ExactNumber(ground->roll_rad)));
     status.values.push_back(Kv("ground.horizon_row", ExactNumber(ground->horizon_row)));

@@ -173,7 +173,7 @@ GroundScores ScoreGround(const std::string& run_dir, const std::string& seq_dir,
   for (const eval::FrameRecord& f : run.frames) {
     if (f.seq < first || !f.ground || !f.ground->valid || f.seq >= seq.size()) continue;
     const eval::GroundError e =
-        eval::CompareGroundPlanes(f.ground->n, seq.ground(static_cast<int>(f.seq)).n);
+        eval::CompareGroundPlanes(f.ground->plane.n, seq.ground(static_cast<int>(f.seq)).n);
     normal.push_back(e.normal_angle_rad * kRadToDeg);
     // The packet's own pitch field, against ground.txt's pitch (conventions.md angle).
     pitch.push_back(std::abs(f.ground->pitch_rad - seq.ground(static_cast<int>(f.seq)).pitch_rad) *

@@ -83,7 +83,7 @@ TEST(BagOutput, ResultsBagMatchesFramesJsonlAndMasks) {
     EXPECT_EQ(v["validation.status"], ToString(f.validation->status));
     EXPECT_EQ(std::stod(v["validation.confidence"]), f.validation->confidence);
     EXPECT_EQ(v["ground.valid"], f.ground->valid ? "true" : "false");
-    EXPECT_EQ(std::stod(v["ground.d"]), f.ground->d);
+    EXPECT_EQ(std::stod(v["ground.d"]), f.ground->plane.d);
     EXPECT_EQ(std::stoll(v["ground.age_frames"]), f.ground->age_frames);
     valid_trails += f.trail->valid, valid_grounds += f.ground->valid, poses += f.pose.has_value();
     compromised += f.validation->status == ValidationStatus::kCompromised;
@@ -165,8 +165,8 @@ TEST(BagOutput, ResultsBagMatchesFramesJsonlAndMasks) {
     const Eigen::Vector3d o(p->pose.position.x, p->pose.position.y, p->pose.position.z);
     const Eigen::Quaterniond q(p->pose.orientation.w, p->pose.orientation.x, p->pose.orientation.y,
                                p->pose.orientation.z);
-    EXPECT_NEAR((q * Eigen::Vector3d::UnitZ() - f.ground->n).norm(), 0, 1e-9);
-    EXPECT_NEAR((o + f.ground->d * f.ground->n).norm(), 0, 1e-9);
+    EXPECT_NEAR((q * Eigen::Vector3d::UnitZ() - f.ground->plane.n).norm(), 0, 1e-9);
+    EXPECT_NEAR((o + f.ground->plane.d * f.ground->plane.n).norm(), 0, 1e-9);
   }
   for (const auto& m : by_topic["/trailscope/ground/attitude"]) {
     auto a = m.instantiate<geometry_msgs::Vector3Stamped>();

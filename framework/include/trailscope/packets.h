@@ -6,6 +6,7 @@
 #include <trailscope/packet.h>
 #include <trailscope/pose.h>
 #include <trailscope/types/depth_density.h>
+#include <trailscope/types/ground_plane.h>
 #include <trailscope/types/point_label.h>
 #include <trailscope/types/tracking_state.h>
 #include <trailscope/types/validation_status.h>
@@ -65,9 +66,7 @@ struct GroundEstimate : Packet {
   int64_t keyframe_id = -1;
   bool valid = false;
   std::string reason;  // why not valid
-  Eigen::Vector3d n =
-      Eigen::Vector3d(0, -1, 0);  // plane n·X + d = 0 in camera coordinates, n up, unit
-  double d = 0;
+  GroundPlane plane;   // n·X + d = 0 in the camera coordinates of this frame, n up, unit
   double pitch_rad = 0, roll_rad = 0;  // conventions.md: β = asin(−n_z), ρ = atan2(n_x, −n_y)
   double horizon_row = 0;              // may lie outside the image
   int inliers = 0;

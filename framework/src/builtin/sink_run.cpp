@@ -46,7 +46,7 @@ eval::FrameRecord frame_record(const Frame& frame, bool new_keyframe, const Came
   if (pose && pose->tracking == TrackingState::kOk) f.pose = pose->T_world_cam;
   if (ground) {
     eval::GroundRecord g;
-    g.valid = ground->valid, g.n = ground->n, g.d = ground->d;
+    g.valid = ground->valid, g.plane = ground->plane;
     g.pitch_rad = ground->pitch_rad, g.roll_rad = ground->roll_rad;
     g.horizon_row = ground->horizon_row, g.age_frames = frame.seq - ground->seq;
     g.reason = ground->reason;

@@ -40,17 +40,17 @@ bool Similarity3::IsValid(std::string* why) const {
   return true;
 }
 
-Plane Plane::Transformed(const Similarity3& T) const {
+GroundPlane Transformed(const GroundPlane& plane, const Similarity3& T) {
   // Points: y = s·R·x + t, so x = Rᵀ(y − t)/s; n·x + d = 0 ⇔ (R n)·(y − t)/s + d = 0
   // ⇔ (R n)·y + (s·d − (R n)·t) = 0 (the normal stays unit; d scales with s).
-  Plane out;
-  out.normal = T.rotation * normal;
-  out.d = T.scale * d - out.normal.dot(T.translation);
+  GroundPlane out;
+  out.n = T.rotation * plane.n;
+  out.d = T.scale * plane.d - out.n.dot(T.translation);
   return out;
 }
 
-CameraAttitude AttitudeFromPlane(const Plane& plane, const PinholeCamera& camera) {
-  const Eigen::Vector3d& n = plane.normal;
+CameraAttitude AttitudeFromPlane(const GroundPlane& plane, const PinholeCamera& camera) {
+  const Eigen::Vector3d& n = plane.n;
   CameraAttitude a;
   a.pitch_rad = std::asin(std::clamp(-n.z(), -1.0, 1.0));  // conventions.md
   a.roll_rad = std::atan2(n.x(), -n.y());

@@ -65,7 +65,7 @@ GroundResult GroundRansac::Finish(GroundResult result, const std::optional<Pinho
 std::optional<Eigen::Vector3d> GroundRansac::GroundNormalHint(
     const Similarity3& T_world_cam) const {
   if (!latest_) return std::nullopt;
-  return latest_->plane_world.Transformed(T_world_cam.Inverse()).normal;
+  return Transformed(latest_->plane_world, T_world_cam.Inverse()).n;
 }
 
 GroundResult GroundRansac::ProcessKeyframe(const KeyframeView& kf) {
@@ -99,7 +99,7 @@ GroundResult GroundRansac::ProcessKeyframe(const KeyframeView& kf) {
     for (const Eigen::Vector3f& p : result.segmentation.obstacle_points)
       w.points_world.push_back(sR * p + t);
     w.footprint_world = result.segmentation.effective_leaf * kf.T_world_cam.scale;
-    w.plane_world = result.plane.Transformed(kf.T_world_cam);
+    w.plane_world = Transformed(result.plane, kf.T_world_cam);
     latest_ = std::move(w);
   }
   result.timings.total_ms = MsSince(t_start);
@@ -149,7 +149,7 @@ FrameMaskResult GroundRansac::ReprojectForFrame(const Similarity3& T_world_cam,
   for (const Eigen::Vector3f& p : latest_->points_world) points_cam.push_back(sR * p + t);
   r.mask = RenderObstacleMask(points_cam, latest_->footprint_world * T_cam_world.scale, camera,
                               options_.mask);
-  r.plane = latest_->plane_world.Transformed(T_cam_world);
+  r.plane = Transformed(latest_->plane_world, T_cam_world);
   r.attitude = AttitudeFromPlane(r.plane, camera);
   r.source_keyframe_id = latest_->keyframe_id;
   r.points = static_cast<int>(points_cam.size());

@@ -178,7 +178,7 @@ const char* ToString(ObstacleReference reference) {
   return "?";
 }
 
-PointLabel ClassifyPoint(const Plane& plane, double gamma, double obstacle_threshold,
+PointLabel ClassifyPoint(const GroundPlane& plane, double gamma, double obstacle_threshold,
                          const Eigen::Vector3f& x) {
   const double h = plane.SignedHeight(x.cast<double>());
   if (h > obstacle_threshold) return PointLabel::kObstacle;  // erratum-corrected paper eq.
@@ -505,7 +505,7 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
     n = -n;
     d = -d;
   }
-  r.plane.normal = n;
+  r.plane.n = n;
   r.plane.d = d * r.unit;
   const double tilt_deg = std::acos(std::clamp(n.dot(up.cast<double>()), -1.0, 1.0)) / kDegToRad;
   if (tilt_deg > o.max_plane_tilt_deg) {
@@ -521,7 +521,7 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
 
   // --- Inliers (two stages), obstacles, labels ------------------------------------------------
   t0.Restart();
-  const Plane plane_units{n, d};
+  const GroundPlane plane_units{n, d};
   double gamma = 0.0;  // γ: mean distance of the RANSAC inliers I0 to the plane
   for (int i : inliers.indices)
     gamma += std::abs(plane_units.SignedHeight((*cloud)[i].getVector3fMap().cast<double>()));
@@ -546,9 +546,9 @@ SegmentationResult GroundSegmenter::Segment(const std::vector<Eigen::Vector3f>& 
       r.labelled.push_back({p * unit_f, PointLabel::kFiltered});
       continue;
     }
-    const Plane reference = local_ground.empty()
-                                ? plane_units
-                                : Plane{plane_units.normal, plane_units.d - local_ground[kept_i]};
+    const GroundPlane reference =
+        local_ground.empty() ? plane_units
+                             : GroundPlane{plane_units.n, plane_units.d - local_ground[kept_i]};
     ++kept_i;
     const PointLabel label = ClassifyPoint(reference, gamma, threshold, p);
     r.labelled.push_back({p * unit_f, label});

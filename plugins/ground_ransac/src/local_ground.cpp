@@ -34,13 +34,13 @@ int64_t CellKey(int64_t a, int64_t b) {
 }  // namespace
 
 std::vector<float> LocalGroundHeights(const std::vector<Eigen::Vector3f>& points,
-                                      const std::vector<float>& heights, const Plane& plane,
+                                      const std::vector<float>& heights, const GroundPlane& plane,
                                       const LocalGroundOptions& options) {
   const size_t n = points.size();
   std::vector<float> reference(n, 0.0f);
   if (n == 0) return reference;
   // Two axes on the plane: the camera's forward axis and the right-hand one, both projected.
-  const Eigen::Vector3d up = plane.normal.normalized();
+  const Eigen::Vector3d up = plane.n.normalized();
   Eigen::Vector3d forward = Eigen::Vector3d::UnitZ() - up * up.z();
   if (forward.norm() < 1e-6) forward = Eigen::Vector3d::UnitX() - up * up.x();
   forward.normalize();

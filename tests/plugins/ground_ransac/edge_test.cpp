@@ -27,8 +27,8 @@ void ExpectClean(const GroundResult& r, const PinholeCamera& cam, const std::str
     EXPECT_FALSE(r.reason.empty()) << what;
     return;
   }
-  EXPECT_TRUE(r.plane.normal.allFinite() && std::isfinite(r.plane.d)) << what;
-  EXPECT_NEAR(r.plane.normal.norm(), 1.0, 1e-6) << what;
+  EXPECT_TRUE(r.plane.n.allFinite() && std::isfinite(r.plane.d)) << what;
+  EXPECT_NEAR(r.plane.n.norm(), 1.0, 1e-6) << what;
   EXPECT_TRUE(std::isfinite(r.attitude.pitch_rad) && std::isfinite(r.attitude.roll_rad)) << what;
   if (!r.mask.binary.empty()) {
     EXPECT_EQ(r.mask.binary.cols, cam.width) << what;
@@ -48,7 +48,7 @@ void RunFlight(const PinholeCamera& cam, const std::string& what) {
   }
   const FrameMaskResult f = g.ReprojectForFrame(Pose(1.7), cam);
   if (f.valid) {
-    EXPECT_TRUE(f.plane.normal.allFinite()) << what;
+    EXPECT_TRUE(f.plane.n.allFinite()) << what;
     EXPECT_EQ(f.mask.binary.cols, cam.width) << what;
   }
 }

@@ -34,19 +34,19 @@ TEST(Similarity3Test, IsValidRejectsBadPoses) {
 }
 
 TEST(PlaneTest, TransformedKeepsPointsOnThePlane) {
-  Plane p;
-  p.normal = Eigen::Vector3d(0.1, -0.9, 0.3).normalized();
+  GroundPlane p;
+  p.n = Eigen::Vector3d(0.1, -0.9, 0.3).normalized();
   p.d = 1.7;
   const Similarity3 T = testing::CameraPose({1.0, 2.0, 3.0}, 0.2, 0.1, 0.3, 3.0);
-  const Plane q = p.Transformed(T);
+  const GroundPlane q = Transformed(p, T);
   // A point at signed height h in the old frame has height s·h in the new one.
   const Eigen::Vector3d x = Eigen::Vector3d(0.3, 0.2, 4.0);
   EXPECT_NEAR(q.SignedHeight(T * x), T.scale * p.SignedHeight(x), 1e-9);
-  EXPECT_NEAR(q.normal.norm(), 1.0, 1e-12);
+  EXPECT_NEAR(q.n.norm(), 1.0, 1e-12);
 }
 
 TEST(AttitudeTest, LevelCamera) {
-  const CameraAttitude a = AttitudeFromPlane(Plane{{0, -1, 0}, 1.5}, testing::Camera640());
+  const CameraAttitude a = AttitudeFromPlane(GroundPlane{{0, -1, 0}, 1.5}, testing::Camera640());
   EXPECT_DOUBLE_EQ(a.pitch_rad, 0.0);
   EXPECT_DOUBLE_EQ(a.roll_rad, 0.0);
   ASSERT_TRUE(a.horizon_row.has_value());
@@ -58,7 +58,7 @@ TEST(AttitudeTest, PitchRollHorizonMatchAnalyticValues) {
   for (double pitch : {-0.3, 0.0, 0.15, 0.5})
     for (double roll : {-0.4, 0.0, 0.25}) {
       const Similarity3 T = testing::CameraPose({0, 0, 1.5}, pitch, roll, 0.6);
-      const Plane g = testing::TrueGroundInCamera(T);
+      const GroundPlane g = testing::TrueGroundInCamera(T);
       EXPECT_NEAR(g.d, 1.5, 1e-12);  // camera height
       const CameraAttitude a = AttitudeFromPlane(g, cam);
       EXPECT_NEAR(a.pitch_rad, pitch, 1e-12);
@@ -67,7 +67,7 @@ TEST(AttitudeTest, PitchRollHorizonMatchAnalyticValues) {
       ASSERT_TRUE(a.horizon_row.has_value());
       EXPECT_NEAR(*a.horizon_row, cam.cy - cam.fy * std::tan(pitch) / std::cos(roll), 1e-9);
       // The ray through (cx, horizon) is parallel to the plane.
-      EXPECT_NEAR(g.normal.dot(cam.Ray(cam.cx, *a.horizon_row)), 0.0, 1e-12);
+      EXPECT_NEAR(g.n.dot(cam.Ray(cam.cx, *a.horizon_row)), 0.0, 1e-12);
     }
 }
 
@@ -80,7 +80,7 @@ TEST(AttitudeTest, NoseDownCameraSeesHorizonAboveCentre) {
 
 TEST(CameraUpTest, MountPitchGivesThatPitch) {
   const Eigen::Vector3d up = CameraUpDirection(20.0);
-  const CameraAttitude a = AttitudeFromPlane(Plane{up, 1.0}, testing::Camera640());
+  const CameraAttitude a = AttitudeFromPlane(GroundPlane{up, 1.0}, testing::Camera640());
   EXPECT_NEAR(a.pitch_rad, 20.0 * M_PI / 180.0, 1e-12);
   EXPECT_TRUE(CameraUpDirection(0.0).isApprox(Eigen::Vector3d(0, -1, 0)));
 }

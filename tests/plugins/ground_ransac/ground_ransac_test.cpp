@@ -73,8 +73,8 @@ TEST_P(GroundRansacFlightTest, PlaneAttitudeAndMasksMatchGroundTruth) {
     EXPECT_EQ(r.keyframes_used.size(), static_cast<size_t>(k + 1));
   }
   // Plane in the last keyframe's camera, in keyframe units (world / scale).
-  const Plane truth = testing::TrueGroundInCamera(FlightPose(0.5 * 3));
-  const double normal_err = AngleDeg(r.plane.normal, truth.normal);
+  const GroundPlane truth = testing::TrueGroundInCamera(FlightPose(0.5 * 3));
+  const double normal_err = AngleDeg(r.plane.n, truth.n);
   EXPECT_LT(normal_err, c.max_normal_err_deg);
   EXPECT_NEAR(r.plane.d * c.scale, truth.d, 0.03 * truth.d);
   EXPECT_NEAR(r.attitude.pitch_rad, 10 * kDeg, c.max_normal_err_deg * kDeg);
@@ -113,7 +113,7 @@ TEST_P(GroundRansacFlightTest, PlaneAttitudeAndMasksMatchGroundTruth) {
             1e-3 * cv::countNonZero(expected.binary) + 1);
   EXPECT_GT(IoU(expected.detector, f.mask.detector), 0.98);
   // The plane carried to the frame matches the frame's true ground.
-  EXPECT_LT(AngleDeg(f.plane.normal, testing::TrueGroundInCamera(FlightPose(1.75)).normal),
+  EXPECT_LT(AngleDeg(f.plane.n, testing::TrueGroundInCamera(FlightPose(1.75)).n),
             c.max_normal_err_deg);
 
   std::printf(
@@ -220,7 +220,7 @@ TEST(GroundRansacTest, SameSeedGivesIdenticalResults) {
     rb = b.ProcessKeyframe(kf);
   }
   ASSERT_TRUE(ra.valid && rb.valid);
-  EXPECT_EQ(ra.plane.normal, rb.plane.normal);
+  EXPECT_EQ(ra.plane.n, rb.plane.n);
   EXPECT_EQ(ra.plane.d, rb.plane.d);
   EXPECT_EQ(cv::countNonZero(ra.mask.binary != rb.mask.binary), 0);
   ASSERT_EQ(ra.segmentation.labelled.size(), rb.segmentation.labelled.size());

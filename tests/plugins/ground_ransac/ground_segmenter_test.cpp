@@ -110,7 +110,7 @@ TEST(GroundSegmenterTest, PinPclNormalParallelPlaneSemantics) {
     const auto tilted20 = SceneCloud(flat, testing::CameraPose({0, 0, 1.5}, 20 * kDeg, 0.0), 0.001);
     const SegmentationResult r20 = Segment(tilted20, o, density);
     ASSERT_TRUE(r20.valid) << ToString(density) << ": " << r20.reason;
-    EXPECT_NEAR(AngleDeg(r20.plane.normal, {0, -1, 0}), 20.0, 0.5);
+    EXPECT_NEAR(AngleDeg(r20.plane.n, {0, -1, 0}), 20.0, 0.5);
 
     const auto tilted45 = SceneCloud(flat, testing::CameraPose({0, 0, 1.5}, 45 * kDeg, 0.0), 0.001);
     const SegmentationResult r45 = Segment(tilted45, o, density);
@@ -122,7 +122,7 @@ TEST(GroundSegmenterTest, PinPclNormalParallelPlaneSemantics) {
     mounted.mount_pitch_deg = 45.0;
     const SegmentationResult rm = Segment(tilted45, mounted, density);
     ASSERT_TRUE(rm.valid) << rm.reason;
-    EXPECT_NEAR(AngleDeg(rm.plane.normal, CameraUpDirection(45.0)), 0.0, 0.5);
+    EXPECT_NEAR(AngleDeg(rm.plane.n, CameraUpDirection(45.0)), 0.0, 0.5);
   }
 }
 
@@ -166,8 +166,8 @@ TEST(GroundSegmenterTest, SyntheticSceneGroundAndObstacles) {
     const auto pts = SceneCloud(scene, T, c.noise);
     const SegmentationResult r = Segment(pts);
     ASSERT_TRUE(r.valid) << r.reason;
-    const Plane truth = testing::TrueGroundInCamera(T);
-    EXPECT_LT(AngleDeg(r.plane.normal, truth.normal), 0.5);
+    const GroundPlane truth = testing::TrueGroundInCamera(T);
+    EXPECT_LT(AngleDeg(r.plane.n, truth.n), 0.5);
     EXPECT_NEAR(r.plane.d, c.height, 0.02 * c.height);
     const CameraAttitude a = AttitudeFromPlane(r.plane, Camera320());
     EXPECT_NEAR(a.pitch_rad, c.pitch_deg * kDeg, 0.5 * kDeg);
@@ -195,7 +195,7 @@ TEST(GroundSegmenterTest, SyntheticSceneGroundAndObstacles) {
     std::printf(
         "[ scene ] pitch %5.1f roll %5.1f h %.1f noise %.3f: normal err %.3f deg, d err "
         "%.4f, obstacle precision %.3f recall %.3f (%d pts)\n",
-        c.pitch_deg, c.roll_deg, c.height, c.noise, AngleDeg(r.plane.normal, truth.normal),
+        c.pitch_deg, c.roll_deg, c.height, c.noise, AngleDeg(r.plane.n, truth.n),
         r.plane.d - c.height, precision, recall, r.after_outliers);
   }
 }
@@ -210,7 +210,7 @@ TEST(GroundSegmenterTest, RelativeUnitsAreScaleInvariant) {
     for (auto& p : scaled) p *= k;
     const SegmentationResult r = Segment(scaled);
     ASSERT_TRUE(r.valid) << r.reason;
-    EXPECT_LT(AngleDeg(r.plane.normal, base.plane.normal), 0.01);
+    EXPECT_LT(AngleDeg(r.plane.n, base.plane.n), 0.01);
     EXPECT_NEAR(r.plane.d / k, base.plane.d, 1e-4 * base.plane.d);
     EXPECT_NEAR(r.obstacle_points_count, base.obstacle_points_count,
                 0.005 * base.obstacle_points_count + 2);
@@ -241,7 +241,7 @@ TEST(GroundSegmenterTest, AbsoluteUnitsEqualRelativeUnitsTimesMedianDepth) {
   const SegmentationResult ab = Segment(pts, o);
   ASSERT_TRUE(ab.valid) << ab.reason;
   EXPECT_EQ(ab.unit, 1.0);
-  EXPECT_LT(AngleDeg(ab.plane.normal, rel.plane.normal), 0.05);
+  EXPECT_LT(AngleDeg(ab.plane.n, rel.plane.n), 0.05);
   EXPECT_NEAR(ab.plane.d, rel.plane.d, 2e-3 * rel.plane.d);
   EXPECT_NEAR(ab.obstacle_points_count, rel.obstacle_points_count,
               0.02 * rel.obstacle_points_count + 2);
@@ -254,10 +254,10 @@ TEST(GroundSegmenterTest, SameSeedSameResultDifferentSeedStillFindsGround) {
   const SegmentationResult b = Segment(pts, {}, DepthDensity::kDense, 11);
   const SegmentationResult c = Segment(pts, {}, DepthDensity::kDense, 12);
   ASSERT_TRUE(a.valid && b.valid && c.valid);
-  EXPECT_EQ(a.plane.normal, b.plane.normal);
+  EXPECT_EQ(a.plane.n, b.plane.n);
   EXPECT_EQ(a.plane.d, b.plane.d);
   EXPECT_EQ(a.obstacle_points_count, b.obstacle_points_count);
-  EXPECT_LT(AngleDeg(a.plane.normal, c.plane.normal), 0.5);
+  EXPECT_LT(AngleDeg(a.plane.n, c.plane.n), 0.5);
 }
 
 // --threads: the normals stage runs its points in parallel; every count gives the same result.
@@ -272,7 +272,7 @@ TEST(GroundSegmenterTest, OneAndTwoLibraryThreadsGiveTheSameResult) {
   cv::setNumThreads(before);
   ASSERT_TRUE(a.valid && b.valid) << a.reason << " / " << b.reason;
   EXPECT_EQ(a.ground_candidates, b.ground_candidates);
-  EXPECT_EQ(a.plane.normal, b.plane.normal);
+  EXPECT_EQ(a.plane.n, b.plane.n);
   EXPECT_EQ(a.plane.d, b.plane.d);
   ASSERT_EQ(a.labelled.size(), b.labelled.size());
   for (size_t i = 0; i < a.labelled.size(); ++i) {
@@ -295,7 +295,7 @@ TEST(GroundSegmenterTest, GridNeighbourSearchEqualsPclKdTree) {
     EXPECT_EQ(a.after_voxel, b.after_voxel);
     EXPECT_NEAR(a.after_outliers, b.after_outliers, 2);
     EXPECT_NEAR(a.ground_candidates, b.ground_candidates, 0.002 * a.ground_candidates + 2);
-    EXPECT_LT(AngleDeg(a.plane.normal, b.plane.normal), 0.01);
+    EXPECT_LT(AngleDeg(a.plane.n, b.plane.n), 0.01);
     EXPECT_NEAR(a.plane.d, b.plane.d, 1e-4 * a.plane.d);
     EXPECT_NEAR(a.obstacle_points_count, b.obstacle_points_count,
                 0.002 * a.obstacle_points_count + 2);
@@ -341,7 +341,7 @@ TEST(GroundSegmenterTest, GridGivesTheKdTreeLabelsOnAnAccumulatedCloud) {
   EXPECT_EQ(a.ground_candidates, b.ground_candidates);
   EXPECT_EQ(a.ransac_inliers, b.ransac_inliers);
   EXPECT_EQ(a.obstacle_points_count, b.obstacle_points_count);
-  EXPECT_LT(AngleDeg(a.plane.normal, b.plane.normal), 1e-6);
+  EXPECT_LT(AngleDeg(a.plane.n, b.plane.n), 1e-6);
   std::printf(
       "[ grid=kd ] %zu points, %d after outliers, %d candidates, %d inliers, %d obstacles\n",
       cloud.size(), b.after_outliers, b.ground_candidates, b.ransac_inliers,

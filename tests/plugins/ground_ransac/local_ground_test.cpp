@@ -10,7 +10,7 @@ namespace trailscope::ground_ransac {
 namespace {
 
 // A z-up plane through the origin: heights are world z.
-const Plane kFloor{Eigen::Vector3d(0.0, 0.0, 1.0), 0.0};
+const GroundPlane kFloor{Eigen::Vector3d(0.0, 0.0, 1.0), 0.0};
 
 struct Cloud {
   std::vector<Eigen::Vector3f> points;

@@ -81,8 +81,8 @@ TEST(GroundRansacNode, AFlatGroundIsFoundLevelAndAtItsHeight) {
   ASSERT_EQ(g.size(), 1u);  // the keyframe's; none re-projected on the keyframe's own frame
   ASSERT_TRUE(g[0]->valid) << g[0]->reason;
   EXPECT_EQ(g[0]->keyframe_id, 0);
-  EXPECT_NEAR(g[0]->n.y(), -1.0, 1e-3);  // up is -y
-  EXPECT_NEAR(g[0]->d, kHeight, 1e-2);
+  EXPECT_NEAR(g[0]->plane.n.y(), -1.0, 1e-3);  // up is -y
+  EXPECT_NEAR(g[0]->plane.d, kHeight, 1e-2);
   EXPECT_NEAR(g[0]->pitch_rad, 0.0, 1e-3);
   EXPECT_NEAR(g[0]->roll_rad, 0.0, 1e-3);
   EXPECT_NEAR(g[0]->horizon_row, 59.5, 0.5);
@@ -114,7 +114,7 @@ TEST(GroundRansacNode, AFrameIsReprojectedOnlyWithItsOwnTrackedPose) {
   auto g = h.EmittedAs<GroundEstimate>("ground");
   ASSERT_EQ(g.size(), 1u);
   EXPECT_EQ(g[0]->seq, 2);
-  EXPECT_NEAR(g[0]->d, kHeight, 1e-2);  // the same camera: the same plane
+  EXPECT_NEAR(g[0]->plane.d, kHeight, 1e-2);  // the same camera: the same plane
   auto m = h.EmittedAs<ObstacleMask>("obstacles");
   ASSERT_EQ(m.size(), 1u);
   EXPECT_TRUE(m[0]->reprojected);

@@ -151,7 +151,7 @@ TEST(RealCloudsTest, MosdTableTopPlaneAndObjects) {
     PrecisionRecall objects, table;
     double angle_deg = -1.0;
     if (r.valid) {
-      angle_deg = std::acos(std::min(1.0, std::abs(r.plane.normal.dot(n_true)))) * 180.0 / M_PI;
+      angle_deg = std::acos(std::min(1.0, std::abs(r.plane.n.dot(n_true)))) * 180.0 / M_PI;
       if (angle_deg < 3.0) ++found;
       for (size_t i = 0; i < pts.size(); ++i) {
         const PointLabel l = ClassifyPoint(r.plane, r.segmentation.mean_inlier_distance,

@@ -112,11 +112,11 @@ inline Similarity3 CameraPose(const Eigen::Vector3d& position, double pitch_rad,
 inline PinholeCamera Camera640() { return PinholeCamera{500.0, 500.0, 319.5, 239.5, 640, 480}; }
 
 // The true ground plane (world z = 0) in the camera frame of T_world_cam (scale 1).
-inline Plane TrueGroundInCamera(const Similarity3& T_world_cam) {
-  Plane world;
-  world.normal = Eigen::Vector3d(0, 0, 1);
+inline GroundPlane TrueGroundInCamera(const Similarity3& T_world_cam) {
+  GroundPlane world;
+  world.n = Eigen::Vector3d(0, 0, 1);
   world.d = 0.0;
-  return world.Transformed(T_world_cam.Inverse());
+  return Transformed(world, T_world_cam.Inverse());
 }
 
 struct RenderOptions {

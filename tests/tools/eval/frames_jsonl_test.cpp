@@ -55,7 +55,7 @@ TEST(FramesJsonlTest, ParsesNestedObjectsArraysAndNumbers) {
   EXPECT_DOUBLE_EQ(f.pose->q.w(), 0.7071067811865476);
   EXPECT_EQ(f.pose->s, 2.5);
   ASSERT_TRUE(f.ground.has_value());
-  EXPECT_EQ(f.ground->n, Eigen::Vector3d(0.01, -0.99, -0.1));
+  EXPECT_EQ(f.ground->plane.n, Eigen::Vector3d(0.01, -0.99, -0.1));
   EXPECT_EQ(f.ground->horizon_row, -12.5);
   EXPECT_EQ(f.ground->age_frames, 3);
   ASSERT_TRUE(f.trail.has_value());
@@ -145,7 +145,7 @@ TEST(FramesJsonlTest, WriterRoundTripsEveryMember) {
   EXPECT_EQ(f.pose->t, in.pose->t);
   EXPECT_EQ(f.pose->q.coeffs(), in.pose->q.coeffs());
   EXPECT_EQ(f.pose->s, in.pose->s);
-  EXPECT_EQ(f.ground->n, in.ground->n);
+  EXPECT_EQ(f.ground->plane.n, in.ground->plane.n);
   EXPECT_EQ(f.ground->age_frames, in.ground->age_frames);
   EXPECT_EQ(f.trail->bbox, in.trail->bbox);
   EXPECT_EQ(f.trail->peak, in.trail->peak);

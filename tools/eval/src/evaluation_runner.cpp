@@ -246,8 +246,8 @@ RunMetrics EvaluateRun(const std::string& run_dir, const PreparedSequence& seque
   for (const auto& f : run.frames) {
     if (!in_sequence(f.seq)) continue;
     const int i = static_cast<int>(f.seq);
-    if (gt.has_ground() && f.ground && f.ground->valid && f.ground->n.norm() > 0) {
-      const GroundError e = CompareGroundPlanes(f.ground->n, gt.ground(i).n);
+    if (gt.has_ground() && f.ground && f.ground->valid && f.ground->plane.n.norm() > 0) {
+      const GroundError e = CompareGroundPlanes(f.ground->plane.n, gt.ground(i).n);
       normal_deg.push_back(e.normal_angle_rad * kRadToDeg);
       pitch_deg.push_back(e.abs_pitch_error_rad * kRadToDeg);
     }

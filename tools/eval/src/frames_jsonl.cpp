@@ -39,8 +39,8 @@ FrameRecord ParseFrame(const JsonObject& o) {
   if (const auto g = o.OptionalObject("ground")) {
     GroundRecord r;
     r.valid = g->Bool("valid");
-    g->Numbers("n", r.n.data(), 3);
-    r.d = g->Number("d");
+    g->Numbers("n", r.plane.n.data(), 3);
+    r.plane.d = g->Number("d");
     r.pitch_rad = g->Number("pitch_rad");
     r.roll_rad = g->Number("roll_rad");
     r.horizon_row = g->Number("horizon_row");
@@ -130,8 +130,8 @@ void WriteFrameRecord(std::ostream& out, const FrameRecord& f, int timing_decima
     w.BeginObject();
     w.Key("valid").Bool(g.valid);
     w.Key("n");
-    WriteArray(w, g.n.data(), 3);
-    w.Key("d").Double(g.d);
+    WriteArray(w, g.plane.n.data(), 3);
+    w.Key("d").Double(g.plane.d);
     w.Key("pitch_rad").Double(g.pitch_rad);
     w.Key("roll_rad").Double(g.roll_rad);
     w.Key("horizon_row").Double(g.horizon_row);

@@ -53,7 +53,7 @@ Eigen::Isometry3d WobbledCameraPose(const World& w, const Eigen::Vector3d& posit
   return T;
 }
 
-GroundPlane ground_plane_at(const World& w, const Eigen::Isometry3d& T_world_cam) {
+GroundTruthPlane ground_plane_at(const World& w, const Eigen::Isometry3d& T_world_cam) {
   const Eigen::Matrix3d R = T_world_cam.linear();
   const Eigen::Vector3d o = T_world_cam.translation();
   Eigen::Vector2d fwd(R(0, 2), R(1, 2));  // optical axis projected on the horizontal
@@ -77,7 +77,7 @@ GroundPlane ground_plane_at(const World& w, const Eigen::Isometry3d& T_world_cam
   const double norm = n_w.norm();
   n_w /= norm;
   const double d_w = -n_w.dot(Eigen::Vector3d(o.x(), o.y(), abc.z()));
-  GroundPlane g;
+  GroundTruthPlane g;
   g.n = R.transpose() * n_w;
   g.d = n_w.dot(o) + d_w;
   g.pitch_rad = std::asin(std::clamp(-g.n.z(), -1.0, 1.0));  // conventions.md

@@ -61,7 +61,7 @@ SequenceReader::SequenceReader(const std::string& dir) : dir_(dir) {
   if (fs::exists(root / "ground.txt")) {
     for (const auto& r : read_rows(root / "ground.txt")) {
       if (r.size() != 7) throw std::runtime_error("ground.txt: need 7 numbers a line");
-      GroundPlane g;
+      GroundTruthPlane g;
       g.n = Eigen::Vector3d(r[1], r[2], r[3]);
       g.d = r[4];
       g.pitch_rad = r[5];
@@ -142,7 +142,7 @@ const Eigen::Isometry3d& SequenceReader::pose(int i) const {
   return poses_[static_cast<size_t>(i)];
 }
 
-const GroundPlane& SequenceReader::ground(int i) const {
+const GroundTruthPlane& SequenceReader::ground(int i) const {
   check(i);
   if (ground_.empty()) throw std::runtime_error("sequence " + dir_ + " has no ground.txt");
   return ground_[static_cast<size_t>(i)];

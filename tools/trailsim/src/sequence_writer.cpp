@@ -162,7 +162,7 @@ WriteSummary write_sequence(const World& world, const PinholeCamera& camera, int
     std::snprintf(buf, sizeof(buf), "%.6f", f.t_s);
     times << buf << "\n";
     gt << tum_line(f.t_s, f.T_world_cam) << "\n";
-    const GroundPlane& g = f.ground;
+    const GroundTruthPlane& g = f.ground;
     std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f %.9f %.9f %.9f %.9f", f.t_s, g.n.x(), g.n.y(),
                   g.n.z(), g.d, g.pitch_rad, g.roll_rad);
     ground << buf << "\n";

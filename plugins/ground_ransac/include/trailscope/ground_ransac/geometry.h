@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <optional>
 
+#include "trailscope/types/ground_plane.h"
 #include "trailscope/types/pinhole_camera.h"
 
 namespace trailscope::ground_ransac {
@@ -31,16 +32,8 @@ struct Similarity3 {
   bool IsValid(std::string* why) const;
 };
 
-// A plane n·X + d = 0 with unit n.
-struct Plane {
-  Eigen::Vector3d normal = Eigen::Vector3d(0.0, -1.0, 0.0);
-  double d = 0.0;
-
-  // Positive on the side n points to (above the ground).
-  double SignedHeight(const Eigen::Vector3d& x) const { return normal.dot(x) + d; }
-  // The same plane expressed in another frame: X_new = T·X_old (T a similarity).
-  Plane Transformed(const Similarity3& T_new_old) const;
-};
+// The same plane expressed in another frame: X_new = T·X_old (T a similarity).
+GroundPlane Transformed(const GroundPlane& plane, const Similarity3& T_new_old);
 
 // Camera attitude with respect to a ground plane (conventions.md).
 struct CameraAttitude {
@@ -51,7 +44,7 @@ struct CameraAttitude {
   std::optional<double> horizon_row;
 };
 
-CameraAttitude AttitudeFromPlane(const Plane& plane, const PinholeCamera& camera);
+CameraAttitude AttitudeFromPlane(const GroundPlane& plane, const PinholeCamera& camera);
 
 // The expected up direction in camera coordinates: −y for a level camera; for a camera mounted
 // nose-down by mount_pitch_deg = a, the world's up seen from the camera is (0, −cos a, −sin a),

@@ -49,7 +49,7 @@ struct GroundResult {
   BackProjectionStats backprojection;
   int accumulated_points = 0;
 
-  Plane plane;                      // current keyframe's camera frame (valid only if `valid`)
+  GroundPlane plane;                // current keyframe's camera frame (valid only if `valid`)
   CameraAttitude attitude;          // pitch, roll, horizon row (valid only if `valid`)
   ObstacleMask mask;                // rendered when valid and a camera is known; empty otherwise
   SegmentationResult segmentation;  // counts, γ, labelled cloud, obstacle points
@@ -60,7 +60,7 @@ struct FrameMaskResult {
   bool valid = false;
   std::string reason;
   int64_t source_keyframe_id = -1;  // the keyframe whose obstacles were re-projected
-  Plane plane;                      // the ground plane moved into this frame's camera
+  GroundPlane plane;                // the ground plane moved into this frame's camera
   CameraAttitude attitude;
   ObstacleMask mask;
   int points = 0;   // obstacle points carried
@@ -115,7 +115,7 @@ class GroundRansac {
     int64_t keyframe_id = -1;
     std::vector<Eigen::Vector3f> points_world;
     double footprint_world = 0.0;  // voxel leaf in world units
-    Plane plane_world;
+    GroundPlane plane_world;
   };
   std::optional<WorldObstacles> latest_;
 };

@@ -149,7 +149,7 @@ struct SegmentationResult {
   GroundStatus status = GroundStatus::kTooFewPoints;
   std::string reason;  // human-readable, with the numbers that decided
 
-  Plane plane;                        // n·X + d = 0 in the input frame, n towards up
+  GroundPlane plane;                  // n·X + d = 0 in the input frame, n towards up
   double unit = 1.0;                  // length of one distance unit: median depth, or 1
   double effective_leaf = 0.0;        // voxel leaf actually used, in input units
   double mean_inlier_distance = 0.0;  // γ, input units
@@ -167,7 +167,7 @@ struct SegmentationResult {
 
 // Labels arbitrary points against a found plane with the same rule as the segmenter (e.g. the raw
 // points of a keyframe for export, or a ground-truth-labelled cloud for evaluation).
-PointLabel ClassifyPoint(const Plane& plane, double gamma, double obstacle_threshold,
+PointLabel ClassifyPoint(const GroundPlane& plane, double gamma, double obstacle_threshold,
                          const Eigen::Vector3f& x);
 
 class GroundSegmenter {

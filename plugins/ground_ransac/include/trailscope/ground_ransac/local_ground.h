@@ -36,7 +36,7 @@ struct LocalGroundOptions {
 // in because the caller has it already). Deterministic: no dependence on the order of the points
 // beyond ties between equal heights, which give equal quantiles.
 std::vector<float> LocalGroundHeights(const std::vector<Eigen::Vector3f>& points,
-                                      const std::vector<float>& heights, const Plane& plane,
+                                      const std::vector<float>& heights, const GroundPlane& plane,
                                       const LocalGroundOptions& options);
 
 }  // namespace trailscope::ground_ransac

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "trailscope/types/depth_density.h"
+#include "trailscope/types/ground_plane.h"
 #include "trailscope/types/sim3.h"
 #include "trailscope/types/tracking_state.h"
 #include "trailscope/types/validation_status.h"
@@ -21,8 +22,7 @@ namespace trailscope::eval {
 // `ground` {valid, n [x, y, z], d, pitch_rad, roll_rad, horizon_row, age_frames[, reason]}.
 struct GroundRecord {
   bool valid = false;
-  Eigen::Vector3d n = Eigen::Vector3d::Zero();
-  double d = 0.0;
+  GroundPlane plane;  // n, d
   double pitch_rad = 0.0;
   double roll_rad = 0.0;
   double horizon_row = 0.0;

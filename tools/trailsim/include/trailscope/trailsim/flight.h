@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 
 #include "trailscope/trailsim/world.h"
+#include "trailscope/types/ground_plane.h"
 
 namespace trailscope::trailsim {
 
@@ -19,16 +20,16 @@ Eigen::Isometry3d camera_pose_at(const World& world, double t_s);
 Eigen::Isometry3d WobbledCameraPose(const World& world, const Eigen::Vector3d& position,
                                     double yaw_rad, double t_s);
 
-// Local ground plane in camera coordinates (conventions.md): n·X + d = 0, n unit pointing up.
-struct GroundPlane {
-  Eigen::Vector3d n = Eigen::Vector3d(0, -1, 0);
-  double d = 0;          // camera height above the plane
+// The true local ground plane in camera coordinates (trailscope/types/ground_plane.h: n·X + d = 0,
+// n unit pointing up, d the camera height above it, in metres) with the camera's attitude to it,
+// as ground.txt records them.
+struct GroundTruthPlane : GroundPlane {
   double pitch_rad = 0;  // asin(-n_z), positive nose down
   double roll_rad = 0;   // atan2(n_x, -n_y)
 };
 
 // Least-squares plane through the terrain 2-10 m ahead of the camera (horizontal distance along its
 // heading, +-4 m sideways), expressed in the camera frame of T_world_cam.
-GroundPlane ground_plane_at(const World& world, const Eigen::Isometry3d& T_world_cam);
+GroundTruthPlane ground_plane_at(const World& world, const Eigen::Isometry3d& T_world_cam);
 
 }  // namespace trailscope::trailsim

@@ -21,7 +21,7 @@ struct RenderedFrame {
   cv::Mat trail_mask;     // CV_8U, 255 = visible trail surface
   cv::Mat obstacle_mask;  // CV_8U, 255 = surface more than obstacle_height_m above the local ground
   Eigen::Isometry3d T_world_cam = Eigen::Isometry3d::Identity();
-  GroundPlane ground;
+  GroundTruthPlane ground;
 };
 
 class Renderer {

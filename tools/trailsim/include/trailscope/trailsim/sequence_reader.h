@@ -39,7 +39,7 @@ class SequenceReader {
   cv::Mat load_trail_mask(int i) const;        // CV_8U, 255 inside
   cv::Mat load_obstacle_mask(int i) const;     // CV_8U, 255 inside
   const Eigen::Isometry3d& pose(int i) const;  // T_world_cam
-  const GroundPlane& ground(int i) const;
+  const GroundTruthPlane& ground(int i) const;
 
  private:
   std::string path(const char* sub, int i) const;
@@ -49,7 +49,7 @@ class SequenceReader {
   cv::Mat distortion_;
   std::vector<double> times_;
   std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> poses_;
-  std::vector<GroundPlane> ground_;
+  std::vector<GroundTruthPlane> ground_;
   bool has_depth_ = false, has_trail_mask_ = false, has_obstacle_mask_ = false;
   std::string scenario_name_;
   uint64_t seed_ = 0;
