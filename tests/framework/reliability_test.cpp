@@ -120,7 +120,9 @@ CliRun run(const TempDir& dir, const std::string& g, rlim_t fsize = RLIM_INFINIT
 // Every output that must parse does, and frames.jsonl ends after a whole line.
 void expect_whole_outputs(const fs::path& out) {
   const std::string frames = read_file(out / "frames.jsonl");
-  if (!frames.empty()) EXPECT_EQ(frames.back(), '\n') << "frames.jsonl ends mid-line";
+  if (!frames.empty()) {
+    EXPECT_EQ(frames.back(), '\n') << "frames.jsonl ends mid-line";
+  }
   EXPECT_NO_THROW(eval::ReadFramesJsonl((out / "frames.jsonl").string()));
 }
 
