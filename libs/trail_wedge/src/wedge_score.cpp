@@ -113,9 +113,6 @@ WedgeScore ScoreWedge(const FeatureImage& f, const Wedge& w, const ScoreOptions&
   const int bands = o.bands;
   std::array<SpanStats, kMaxBands> interior, left, right;
   const int v0 = static_cast<int>(std::ceil(first));
-  const int hist_bins = o.rarity_exponent > 0 ? f.histogram_bins() : 0;
-  std::array<float, kMaxHistogramBins> inside_bins;
-  std::fill_n(inside_bins.begin(), hist_bins, 0.0f);
   for (int v = v0; v < h; v += o.row_step) {
     const double l = w.LeftAt(v, h), r = w.RightAt(v, h);
     if (r <= l) continue;
@@ -126,11 +123,6 @@ WedgeScore ScoreWedge(const FeatureImage& f, const Wedge& w, const ScoreOptions&
     f.AddSpan(v, static_cast<int>(std::ceil(l - flank)), il, &left[b]);
     f.AddSpan(v, ir, static_cast<int>(std::floor(r + flank)) + 1, &right[b]);
   }
-  // The histograms from every rarity_row_step-th row: a histogram needs fewer pixels than
-  // the moments do.
-  for (int v = v0; hist_bins > 0 && v < h; v += o.rarity_row_step)
-    f.AddBins(v, static_cast<int>(std::ceil(w.LeftAt(v, h))),
-              static_cast<int>(std::floor(w.RightAt(v, h))) + 1, inside_bins.data());
   for (int b = 0; b < bands; ++b) {
     s.interior.Add(interior[b]);
     s.left_flank.Add(left[b]);
@@ -184,7 +176,15 @@ WedgeScore ScoreWedge(const FeatureImage& f, const Wedge& w, const ScoreOptions&
     total *= 1.0 + o.verge_similarity_weight * s.verge_similarity;
   }
 
+  const int hist_bins = o.rarity_exponent > 0 ? f.histogram_bins() : 0;
   if (hist_bins > 0 && total > 0) {
+    // The histograms from every rarity_row_step-th row (a histogram needs fewer pixels than the
+    // moments do), and only for a wedge that scores at all.
+    std::array<float, kMaxHistogramBins> inside_bins;
+    std::fill_n(inside_bins.begin(), hist_bins, 0.0f);
+    for (int v = v0; v < h; v += o.rarity_row_step)
+      f.AddBins(v, static_cast<int>(std::ceil(w.LeftAt(v, h))),
+                static_cast<int>(std::floor(w.RightAt(v, h))) + 1, inside_bins.data());
     s.rarity = Rarity(inside_bins.data(), f.RowBins(v0, o.rarity_row_step), hist_bins);
     total *= std::pow(s.rarity, o.rarity_exponent);
   }
