@@ -65,7 +65,10 @@ if(TRAILSCOPE_BUILD_BENCHMARKS)
 endif()
 
 # Each component is a folder with its own CMakeLists.txt; a folder that is not there yet is skipped.
-foreach(component libs/types libs/trail_wedge framework tools/trailsim tools/eval ros)
+# The order is the layers': the vocabulary and the record formats, the framework, the tools, ROS,
+# and last the command line, which links the framework, `trailscope eval` and the bag reader.
+foreach(component libs/types libs/records libs/trail_wedge framework tools/trailsim tools/eval ros
+                  cli)
   if(EXISTS "${PROJECT_SOURCE_DIR}/${component}/CMakeLists.txt")
     add_subdirectory(${component})
   endif()

@@ -33,12 +33,13 @@ target_include_directories(trailscope_core PUBLIC
 target_compile_features(trailscope_core PUBLIC cxx_std_17)
 target_link_libraries(trailscope_core
   PUBLIC trailscope_types Eigen3::Eigen opencv_core opencv_imgproc
-  # trailscope_eval (static, framework-free) holds the run-output record types and writers.
-  PRIVATE trailscope_eval opencv_imgcodecs opencv_videoio opencv_calib3d yaml-cpp ${CMAKE_DL_LIBS}
+  # The run outputs are written through the record formats (libs/records, static, framework-free).
+  PRIVATE trailscope_records opencv_imgcodecs opencv_videoio opencv_calib3d yaml-cpp ${CMAKE_DL_LIBS}
           Threads::Threads ${LIBDEFLATE_LIBRARY})
 target_include_directories(trailscope_core PRIVATE ${LIBDEFLATE_INCLUDE_DIR})
-# Keep eval's symbols private to the library (the command line links its own copy).
-target_link_options(trailscope_core PRIVATE "LINKER:--exclude-libs,libtrailscope_eval.a")
+# Keep the records' symbols private to the library (the command line links its own copy, through
+# trailscope eval).
+target_link_options(trailscope_core PRIVATE "LINKER:--exclude-libs,libtrailscope_records.a")
 target_compile_definitions(trailscope_core PRIVATE
   TRAILSCOPE_BUILD_PLUGIN_DIR="${TRAILSCOPE_PLUGIN_BUILD_DIR}"
   TRAILSCOPE_BUILD_CORE_DIR="$<TARGET_FILE_DIR:trailscope_core>"
@@ -60,13 +61,8 @@ endif()
 add_custom_target(trailscope_plugins)
 include(TrailscopePlugin)
 
-add_executable(trailscope apps/trailscope_main.cpp)
-target_link_libraries(trailscope PRIVATE trailscope_core)
-add_dependencies(trailscope trailscope_plugins)
-set_target_properties(trailscope PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin"
-                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-
-# The installed SDK: headers, library, the command line, and a CMake package for out-of-tree plugins.
+# The installed SDK: headers, library and a CMake package for out-of-tree plugins (the command line
+# is installed by cli/).
 include(CMakePackageConfigHelpers)
 # The vocabulary (libs/types) is part of the SDK: the packets embed it.
 install(TARGETS trailscope_types EXPORT trailscopeTargets)
@@ -74,7 +70,6 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/libs/types/include/trailscope DESTINATIO
 install(TARGETS trailscope_core trailscope_testing EXPORT trailscopeTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS trailscope RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # Only the SDK's headers: host/ is the host's own API (runner, registry, the global log level), not
 # the plugins'.
 install(DIRECTORY include/trailscope DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN host EXCLUDE)

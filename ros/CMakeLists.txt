@@ -91,11 +91,8 @@ target_link_libraries(trailscope_ros_io PUBLIC trailscope_core trailscope_ros_de
 # sink_rosbag: libtrailscope_sink_rosbag.so, loaded like any plugin (graph files, `trailscope run --bag`).
 trailscope_add_plugin(sink_rosbag SOURCES src/sink_rosbag.cpp LIBRARIES trailscope_ros_io)
 
-# `trailscope run --input flight.bag`: the command line registers the bag reader (framework/apps).
-if(TARGET trailscope)
-  target_link_libraries(trailscope PRIVATE trailscope_ros_io)
-  target_compile_definitions(trailscope PRIVATE TRAILSCOPE_HAS_ROS=1)
-endif()
+# `trailscope run --input flight.bag`: the command line (cli/) links trailscope_ros_io and registers
+# the bag reader.
 
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/ros ${CMAKE_CURRENT_BINARY_DIR}/tests)

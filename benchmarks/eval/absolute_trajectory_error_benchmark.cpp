@@ -10,12 +10,13 @@
 namespace {
 
 using namespace trailscope::eval;
+namespace records = trailscope::records;
 
-void Flight(Trajectory* gt, Trajectory* est) {
+void Flight(records::Trajectory* gt, records::Trajectory* est) {
   std::mt19937 rng(1);
   std::normal_distribution<double> noise(0.0, 0.02);
   for (int i = 0; i < 600; ++i) {
-    StampedPose p;
+    records::StampedPose p;
     p.t_ns = std::llround(i * 1e9 / 30.0);
     p.position = Eigen::Vector3d(std::sin(i / 50.0), 0.1 * std::cos(i / 20.0), 0.05 * i);
     p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(i / 100.0, Eigen::Vector3d::UnitY()));
@@ -27,14 +28,14 @@ void Flight(Trajectory* gt, Trajectory* est) {
 }
 
 void BM_Ate600(benchmark::State& state) {
-  Trajectory gt, est;
+  records::Trajectory gt, est;
   Flight(&gt, &est);
   for (auto _ : state) benchmark::DoNotOptimize(ComputeAte(est, gt).error.rmse);
 }
 BENCHMARK(BM_Ate600)->Unit(benchmark::kMicrosecond);
 
 void BM_Rpe600(benchmark::State& state) {
-  Trajectory gt, est;
+  records::Trajectory gt, est;
   Flight(&gt, &est);
   for (auto _ : state) benchmark::DoNotOptimize(ComputeRpe(est, gt).translation.rmse);
 }

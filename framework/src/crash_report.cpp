@@ -152,7 +152,7 @@ void report_fatal(const char* reason, const ActivityScope* a) {
   clock_gettime(CLOCK_MONOTONIC, &now);
   const int64_t ms =
       (now.tv_sec - g_start.tv_sec) * 1000 + (now.tv_nsec - g_start.tv_nsec) / 1000000;
-  // The same keys as the runner's summary (eval::WriteSummaryJson); no per-node timings.
+  // The same keys as the runner's summary (records::WriteSummaryJson); no per-node timings.
   Text json;
   json.add("{\n  \"frames\": "), json.add_int(g_frames.load());
   json.add(",\n  \"keyframes\": "), json.add_int(g_keyframes.load());

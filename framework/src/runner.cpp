@@ -1,4 +1,3 @@
-#include <trailscope/eval/summary_json.h>
 #include <trailscope/host/crash_report.h>
 #include <trailscope/host/framework_access.h>
 #include <trailscope/host/log.h>
@@ -6,6 +5,7 @@
 #include <trailscope/host/runner.h>
 #include <trailscope/host/sync_policy.h>
 #include <trailscope/packets.h>
+#include <trailscope/records/summary_json.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -815,16 +815,16 @@ RunResult Runner::run() {
 
 bool write_summary(const std::string& path, const RunResult& r, std::string* error) {
   // tools/eval's record and writer define the format: the run writes exactly what eval reads.
-  eval::SummaryRecord summary;
+  records::SummaryRecord summary;
   summary.frames = r.frames, summary.keyframes = r.keyframes, summary.dropped = r.dropped;
   summary.wall_s = r.wall_s, summary.ok = r.ok, summary.error = r.error;
   for (const auto& n : r.nodes) {
-    eval::NodeTimingRecord t;
+    records::NodeTimingRecord t;
     t.node = n.node_class, t.calls = n.calls, t.errors = n.errors, t.dropped = n.dropped;
     t.mean_ms = n.mean_ms, t.p50_ms = n.p50_ms, t.p95_ms = n.p95_ms, t.max_ms = n.max_ms;
     t.latency_p50_ms = n.latency_p50_ms, t.latency_p95_ms = n.latency_p95_ms;
     for (const auto& [name, st] : n.stages) {
-      eval::StageTimingRecord r;
+      records::StageTimingRecord r;
       r.calls = st.calls, r.total_ms = st.total_ms;
       r.mean_ms = st.calls > 0 ? st.total_ms / st.calls : 0.0;
       t.stages[name] = r;
@@ -834,7 +834,7 @@ bool write_summary(const std::string& path, const RunResult& r, std::string* err
   // Atomic (a temporary renamed into place, synced first): a reader sees the old summary or the
   // whole new one, never a cut file, even when the disk fills or the process dies right here.
   std::ostringstream out;
-  eval::WriteSummaryJson(out, summary);
+  records::WriteSummaryJson(out, summary);
   return write_file_atomically(path, out.str(), true, error);
 }
 

@@ -49,7 +49,7 @@ endforeach()
 set(framework_tests back_edge_test camera_test graph_validation_test loader_test replay_test realtime_test bad_input_test cli_test option_binder_test reliability_test)
 foreach(t ${framework_tests})
   add_executable(${t} ${t}.cpp)
-  target_link_libraries(${t} PRIVATE trailscope_core trailscope_eval trailscope_test_common opencv_imgcodecs opencv_videoio opencv_imgproc opencv_calib3d)
+  target_link_libraries(${t} PRIVATE trailscope_core trailscope_records trailscope_test_common opencv_imgcodecs opencv_videoio opencv_imgproc opencv_calib3d)
   target_compile_definitions(${t} PRIVATE TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}"
                              TRAILSCOPE_EXE="$<TARGET_FILE:trailscope>")
   add_dependencies(${t} trailscope_test_nodes ${broken_plugins})

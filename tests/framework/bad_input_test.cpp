@@ -1,7 +1,7 @@
 // Bad input gets a clear error naming the file, key or node, a failed run, and the outputs written
 // so far left intact.
 #include <gtest/gtest.h>
-#include <trailscope/eval/summary_json.h>
+#include <trailscope/records/summary_json.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -82,9 +82,9 @@ TEST(BadInput, UnreadableImageInFolderStopsTheRunAndKeepsOutputs) {
   EXPECT_NE(r.result.error.find("002.png' cannot be read"), std::string::npos) << r.result.error;
   EXPECT_EQ(lines(dir.path() / "out" / "frames.jsonl"),
             2u);  // frames 0 and 1 were written and kept
-  // summary.json says the run failed and why, read back with eval's reader.
-  const eval::SummaryRecord summary =
-      eval::ReadSummaryJson((dir.path() / "out" / "summary.json").string());
+  // summary.json says the run failed and why, read back with the records' reader (libs/records).
+  const records::SummaryRecord summary =
+      records::ReadSummaryJson((dir.path() / "out" / "summary.json").string());
   EXPECT_FALSE(summary.ok);
   EXPECT_EQ(summary.error, r.result.error);
   EXPECT_EQ(summary.frames, r.result.frames);

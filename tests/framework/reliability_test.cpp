@@ -7,8 +7,8 @@
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
-#include <trailscope/eval/frames_jsonl.h>
-#include <trailscope/eval/summary_json.h>
+#include <trailscope/records/frames_jsonl.h>
+#include <trailscope/records/summary_json.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -123,11 +123,11 @@ void expect_whole_outputs(const fs::path& out) {
   if (!frames.empty()) {
     EXPECT_EQ(frames.back(), '\n') << "frames.jsonl ends mid-line";
   }
-  EXPECT_NO_THROW(eval::ReadFramesJsonl((out / "frames.jsonl").string()));
+  EXPECT_NO_THROW(records::ReadFramesJsonl((out / "frames.jsonl").string()));
 }
 
-eval::SummaryRecord summary(const fs::path& out) {
-  return eval::ReadSummaryJson((out / "summary.json").string());
+records::SummaryRecord summary(const fs::path& out) {
+  return records::ReadSummaryJson((out / "summary.json").string());
 }
 
 TEST(FullDisk, AFileSizeLimitMidRunFailsNamingTheFileAndKeepsWholeLines) {
@@ -141,7 +141,7 @@ TEST(FullDisk, AFileSizeLimitMidRunFailsNamingTheFileAndKeepsWholeLines) {
   const size_t written = count_lines(r.out / "frames.jsonl");
   EXPECT_GT(written, 10u);
   EXPECT_LT(written, 400u);
-  const eval::SummaryRecord s = summary(r.out);
+  const records::SummaryRecord s = summary(r.out);
   EXPECT_FALSE(s.ok);
   EXPECT_NE(s.error.find("cannot write " + file), std::string::npos) << s.error;
 }
@@ -154,7 +154,7 @@ TEST(FullDisk, ADiskAlreadyFullFailsAtTheFirstFrame) {
   EXPECT_EQ(r.code, 1) << r.log;
   EXPECT_NE(r.log.find("frames.jsonl: No space left on device"), std::string::npos) << r.log;
   EXPECT_NE(r.log.find("at frame 0"), std::string::npos) << r.log;
-  const eval::SummaryRecord s = summary(r.out);
+  const records::SummaryRecord s = summary(r.out);
   EXPECT_FALSE(s.ok);
   EXPECT_NE(s.error.find("No space left on device"), std::string::npos) << s.error;
 }
@@ -199,7 +199,7 @@ TEST(FullDisk, AnEarlierSummaryNeverStandsBesideNewOutputs) {
   ASSERT_TRUE(summary(good.out).ok);
   CliRun bad = run(dir, graph(dir, 3, 0, "configure", false));
   EXPECT_EQ(bad.code, 1) << bad.log;
-  const eval::SummaryRecord s = summary(bad.out);
+  const records::SummaryRecord s = summary(bad.out);
   EXPECT_FALSE(s.ok);
   EXPECT_NE(s.error.find("node 'boom' (thrower): configure failed"), std::string::npos) << s.error;
   EXPECT_NE(s.error.find("deliberate configure failure"), std::string::npos) << s.error;
@@ -226,7 +226,7 @@ void interrupt_once(int sig, int expected_code, const char* name, bool realtime 
   const std::string log = read_file(dir.path() / "log.txt");
   EXPECT_EQ(code, expected_code) << log;
   expect_whole_outputs(out);
-  const eval::SummaryRecord s = summary(out);
+  const records::SummaryRecord s = summary(out);
   EXPECT_FALSE(s.ok);
   EXPECT_NE(s.error.find(std::string("interrupted (") + name + ")"), std::string::npos) << s.error;
   if (realtime) {
@@ -264,7 +264,7 @@ TEST(Signals, ASecondSignalEndsTheRunAtOnce) {
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 3.0);
   const std::string log = read_file(dir.path() / "log.txt");
   EXPECT_EQ(code, 130) << log;
-  const eval::SummaryRecord s = summary(out);
+  const records::SummaryRecord s = summary(out);
   EXPECT_FALSE(s.ok);
   EXPECT_NE(s.error.find("interrupted twice (SIGINT): stopped at once in node 'slow' (fast_node) "
                          "during process() at frame 0"),
@@ -282,7 +282,7 @@ void expect_crash_named(const std::string& when, bool realtime, int expected_cod
   CliRun r = run(dir, graph(dir, 10, 0, when, false), RLIM_INFINITY, extra);
   EXPECT_EQ(r.code, expected_code) << r.log;
   EXPECT_NE(r.log.find(expected), std::string::npos) << r.log;
-  const eval::SummaryRecord s = summary(r.out);
+  const records::SummaryRecord s = summary(r.out);
   EXPECT_FALSE(s.ok);
   EXPECT_NE(s.error.find(expected), std::string::npos) << s.error;
   if (fs::exists(r.out / "frames.jsonl")) expect_whole_outputs(r.out);
@@ -347,7 +347,7 @@ TEST(Watchdog, AHungNodeEndsTheRunNamingNodeAndFrame) {
       "frame 1";
   EXPECT_EQ(r.code, 1) << r.log;
   EXPECT_NE(r.log.find(expected), std::string::npos) << r.log;
-  const eval::SummaryRecord s = summary(r.out);
+  const records::SummaryRecord s = summary(r.out);
   EXPECT_FALSE(s.ok);
   EXPECT_EQ(s.error, expected);
   EXPECT_EQ(s.frames, 1);

@@ -5,7 +5,7 @@
 set(fuzz_harnesses graph_loader camera_reader eval_file sequence_reader)
 # The code under fuzzing carries libFuzzer's coverage instrumentation (the harnesses add the
 # driver itself with -fsanitize=fuzzer).
-foreach(lib trailscope_core trailscope_eval trailscope_eval_driver trailscope_sim)
+foreach(lib trailscope_core trailscope_records trailscope_eval trailscope_eval_driver trailscope_sim)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 add_executable(fuzz_graph_loader graph_loader_fuzz.cpp)

@@ -9,9 +9,9 @@
 #include <trailscope/eval/mask_resize.h>
 #include <trailscope/eval/run_masks.h>
 #include <trailscope/eval/trail_success.h>
-#include <trailscope/eval/tum_trajectory.h>
 #include <trailscope/host/graph.h>
 #include <trailscope/host/registry.h>
+#include <trailscope/records/tum_trajectory.h>
 #include <trailscope/trailsim/photo_sequence.h>
 #include <trailscope/trailsim/pinhole_camera.h>
 #include <trailscope/trailsim/scenario_params.h>
@@ -143,7 +143,7 @@ HitRates ScoreTrail(const std::string& run_dir, const std::string& seq_dir, int 
   const trailsim::SequenceReader seq(seq_dir);
   cv::Mat baseline;
   int hits = 0, base_hits = 0;
-  for (const eval::FrameRecord& f : run.frames) {
+  for (const records::FrameRecord& f : run.frames) {
     if (f.seq < first || (last >= 0 && f.seq > last) || f.seq >= seq.size()) continue;
     const cv::Mat gt = seq.load_trail_mask(static_cast<int>(f.seq));
     if (baseline.empty()) baseline = eval::BaselineRegion(gt.size());
@@ -170,7 +170,7 @@ GroundScores ScoreGround(const std::string& run_dir, const std::string& seq_dir,
   const eval::RunOutputs run = eval::ReadRunOutputs(run_dir);
   const trailsim::SequenceReader seq(seq_dir);
   std::vector<double> normal, pitch;
-  for (const eval::FrameRecord& f : run.frames) {
+  for (const records::FrameRecord& f : run.frames) {
     if (f.seq < first || !f.ground || !f.ground->valid || f.seq >= seq.size()) continue;
     const eval::GroundError e =
         eval::CompareGroundPlanes(f.ground->plane.n, seq.ground(static_cast<int>(f.seq)).n);
@@ -192,7 +192,7 @@ ObstacleScores ScoreObstacles(const std::string& run_dir, const std::string& seq
   const eval::RunOutputs run = eval::ReadRunOutputs(run_dir);
   const trailsim::SequenceReader seq(seq_dir);
   std::vector<double> kf_iou, bt_iou, kf_p, kf_r;
-  for (const eval::FrameRecord& f : run.frames) {
+  for (const records::FrameRecord& f : run.frames) {
     if (f.seq < first || f.seq >= seq.size() || !f.trail) continue;
     const cv::Mat saved = cv::imread(eval::ObstacleMaskPath(run_dir, f.seq), cv::IMREAD_GRAYSCALE);
     if (saved.empty() || cv::countNonZero(saved) == 0) {
@@ -225,8 +225,8 @@ TrajectoryScores ScoreTrajectory(const std::string& run_dir, const std::string& 
     t.reason = "fewer than 3 tracked poses";
     return t;
   }
-  const eval::Trajectory gt =
-      eval::ReadTumTrajectory((fs::path(seq_dir) / "groundtruth.txt").string());
+  const records::Trajectory gt =
+      records::ReadTumTrajectory((fs::path(seq_dir) / "groundtruth.txt").string());
   const eval::AteResult ate = eval::ComputeAte(*run.trajectory, gt);
   t.valid = ate.valid;
   t.reason = ate.reason;
@@ -240,7 +240,7 @@ DepthScores ScoreKeyframeDepth(const std::string& run_dir, const std::string& se
   const eval::RunOutputs run = eval::ReadRunOutputs(run_dir);
   const trailsim::SequenceReader seq(seq_dir);
   if (!run.keyframes) return d;
-  std::map<int64_t, eval::KeyframeRecord> last;  // latest revision per keyframe id
+  std::map<int64_t, records::KeyframeRecord> last;  // latest revision per keyframe id
   for (const auto& k : *run.keyframes)
     if (!last.count(k.id) || k.revision >= last[k.id].revision) last[k.id] = k;
   std::vector<double> err, cov, pts;

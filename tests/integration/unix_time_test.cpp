@@ -13,8 +13,8 @@
 
 #include "integration_util.h"
 #include "trailscope/eval/absolute_trajectory_error.h"
-#include "trailscope/eval/time_text.h"
-#include "trailscope/eval/tum_trajectory.h"
+#include "trailscope/records/time_text.h"
+#include "trailscope/records/tum_trajectory.h"
 
 namespace trailscope::integration {
 namespace {
@@ -47,8 +47,8 @@ TEST(UnixTime, RunOutputsKeepEveryNanosecondOfUnixEpochStamps) {
   {
     std::ofstream times(seq / "times.txt"), gt(seq / "groundtruth.txt");
     for (int i = 0; i < kFrames; ++i) {
-      times << eval::FormatSeconds(t_ns[i]) << "\n";
-      gt << eval::FormatSeconds(t_ns[i]) << gt_rows[i].substr(gt_rows[i].find(' ')) << "\n";
+      times << records::FormatSeconds(t_ns[i]) << "\n";
+      gt << records::FormatSeconds(t_ns[i]) << gt_rows[i].substr(gt_rows[i].find(' ')) << "\n";
     }
   }
   const std::string graph = (seq / "graph.yaml").string();
@@ -77,7 +77,7 @@ nodes:
   ASSERT_EQ(traj.size(), static_cast<size_t>(kFrames));
   EXPECT_EQ(traj[0].substr(0, traj[0].find(' ')), "1403715274.312143104");
   for (int i = 0; i < kFrames; ++i)
-    EXPECT_EQ(traj[i].substr(0, traj[i].find(' ')), eval::FormatSeconds(t_ns[i])) << traj[i];
+    EXPECT_EQ(traj[i].substr(0, traj[i].find(' ')), records::FormatSeconds(t_ns[i])) << traj[i];
   const eval::RunOutputs run = eval::ReadRunOutputs(spec.output);
   ASSERT_TRUE(run.trajectory);
   ASSERT_EQ(run.frames.size(), static_cast<size_t>(kFrames));
@@ -92,7 +92,7 @@ nodes:
   // The eval pairs each pose with its own ground-truth row (dt exactly 0) and the oracle's ATE is
   // 0.
   const eval::AteResult ate = eval::ComputeAte(
-      *run.trajectory, eval::ReadTumTrajectory((seq / "groundtruth.txt").string()));
+      *run.trajectory, records::ReadTumTrajectory((seq / "groundtruth.txt").string()));
   ASSERT_TRUE(ate.valid) << ate.reason;
   ASSERT_EQ(ate.pairs.size(), static_cast<size_t>(kFrames));
   for (const auto& p : ate.pairs) {

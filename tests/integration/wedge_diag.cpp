@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "trailscope/eval/baseline_region.h"
-#include "trailscope/eval/frames_jsonl.h"
 #include "trailscope/eval/trail_success.h"
+#include "trailscope/records/frames_jsonl.h"
 #include "trailscope/trail_wedge/wedge_tracker.h"
 #include "trailscope/trailsim/sequence_reader.h"
 
@@ -134,15 +134,15 @@ bool FitGtWedge(const cv::Mat& gt_full, cv::Size work, trail_wedge::Wedge* w) {
 // Per frame (by seq) of a run's frames.jsonl, the horizon row of its valid ground plane, or
 // kNoHorizon. eval's reader checks the file and throws naming the line.
 std::vector<double> RunHorizons(const std::string& path) {
-  std::vector<eval::FrameRecord> records;
+  std::vector<records::FrameRecord> records;
   try {
-    records = eval::ReadFramesJsonl(path);
+    records = records::ReadFramesJsonl(path);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "--horizon: %s\n", e.what());
     std::exit(2);
   }
   std::vector<double> rows;
-  for (const eval::FrameRecord& r : records) {
+  for (const records::FrameRecord& r : records) {
     if (r.seq < 0) continue;
     if (static_cast<size_t>(r.seq) >= rows.size())
       rows.resize(r.seq + 1, trail_wedge::WedgeTracker::kNoHorizon);

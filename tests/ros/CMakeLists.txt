@@ -2,7 +2,7 @@
 # tests with the rosbag API from a short trailsim sequence; the live node's test starts and stops its
 # own rosmaster and roslaunch.
 add_library(trailscope_ros_test_util STATIC ros_test_util.cpp)
-target_link_libraries(trailscope_ros_test_util PUBLIC trailscope_ros_io trailscope_eval
+target_link_libraries(trailscope_ros_test_util PUBLIC trailscope_ros_io trailscope_records
                       trailscope_test_common)
 target_compile_definitions(trailscope_ros_test_util PUBLIC
                            TRAILSCOPE_EXE="$<TARGET_FILE:trailscope>"

@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
-#include <trailscope/eval/frames_jsonl.h>
-#include <trailscope/eval/time_text.h>
-#include <trailscope/eval/tum_trajectory.h>
+#include <trailscope/records/frames_jsonl.h>
+#include <trailscope/records/time_text.h>
+#include <trailscope/records/tum_trajectory.h>
 #include <trailscope/ros/image_message.h>
 #include <trailscope/ros/result_messages.h>
 
@@ -48,16 +48,16 @@ TEST(BagOutput, ResultsBagMatchesFramesJsonlAndMasks) {
       "run " + std::string(TRAILSCOPE_SOURCE_DIR) + "/configs/oracle.yaml --input " + sequence +
       " --output " + dir + "/run --quiet --save-masks --set out.overlay=false --bag " + bag_path);
   ASSERT_EQ(o.code, 0) << o.text;
-  const auto frames = eval::ReadFramesJsonl(dir + "/run/frames.jsonl");
+  const auto frames = records::ReadFramesJsonl(dir + "/run/frames.jsonl");
   ASSERT_EQ(frames.size(), 24u);
 
   rosbag::Bag bag(bag_path, rosbag::bagmode::Read);
   std::map<std::string, std::vector<rosbag::MessageInstance>> by_topic;
   rosbag::View view(bag);
   for (const rosbag::MessageInstance& m : view) by_topic[m.getTopic()].push_back(m);
-  std::map<int64_t, const eval::FrameRecord*> by_t;
+  std::map<int64_t, const records::FrameRecord*> by_t;
   for (const auto& f : frames) by_t[f.t_ns] = &f;
-  auto frame_at = [&](const ::ros::Time& stamp) -> const eval::FrameRecord& {
+  auto frame_at = [&](const ::ros::Time& stamp) -> const records::FrameRecord& {
     auto it = by_t.find(static_cast<int64_t>(stamp.toNSec()));
     EXPECT_NE(it, by_t.end()) << "no frame at " << stamp.toNSec();
     return *it->second;
@@ -70,7 +70,7 @@ TEST(BagOutput, ResultsBagMatchesFramesJsonlAndMasks) {
   for (const auto& m : status) {
     auto a = m.instantiate<diagnostic_msgs::DiagnosticArray>();
     ASSERT_TRUE(a);
-    const eval::FrameRecord& f = frame_at(a->header.stamp);
+    const records::FrameRecord& f = frame_at(a->header.stamp);
     auto v = Values(*a);
     EXPECT_EQ(v["seq"], std::to_string(f.seq));
     EXPECT_EQ(v["keyframe"], f.keyframe ? "true" : "false");
@@ -100,7 +100,7 @@ TEST(BagOutput, ResultsBagMatchesFramesJsonlAndMasks) {
   ASSERT_EQ(by_topic["/trailscope/trail/region"].size(), static_cast<size_t>(valid_trails));
   for (const auto& m : by_topic["/trailscope/trail/direction"]) {
     auto p = m.instantiate<geometry_msgs::PoseStamped>();
-    const eval::FrameRecord& f = frame_at(p->header.stamp);
+    const records::FrameRecord& f = frame_at(p->header.stamp);
     EXPECT_TRUE(f.trail->valid);
     EXPECT_EQ(p->pose.position.x, f.trail->centroid[0]);
     EXPECT_EQ(p->pose.position.y, f.trail->centroid[1]);
@@ -111,7 +111,7 @@ TEST(BagOutput, ResultsBagMatchesFramesJsonlAndMasks) {
   }
   for (const auto& m : by_topic["/trailscope/trail/region"]) {
     auto poly = m.instantiate<geometry_msgs::PolygonStamped>();
-    const eval::FrameRecord& f = frame_at(poly->header.stamp);
+    const records::FrameRecord& f = frame_at(poly->header.stamp);
     ASSERT_GE(poly->polygon.points.size(), 3u);
     const auto& b = f.trail->bbox;  // the outline lies on the hypothesis region's box
     for (const auto& pt : poly->polygon.points) {
@@ -130,7 +130,7 @@ TEST(BagOutput, ResultsBagMatchesFramesJsonlAndMasks) {
     for (const auto& m : masks) {
       auto img = m.instantiate<sensor_msgs::Image>();
       EXPECT_EQ(img->encoding, "mono8");
-      const eval::FrameRecord& f = frame_at(img->header.stamp);
+      const records::FrameRecord& f = frame_at(img->header.stamp);
       char name[64];
       std::snprintf(name, sizeof name, "/run/masks/%06lld_%s.png", static_cast<long long>(f.seq),
                     kind);
@@ -145,7 +145,7 @@ TEST(BagOutput, ResultsBagMatchesFramesJsonlAndMasks) {
   ASSERT_EQ(by_topic["/tf"].size(), static_cast<size_t>(poses));
   for (const auto& m : by_topic["/trailscope/camera/pose"]) {
     auto p = m.instantiate<geometry_msgs::PoseStamped>();
-    const eval::FrameRecord& f = frame_at(p->header.stamp);
+    const records::FrameRecord& f = frame_at(p->header.stamp);
     ASSERT_TRUE(f.pose);
     EXPECT_EQ(p->header.frame_id, "trailscope_map");
     EXPECT_EQ(p->pose.position.x, f.pose->t.x());
@@ -161,7 +161,7 @@ TEST(BagOutput, ResultsBagMatchesFramesJsonlAndMasks) {
   ASSERT_EQ(by_topic["/trailscope/ground/attitude"].size(), static_cast<size_t>(valid_grounds));
   for (const auto& m : by_topic["/trailscope/ground/plane"]) {
     auto p = m.instantiate<geometry_msgs::PoseStamped>();
-    const eval::FrameRecord& f = frame_at(p->header.stamp);
+    const records::FrameRecord& f = frame_at(p->header.stamp);
     const Eigen::Vector3d o(p->pose.position.x, p->pose.position.y, p->pose.position.z);
     const Eigen::Quaterniond q(p->pose.orientation.w, p->pose.orientation.x, p->pose.orientation.y,
                                p->pose.orientation.z);
@@ -170,7 +170,7 @@ TEST(BagOutput, ResultsBagMatchesFramesJsonlAndMasks) {
   }
   for (const auto& m : by_topic["/trailscope/ground/attitude"]) {
     auto a = m.instantiate<geometry_msgs::Vector3Stamped>();
-    const eval::FrameRecord& f = frame_at(a->header.stamp);
+    const records::FrameRecord& f = frame_at(a->header.stamp);
     EXPECT_EQ(a->vector.x, f.ground->roll_rad);
     EXPECT_EQ(a->vector.y, f.ground->pitch_rad);
   }
@@ -220,13 +220,13 @@ TEST(BagOutput, UnixEpochStampsReachEveryOutputExactly) {
                  " --bag " + dir + "/results.bag");
   ASSERT_EQ(o.code, 0) << o.text;
   const std::set<int64_t> in(stamps.begin(), stamps.end());
-  const auto frames = eval::ReadFramesJsonl(dir + "/run/frames.jsonl");
+  const auto frames = records::ReadFramesJsonl(dir + "/run/frames.jsonl");
   ASSERT_EQ(frames.size(), stamps.size());
   for (size_t i = 0; i < frames.size(); ++i) EXPECT_EQ(frames[i].t_ns, stamps[i]);
-  const eval::Trajectory traj = eval::ReadTumTrajectory(dir + "/run/trajectory.txt");
+  const records::Trajectory traj = records::ReadTumTrajectory(dir + "/run/trajectory.txt");
   ASSERT_EQ(traj.size(), stamps.size());
   for (size_t i = 0; i < traj.size(); ++i) EXPECT_EQ(traj[i].t_ns, stamps[i]);
-  EXPECT_NE(ReadFile(dir + "/run/trajectory.txt").find(eval::FormatSeconds(stamps[5]) + " "),
+  EXPECT_NE(ReadFile(dir + "/run/trajectory.txt").find(records::FormatSeconds(stamps[5]) + " "),
             std::string::npos);
 
   rosbag::Bag bag(dir + "/results.bag", rosbag::bagmode::Read);

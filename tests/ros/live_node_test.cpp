@@ -13,7 +13,7 @@
 #include <signal.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
-#include <trailscope/eval/summary_json.h>
+#include <trailscope/records/summary_json.h>
 #include <trailscope/ros/camera_info.h>
 #include <trailscope/ros/image_message.h>
 #include <unistd.h>
@@ -228,7 +228,7 @@ TEST(LiveNode, ResultsForEveryFrameNotDroppedAndACleanShutdown) {
 
     const std::string log = ReadFile(dir + "/roslaunch.log");
     ASSERT_TRUE(fs::exists(out + "/summary.json")) << log;
-    const eval::SummaryRecord summary = eval::ReadSummaryJson(out + "/summary.json");
+    const records::SummaryRecord summary = records::ReadSummaryJson(out + "/summary.json");
     EXPECT_TRUE(summary.ok) << summary.error;
     const int64_t dropped = summary.nodes.at("video").dropped;
     EXPECT_EQ(masks + dropped, kFrames + kBurst) << "received " << masks << ", dropped " << dropped;

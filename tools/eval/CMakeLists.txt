@@ -1,5 +1,6 @@
-# trailscope_eval: the metric functions of `trailscope eval`, computed from a run's outputs.
-# Framework-free: OpenCV + Eigen + yaml-cpp only.
+# trailscope_eval: the metric functions of `trailscope eval`, computed from a run's outputs, which
+# it reads through the record formats (libs/records). Framework-free: records, OpenCV, Eigen,
+# yaml-cpp.
 add_library(trailscope_eval STATIC
   src/statistics.cpp
   src/principal_axis.cpp
@@ -7,10 +8,6 @@ add_library(trailscope_eval STATIC
   src/baseline_region.cpp
   src/trail_success_summary.cpp
   src/trail_success_evaluator.cpp
-  src/number_format.cpp
-  src/time_text.cpp
-  src/read_error.cpp
-  src/tum_trajectory.cpp
   src/pose_association.cpp
   src/umeyama_alignment.cpp
   src/absolute_trajectory_error.cpp
@@ -21,12 +18,6 @@ add_library(trailscope_eval STATIC
   src/depth_error.cpp
   src/ground_error.cpp
   src/validator_metrics.cpp
-  src/json_syntax.cpp
-  src/json_writer.cpp
-  src/json_document.cpp
-  src/frames_jsonl.cpp
-  src/keyframes_jsonl.cpp
-  src/summary_json.cpp
   src/run_masks.cpp
   src/run_outputs.cpp
   src/report_table.cpp
@@ -43,7 +34,7 @@ target_include_directories(trailscope_eval PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(trailscope_eval PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(trailscope_eval
-  PUBLIC trailscope_types opencv_core opencv_imgproc Eigen3::Eigen
+  PUBLIC trailscope_records trailscope_types opencv_core opencv_imgproc Eigen3::Eigen
   PRIVATE opencv_imgcodecs yaml-cpp)
 
 # The evaluation driver (`trailscope eval`): eval files, runs as `trailscope run` subprocesses,
@@ -65,13 +56,6 @@ add_library(trailscope_eval_driver STATIC
 target_link_libraries(trailscope_eval_driver
   PUBLIC trailscope_eval
   PRIVATE trailscope_sim opencv_imgcodecs yaml-cpp Threads::Threads)
-# `trailscope eval` is linked in from here: the framework's folder is added before this one, and
-# target_link_libraries on a target of another directory is allowed (CMake >= 3.13).
-if(TARGET trailscope)
-  target_link_libraries(trailscope PRIVATE trailscope_eval_driver)
-  target_compile_definitions(trailscope PRIVATE TRAILSCOPE_HAS_EVAL=1)
-endif()
-
 if(TRAILSCOPE_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/tools/eval ${CMAKE_CURRENT_BINARY_DIR}/tests)
 endif()

@@ -1,6 +1,6 @@
 #include "frame_sequence.h"
 
-#include <trailscope/eval/time_text.h>
+#include <trailscope/records/time_text.h>
 
 #include <algorithm>
 #include <cmath>
@@ -213,7 +213,7 @@ std::unique_ptr<FrameSequence> open_tum(const fs::path& dir, std::string* error)
       [&](const std::string& line, size_t, std::string* file, int64_t* t_ns, std::string* why) {
         std::istringstream ss(line);
         std::string ts, f;
-        if (!(ss >> ts >> f) || !eval::ParseSeconds(ts, t_ns))
+        if (!(ss >> ts >> f) || !records::ParseSeconds(ts, t_ns))
           return *why = "expected 'timestamp filename' (timestamp in seconds)", false;
         *file = (dir / f).string();
         return true;
@@ -252,7 +252,7 @@ std::unique_ptr<FrameSequence> open_trailsim(const fs::path& dir, std::string* e
       [&](const std::string& line, size_t index, std::string* file, int64_t* t_ns,
           std::string* why) {
         std::string ts;
-        if (!(std::istringstream(line) >> ts) || !eval::ParseSeconds(ts, t_ns))
+        if (!(std::istringstream(line) >> ts) || !records::ParseSeconds(ts, t_ns))
           return *why = "expected a timestamp in seconds", false;
         char name[32];
         std::snprintf(name, sizeof name, "%06zu.png", index);

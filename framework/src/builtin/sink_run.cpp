@@ -4,13 +4,12 @@
 // intact; every write is checked, and a failed one (full disk, read-only folder) fails the run with
 // the file's name (host/output_file.h). Images and clouds go in through a temporary and a rename,
 // so none is ever cut.
-#include <trailscope/eval/frames_jsonl.h>
-#include <trailscope/eval/keyframes_jsonl.h>
-#include <trailscope/eval/tracking_loss.h>
-#include <trailscope/eval/tum_trajectory.h>
 #include <trailscope/host/output_file.h>
 #include <trailscope/packets.h>
 #include <trailscope/plugin.h>
+#include <trailscope/records/frames_jsonl.h>
+#include <trailscope/records/keyframes_jsonl.h>
+#include <trailscope/records/tum_trajectory.h>
 
 #include <cmath>
 #include <cstdio>
@@ -35,17 +34,17 @@ std::string seq6(int64_t seq) {
   return buf;
 }
 
-// The record types and writers of tools/eval define the file formats: the run writes exactly what
-// `trailscope eval` reads.
-eval::FrameRecord frame_record(const Frame& frame, bool new_keyframe, const CameraPose* pose,
-                               const GroundEstimate* ground, const TrailEstimate* trail,
-                               const Validation* validation) {
-  eval::FrameRecord f;
+// The record formats (libs/records) define the files: the run writes them with the writers whose
+// readers `trailscope eval` uses.
+records::FrameRecord frame_record(const Frame& frame, bool new_keyframe, const CameraPose* pose,
+                                  const GroundEstimate* ground, const TrailEstimate* trail,
+                                  const Validation* validation) {
+  records::FrameRecord f;
   f.seq = frame.seq, f.t_ns = frame.t_ns, f.keyframe = new_keyframe;
   if (pose) f.tracking = pose->tracking;
   if (pose && pose->tracking == TrackingState::kOk) f.pose = pose->T_world_cam;
   if (ground) {
-    eval::GroundRecord g;
+    records::GroundRecord g;
     g.valid = ground->valid, g.plane = ground->plane;
     g.pitch_rad = ground->pitch_rad, g.roll_rad = ground->roll_rad;
     g.horizon_row = ground->horizon_row, g.age_frames = frame.seq - ground->seq;
@@ -53,7 +52,7 @@ eval::FrameRecord frame_record(const Frame& frame, bool new_keyframe, const Came
     f.ground = g;
   }
   if (trail) {
-    eval::TrailRecord t;
+    records::TrailRecord t;
     t.valid = trail->valid;
     t.centroid = {trail->centroid.x, trail->centroid.y};
     t.bbox = {static_cast<double>(trail->bbox.x), static_cast<double>(trail->bbox.y),
@@ -62,7 +61,7 @@ eval::FrameRecord frame_record(const Frame& frame, bool new_keyframe, const Came
     f.trail = t;
   }
   if (validation) {
-    eval::ValidationRecord v;
+    records::ValidationRecord v;
     v.status = validation->status;
     v.confidence = validation->confidence, v.conflict_fraction = validation->conflict_fraction;
     f.validation = v;
@@ -110,21 +109,21 @@ class SinkRun final : public Node {
     for (const auto& cloud : in.queue<PointCloud>("clouds"))
       if (save_keyframes_ && !write_ply(*cloud, &err)) return Status::Error(err);
 
-    eval::FrameRecord record =
+    records::FrameRecord record =
         frame_record(*frame, new_keyframe, pose.get(), ground.get(), trail.get(), validation.get());
     for (const auto& [id, ms] : ctx_->frame_timings(frame->seq)) record.timings_ms[id] = ms;
     std::ostringstream line;
-    eval::WriteFrameRecord(line, record);
+    records::WriteFrameRecord(line, record);
     if (!frames_.append(line.str(), &err)) return Status::Error(err);
 
     if (pose && pose->tracking == TrackingState::kOk) {
       // The frame's own nanoseconds, exactly (issue 22: a Unix-epoch stamp printed with 9
       // significant digits gave ten seconds of frames one time).
-      eval::StampedPose stamped;
+      records::StampedPose stamped;
       stamped.t_ns = frame->t_ns;
       stamped.position = pose->T_world_cam.t, stamped.orientation = pose->T_world_cam.q;
       std::ostringstream tum;
-      eval::WriteTumPose(tum, stamped);
+      records::WriteTumPose(tum, stamped);
       if (!trajectory_.append(tum.str(), &err)) return Status::Error(err);
     }
     if (save_masks_) {
@@ -188,13 +187,13 @@ class SinkRun final : public Node {
   }
 
   bool write_keyframe(const Keyframe& kf, std::string* error) {
-    eval::KeyframeRecord record;
+    records::KeyframeRecord record;
     record.id = kf.id, record.revision = kf.revision, record.final = kf.final;
     record.seq = kf.seq, record.t_ns = kf.t_ns, record.pose = kf.T_world_cam;
     record.density = kf.density, record.points = kf.points();
     record.coverage = kf.coverage();
     std::ostringstream line;
-    eval::WriteKeyframeRecord(line, record);
+    records::WriteKeyframeRecord(line, record);
     if (!keyframes_.append(line.str(), error)) return false;
     if (!save_keyframes_ || kf.idepth.empty()) return true;
     const std::string base =

@@ -6,9 +6,6 @@ add_executable(trailscope_eval_tests
   baseline_region_test.cpp
   trail_success_summary_test.cpp
   trail_success_evaluator_test.cpp
-  number_format_test.cpp
-  time_text_test.cpp
-  tum_trajectory_test.cpp
   pose_association_test.cpp
   umeyama_alignment_test.cpp
   absolute_trajectory_error_test.cpp
@@ -19,11 +16,6 @@ add_executable(trailscope_eval_tests
   depth_error_test.cpp
   ground_error_test.cpp
   validator_metrics_test.cpp
-  json_syntax_test.cpp
-  json_writer_test.cpp
-  frames_jsonl_test.cpp
-  keyframes_jsonl_test.cpp
-  summary_json_test.cpp
   run_masks_test.cpp
   run_outputs_test.cpp
   report_table_test.cpp
@@ -37,8 +29,6 @@ add_executable(trailscope_eval_tests
 )
 target_link_libraries(trailscope_eval_tests PRIVATE trailscope_eval trailscope_test_common
   opencv_imgcodecs yaml-cpp)
-# json_writer_test reads back through the library's internal JSON document helper.
-target_include_directories(trailscope_eval_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/eval/src)
 gtest_discover_tests(trailscope_eval_tests DISCOVERY_TIMEOUT 60)
 
 # The evaluation driver (`trailscope eval`): eval-file validation and an end-to-end evaluation that
@@ -55,9 +45,8 @@ target_link_libraries(trailscope_eval_driver_tests PRIVATE trailscope_eval_drive
   trailscope_sim trailscope_test_common opencv_imgcodecs yaml-cpp)
 # The executors' tests run their subprocess helper directly.
 target_include_directories(trailscope_eval_driver_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/eval/src)
-if(TARGET trailscope)
-  add_dependencies(trailscope_eval_driver_tests trailscope)
-endif()
+# The command line (cli/) is added after this folder; add_dependencies resolves it at generation.
+add_dependencies(trailscope_eval_driver_tests trailscope)
 gtest_discover_tests(trailscope_eval_driver_tests DISCOVERY_TIMEOUT 60)
 
 # `trailscope eval --executor slurm` on a real one-node Slurm cluster started by the test
@@ -70,8 +59,6 @@ add_executable(trailscope_eval_slurm_tests
 )
 target_include_directories(trailscope_eval_slurm_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/eval/src)
 target_link_libraries(trailscope_eval_slurm_tests PRIVATE trailscope_test_common yaml-cpp)
-if(TARGET trailscope)
-  add_dependencies(trailscope_eval_slurm_tests trailscope)
-endif()
+add_dependencies(trailscope_eval_slurm_tests trailscope)
 gtest_discover_tests(trailscope_eval_slurm_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS slurm TIMEOUT 600)

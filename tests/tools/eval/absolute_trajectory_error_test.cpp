@@ -10,10 +10,10 @@ namespace trailscope::eval {
 namespace {
 
 // A helix: non-collinear, non-planar camera centres, one pose every 1/30 s.
-Trajectory Helix(int n) {
-  Trajectory t;
+records::Trajectory Helix(int n) {
+  records::Trajectory t;
   for (int i = 0; i < n; ++i) {
-    StampedPose p;
+    records::StampedPose p;
     p.t_ns = std::llround((100.0 + i / 30.0) * 1e9);
     p.position = Eigen::Vector3d(std::cos(0.3 * i), std::sin(0.3 * i), 0.05 * i);
     p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * i, Eigen::Vector3d::UnitZ()));
@@ -23,15 +23,15 @@ Trajectory Helix(int n) {
 }
 
 TEST(AbsoluteTrajectoryErrorTest, KnownSimilarityAlignsToZeroErrorAndIsRecovered) {
-  const Trajectory gt = Helix(40);
+  const records::Trajectory gt = Helix(40);
   // The estimate lives in its own world: p_est = (R⁻¹(p_gt − t))/s, timestamps 5 ms late.
   const Eigen::Matrix3d R =
       Eigen::AngleAxisd(0.8, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
   const Eigen::Vector3d t(10, -3, 2);
   const double s = 4.0;
-  Trajectory est;
+  records::Trajectory est;
   for (const auto& g : gt) {
-    StampedPose p = g;
+    records::StampedPose p = g;
     p.t_ns += 5000000;
     p.position = R.transpose() * (g.position - t) / s;
     est.push_back(p);
@@ -48,13 +48,13 @@ TEST(AbsoluteTrajectoryErrorTest, KnownSimilarityAlignsToZeroErrorAndIsRecovered
 
 // A square loop in the z = 0 plane, each corner twice, the estimate off by +δ, then −δ along z:
 // the noise is uncorrelated with the positions, so SE(3) alignment is the identity.
-void SquareWithNoise(double delta, Trajectory* gt, Trajectory* est) {
+void SquareWithNoise(double delta, records::Trajectory* gt, records::Trajectory* est) {
   const double corners[4][2] = {{1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
   for (int i = 0; i < 8; ++i) {
-    StampedPose g;
+    records::StampedPose g;
     g.t_ns = i * 1000000000LL;
     g.position = Eigen::Vector3d(corners[i % 4][0], corners[i % 4][1], 0);
-    StampedPose e = g;
+    records::StampedPose e = g;
     e.position.z() = i < 4 ? delta : -delta;
     gt->push_back(g);
     est->push_back(e);
@@ -62,7 +62,7 @@ void SquareWithNoise(double delta, Trajectory* gt, Trajectory* est) {
 }
 
 TEST(AbsoluteTrajectoryErrorTest, KnownNoiseGivesKnownRmseSe3) {
-  Trajectory gt, est;
+  records::Trajectory gt, est;
   SquareWithNoise(0.1, &gt, &est);
   AteOptions o;
   o.alignment.with_scale = false;
@@ -79,7 +79,7 @@ TEST(AbsoluteTrajectoryErrorTest, KnownNoiseGivesKnownRmseSim3) {
   // With scale, Umeyama shrinks the estimate: c = Σ‖g‖² / (Σ‖g‖² + nδ²) = 16 / (16 + 8δ²), and
   // every error is sqrt((1 − c)²·‖g‖² + c²δ²) with ‖g‖² = 2.
   const double delta = 0.3;
-  Trajectory gt, est;
+  records::Trajectory gt, est;
   SquareWithNoise(delta, &gt, &est);
   const AteResult ate = ComputeAte(est, gt);
   ASSERT_TRUE(ate.valid) << ate.reason;
@@ -91,7 +91,7 @@ TEST(AbsoluteTrajectoryErrorTest, KnownNoiseGivesKnownRmseSim3) {
 }
 
 TEST(AbsoluteTrajectoryErrorTest, TooFewAssociationsIsAReasonNotACrash) {
-  Trajectory gt = Helix(10), est = Helix(10);
+  records::Trajectory gt = Helix(10), est = Helix(10);
   for (auto& p : est) p.t_ns += 1000000000;  // no overlap in time
   const AteResult ate = ComputeAte(est, gt);
   EXPECT_FALSE(ate.valid);
@@ -100,8 +100,8 @@ TEST(AbsoluteTrajectoryErrorTest, TooFewAssociationsIsAReasonNotACrash) {
 
 // The cores' tests pair positions themselves: the same numbers as ComputeAte without association.
 TEST(AbsoluteTrajectoryErrorTest, PairedPositionsGiveComputeAtesNumbers) {
-  const Trajectory gt = Helix(40);
-  Trajectory est = gt;
+  const records::Trajectory gt = Helix(40);
+  records::Trajectory est = gt;
   std::vector<Eigen::Vector3d> e, g;
   for (size_t i = 0; i < gt.size(); ++i) {
     est[i].position = 0.5 * gt[i].position + Eigen::Vector3d(1, 2, 3) +

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string>
 
-#include "trailscope/eval/number_format.h"
+#include "trailscope/records/number_format.h"
 
 namespace trailscope::eval {
 namespace {
@@ -46,7 +46,7 @@ TEST(CsvTableWriterTest, FileHoldsTheNumbersGiven) {
     const size_t comma = line.find(',');
     EXPECT_EQ(line.substr(0, comma), std::to_string(i));
     double back = 0;
-    ASSERT_TRUE(ParseDouble(line.substr(comma + 1), &back)) << line;
+    ASSERT_TRUE(records::ParseDouble(line.substr(comma + 1), &back)) << line;
     EXPECT_EQ(back, values[i]);  // exact, despite the 1 display decimal
   }
   EXPECT_FALSE(std::getline(in, line));

@@ -18,10 +18,10 @@
 #include "report_differences.h"
 #include "trailscope/eval/eval_file.h"
 #include "trailscope/eval/evaluation_runner.h"
-#include "trailscope/eval/frames_jsonl.h"
 #include "trailscope/eval/report.h"
 #include "trailscope/eval/run_masks.h"
 #include "trailscope/eval/trail_success.h"
+#include "trailscope/records/frames_jsonl.h"
 
 namespace trailscope::eval {
 namespace {
@@ -135,7 +135,7 @@ void EvaluationEndToEndTest::EveryRunSucceeds() {
 // The keyframe hit rate (%) of a run, recomputed without the evaluator: frames.jsonl →
 // masks/<seq>_trail.png (or no hypothesis) vs trail_mask/.
 double RecomputedKeyframeHitRate(const fs::path& run, const fs::path& seq) {
-  const auto frames = ReadFramesJsonl((run / "frames.jsonl").string());
+  const auto frames = records::ReadFramesJsonl((run / "frames.jsonl").string());
   EXPECT_EQ(frames.size(), 40u);
   int hits = 0, positives = 0;
   for (const auto& f : frames) {
@@ -288,7 +288,7 @@ void EvaluationEndToEndTest::ResumeRunsOnlyTheIncompleteRuns() {
   }
   EXPECT_TRUE(fs::exists(runs / "curved" / "oracle" / "seed_1" / "kept.marker"));
   EXPECT_TRUE(fs::exists(Out() / "speed" / "oracle" / "kept.marker"));
-  EXPECT_EQ(ReadFramesJsonl((cut / "frames.jsonl").string()).size(), 40u);
+  EXPECT_EQ(records::ReadFramesJsonl((cut / "frames.jsonl").string()).size(), 40u);
   EXPECT_TRUE(fs::exists(unfinished / "summary.json"));
   // The same report: every metric, also the kept oracle runs' keyframe depth (their scored
   // keyframes stay on disk for this).

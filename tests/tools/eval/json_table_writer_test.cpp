@@ -9,7 +9,7 @@
 #include <sstream>
 #include <string>
 
-#include "trailscope/eval/json_syntax.h"
+#include "trailscope/records/json_syntax.h"
 
 namespace trailscope::eval {
 namespace {
@@ -22,7 +22,7 @@ TEST(JsonTableWriterTest, RowsAreObjectsWithExactValues) {
             TableCell::MeanStd(1.0 / 3.0, 0.25)});
   t.AddRow({TableCell::Text("b"), TableCell(), TableCell::Number(std::nan(""))});
   std::ostringstream out;
-  JsonWriter w(out);
+  records::JsonWriter w(out);
   WriteJsonTable(w, t);
   EXPECT_EQ(out.str(),
             R"({"title":"Trail success","columns":["sequence","frames","hit_rate_mean",)"
@@ -41,7 +41,7 @@ TEST(JsonTableWriterTest, FileIsValidJson) {
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();
-  EXPECT_TRUE(CheckJsonSyntax(text.str(), nullptr));
+  EXPECT_TRUE(records::CheckJsonSyntax(text.str(), nullptr));
   const YAML::Node n = YAML::Load(text.str());
   EXPECT_EQ(n["rows"][0]["x"].as<double>(), 0.1);
   std::filesystem::remove(path);

@@ -8,10 +8,10 @@
 namespace trailscope::eval {
 namespace {
 
-Trajectory AtTimes(const std::vector<double>& times) {
-  Trajectory t;
+records::Trajectory AtTimes(const std::vector<double>& times) {
+  records::Trajectory t;
   for (double time : times) {
-    StampedPose p;
+    records::StampedPose p;
     p.t_ns = std::llround(time * 1e9);
     t.push_back(p);
   }
@@ -19,8 +19,8 @@ Trajectory AtTimes(const std::vector<double>& times) {
 }
 
 TEST(PoseAssociationTest, PairsWithinTheMaximumDifference) {
-  const Trajectory est = AtTimes({0.0, 0.1, 0.2, 0.3});
-  const Trajectory gt = AtTimes({0.005, 0.098, 0.15, 0.31, 0.5});
+  const records::Trajectory est = AtTimes({0.0, 0.1, 0.2, 0.3});
+  const records::Trajectory gt = AtTimes({0.005, 0.098, 0.15, 0.31, 0.5});
   const auto pairs = AssociateByTimestamp(est, gt, 0.02);
   ASSERT_EQ(pairs.size(), 3u);  // 0.2 has no partner within 20 ms
   EXPECT_EQ(pairs[0].estimate, 0u);
@@ -33,16 +33,16 @@ TEST(PoseAssociationTest, PairsWithinTheMaximumDifference) {
 }
 
 TEST(PoseAssociationTest, EachPoseIsUsedOnceClosestFirst) {
-  const Trajectory est = AtTimes({0.0, 0.01});
-  const Trajectory gt = AtTimes({0.004});
+  const records::Trajectory est = AtTimes({0.0, 0.01});
+  const records::Trajectory gt = AtTimes({0.004});
   const auto pairs = AssociateByTimestamp(est, gt, 0.02);
   ASSERT_EQ(pairs.size(), 1u);
   EXPECT_EQ(pairs[0].estimate, 0u);  // |dt| 0.004 beats 0.006
 }
 
 TEST(PoseAssociationTest, UnsortedInputGivesTimeOrderedPairs) {
-  const Trajectory est = AtTimes({0.2, 0.0, 0.1});
-  const Trajectory gt = AtTimes({0.1, 0.2, 0.0});
+  const records::Trajectory est = AtTimes({0.2, 0.0, 0.1});
+  const records::Trajectory gt = AtTimes({0.1, 0.2, 0.0});
   const auto pairs = AssociateByTimestamp(est, gt, 0.001);
   ASSERT_EQ(pairs.size(), 3u);
   EXPECT_EQ(pairs[0].estimate, 1u);

@@ -12,9 +12,9 @@ namespace {
 // is 0.1 m off in y and turned by θ about z.
 constexpr double kTheta = 0.05;
 
-void Fixture(Trajectory* gt, Trajectory* est) {
+void Fixture(records::Trajectory* gt, records::Trajectory* est) {
   for (int i = 0; i < 5; ++i) {
-    StampedPose p;
+    records::StampedPose p;
     p.t_ns = i * 1000000000LL;
     p.position = Eigen::Vector3d(i, 0, 0);
     gt->push_back(p);
@@ -27,7 +27,7 @@ void Fixture(Trajectory* gt, Trajectory* est) {
 }
 
 TEST(RelativePoseErrorTest, HandComputedDeltaOne) {
-  Trajectory gt, est;
+  records::Trajectory gt, est;
   Fixture(&gt, &est);
   RpeOptions o;
   o.scale_from_sim3 = false;  // collinear positions, metric estimate
@@ -50,7 +50,7 @@ TEST(RelativePoseErrorTest, HandComputedDeltaOne) {
 }
 
 TEST(RelativePoseErrorTest, HandComputedDeltaTwo) {
-  Trajectory gt, est;
+  records::Trajectory gt, est;
   Fixture(&gt, &est);
   RpeOptions o;
   o.scale_from_sim3 = false;
@@ -66,9 +66,9 @@ TEST(RelativePoseErrorTest, HandComputedDeltaTwo) {
 }
 
 TEST(RelativePoseErrorTest, MonocularScaleIsRemoved) {
-  Trajectory gt, est;
+  records::Trajectory gt, est;
   for (int i = 0; i < 20; ++i) {
-    StampedPose p;
+    records::StampedPose p;
     p.t_ns = i * 1000000000LL;
     p.position = Eigen::Vector3d(std::cos(0.2 * i), std::sin(0.2 * i), 0.1 * i);
     p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.2 * i, Eigen::Vector3d::UnitZ()));
@@ -86,7 +86,7 @@ TEST(RelativePoseErrorTest, MonocularScaleIsRemoved) {
 }
 
 TEST(RelativePoseErrorTest, InvalidInputs) {
-  Trajectory gt, est;
+  records::Trajectory gt, est;
   Fixture(&gt, &est);
   RpeOptions o;
   o.delta = 0;

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <string>
 
-#include "trailscope/eval/frames_jsonl.h"
-#include "trailscope/eval/summary_json.h"
+#include "trailscope/records/frames_jsonl.h"
+#include "trailscope/records/summary_json.h"
 
 namespace trailscope::eval {
 namespace {
@@ -26,18 +26,18 @@ class RunCompletenessTest : public ::testing::Test {
   void WriteRun(int frames, bool ok, bool summary = true) {
     std::ofstream out(dir_ / "frames.jsonl");
     for (int i = 0; i < frames; ++i) {
-      FrameRecord f;
+      records::FrameRecord f;
       f.seq = i;
       f.t_ns = i * 33333333LL;
-      WriteFrameRecord(out, f);
+      records::WriteFrameRecord(out, f);
     }
     if (!summary) return;
-    SummaryRecord s;
+    records::SummaryRecord s;
     s.frames = frames;
     s.ok = ok;
     if (!ok) s.error = "the depth node threw";
     std::ofstream sj(dir_ / "summary.json");
-    WriteSummaryJson(sj, s);
+    records::WriteSummaryJson(sj, s);
   }
   std::string Why(int frames) { return WhyRunIncomplete(dir_.string(), frames); }
   fs::path dir_;

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "trailscope/eval/read_error.h"
+#include "trailscope/records/read_error.h"
 
 namespace trailscope::eval {
 namespace {
@@ -35,7 +35,7 @@ TEST(RunMasksTest, ReadsBinaryMasksAndNamesMissingFiles) {
   try {
     ReadMask(TrailMaskPath(dir.string(), 8));
     FAIL();
-  } catch (const ReadError& e) {
+  } catch (const records::ReadError& e) {
     EXPECT_NE(std::string(e.what()).find("000008_trail.png: mask file does not exist"),
               std::string::npos);
   }

@@ -13,13 +13,13 @@
 
 #include "trailscope/eval/absolute_trajectory_error.h"
 #include "trailscope/eval/csv_table_writer.h"
-#include "trailscope/eval/frames_jsonl.h"
-#include "trailscope/eval/read_error.h"
 #include "trailscope/eval/run_masks.h"
-#include "trailscope/eval/summary_json.h"
 #include "trailscope/eval/tracking_loss.h"
 #include "trailscope/eval/trail_success_evaluator.h"
 #include "trailscope/eval/validator_metrics.h"
+#include "trailscope/records/frames_jsonl.h"
+#include "trailscope/records/read_error.h"
+#include "trailscope/records/summary_json.h"
 
 namespace trailscope::eval {
 namespace {
@@ -39,33 +39,33 @@ class RunOutputsTest : public ::testing::Test {
   // in frames 0 and 2, off it in frames 1 and 3; the validator flags frames 1 and 2.
   void WriteRun() {
     std::ofstream frames(dir_ / "frames.jsonl");
-    Trajectory trajectory;
+    records::Trajectory trajectory;
     for (int seq = 0; seq < 4; ++seq) {
-      FrameRecord f;
+      records::FrameRecord f;
       f.seq = seq;
       f.t_ns = seq * 100000000LL;
       f.keyframe = seq % 2 == 0;
       f.tracking = seq == 3 ? TrackingState::kLost : TrackingState::kOk;
-      f.validation = ValidationRecord{
+      f.validation = records::ValidationRecord{
           seq == 1 || seq == 2 ? ValidationStatus::kCompromised : ValidationStatus::kOk, 0.5, 0.1};
       f.timings_ms["detector"] = 2.0 + seq;
-      f.trail = TrailRecord{};
+      f.trail = records::TrailRecord{};
       f.trail->valid = seq != 3;  // frame 3: below min_peak, no hypothesis
-      WriteFrameRecord(frames, f);
+      records::WriteFrameRecord(frames, f);
       cv::Mat h(120, 160, CV_8UC1, cv::Scalar(0));
       h(cv::Rect(seq % 2 == 0 ? 70 : 5, 20, 20, 60)).setTo(255);
       ASSERT_TRUE(cv::imwrite(TrailMaskPath(dir_.string(), seq), h));
-      StampedPose p;
+      records::StampedPose p;
       p.t_ns = seq * 100000000LL;
       p.position = Eigen::Vector3d(seq, seq * seq, 0.5 * seq);
       trajectory.push_back(p);
     }
-    WriteTumTrajectory((dir_ / "trajectory.txt").string(), trajectory);
-    SummaryRecord s;
+    records::WriteTumTrajectory((dir_ / "trajectory.txt").string(), trajectory);
+    records::SummaryRecord s;
     s.frames = 4;
     s.nodes["detector"] = {"detector_swarm", 4, 0, 0, 3.5, 3.5, 4.85, 5.0, 0, 0, {}};
     std::ofstream summary(dir_ / "summary.json");
-    WriteSummaryJson(summary, s);
+    records::WriteSummaryJson(summary, s);
   }
 
   fs::path dir_;
@@ -84,7 +84,7 @@ TEST_F(RunOutputsTest, ReadsAFolderAndComputesTheMetrics) {
   cv::Mat gt(120, 160, CV_8UC1, cv::Scalar(0));
   gt.colRange(60, 100).setTo(255);
   TrailSuccessEvaluator eval;
-  for (const FrameRecord& f : run.frames) {
+  for (const records::FrameRecord& f : run.frames) {
     eval.Process(f.seq, f.keyframe, ReadHypothesisMask(run.dir, f), gt);
   }
   const auto all = eval.Summarize(TrailSuccessEvaluator::Source::kHypothesis,
@@ -105,7 +105,7 @@ TEST_F(RunOutputsTest, ReadsAFolderAndComputesTheMetrics) {
   EXPECT_EQ(CountTrackingLoss(TrackingStates(run.frames)).loss_events, 1);
 
   // The trajectory against itself scaled ×2: zero ATE, scale 2.
-  Trajectory gt_traj = *run.trajectory;
+  records::Trajectory gt_traj = *run.trajectory;
   for (auto& p : gt_traj) p.position *= 2.0;
   const AteResult ate = ComputeAte(*run.trajectory, gt_traj);
   ASSERT_TRUE(ate.valid) << ate.reason;
@@ -126,7 +126,7 @@ TEST_F(RunOutputsTest, MissingFramesFileIsAReadError) {
   try {
     ReadRunOutputs(dir_.string());
     FAIL();
-  } catch (const ReadError& e) {
+  } catch (const records::ReadError& e) {
     EXPECT_NE(std::string(e.what()).find("frames.jsonl: cannot open"), std::string::npos);
   }
 }
@@ -137,7 +137,7 @@ TEST_F(RunOutputsTest, MalformedOptionalFileIsNamed) {
   try {
     ReadRunOutputs(dir_.string());
     FAIL();
-  } catch (const ReadError& e) {
+  } catch (const records::ReadError& e) {
     EXPECT_NE(std::string(e.what()).find("keyframes.jsonl:1: 'revision' is missing"),
               std::string::npos)
         << e.what();

@@ -13,7 +13,7 @@ bool AteOptions::IsValid(std::string* error) const {
   return alignment.IsValid(error);
 }
 
-AteResult ComputeAte(const Trajectory& estimate, const Trajectory& ground_truth,
+AteResult ComputeAte(const records::Trajectory& estimate, const records::Trajectory& ground_truth,
                      const AteOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("AteOptions: " + error);

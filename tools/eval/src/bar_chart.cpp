@@ -5,7 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "trailscope/eval/number_format.h"
+#include "trailscope/records/number_format.h"
 
 namespace trailscope::eval {
 namespace {
@@ -90,7 +90,7 @@ cv::Mat RenderBarChart(const BarChartData& data, const BarChartOptions& options)
         label_y = std::min(label_y, hi.y);
       }
       if (options.value_decimals >= 0) {
-        canvas.Text(FormatFixed(value, options.value_decimals),
+        canvas.Text(records::FormatFixed(value, options.value_decimals),
                     cv::Point((p0.x + p1.x) / 2, label_y - 10), TextAlign::kCenter,
                     options.style.font_scale * 0.8);
       }

@@ -19,7 +19,6 @@
 #include "trailscope/eval/absolute_trajectory_error.h"
 #include "trailscope/eval/depth_error.h"
 #include "trailscope/eval/ground_error.h"
-#include "trailscope/eval/keyframes_jsonl.h"
 #include "trailscope/eval/local_executor.h"
 #include "trailscope/eval/mask_metrics.h"
 #include "trailscope/eval/mask_resize.h"
@@ -29,8 +28,9 @@
 #include "trailscope/eval/run_outputs.h"
 #include "trailscope/eval/sequence_cache.h"
 #include "trailscope/eval/statistics.h"
-#include "trailscope/eval/summary_json.h"
-#include "trailscope/eval/tum_trajectory.h"
+#include "trailscope/records/keyframes_jsonl.h"
+#include "trailscope/records/summary_json.h"
+#include "trailscope/records/tum_trajectory.h"
 #include "trailscope/trailsim/sequence_reader.h"
 
 namespace trailscope::eval {
@@ -83,7 +83,7 @@ void PruneScoredKeyframes(const std::string& run_dir) {
   const fs::path records = fs::path(run_dir) / "keyframes.jsonl";
   if (fs::exists(records)) {
     std::map<int64_t, int64_t> last;
-    for (const auto& k : ReadKeyframesJsonl(records.string()))
+    for (const auto& k : records::ReadKeyframesJsonl(records.string()))
       if (!last.count(k.id) || last[k.id] <= k.revision) last[k.id] = k.revision;
     for (const auto& [id, revision] : last)
       keep.insert(std::to_string(id) + "_" + std::to_string(revision) + "_idepth.tiff");
@@ -147,7 +147,7 @@ RunMetrics EvaluateRun(const std::string& run_dir, const PreparedSequence& seque
   m.frames = static_cast<int>(run.frames.size());
   if (run.summary) m.summary = *run.summary;
   auto in_sequence = [&](int64_t seq) { return seq >= 0 && seq < gt.size(); };
-  auto is_keyframe = [&](const FrameRecord& f) {
+  auto is_keyframe = [&](const records::FrameRecord& f) {
     return spec.keyframe_mode == KeyframeMode::kRun ? f.keyframe : f.seq % spec.keyframe_every == 0;
   };
   // Trail success and the validator score the frames from first_scored_frame on.
@@ -195,7 +195,7 @@ RunMetrics EvaluateRun(const std::string& run_dir, const PreparedSequence& seque
     } else if (!run.trajectory || run.trajectory->size() < 3) {
       m.trajectory_reason = "fewer than 3 tracked poses";
     } else {
-      const Trajectory truth = ReadTumTrajectory(gt_path.string());
+      const records::Trajectory truth = records::ReadTumTrajectory(gt_path.string());
       const AteResult ate = ComputeAte(*run.trajectory, truth);
       const RpeResult rpe = ComputeRpe(*run.trajectory, truth);
       if (!ate.valid) {
@@ -215,7 +215,7 @@ RunMetrics EvaluateRun(const std::string& run_dir, const PreparedSequence& seque
 
   // Keyframe depth against depth/: the last revision of each keyframe.
   if (has_masks && gt.has_depth() && run.keyframes) {
-    std::map<int64_t, const KeyframeRecord*> last;
+    std::map<int64_t, const records::KeyframeRecord*> last;
     for (const auto& k : *run.keyframes)
       if (!last.count(k.id) || last[k.id]->revision <= k.revision) last[k.id] = &k;
     std::vector<double> rel, inv, cov;
@@ -456,7 +456,7 @@ EvaluationResult RunEvaluation(const EvalSpec& spec, const EvaluationOptions& op
     score(r, kept[i].second);
     r.finished = true;
     try {
-      r.wall_s = ReadSummaryJson((fs::path(r.dir) / "summary.json").string()).wall_s;
+      r.wall_s = records::ReadSummaryJson((fs::path(r.dir) / "summary.json").string()).wall_s;
     } catch (const std::exception&) {
     }
   });

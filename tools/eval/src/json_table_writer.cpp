@@ -5,7 +5,7 @@
 
 namespace trailscope::eval {
 
-void WriteJsonTable(JsonWriter& w, const Table& table) {
+void WriteJsonTable(records::JsonWriter& w, const Table& table) {
   const FlatTable flat = Flatten(table);
   w.BeginObject();
   w.Key("title").String(table.title);
@@ -42,9 +42,9 @@ void WriteJsonTable(JsonWriter& w, const Table& table) {
 void WriteJsonTableFile(const std::string& path, const Table& table) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  JsonWriterOptions options;
+  records::JsonWriterOptions options;
   options.indent = 2;
-  JsonWriter w(out, options);
+  records::JsonWriter w(out, options);
   WriteJsonTable(w, table);
   out << '\n';
   if (!out) throw std::runtime_error(path + ": write failed");

@@ -5,7 +5,7 @@
 #include <ostream>
 #include <stdexcept>
 
-#include "trailscope/eval/number_format.h"
+#include "trailscope/records/number_format.h"
 
 namespace trailscope::eval {
 namespace {
@@ -26,7 +26,7 @@ std::string Escape(const std::string& text) {
 }
 
 std::string Number(double v, int decimals) {
-  return std::isfinite(v) ? FormatFixed(v, decimals) : kNotAvailable;
+  return std::isfinite(v) ? records::FormatFixed(v, decimals) : kNotAvailable;
 }
 
 std::string CellText(const TableCell& c) {

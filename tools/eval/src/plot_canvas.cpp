@@ -6,7 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "trailscope/eval/number_format.h"
+#include "trailscope/records/number_format.h"
 
 namespace trailscope::eval {
 namespace {
@@ -80,7 +80,7 @@ std::string TickLabel(double value, double spacing) {
       ++decimals;
     }
   }
-  return FormatFixed(value, decimals);
+  return records::FormatFixed(value, decimals);
 }
 
 PlotCanvas::PlotCanvas(const PlotStyle& style, double x_min, double x_max, double y_min,

@@ -10,8 +10,8 @@
 
 namespace trailscope::eval {
 
-std::vector<PosePair> AssociateByTimestamp(const Trajectory& estimate,
-                                           const Trajectory& ground_truth,
+std::vector<PosePair> AssociateByTimestamp(const records::Trajectory& estimate,
+                                           const records::Trajectory& ground_truth,
                                            double max_time_difference_s) {
   if (!(max_time_difference_s >= 0.0 && std::isfinite(max_time_difference_s))) {
     throw std::invalid_argument("AssociateByTimestamp: max_time_difference_s must be >= 0");

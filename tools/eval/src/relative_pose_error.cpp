@@ -6,7 +6,7 @@
 namespace trailscope::eval {
 namespace {
 
-Eigen::Isometry3d ToIsometry(const StampedPose& p, double scale) {
+Eigen::Isometry3d ToIsometry(const records::StampedPose& p, double scale) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = p.orientation.toRotationMatrix();
   T.translation() = scale * p.position;
@@ -33,7 +33,7 @@ bool RpeOptions::IsValid(std::string* error) const {
   return true;
 }
 
-RpeResult ComputeRpe(const Trajectory& estimate, const Trajectory& ground_truth,
+RpeResult ComputeRpe(const records::Trajectory& estimate, const records::Trajectory& ground_truth,
                      const RpeOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("RpeOptions: " + error);

@@ -15,13 +15,13 @@
 #include "trailscope/eval/bar_chart.h"
 #include "trailscope/eval/csv_table_writer.h"
 #include "trailscope/eval/json_table_writer.h"
-#include "trailscope/eval/json_writer.h"
 #include "trailscope/eval/markdown_table_writer.h"
 #include "trailscope/eval/plot_canvas.h"
 #include "trailscope/eval/run_masks.h"
 #include "trailscope/eval/statistics.h"
 #include "trailscope/eval/timing_plot.h"
 #include "trailscope/eval/trajectory_plot.h"
+#include "trailscope/records/json_writer.h"
 #include "trailscope/trailsim/sequence_reader.h"
 
 namespace trailscope::eval {
@@ -455,7 +455,7 @@ ReportTables BuildReportTables(const EvaluationResult& r) {
                       TableCell(), TableCell()});
       continue;
     }
-    const SummaryRecord& sm = run.metrics.summary;
+    const records::SummaryRecord& sm = run.metrics.summary;
     for (const auto& [node, timing] : sm.nodes)
       t.speed.AddRow({cfg, seq, TableCell::Text(node), TableCell::Integer(timing.calls),
                       TableCell::Number(timing.mean_ms, 2), TableCell::Number(timing.p95_ms, 2),
@@ -489,9 +489,9 @@ std::vector<std::string> WriteReport(const EvaluationResult& r, const std::strin
   {
     const std::string p = (fs::path(dir) / "report.json").string();
     std::ofstream out(p);
-    JsonWriterOptions jo;
+    records::JsonWriterOptions jo;
     jo.indent = 2;
-    JsonWriter w(out, jo);
+    records::JsonWriter w(out, jo);
     w.BeginObject();
     w.Key("eval_file").String(r.spec.file);
     w.Key("seeds").BeginArray();

@@ -4,7 +4,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "trailscope/eval/number_format.h"
+#include "trailscope/records/number_format.h"
 
 namespace trailscope::eval {
 
@@ -69,7 +69,7 @@ std::string FlatValueText(const FlatTable::Value& value) {
     case Value::Kind::kInteger:
       return std::to_string(value.integer);
     case Value::Kind::kNumber:
-      return FormatShortest(value.number);
+      return records::FormatShortest(value.number);
   }
   return "";
 }

@@ -5,7 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
-#include "trailscope/eval/read_error.h"
+#include "trailscope/records/read_error.h"
 
 namespace trailscope::eval {
 namespace {
@@ -30,9 +30,9 @@ std::string ObstacleMaskPath(const std::string& run_dir, int64_t seq) {
 }
 
 cv::Mat ReadMask(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw ReadError(path, 0, "mask file does not exist");
+  if (!std::filesystem::exists(path)) throw records::ReadError(path, 0, "mask file does not exist");
   const cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  if (image.empty()) throw ReadError(path, 0, "cannot decode the mask image");
+  if (image.empty()) throw records::ReadError(path, 0, "cannot decode the mask image");
   return image != 0;
 }
 

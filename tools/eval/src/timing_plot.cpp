@@ -5,14 +5,14 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "trailscope/eval/number_format.h"
+#include "trailscope/records/number_format.h"
 
 namespace trailscope::eval {
 namespace {
 
 std::string Label(const NodeTimingBar& n) {
-  std::string text = FormatFixed(n.mean_ms, 2) + " ms";
-  if (std::isfinite(n.p95_ms)) text += " (p95 " + FormatFixed(n.p95_ms, 2) + ")";
+  std::string text = records::FormatFixed(n.mean_ms, 2) + " ms";
+  if (std::isfinite(n.p95_ms)) text += " (p95 " + records::FormatFixed(n.p95_ms, 2) + ")";
   return text;
 }
 

@@ -13,8 +13,8 @@
 
 #include "trailscope/eval/pose_association.h"
 #include "trailscope/eval/statistics.h"
-#include "trailscope/eval/tum_trajectory.h"
 #include "trailscope/eval/umeyama_alignment.h"
+#include "trailscope/records/tum_trajectory.h"
 
 namespace trailscope::eval {
 
@@ -40,7 +40,7 @@ struct AteResult {
   std::vector<Eigen::Vector3d> ground_truth;      // matching ground-truth positions
 };
 
-AteResult ComputeAte(const Trajectory& estimate, const Trajectory& ground_truth,
+AteResult ComputeAte(const records::Trajectory& estimate, const records::Trajectory& ground_truth,
                      const AteOptions& options = {});
 
 // The same for positions already paired (estimate[i] with ground_truth[i]): the alignment, the

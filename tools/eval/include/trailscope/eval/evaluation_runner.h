@@ -12,12 +12,12 @@
 #include <vector>
 
 #include "trailscope/eval/eval_file.h"
-#include "trailscope/eval/run_records.h"
 #include "trailscope/eval/task_executor.h"
 #include "trailscope/eval/tracking_loss.h"
 #include "trailscope/eval/trail_success_evaluator.h"
 #include "trailscope/eval/trail_success_summary.h"
 #include "trailscope/eval/validator_metrics.h"
+#include "trailscope/records/run_records.h"
 
 namespace trailscope::eval {
 
@@ -70,7 +70,7 @@ struct RunMetrics {
   // Validator: `compromised` against wrong hypotheses (non-hits on positive frames).
   bool has_validation = false;
   ValidatorScores validator;
-  SummaryRecord summary;  // summary.json
+  records::SummaryRecord summary;  // summary.json
 };
 
 struct RunResult {

@@ -8,7 +8,7 @@
 
 #include <vector>
 
-#include "trailscope/eval/tum_trajectory.h"
+#include "trailscope/records/tum_trajectory.h"
 
 namespace trailscope::eval {
 
@@ -19,8 +19,8 @@ struct PosePair {
 };
 
 // Throws std::invalid_argument when max_time_difference_s is negative or not finite.
-std::vector<PosePair> AssociateByTimestamp(const Trajectory& estimate,
-                                           const Trajectory& ground_truth,
+std::vector<PosePair> AssociateByTimestamp(const records::Trajectory& estimate,
+                                           const records::Trajectory& ground_truth,
                                            double max_time_difference_s);
 
 }  // namespace trailscope::eval

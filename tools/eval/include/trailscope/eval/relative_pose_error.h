@@ -14,8 +14,8 @@
 
 #include "trailscope/eval/pose_association.h"
 #include "trailscope/eval/statistics.h"
-#include "trailscope/eval/tum_trajectory.h"
 #include "trailscope/eval/umeyama_alignment.h"
+#include "trailscope/records/tum_trajectory.h"
 
 namespace trailscope::eval {
 
@@ -41,7 +41,7 @@ struct RpeResult {
   std::vector<double> rotation_errors_rad;
 };
 
-RpeResult ComputeRpe(const Trajectory& estimate, const Trajectory& ground_truth,
+RpeResult ComputeRpe(const records::Trajectory& estimate, const records::Trajectory& ground_truth,
                      const RpeOptions& options = {});
 
 }  // namespace trailscope::eval

@@ -7,18 +7,18 @@
 #include <string>
 #include <vector>
 
-#include "trailscope/eval/run_records.h"
-#include "trailscope/eval/tum_trajectory.h"
+#include "trailscope/records/run_records.h"
+#include "trailscope/records/tum_trajectory.h"
 
 namespace trailscope::eval {
 
 struct RunOutputs {
   std::string dir;
-  std::vector<FrameRecord> frames;                       // frames.jsonl (required)
-  std::optional<std::vector<KeyframeRecord>> keyframes;  // keyframes.jsonl, when present
-  std::optional<SummaryRecord> summary;                  // summary.json, when present
-  std::optional<Trajectory> trajectory;                  // trajectory.txt, when present
-  bool has_masks = false;                                // a masks/ folder exists
+  std::vector<records::FrameRecord> frames;                       // frames.jsonl (required)
+  std::optional<std::vector<records::KeyframeRecord>> keyframes;  // keyframes.jsonl, when present
+  std::optional<records::SummaryRecord> summary;                  // summary.json, when present
+  std::optional<records::Trajectory> trajectory;                  // trajectory.txt, when present
+  bool has_masks = false;                                         // a masks/ folder exists
 };
 
 // Reads <dir>/frames.jsonl (a missing one is a ReadError) and whichever of the other files exist;
@@ -30,11 +30,12 @@ RunOutputs ReadRunOutputs(const std::string& dir);
 // `trail` or `trail.valid` is false (conventions.md: valid = a hypothesis exists and its peak is
 // above min_peak — a region below that is not a hypothesis). A valid frame whose mask file is
 // missing is a ReadError (run with --save-masks).
-cv::Mat ReadHypothesisMask(const std::string& run_dir, const FrameRecord& frame);
+cv::Mat ReadHypothesisMask(const std::string& run_dir, const records::FrameRecord& frame);
 
 // frames[i].tracking, for CountTrackingLoss.
-std::vector<std::optional<TrackingState>> TrackingStates(const std::vector<FrameRecord>& frames);
+std::vector<std::optional<TrackingState>> TrackingStates(
+    const std::vector<records::FrameRecord>& frames);
 // frames[i].validation->status == "compromised" (false without a validation), for the validator.
-std::vector<bool> CompromisedFlags(const std::vector<FrameRecord>& frames);
+std::vector<bool> CompromisedFlags(const std::vector<records::FrameRecord>& frames);
 
 }  // namespace trailscope::eval
