@@ -1,6 +1,7 @@
 # The paper's pipeline with ground-truth depth and poses (depth_oracle) in place of SLAM: the ablation's
 # upper bound. Not monocular: it needs a sequence with ground truth (trailsim's depth/ and groundtruth.txt).
 #   trailscope run configs/oracle.yaml --input TRAILSIM_SEQUENCE --output OUT
+# Only the depth node's plugin: line and its params: block differ from configs/paper.yaml.
 trailscope: 1
 seed: 7
 nodes:
@@ -9,7 +10,8 @@ nodes:
   - id: depth
     plugin: depth_oracle
     params: { ground_truth: "${input}", density: dense, keyframe_every: 10 }
-    inputs: { frames: video/frames }
+    # As in paper.yaml (only --realtime uses the queue: at most 25 frames wait for the depth node).
+    inputs: { frames: { from: video/frames, queue_size: 25 } }
   - id: ground
     plugin: ground_ransac
     inputs: { frames: video/frames, keyframes: depth/keyframes, poses: depth/poses }

@@ -7,7 +7,10 @@ nodes:
   - id: video
     plugin: source_video
   - id: depth
-    plugin: depth_lsd             # swap for depth_sfm (configs/sfm.yaml); nothing else changes
+    # To swap the depth source, change this plugin: line and the params: block below (the node's
+    # own parameters) and nothing else: depth_sfm with no params (configs/sfm.yaml), depth_oracle
+    # with { ground_truth: "${input}", density: dense, keyframe_every: 10 } (configs/oracle.yaml).
+    plugin: depth_lsd
     # two_view rather than LSD-SLAM's random-depth start (the node's default): in this forward flight
     # the random start does poorly in this forward flight (trailsim curved 320x240: 9.4% ATE, 59% depth error);
     # two_view (essential-matrix and homography motions, chosen by stereo match ratio) gives 0.23% ATE,

@@ -1,5 +1,6 @@
-# configs/paper.yaml with the sparse SfM depth source (OpenGV + Ceres) in place of depth_lsd: the only change.
-# The rest of the pipeline is unchanged.
+# configs/paper.yaml with the sparse SfM depth source (OpenGV + Ceres) in place of depth_lsd: the depth
+# node's plugin: line and its own params: block (none: the node's defaults) are the only change
+# (tests/integration/depth_swap_test.cpp checks that, and runs paper.yaml with each depth source).
 #   trailscope run configs/sfm.yaml --input SEQUENCE [--camera CAMERA.yaml] --output OUT
 trailscope: 1
 seed: 7
@@ -8,9 +9,10 @@ nodes:
     plugin: source_video
   - id: depth
     plugin: depth_sfm
-    # --realtime: at most 4 frames wait for the depth source (the oldest gives way, counted in its
-    # dropped), so its poses and keyframes lag by at most 4 calls. Replay keeps every frame.
-    inputs: { frames: { from: video/frames, queue_size: 4 } }
+    # --realtime: at most 25 frames wait for the depth source (the oldest gives way, counted in its
+    # dropped), as in paper.yaml: the queue belongs to the graph, not to the depth source. Replay
+    # keeps every frame.
+    inputs: { frames: { from: video/frames, queue_size: 25 } }
   - id: ground
     plugin: ground_ransac
     inputs: { frames: video/frames, keyframes: depth/keyframes, poses: depth/poses }

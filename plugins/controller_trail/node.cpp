@@ -113,8 +113,7 @@ class ControllerTrailNode final : public Node {
       }
     }
     GroundObservation g;
-    if (auto ground = in.get<GroundEstimate>("ground"))
-      g.valid = ground->valid, g.n = ground->plane.n;
+    if (auto ground = in.get(kGround)) g.valid = ground->valid, g.n = ground->plane.n;
     Verdict verdict = Verdict::kNone;
     if (auto v = in.get(kValidation))
       verdict = v->status == ValidationStatus::kOk            ? Verdict::kOk

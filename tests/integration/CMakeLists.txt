@@ -8,9 +8,10 @@ set(integration_plugins trailscope_plugin_detector_swarm trailscope_plugin_depth
     trailscope_plugin_ground_ransac trailscope_plugin_validator trailscope_plugin_depth_lsd
     trailscope_plugin_depth_sfm trailscope_plugin_detector_brightband)
 
-add_executable(trailscope_integration_tests whole_graph_test.cpp unix_time_test.cpp)
+add_executable(trailscope_integration_tests whole_graph_test.cpp unix_time_test.cpp
+               depth_swap_test.cpp)
 target_link_libraries(trailscope_integration_tests PRIVATE trailscope_integration_util
-                      trailscope_detector_brightband_core)
+                      trailscope_detector_brightband_core yaml-cpp)
 add_dependencies(trailscope_integration_tests ${integration_plugins})
 gtest_discover_tests(trailscope_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 

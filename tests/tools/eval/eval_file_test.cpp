@@ -70,6 +70,39 @@ TEST_F(EvalFileTest, ReadsAValidFile) {
   EXPECT_EQ(spec.keyframe_mode, KeyframeMode::kRun);
 }
 
+// plugin_paths: folders relative to the eval file, every one of which must exist.
+TEST_F(EvalFileTest, PluginPathsAreResolvedAgainstTheFileAndMustExist) {
+  fs::create_directories(dir_ / "my_plugins");
+  const std::string ok = Write("plugins.yaml",
+                               "trailscope_eval: 1\n"
+                               "sequences: [ { scenario: straight } ]\n"
+                               "configs: [ { name: a, path: graph.yaml } ]\n"
+                               "plugin_paths: [ my_plugins, /tmp ]\n");
+  EvalSpec spec;
+  std::vector<std::string> errors;
+  ASSERT_TRUE(LoadEvalFile(ok, &spec, &errors)) << Join(errors);
+  EXPECT_EQ(spec.plugin_paths,
+            (std::vector<std::string>{(dir_ / "my_plugins").lexically_normal().string(), "/tmp"}));
+
+  const std::string bad = Write("plugins_bad.yaml",
+                                "trailscope_eval: 1\n"
+                                "sequences: [ { scenario: straight } ]\n"
+                                "configs: [ { name: a, path: graph.yaml } ]\n"
+                                "plugin_paths: [ my_plugins, no_such_folder ]\n");
+  errors.clear();
+  EXPECT_FALSE(LoadEvalFile(bad, &spec, &errors));
+  EXPECT_TRUE(Has(errors, bad + ":4:29: error: plugin folder not found: ")) << Join(errors);
+  EXPECT_TRUE(Has(errors, "no_such_folder")) << Join(errors);
+  errors.clear();
+  EXPECT_FALSE(LoadEvalFile(Write("plugins_map.yaml",
+                                  "trailscope_eval: 1\n"
+                                  "sequences: [ { scenario: straight } ]\n"
+                                  "configs: [ { name: a, path: graph.yaml } ]\n"
+                                  "plugin_paths: { a: b }\n"),
+                            &spec, &errors));
+  EXPECT_TRUE(Has(errors, "'plugin_paths' must be a list of strings")) << Join(errors);
+}
+
 TEST_F(EvalFileTest, UnknownKeyIsReportedWithItsPosition) {
   const std::string p = Write("unknown.yaml",
                               "trailscope_eval: 1\n"

@@ -83,7 +83,8 @@ class EvaluationEndToEndTest : public ::testing::Test {
         << (configs / "brightband.yaml").string()
         << " }\n"
            "seeds: [1]\n"
-           "cache: cache\n";
+           "cache: cache\n"
+           "plugin_paths: [ . ]\n";  // the eval file's folder, passed to every run
     std::vector<std::string> errors;
     spec_ = new EvalSpec;
     ASSERT_TRUE(LoadEvalFile((*dir_ / "e2e.yaml").string(), spec_, &errors));
@@ -106,6 +107,8 @@ class EvaluationEndToEndTest : public ::testing::Test {
   void EveryRunSucceeds();
   void Table2HoldsAnIndependentlyRecomputedHitRate();
   void BaselinesStandBesideTheContenders();
+  void OneSeedShowsPlainValues();
+  void EachRunLogStartsWithItsCommand();
   void OracleTrajectoryMatchesGroundTruth();
   void TablesAndPlotsExist();
   void ResumeRunsOnlyTheIncompleteRuns();
@@ -164,16 +167,16 @@ void EvaluationEndToEndTest::Table2HoldsAnIndependentlyRecomputedHitRate() {
   ASSERT_EQ(rows.size(), 3u);  // straight, curved, overall
   EXPECT_EQ(rows[0].at("sequence"), "straight");
   EXPECT_EQ(rows[0].at("keyframes"), "4");
-  EXPECT_NEAR(std::stod(rows[0].at("original %_mean")), expected, 1e-9);
+  EXPECT_NEAR(std::stod(rows[0].at("original %")), expected, 1e-9);
   EXPECT_EQ(rows[2].at("sequence"), "overall");
-  EXPECT_FALSE(rows[0].at("oracle %_mean").empty());
+  EXPECT_FALSE(rows[0].at("oracle %").empty());
 
   // The same number in report.json and (rounded to 1 decimal) in report.md's Table 2.
   const YAML::Node json = YAML::LoadFile((Out() / "report.json").string());
   const YAML::Node t2 = json["tables"]["table2"]["rows"];
   ASSERT_TRUE(t2.IsSequence());
   EXPECT_EQ(t2[0]["sequence"].as<std::string>(), "straight");
-  EXPECT_NEAR(t2[0]["original %_mean"].as<double>(), expected, 1e-9);
+  EXPECT_NEAR(t2[0]["original %"].as<double>(), expected, 1e-9);
   const std::string md = ReadText(Out() / "report.md");
   EXPECT_NE(md.find("## Table 2: trail success on keyframes"), std::string::npos);
   char cell[32];
@@ -187,23 +190,49 @@ void EvaluationEndToEndTest::Table2HoldsAnIndependentlyRecomputedHitRate() {
     EXPECT_NE(md.find(section), std::string::npos) << section;
 }
 
+// One seed: plain values, no "± n/a", in report.md and one column per value in the CSV.
+void EvaluationEndToEndTest::OneSeedShowsPlainValues() {
+  const std::string md = ReadText(Out() / "report.md");
+  EXPECT_EQ(md.find("±"), std::string::npos) << md;
+  EXPECT_NE(md.find("Trail success on keyframes, % (seed 1)"), std::string::npos) << md;
+  const auto rows = ReadCsv(Out() / "trajectory.csv");
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows[0].count("ATE rmse m"), 1u);
+  EXPECT_EQ(rows[0].count("ATE rmse m_std"), 0u);
+}
+
+// Each run's log.txt starts with the command that made it, with the eval file's plugin_paths.
+void EvaluationEndToEndTest::EachRunLogStartsWithItsCommand() {
+  const fs::path run = Out() / "runs" / "curved" / "oracle" / "seed_1";
+  const std::string log = ReadText(run / "log.txt");
+  const std::string first = log.substr(0, log.find('\n'));
+  const std::string exe = (fs::path(TRAILSCOPE_BINARY_DIR) / "bin" / "trailscope").string();
+  EXPECT_EQ(first.rfind("$ " + exe + " run ", 0), 0u) << first;
+  EXPECT_NE(first.find(" --output " + run.string() + " --seed 1 "), std::string::npos) << first;
+  EXPECT_NE(first.find(" --plugin-path " + dir_->lexically_normal().string()), std::string::npos)
+      << first;
+  const std::string speed = ReadText(Out() / "speed" / "oracle" / "log.txt");
+  EXPECT_EQ(speed.rfind("$ " + exe + " run ", 0), 0u) << speed;
+  EXPECT_NE(speed.find(" --profile"), std::string::npos) << speed;
+}
+
 void EvaluationEndToEndTest::BaselinesStandBesideTheContenders() {
   // The brightest band's own hit rate, recomputed from its run, is Table 2's baseline column.
   const double band = RecomputedKeyframeHitRate(
       Out() / "runs" / "straight" / "brightest_band" / "seed_1", result_->sequences[0].dir);
   const auto rows = ReadCsv(Out() / "table2.csv");
   ASSERT_EQ(rows.size(), 3u);
-  EXPECT_NEAR(std::stod(rows[0].at("baseline brightest_band %_mean")), band, 1e-9);
-  EXPECT_FALSE(rows[0].at("baseline fixed region %_mean").empty());
-  EXPECT_FALSE(rows[2].at("baseline brightest_band %_mean").empty());  // overall
-  EXPECT_EQ(rows[0].count("brightest_band %_mean"), 0u);               // not a contender column
+  EXPECT_NEAR(std::stod(rows[0].at("baseline brightest_band %")), band, 1e-9);
+  EXPECT_FALSE(rows[0].at("baseline fixed region %").empty());
+  EXPECT_FALSE(rows[2].at("baseline brightest_band %").empty());  // overall
+  EXPECT_EQ(rows[0].count("brightest_band %"), 0u);               // not a contender column
   // The trail-success table: a column beside the fixed region in every contender's row, no row of
   // its own.
   const auto success = ReadCsv(Out() / "trail_success.csv");
   ASSERT_FALSE(success.empty());
   for (const auto& r : success) {
     EXPECT_NE(r.at("config"), "brightest_band");
-    EXPECT_EQ(r.count("baseline brightest_band hit %_mean"), 1u);
+    EXPECT_EQ(r.count("baseline brightest_band hit %"), 1u);
   }
   const std::string md = ReadText(Out() / "report.md");
   EXPECT_NE(md.find("baseline brightest_band %"), std::string::npos);
@@ -218,11 +247,11 @@ void EvaluationEndToEndTest::OracleTrajectoryMatchesGroundTruth() {
   for (const auto& r : rows) {
     if (r.at("config") != "oracle") continue;
     found = true;
-    EXPECT_LT(std::stod(r.at("ATE rmse m_mean")), 0.01) << r.at("sequence");
-    EXPECT_NEAR(std::stod(r.at("tracked %_mean")), 100.0, 1e-9);
+    EXPECT_LT(std::stod(r.at("ATE rmse m")), 0.01) << r.at("sequence");
+    EXPECT_NEAR(std::stod(r.at("tracked %")), 100.0, 1e-9);
     // Its keyframe inverse depth is the rendered depth: relative error ~0, keyframes 0, 10, 20, 30.
-    EXPECT_GE(std::stod(r.at("depth keyframes_mean")), 3.0) << r.at("sequence");
-    EXPECT_LT(std::stod(r.at("depth rel error_mean")), 0.01) << r.at("sequence");
+    EXPECT_GE(std::stod(r.at("depth keyframes")), 3.0) << r.at("sequence");
+    EXPECT_LT(std::stod(r.at("depth rel error")), 0.01) << r.at("sequence");
   }
   EXPECT_TRUE(found);
   for (const auto& r : rows) EXPECT_NE(r.at("config"), "original");  // no depth source
@@ -311,6 +340,14 @@ TEST_F(EvaluationEndToEndTest, ReportHoldsTheNumbersTheRunsProduced) {
   {
     SCOPED_TRACE("BaselinesStandBesideTheContenders");
     BaselinesStandBesideTheContenders();
+  }
+  {
+    SCOPED_TRACE("OneSeedShowsPlainValues");
+    OneSeedShowsPlainValues();
+  }
+  {
+    SCOPED_TRACE("EachRunLogStartsWithItsCommand");
+    EachRunLogStartsWithItsCommand();
   }
   {
     SCOPED_TRACE("OracleTrajectoryMatchesGroundTruth");

@@ -59,6 +59,20 @@ TEST(ShellQuote, SurvivesBashUnchanged) {
   }
 }
 
+// The log header is a command line a shell runs as the same argv.
+TEST(LogHeader, IsAShellCommandLineOfTheSameWords) {
+  const std::vector<std::string> args = {
+      "/usr/bin/printf",        "[%s]", "plain",        "it's", "two words",
+      "$HOME `x` \"q\" \\ ;|&", "",     "--set=a.b=1,2"};
+  const std::string header = LogHeader(args);
+  EXPECT_EQ(header.rfind("$ /usr/bin/printf '[%s]' plain 'it'\\''s' 'two words' ", 0), 0u)
+      << header;
+  EXPECT_EQ(header.back(), '\n');
+  const CapturedOutput r = Capture({"/bin/bash", "-c", header.substr(2)});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "[plain][it's][two words][$HOME `x` \"q\" \\ ;|&][][--set=a.b=1,2]");
+}
+
 TEST_F(SlurmScriptTest, ArrayTaskRunsItsCommandAndLeavesItsStatus) {
   fs::create_directories(dir_ / "run0");
   std::ofstream(dir_ / "run0" / "stale.txt") << "from an earlier run\n";
@@ -71,7 +85,9 @@ TEST_F(SlurmScriptTest, ArrayTaskRunsItsCommandAndLeavesItsStatus) {
   CapturedOutput r = RunScript(script, 0);
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "run0" / "stale.txt"));  // fresh_dir re-created
-  EXPECT_EQ(ReadText(dir_ / "run0" / "log.txt"), "hello\nto-stderr\n");
+  // The command heads the log (quoted only where a shell needs it), then its output.
+  EXPECT_EQ(ReadText(dir_ / "run0" / "log.txt"),
+            "$ /bin/sh -c 'echo hello; echo to-stderr >&2'\nhello\nto-stderr\n");
   std::istringstream status(ReadText(dir_ / "status" / "runs_0"));
   int exit_status = -1;
   double start = 0, end = 0;
@@ -82,7 +98,8 @@ TEST_F(SlurmScriptTest, ArrayTaskRunsItsCommandAndLeavesItsStatus) {
 
   r = RunScript(script, 1);
   EXPECT_EQ(r.status, 3);
-  EXPECT_EQ(ReadText(dir_ / "run1" / "log.txt"), "it broke\n");
+  EXPECT_EQ(ReadText(dir_ / "run1" / "log.txt"),
+            "$ /bin/sh -c 'echo it broke >&2; exit 3'\nit broke\n");
   EXPECT_EQ(ReadText(dir_ / "status" / "runs_1").substr(0, 2), "3 ");
 
   r = RunScript(script, 7);
@@ -101,7 +118,7 @@ TEST_F(SlurmScriptTest, SerialJobRunsEveryTaskAndFailsWhenOneDid) {
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(ReadText(dir_ / "status" / "speed_0").substr(0, 2), "5 ");
   EXPECT_EQ(ReadText(dir_ / "status" / "speed_1").substr(0, 2), "0 ");
-  EXPECT_EQ(ReadText(dir_ / "speed_b" / "log.txt"), "fine\n");
+  EXPECT_EQ(ReadText(dir_ / "speed_b" / "log.txt"), "$ /bin/sh -c 'echo fine'\nfine\n");
 }
 
 TEST_F(SlurmScriptTest, CheckJobWritesItsMarkersAndNamesWhatCannotRun) {

@@ -102,7 +102,8 @@ TEST_F(ExecutorTest, LocalRunsRendersFirstAndSkipsRunsOfFailedRenders) {
   EXPECT_NE(render_b.error.find("no space left"), std::string::npos) << render_b.error;
   const auto& run_a = l.outcomes[{TaskGroup::kRun, 0}];
   EXPECT_TRUE(run_a.ok) << run_a.error;
-  EXPECT_EQ(ReadText(dir_ / "run_a" / "log.txt"), "made\n");  // ran after its render
+  // Ran after its render; the command heads its log, as with the Slurm executor.
+  EXPECT_EQ(ReadText(dir_ / "run_a" / "log.txt"), "$ /bin/sh -c 'cat " + seq + "'\nmade\n");
   const auto& run_b = l.outcomes[{TaskGroup::kRun, 1}];
   EXPECT_FALSE(run_b.ran);
   EXPECT_NE(run_b.error.find("its sequence could not be made"), std::string::npos);

@@ -144,7 +144,7 @@ bool LoadEvalFile(const std::string& path, EvalSpec* spec, std::vector<std::stri
   }
   c.Keys(root,
          {"trailscope_eval", "sequences", "configs", "baselines", "seeds", "keyframe_mode",
-          "keyframe_every", "first_scored_frame", "cache", "slurm"},
+          "keyframe_every", "first_scored_frame", "cache", "plugin_paths", "slurm"},
          "the eval file");
   int version = 0;
   if (!root["trailscope_eval"]) {
@@ -344,6 +344,16 @@ bool LoadEvalFile(const std::string& path, EvalSpec* spec, std::vector<std::stri
   if (root["cache"]) {
     std::string p;
     if (c.String(root["cache"], "cache", &p)) spec->cache = Resolve(base, p);
+  }
+  if (root["plugin_paths"]) {
+    std::vector<std::string> dirs;
+    if (c.StringList(root["plugin_paths"], "plugin_paths", &dirs))
+      for (size_t i = 0; i < dirs.size(); ++i) {
+        spec->plugin_paths.push_back(Resolve(base, dirs[i]));
+        // A missing folder is an error here, not a plugin "not found" in every run's log.
+        if (!fs::is_directory(spec->plugin_paths.back()))
+          c.Error(root["plugin_paths"][i], "plugin folder not found: " + spec->plugin_paths.back());
+      }
   }
   if (root["slurm"]) {
     const YAML::Node n = root["slurm"];

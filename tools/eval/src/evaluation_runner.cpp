@@ -94,9 +94,9 @@ void PruneScoredKeyframes(const std::string& run_dir) {
 }
 
 // argv of one `trailscope run` of the evaluation.
-std::vector<std::string> RunArguments(const std::string& exe, const EvalConfig& cfg,
-                                      const std::string& input, const std::string& output, int seed,
-                                      bool save_masks) {
+std::vector<std::string> RunArguments(const std::string& exe, const EvalSpec& spec,
+                                      const EvalConfig& cfg, const std::string& input,
+                                      const std::string& output, int seed, bool save_masks) {
   std::vector<std::string> args = {exe,       "run",    cfg.path,
                                    "--input", input,    "--output",
                                    output,    "--seed", std::to_string(seed),
@@ -110,6 +110,10 @@ std::vector<std::string> RunArguments(const std::string& exe, const EvalConfig& 
   for (const auto& s : cfg.set) {
     args.push_back("--set");
     args.push_back(s);
+  }
+  for (const auto& dir : spec.plugin_paths) {
+    args.push_back("--plugin-path");
+    args.push_back(dir);
   }
   return args;
 }
@@ -382,8 +386,8 @@ EvaluationResult RunEvaluation(const EvalSpec& spec, const EvaluationOptions& op
                     .string();
         if (!keep_if_complete(r)) {
           EvalTask t;
-          t.args = RunArguments(options.trailscope_exe, spec.configs[c], result.sequences[s].dir,
-                                r.dir, seed, /*save_masks=*/true);
+          t.args = RunArguments(options.trailscope_exe, spec, spec.configs[c],
+                                result.sequences[s].dir, r.dir, seed, /*save_masks=*/true);
           t.log = (fs::path(r.dir) / "log.txt").string();
           t.fresh_dir = r.dir;
           t.after = render_of[s];
@@ -413,8 +417,8 @@ EvaluationResult RunEvaluation(const EvalSpec& spec, const EvaluationOptions& op
         r.dir = (fs::path(options.output) / "speed" / spec.configs[c].name).string();
         if (!keep_if_complete(r)) {
           EvalTask t;
-          t.args = RunArguments(options.trailscope_exe, spec.configs[c], result.sequences[s].dir,
-                                r.dir, r.seed, /*save_masks=*/false);
+          t.args = RunArguments(options.trailscope_exe, spec, spec.configs[c],
+                                result.sequences[s].dir, r.dir, r.seed, /*save_masks=*/false);
           t.log = (fs::path(r.dir) / "log.txt").string();
           t.fresh_dir = r.dir;
           t.after = render_of[s];

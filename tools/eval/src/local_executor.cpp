@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -55,12 +56,16 @@ TaskOutcome RunTask(const EvalTask& task, RunningSet* running) {
     fs::remove_all(task.fresh_dir, ec);
     fs::create_directories(task.fresh_dir, ec);
   }
-  if (!task.log.empty()) fs::create_directories(fs::path(task.log).parent_path(), ec);
+  if (!task.log.empty()) {
+    fs::create_directories(fs::path(task.log).parent_path(), ec);
+    std::ofstream(task.log) << LogHeader(task.args);  // the command heads its output
+  }
   pid_t pid = 0;
-  const int status = RunLogged(task.args, task.log, &o.state, &o.error, [&](pid_t p) {
-    pid = p;
-    running->Add(p);
-  });
+  const int status =
+      RunLogged(task.args, task.log, /*append=*/true, &o.state, &o.error, [&](pid_t p) {
+        pid = p;
+        running->Add(p);
+      });
   if (pid != 0) running->Remove(pid);
   o.ran = pid != 0;
   o.wall_s = Seconds(t0);

@@ -33,9 +33,12 @@ namespace fs = std::filesystem;
 constexpr int kExampleTileWidth = 320;
 constexpr int kExamplesPerKind = 2;
 
-TableCell MS(const std::vector<double>& v, int decimals) {
+// A cell over the seeds' values: mean ± std, or the plain value when the evaluation has one seed
+// (a std of one value is undefined, and "x ± n/a" reads as a missing number).
+TableCell SeedsCell(const std::vector<double>& v, int decimals, bool one_seed) {
   const MeanStd m = ComputeMeanStd(v);
   if (m.count == 0) return TableCell();
+  if (one_seed) return TableCell::Number(m.mean, decimals);
   return TableCell::MeanStd(m.mean, m.std, decimals);
 }
 
@@ -267,11 +270,16 @@ ReportTables BuildReportTables(const EvaluationResult& r) {
   const int ncfg = static_cast<int>(configs.size());
 
   const std::vector<int> contenders = Contenders(r.spec), baselines = BaselineConfigs(r.spec);
+  const bool one_seed = r.spec.seeds.size() == 1;
+  auto MS = [one_seed](const std::vector<double>& v, int decimals) {
+    return SeedsCell(v, decimals, one_seed);
+  };
   // Table 2: the paper's layout (sequence, keyframes, one success % column per config), then the
   // baselines: the fixed region and the eval file's `baselines:`.
-  t.table2.title = std::string("Trail success on keyframes, % (mean ± std over ") +
-                   std::to_string(r.spec.seeds.size()) +
-                   (r.spec.seeds.size() == 1 ? " seed)" : " seeds)");
+  t.table2.title =
+      one_seed ? "Trail success on keyframes, % (seed " + std::to_string(r.spec.seeds.front()) + ")"
+               : "Trail success on keyframes, % (mean ± std over " +
+                     std::to_string(r.spec.seeds.size()) + " seeds)";
   t.table2.columns = {"sequence", "keyframes"};
   for (int c : contenders) t.table2.columns.push_back(configs[c].name + " %");
   t.table2.columns.push_back(BaselineColumn(kFixedRegion, "%"));
@@ -304,9 +312,9 @@ ReportTables BuildReportTables(const EvaluationResult& r) {
   }
 
   // Trail success, both frame sets, with aligned and the baselines beside.
-  t.trail_success.title =
-      "Trail success: hits, aligned and the baselines (% , mean ± std; baselines on the same "
-      "sequences, frames and seeds)";
+  t.trail_success.title = std::string("Trail success: hits, aligned and the baselines (% , ") +
+                          (one_seed ? "one seed" : "mean ± std") +
+                          "; baselines on the same sequences, frames and seeds)";
   t.trail_success.columns = {"sequence",
                              "config",
                              "frames",
@@ -536,7 +544,8 @@ std::vector<std::string> WriteReport(const EvaluationResult& r, const std::strin
     // One bar per contender, then the baselines in greys: the fixed region and `baselines:`.
     BarChartData d;
     d.title = std::string("Trail success, ") + (keyframes ? "keyframes" : "every frame") +
-              " (mean +- std over seeds; grey: baselines)";
+              (r.spec.seeds.size() == 1 ? " (one seed; grey: baselines)"
+                                        : " (mean +- std over seeds; grey: baselines)");
     d.y_label = "hit %";
     std::vector<int> shown;
     for (size_t s = 0; s < r.sequences.size(); ++s)

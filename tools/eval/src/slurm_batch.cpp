@@ -14,24 +14,32 @@ namespace {
 std::string TaskFunction(const std::string& status_dir) {
   return "status_dir=" + ShellQuote(status_dir) +
          "\n"
-         "run_task() {  # STATUS_NAME FRESH_DIR LOG COMMAND...\n"
-         "  local name=$1 fresh=$2 log=$3 start status\n"
-         "  shift 3\n"
+         "run_task() {  # STATUS_NAME FRESH_DIR LOG LOG_HEADER COMMAND...\n"
+         "  local name=$1 fresh=$2 log=$3 header=$4 start status\n"
+         "  shift 4\n"
          "  start=$(date +%s.%N)\n"
          "  if [ -n \"$fresh\" ]; then\n"
          "    rm -rf -- \"$fresh\" && mkdir -p -- \"$fresh\" || return 1\n"
          "  fi\n"
          "  mkdir -p -- \"$(dirname -- \"$log\")\" || return 1\n"
-         "  \"$@\" < /dev/null > \"$log\" 2>&1\n"
+         "  printf '%s\\n' \"$header\" > \"$log\"\n"
+         "  \"$@\" < /dev/null >> \"$log\" 2>&1\n"
          "  status=$?\n"
          "  echo \"$status $start $(date +%s.%N)\" > \"$status_dir/$name\"\n"
          "  return $status\n"
          "}\n";
 }
 
+// LogHeader without its newline (printf adds it).
+std::string HeaderLine(const std::vector<std::string>& args) {
+  std::string h = LogHeader(args);
+  h.pop_back();
+  return h;
+}
+
 std::string TaskCall(const EvalTask& t, const std::string& status_name) {
   std::string line = "run_task " + ShellQuote(status_name) + " " + ShellQuote(t.fresh_dir) + " " +
-                     ShellQuote(t.log);
+                     ShellQuote(t.log) + " " + ShellQuote(HeaderLine(t.args));
   for (const auto& a : t.args) line += " " + ShellQuote(a);
   return line;
 }

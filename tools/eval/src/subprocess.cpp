@@ -35,14 +35,14 @@ int WaitFor(pid_t pid) {
 
 }  // namespace
 
-int RunLogged(const std::vector<std::string>& args, const std::string& log_path, std::string* state,
-              std::string* error, const std::function<void(pid_t)>& started) {
+int RunLogged(const std::vector<std::string>& args, const std::string& log_path, bool append,
+              std::string* state, std::string* error, const std::function<void(pid_t)>& started) {
   std::vector<char*> argv = Argv(args);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
+  posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(),
+                                   O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
   pid_t pid = 0;
   const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);

@@ -14,8 +14,9 @@ namespace trailscope::eval {
 // waits for it. `started(pid)` is called once it runs (so a stop can signal it). Returns the exit
 // status, or -1 when it could not start or was killed by a signal; *state is "exit N" or
 // "signal N", *error says what went wrong (empty for exit 0).
-int RunLogged(const std::vector<std::string>& args, const std::string& log_path, std::string* state,
-              std::string* error, const std::function<void(pid_t)>& started = nullptr);
+int RunLogged(const std::vector<std::string>& args, const std::string& log_path, bool append,
+              std::string* state, std::string* error,
+              const std::function<void(pid_t)>& started = nullptr);
 
 struct CapturedOutput {
   int status = -1;  // exit status; -1 when it could not start or died from a signal

@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <cstring>
 
 namespace trailscope::eval {
 namespace {
@@ -16,6 +17,24 @@ static_assert(std::atomic<bool>::is_always_lock_free, "the stop flag is set from
 void RequestStop() { g_stop.store(true); }
 bool StopRequested() { return g_stop.load(); }
 void ClearStopRequest() { g_stop.store(false); }
+
+std::string LogHeader(const std::vector<std::string>& args) {
+  // Characters no POSIX shell treats specially; any other word is single-quoted.
+  constexpr char kBare[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./=:,+-@%";
+  std::string line = "$";
+  for (const auto& a : args) {
+    const bool bare = !a.empty() && a.find_first_not_of(kBare) == std::string::npos;
+    if (bare) {
+      line += " " + a;
+      continue;
+    }
+    line += " '";
+    for (char c : a) line += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    line += "'";
+  }
+  return line + "\n";
+}
 
 std::string FormatProgress(const TaskCounts& runs, double elapsed_s) {
   char buf[200];

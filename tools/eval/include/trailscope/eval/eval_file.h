@@ -60,7 +60,10 @@ struct EvalSpec {
   KeyframeMode keyframe_mode = KeyframeMode::kEveryN;
   int keyframe_every = 10;  // kEveryN period (frames); 10 = depth_oracle's keyframe_every
   std::string cache;        // render cache folder (absolute; "" = <output>/sequences)
-  SlurmOptions slurm;       // `slurm:` map, for --executor slurm (the command line wins)
+  // `plugin_paths:` folders (absolute), searched for plugins by every run (`--plugin-path` each,
+  // before the graph file's own plugin_paths and the standard folders).
+  std::vector<std::string> plugin_paths;
+  SlurmOptions slurm;  // `slurm:` map, for --executor slurm (the command line wins)
   // Trail success and the validator score only frames with seq >= this (e.g. 50: after the
   // detector's learning phase); 0 = every frame.
   int first_scored_frame = 0;

@@ -19,6 +19,10 @@ struct EvalTask {
   std::string label;              // for messages, e.g. "straight/oracle/seed 1"
 };
 
+// The first line of every task's log: "$ " and the command, each word quoted for a POSIX shell only
+// when it needs it, so the line can be pasted to run the task again.
+std::string LogHeader(const std::vector<std::string>& args);
+
 struct TaskPlan {
   std::vector<EvalTask> renders;  // run in parallel
   std::vector<EvalTask> runs;     // in parallel; each once its render (`after`) has ended
