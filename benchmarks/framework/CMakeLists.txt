@@ -1,3 +1,3 @@
 add_executable(source_video_benchmark source_video_benchmark.cpp)
-target_link_libraries(source_video_benchmark PRIVATE trailscope_core trailscope_sim opencv_imgcodecs
+target_link_libraries(source_video_benchmark PRIVATE trailscope_core trailscope_sim trailscope_records opencv_imgcodecs
                       opencv_imgproc opencv_videoio benchmark::benchmark)

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "../../framework/src/builtin/frame_sequence.h"
+#include "trailscope/records/sequence_layout.h"
 #include "trailscope/trailsim/sequence_writer.h"
 
 namespace {
@@ -37,7 +38,7 @@ void BM_PngFrameOpenCvImread(benchmark::State& state) {
   const std::string dir = flight_dir() + "/rgb/";
   int i = 0;
   for (auto _ : state) {
-    cv::Mat bgr = cv::imread(dir + trailscope::trailsim::frame_file_name(i++ % kFrames),
+    cv::Mat bgr = cv::imread(dir + trailscope::records::SequenceFrameName(i++ % kFrames),
                              cv::IMREAD_UNCHANGED);
     cv::Mat grey;
     cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);

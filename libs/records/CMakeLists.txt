@@ -1,7 +1,8 @@
 # trailscope_records: the formats of the files a run writes and the tools read (issue 15 item 2):
-# frames.jsonl, keyframes.jsonl, summary.json, TUM trajectories, the times they hold, and the strict
-# JSON underneath. Framework-free (types/, Eigen, yaml-cpp): the framework writes a run through it,
-# tools/eval reads the run back through it, and it depends on neither.
+# frames.jsonl, keyframes.jsonl, summary.json, TUM trajectories, the times they hold, the strict
+# JSON underneath, and the trailsim sequence layout. Framework-free (types/, Eigen, yaml-cpp): the
+# framework writes a run through it, tools/eval reads the run back through it, trailsim writes its
+# sequences through it, and it depends on none of them.
 add_library(trailscope_records STATIC
   src/read_error.cpp
   src/number_format.cpp
@@ -12,7 +13,8 @@ add_library(trailscope_records STATIC
   src/frames_jsonl.cpp
   src/keyframes_jsonl.cpp
   src/summary_json.cpp
-  src/tum_trajectory.cpp)
+  src/tum_trajectory.cpp
+  src/sequence_layout.cpp)
 add_library(trailscope::records ALIAS trailscope_records)
 target_include_directories(trailscope_records PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

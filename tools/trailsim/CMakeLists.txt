@@ -1,4 +1,5 @@
-# trailsim: procedural forest-trail world with full ground truth (issue 3). Framework-free.
+# trailsim: procedural forest-trail world with full ground truth (issue 3). Framework-free; its
+# sequence folders are laid out as libs/records says (trailscope/records/sequence_layout.h).
 add_library(trailscope_sim STATIC
   src/scenarios.cpp
   src/pinhole_camera.cpp
@@ -13,7 +14,7 @@ add_library(trailscope_sim STATIC
   src/photo_sequence.cpp)
 target_include_directories(trailscope_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(trailscope_sim PUBLIC trailscope_types Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads
-                      PRIVATE yaml-cpp)
+                      PRIVATE trailscope_records yaml-cpp)
 set_target_properties(trailscope_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(trailscope_sim PRIVATE -fno-math-errno)
 

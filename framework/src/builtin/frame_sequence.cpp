@@ -1,5 +1,6 @@
 #include "frame_sequence.h"
 
+#include <trailscope/records/sequence_layout.h>
 #include <trailscope/records/time_text.h>
 
 #include <algorithm>
@@ -245,18 +246,18 @@ std::unique_ptr<FrameSequence> open_euroc(const fs::path& root, std::string* err
       error);
 }
 
-// trailsim: rgb/000000.png ... and times.txt (one timestamp in seconds per frame).
+// trailsim: rgb/000000.png ... and times.txt (one timestamp in seconds per frame), as
+// records/sequence_layout.h lays them out.
 std::unique_ptr<FrameSequence> open_trailsim(const fs::path& dir, std::string* error) {
   return read_listing(
-      "trailsim sequence", dir, dir / "times.txt",
+      "trailsim sequence", dir, dir / records::kSequenceTimesFile,
       [&](const std::string& line, size_t index, std::string* file, int64_t* t_ns,
           std::string* why) {
         std::string ts;
         if (!(std::istringstream(line) >> ts) || !records::ParseSeconds(ts, t_ns))
           return *why = "expected a timestamp in seconds", false;
-        char name[32];
-        std::snprintf(name, sizeof name, "%06zu.png", index);
-        *file = (dir / "rgb" / name).string();
+        *file = records::SequenceFramePath(dir.string(), records::kSequenceRgbFolder,
+                                           static_cast<int64_t>(index));
         return true;
       },
       error);
@@ -293,7 +294,8 @@ std::unique_ptr<FrameSequence> open_sequence(const SequenceRequest& request,
     else if (fs::exists(path / "mav0", ec) || fs::exists(path / "cam0" / "data.csv", ec) ||
              fs::exists(path / "data.csv", ec))
       format = "euroc";
-    else if (fs::exists(path / "times.txt", ec) && fs::is_directory(path / "rgb", ec))
+    else if (fs::exists(path / records::kSequenceTimesFile, ec) &&
+             fs::is_directory(path / records::kSequenceRgbFolder, ec))
       format = "trailsim";
     else
       format = "images";

@@ -1,7 +1,8 @@
 foreach(unit scenario_params renderer ground_truth sequence_io photo_sequence image_effects
              frozen_scenarios render_at_pose edge)
   add_executable(trailsim_${unit}_test ${unit}_test.cpp)
-  target_link_libraries(trailsim_${unit}_test PRIVATE trailscope_sim trailscope_test_common)
+  target_link_libraries(trailsim_${unit}_test PRIVATE trailscope_sim trailscope_records
+                        trailscope_test_common)
   gtest_discover_tests(trailsim_${unit}_test DISCOVERY_TIMEOUT 60)
 endforeach()
 

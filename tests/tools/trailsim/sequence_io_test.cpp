@@ -8,6 +8,7 @@
 #include <iterator>
 #include <opencv2/imgcodecs.hpp>
 
+#include "trailscope/records/sequence_layout.h"
 #include "trailscope/trailsim/sequence_reader.h"
 #include "trailscope/trailsim/sequence_writer.h"
 
@@ -94,7 +95,7 @@ TEST(SequenceIo, WriterThreadWritesTheSameFiles) {
   ASSERT_TRUE(sim::write_sequence(w, cam, 5, b.string(), opt).ok());
   for (const char* sub : {"rgb", "depth", "trail_mask", "obstacle_mask"})
     for (int i = 0; i < 5; ++i) {
-      const auto name = sim::frame_file_name(i);
+      const auto name = trailscope::records::SequenceFrameName(i);
       const cv::Mat ia = cv::imread((a / sub / name).string(), cv::IMREAD_UNCHANGED);
       const cv::Mat ib = cv::imread((b / sub / name).string(), cv::IMREAD_UNCHANGED);
       ASSERT_FALSE(ia.empty());
@@ -113,6 +114,26 @@ TEST(SequenceIo, WriterThreadWritesTheSameFiles) {
   fs::remove_all(b);
 }
 
+// groundtruth.txt goes through the TUM reader that eval scores with (records/tum_trajectory.h):
+// a bad line is named by file and line.
+TEST(SequenceIo, ABadGroundTruthLineIsNamedWithItsFileAndLine) {
+  const fs::path dir = temp_dir("badgt");
+  const sim::World w = sim::make_world(sim::scenario_by_name("straight"), 1, 2);
+  ASSERT_TRUE(sim::write_sequence(w, sim::camera_for_size(32, 24), 2, dir.string()).ok());
+  const sim::SequenceReader good(dir.string());
+  ASSERT_TRUE(good.has_poses());
+  std::ofstream(dir / "groundtruth.txt") << "# header\n0 0 0 0 0 0 0 1\n0.02 0 0 0 0 0 1\n";
+  try {
+    sim::SequenceReader r(dir.string());
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("groundtruth.txt:3: expected 8 numbers"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
 TEST(SequenceIo, ReaderNamesWhatIsMissing) {
   const fs::path dir = temp_dir("missing");
   fs::create_directories(dir);
@@ -124,15 +145,6 @@ TEST(SequenceIo, ReaderNamesWhatIsMissing) {
   }
   EXPECT_THROW(sim::SequenceReader("/nonexistent/trailsim"), std::runtime_error);
   fs::remove_all(dir);
-}
-
-TEST(SequenceIo, TumLineAndFileNames) {
-  EXPECT_EQ(sim::frame_file_name(42), "000042.png");
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.translation() = Eigen::Vector3d(1, 2, 3);
-  EXPECT_EQ(sim::tum_line(0.5, T),
-            "0.500000 1.000000000 2.000000000 3.000000000 0.000000000 "
-            "0.000000000 0.000000000 1.000000000");
 }
 
 // Found by fuzzing (tests/fuzz/regressions/sequence_reader): a camera.yaml without

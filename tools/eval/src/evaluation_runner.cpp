@@ -29,6 +29,7 @@
 #include "trailscope/eval/sequence_cache.h"
 #include "trailscope/eval/statistics.h"
 #include "trailscope/records/keyframes_jsonl.h"
+#include "trailscope/records/sequence_layout.h"
 #include "trailscope/records/summary_json.h"
 #include "trailscope/records/tum_trajectory.h"
 #include "trailscope/trailsim/sequence_reader.h"
@@ -193,7 +194,7 @@ RunMetrics EvaluateRun(const std::string& run_dir, const PreparedSequence& seque
   for (const auto& s : states) m.has_tracking = m.has_tracking || s.has_value();
   if (m.has_tracking) {
     m.tracking = CountTrackingLoss(states);
-    const fs::path gt_path = fs::path(sequence.dir) / "groundtruth.txt";
+    const fs::path gt_path = fs::path(sequence.dir) / records::kSequenceGroundTruthFile;
     if (!gt.has_poses() || !fs::exists(gt_path)) {
       m.trajectory_reason = "no groundtruth.txt";
     } else if (!run.trajectory || run.trajectory->size() < 3) {

@@ -9,6 +9,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "trailscope/records/sequence_layout.h"
+
 namespace trailscope::trailsim {
 
 namespace fs = std::filesystem;
@@ -122,33 +124,33 @@ WriteSummary write_photo_sequence(const std::string& photo_path, const std::stri
   }
   const PhotoSequence seq(photo, mask, options, seed);
   std::error_code ec;
-  fs::create_directories(fs::path(dir) / "rgb", ec);
-  if (!mask.empty()) fs::create_directories(fs::path(dir) / "trail_mask", ec);
+  fs::create_directories(fs::path(dir) / records::kSequenceRgbFolder, ec);
+  if (!mask.empty()) fs::create_directories(fs::path(dir) / records::kSequenceTrailMaskFolder, ec);
   if (ec) {
     sum.reason = "cannot create folders in " + dir + ": " + ec.message();
     return sum;
   }
   const fs::path root(dir);
-  std::ofstream(root / "camera.yaml") << camera_info_yaml(seq.camera(), "photo");
+  std::ofstream(root / records::kSequenceCameraFile) << camera_info_yaml(seq.camera(), "photo");
   {
-    std::ofstream sc(root / "scenario.yaml");
+    std::ofstream sc(root / records::kSequenceScenarioFile);
     sc << "trailsim: 1\ntype: photo\nscenario: photo\nphoto: \"" << photo_path << "\"\nmask: \""
        << mask_path << "\"\nseed: " << seed << "\nframes: " << options.frames
        << "\nwidth: " << options.width << "\nheight: " << options.height
        << "\nwindow_scale: " << options.window_scale << "\njitter_sigma: " << options.jitter_sigma
        << "\njitter_damping: " << options.jitter_damping << "\nfps: " << options.fps << "\n";
   }
-  std::ofstream times(root / "times.txt");
+  std::ofstream times(root / records::kSequenceTimesFile);
   const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, options.png_compression};
   cv::Mat bgr, m;
   for (int i = 0; i < seq.size(); ++i) {
     seq.frame(i, &bgr, &m);
-    bool ok = cv::imwrite((root / "rgb" / frame_file_name(i)).string(), bgr, png);
+    bool ok =
+        cv::imwrite(records::SequenceFramePath(dir, records::kSequenceRgbFolder, i), bgr, png);
     if (!m.empty())
-      ok = ok && cv::imwrite((root / "trail_mask" / frame_file_name(i)).string(), m, png);
-    char buf[64];
-    std::snprintf(buf, sizeof(buf), "%.6f", i / options.fps);
-    times << buf << "\n";
+      ok = ok && cv::imwrite(records::SequenceFramePath(dir, records::kSequenceTrailMaskFolder, i),
+                             m, png);
+    times << records::SequenceTimeLine(i / options.fps) << "\n";
     if (!ok || !times) {
       sum.reason = "cannot write frame " + std::to_string(i) + " into " + dir;
       return sum;

@@ -9,57 +9,37 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "trailscope/trailsim/sequence_writer.h"
+#include "trailscope/records/sequence_layout.h"
+#include "trailscope/records/tum_trajectory.h"
 
 namespace trailscope::trailsim {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// Non-empty, non-comment lines of a text file, each parsed as numbers.
-std::vector<std::vector<double>> read_rows(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) throw std::runtime_error("cannot open " + p.string());
-  std::vector<std::vector<double>> rows;
-  std::string line;
-  int no = 0;
-  while (std::getline(in, line)) {
-    ++no;
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    std::vector<double> row;
-    double v;
-    while (ss >> v) row.push_back(v);
-    if (!ss.eof())
-      throw std::runtime_error(p.string() + ":" + std::to_string(no) + ": not a number");
-    if (!row.empty()) rows.push_back(row);
-  }
-  return rows;
-}
-
-}  // namespace
-
 SequenceReader::SequenceReader(const std::string& dir) : dir_(dir) {
+  using namespace records;
   const fs::path root(dir);
   if (!fs::is_directory(root)) throw std::runtime_error("not a sequence folder: " + dir);
-  camera_ = read_camera_yaml((root / "camera.yaml").string(), &distortion_);
-  for (const auto& r : read_rows(root / "times.txt")) times_.push_back(r[0]);
-  if (times_.empty()) throw std::runtime_error((root / "times.txt").string() + " lists no frames");
-  if (fs::exists(root / "groundtruth.txt")) {
-    for (const auto& r : read_rows(root / "groundtruth.txt")) {
-      if (r.size() != 8) throw std::runtime_error("groundtruth.txt: need 8 numbers a line");
+  camera_ = read_camera_yaml((root / kSequenceCameraFile).string(), &distortion_);
+  const std::string times = (root / kSequenceTimesFile).string();
+  for (const auto& r : ReadSequenceRows(times)) times_.push_back(r[0]);
+  if (times_.empty()) throw std::runtime_error(times + " lists no frames");
+  // groundtruth.txt is a TUM trajectory: the reader eval scores against (a records::ReadError,
+  // a std::runtime_error, names the file and line of a bad one).
+  const fs::path gt = root / kSequenceGroundTruthFile;
+  if (fs::exists(gt)) {
+    for (const StampedPose& p : ReadTumTrajectory(gt.string())) {
       Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-      T.translation() = Eigen::Vector3d(r[1], r[2], r[3]);
-      T.linear() = Eigen::Quaterniond(r[7], r[4], r[5], r[6]).normalized().toRotationMatrix();
+      T.translation() = p.position;
+      T.linear() = p.orientation.toRotationMatrix();
       poses_.push_back(T);
     }
     if (poses_.size() != times_.size())
       throw std::runtime_error("groundtruth.txt has " + std::to_string(poses_.size()) +
                                " poses for " + std::to_string(times_.size()) + " frames");
   }
-  if (fs::exists(root / "ground.txt")) {
-    for (const auto& r : read_rows(root / "ground.txt")) {
+  if (fs::exists(root / kSequenceGroundFile)) {
+    for (const auto& r : ReadSequenceRows((root / kSequenceGroundFile).string())) {
       if (r.size() != 7) throw std::runtime_error("ground.txt: need 7 numbers a line");
       GroundTruthPlane g;
       g.n = Eigen::Vector3d(r[1], r[2], r[3]);
@@ -72,14 +52,14 @@ SequenceReader::SequenceReader(const std::string& dir) : dir_(dir) {
       throw std::runtime_error("ground.txt has " + std::to_string(ground_.size()) + " planes for " +
                                std::to_string(times_.size()) + " frames");
   }
-  if (!fs::exists(root / "rgb" / frame_file_name(0)))
-    throw std::runtime_error("missing " + (root / "rgb" / frame_file_name(0)).string());
-  has_depth_ = fs::exists(root / "depth" / frame_file_name(0));
-  has_trail_mask_ = fs::exists(root / "trail_mask" / frame_file_name(0));
-  has_obstacle_mask_ = fs::exists(root / "obstacle_mask" / frame_file_name(0));
-  if (fs::exists(root / "scenario.yaml")) {
+  const std::string first_rgb = SequenceFramePath(dir, kSequenceRgbFolder, 0);
+  if (!fs::exists(first_rgb)) throw std::runtime_error("missing " + first_rgb);
+  has_depth_ = fs::exists(SequenceFramePath(dir, kSequenceDepthFolder, 0));
+  has_trail_mask_ = fs::exists(SequenceFramePath(dir, kSequenceTrailMaskFolder, 0));
+  has_obstacle_mask_ = fs::exists(SequenceFramePath(dir, kSequenceObstacleMaskFolder, 0));
+  if (fs::exists(root / kSequenceScenarioFile)) {
     try {
-      const YAML::Node s = YAML::LoadFile((root / "scenario.yaml").string());
+      const YAML::Node s = YAML::LoadFile((root / kSequenceScenarioFile).string());
       if (s["scenario"]) scenario_name_ = s["scenario"].as<std::string>();
       if (s["seed"]) seed_ = s["seed"].as<uint64_t>();
     } catch (const YAML::Exception& e) {
@@ -96,7 +76,7 @@ void SequenceReader::check(int i) const {
 
 std::string SequenceReader::path(const char* sub, int i) const {
   check(i);
-  return (fs::path(dir_) / sub / frame_file_name(i)).string();
+  return records::SequenceFramePath(dir_, sub, i);
 }
 
 double SequenceReader::time_s(int i) const {
@@ -107,14 +87,14 @@ double SequenceReader::time_s(int i) const {
 int64_t SequenceReader::t_ns(int i) const { return std::llround(time_s(i) * 1e9); }
 
 cv::Mat SequenceReader::load_bgr(int i) const {
-  const std::string p = path("rgb", i);
+  const std::string p = path(records::kSequenceRgbFolder, i);
   cv::Mat m = cv::imread(p, cv::IMREAD_COLOR);
   if (m.empty()) throw std::runtime_error("cannot read " + p);
   return m;
 }
 
 cv::Mat SequenceReader::load_depth_m(int i) const {
-  const std::string p = path("depth", i);
+  const std::string p = path(records::kSequenceDepthFolder, i);
   cv::Mat mm = cv::imread(p, cv::IMREAD_UNCHANGED);
   if (mm.empty() || mm.type() != CV_16U) throw std::runtime_error("cannot read 16-bit depth " + p);
   cv::Mat m;
@@ -123,14 +103,14 @@ cv::Mat SequenceReader::load_depth_m(int i) const {
 }
 
 cv::Mat SequenceReader::load_trail_mask(int i) const {
-  const std::string p = path("trail_mask", i);
+  const std::string p = path(records::kSequenceTrailMaskFolder, i);
   cv::Mat m = cv::imread(p, cv::IMREAD_GRAYSCALE);
   if (m.empty()) throw std::runtime_error("cannot read " + p);
   return m;
 }
 
 cv::Mat SequenceReader::load_obstacle_mask(int i) const {
-  const std::string p = path("obstacle_mask", i);
+  const std::string p = path(records::kSequenceObstacleMaskFolder, i);
   cv::Mat m = cv::imread(p, cv::IMREAD_GRAYSCALE);
   if (m.empty()) throw std::runtime_error("cannot read " + p);
   return m;

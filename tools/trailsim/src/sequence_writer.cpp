@@ -10,28 +10,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <thread>
 
+#include "trailscope/records/sequence_layout.h"
 #include "trailscope/trailsim/image_effects.h"
 
 namespace trailscope::trailsim {
 
 namespace fs = std::filesystem;
-
-std::string frame_file_name(int index) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%06d.png", index);
-  return buf;
-}
-
-std::string tum_line(double t_s, const Eigen::Isometry3d& T) {
-  Eigen::Quaterniond q(T.linear());
-  q.normalize();
-  if (q.w() < 0) q.coeffs() *= -1.0;  // one canonical sign
-  const Eigen::Vector3d p = T.translation();
-  char buf[256];
-  std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f", t_s, p.x(), p.y(),
-                p.z(), q.x(), q.y(), q.z(), q.w());
-  return buf;
-}
 
 namespace {
 
@@ -56,7 +40,9 @@ WriteSummary write_sequence(const World& world, const PinholeCamera& camera, int
     return sum;
   }
   std::error_code ec;
-  for (const char* sub : {"rgb", "depth", "trail_mask", "obstacle_mask"}) {
+  for (const char* sub :
+       {records::kSequenceRgbFolder, records::kSequenceDepthFolder,
+        records::kSequenceTrailMaskFolder, records::kSequenceObstacleMaskFolder}) {
     fs::create_directories(fs::path(dir) / sub, ec);
     if (ec) {
       sum.reason = "cannot create " + (fs::path(dir) / sub).string() + ": " + ec.message();
@@ -65,20 +51,19 @@ WriteSummary write_sequence(const World& world, const PinholeCamera& camera, int
   }
   const fs::path root(dir);
   {
-    std::ofstream cam(root / "camera.yaml");
+    std::ofstream cam(root / records::kSequenceCameraFile);
     cam << camera_info_yaml(camera, "trailsim");
-    std::ofstream sc(root / "scenario.yaml");
+    std::ofstream sc(root / records::kSequenceScenarioFile);
     sc << scenario_yaml(world, camera, frames);
     if (!cam || !sc) {
       sum.reason = "cannot write camera.yaml / scenario.yaml in " + dir;
       return sum;
     }
   }
-  std::ofstream times(root / "times.txt"), gt(root / "groundtruth.txt"),
-      ground(root / "ground.txt");
-  gt << "# T_world_cam (camera to world, OpenCV camera axes): t tx ty tz qx qy qz qw\n";
-  ground << "# ground plane in camera coordinates a x + b y + c z + d = 0 (unit normal up): "
-            "t a b c d pitch_rad roll_rad\n";
+  std::ofstream times(root / records::kSequenceTimesFile),
+      gt(root / records::kSequenceGroundTruthFile), ground(root / records::kSequenceGroundFile);
+  gt << records::kSequenceGroundTruthHeader << "\n";
+  ground << records::kSequenceGroundHeader << "\n";
   const Renderer renderer(world, camera);
   const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, options.png_compression};
   using Clock = std::chrono::steady_clock;
@@ -89,11 +74,13 @@ WriteSummary write_sequence(const World& world, const PinholeCamera& camera, int
     cv::Mat bgr, depth_mm, trail, obstacle;
   };
   auto write_images = [&](const Images& im) {
-    const std::string name = frame_file_name(im.index);
-    bool ok = cv::imwrite((root / "rgb" / name).string(), im.bgr, png);
-    ok = ok && cv::imwrite((root / "depth" / name).string(), im.depth_mm, png);
-    ok = ok && cv::imwrite((root / "trail_mask" / name).string(), im.trail, png);
-    ok = ok && cv::imwrite((root / "obstacle_mask" / name).string(), im.obstacle, png);
+    auto path = [&](const char* folder) {
+      return records::SequenceFramePath(dir, folder, im.index);
+    };
+    bool ok = cv::imwrite(path(records::kSequenceRgbFolder), im.bgr, png);
+    ok = ok && cv::imwrite(path(records::kSequenceDepthFolder), im.depth_mm, png);
+    ok = ok && cv::imwrite(path(records::kSequenceTrailMaskFolder), im.trail, png);
+    ok = ok && cv::imwrite(path(records::kSequenceObstacleMaskFolder), im.obstacle, png);
     return ok;
   };
   std::mutex mu;
@@ -158,14 +145,10 @@ WriteSummary write_sequence(const World& world, const PinholeCamera& camera, int
     } else {
       ok = write_images(im);
     }
-    char buf[256];
-    std::snprintf(buf, sizeof(buf), "%.6f", f.t_s);
-    times << buf << "\n";
-    gt << tum_line(f.t_s, f.T_world_cam) << "\n";
+    times << records::SequenceTimeLine(f.t_s) << "\n";
+    gt << records::SequenceGroundTruthLine(f.t_s, f.T_world_cam) << "\n";
     const GroundTruthPlane& g = f.ground;
-    std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f %.9f %.9f %.9f %.9f", f.t_s, g.n.x(), g.n.y(),
-                  g.n.z(), g.d, g.pitch_rad, g.roll_rad);
-    ground << buf << "\n";
+    ground << records::SequenceGroundLine(f.t_s, g, g.pitch_rad, g.roll_rad) << "\n";
     const auto t2 = Clock::now();
     sum.render_s += std::chrono::duration<double>(t1 - t0).count();
     if (!writer.joinable()) sum.write_s += std::chrono::duration<double>(t2 - t1).count();

@@ -1,4 +1,5 @@
-// Writes a rendered sequence in the trailsim folder layout (README.md): camera.yaml, scenario.yaml,
+// Writes a rendered sequence in the trailsim folder layout (README.md; the file names and line
+// formats are libs/records' trailscope/records/sequence_layout.h): camera.yaml, scenario.yaml,
 // times.txt, groundtruth.txt, ground.txt, rgb/, depth/, trail_mask/, obstacle_mask/.
 #pragma once
 
@@ -31,11 +32,5 @@ struct WriteSummary {
 // existing files of the layout are overwritten).
 WriteSummary write_sequence(const World& world, const PinholeCamera& camera, int frames,
                             const std::string& dir, const WriteOptions& options = {});
-
-// Six-digit frame file name: 42 -> "000042.png".
-std::string frame_file_name(int index);
-
-// Writes one pose as a TUM line `t tx ty tz qx qy qz qw`.
-std::string tum_line(double t_s, const Eigen::Isometry3d& T_world_cam);
 
 }  // namespace trailscope::trailsim
