@@ -18,7 +18,10 @@ nodes:
   - id: detector
     plugin: detector_swarm
     inputs:
-      frames: video/frames
+      # --realtime: 64 frames may wait for the detector: its first call is slow (0.2 s in replay,
+      # 0.7-1.4 s at load 8-12; later calls a few ms), and a 16-frame queue dropped frames 1-8
+      # then: docs/notes/2026-12-22-realtime-sfm.md. Replay keeps every frame.
+      frames: { from: video/frames, queue_size: 64 }
       # latest_before, not exact: the detector uses poses only with trigger: keyframes, and with exact
       # it would wait for the depth branch in --realtime. In replay the depth source has emitted this
       # frame's pose before the detector runs, so it is the same pose exact would give.

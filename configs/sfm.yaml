@@ -11,7 +11,8 @@ nodes:
     plugin: depth_sfm
     # --realtime: at most 25 frames wait for the depth source (the oldest gives way, counted in its
     # dropped), as in paper.yaml: the queue belongs to the graph, not to the depth source. Replay
-    # keeps every frame.
+    # keeps every frame. depth_sfm's bundle adjustment runs on a mapping thread in --realtime
+    # (docs/notes/2026-12-22-realtime-sfm.md).
     inputs: { frames: { from: video/frames, queue_size: 25 } }
   - id: ground
     plugin: ground_ransac
@@ -19,7 +20,10 @@ nodes:
   - id: detector
     plugin: detector_swarm
     inputs:
-      frames: video/frames
+      # --realtime: 64 frames may wait for the detector: its first call is slow (0.2 s in replay,
+      # 0.7-1.4 s at load 8-12; later calls a few ms), and a 16-frame queue dropped frames 1-8
+      # then: docs/notes/2026-12-22-realtime-sfm.md. Replay keeps every frame.
+      frames: { from: video/frames, queue_size: 64 }
       # latest_before, not exact: the detector uses poses only with trigger: keyframes, and with exact
       # it would wait for the depth branch in --realtime. In replay the depth source has emitted this
       # frame's pose before the detector runs, so it is the same pose exact would give.

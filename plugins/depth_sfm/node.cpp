@@ -1,11 +1,14 @@
 // depth_sfm node: the sparse SfM depth source (OpenGV minimal solvers + Ceres local BA) with the
 // same ports and packets as depth_lsd, so a graph swaps `plugin: depth_lsd` for `plugin: depth_sfm`
 // and nothing else changes. Keyframes are `sparse`: inverse depth at the feature pixels, NaN
-// elsewhere.
+// elsewhere. With --realtime the core's bundle adjustment runs on a mapping thread of its own
+// (SparseSfm::StartMappingThread): process() tracks, and a keyframe's revisions go out in the
+// first call after the thread is done with it (their own seq, as later revisions always do).
 #include <trailscope/option_binder.h>
 #include <trailscope/packets.h>
 #include <trailscope/plugin.h>
 
+#include <map>
 #include <memory>
 #include <opencv2/imgproc.hpp>
 
@@ -128,6 +131,7 @@ class DepthSfmNode final : public Node {
           "in the input folder");
     seed_ = ctx.seed();
     ctx_ = &ctx;
+    threaded_ = ctx.realtime();
     return trailscope::Status::Ok();
   }
 
@@ -139,6 +143,7 @@ class DepthSfmNode final : public Node {
     if (!sfm_) {
       camera_ = frame->camera;
       sfm_ = std::make_unique<SparseSfm>(options_, camera_->pinhole(), seed_);
+      if (threaded_) sfm_->StartMappingThread();
     }
     const FrameResult r = sfm_->Process(frame->grey, frame->t_ns, static_cast<int>(frame->seq));
     auto pose = std::make_shared<CameraPose>();
@@ -147,14 +152,23 @@ class DepthSfmNode final : public Node {
     if (r.pose_valid) pose->T_world_cam = r.T_world_cam;
     pose->keyframe = r.is_new_keyframe;
     out.emit(kPoses, pose);
+    // Threaded, a keyframe's first revision comes out in a later call: its colour waits here.
+    if (threaded_ && r.is_new_keyframe) colour_[frame->seq] = frame->bgr;
     for (const auto& s : r.keyframes) emit(out, s, frame.get());
     RecordStages(r.timings);
     return trailscope::Status::Ok();
   }
 
   trailscope::Status finish(Outputs& out) override {
-    if (sfm_)
-      for (const auto& s : sfm_->Finish()) emit(out, s, nullptr);
+    if (!sfm_) return trailscope::Status::Ok();
+    for (const auto& s : sfm_->Finish()) emit(out, s, nullptr);
+    if (threaded_) {
+      const MappingCounts c = sfm_->mapping_counts();
+      ctx_->log(LogLevel::kInfo, "mapping thread: " + std::to_string(c.jobs) +
+                                     " bundle adjustments, " + std::to_string(c.deferred) +
+                                     " frames waited to make a keyframe, " +
+                                     std::to_string(c.culled_tracks) + " tracks culled");
+    }
     return trailscope::Status::Ok();
   }
 
@@ -168,6 +182,13 @@ class DepthSfmNode final : public Node {
     kf->grey = s.grey, kf->idepth = s.inverse_depth, kf->idepth_var = s.variance,
     kf->camera = camera_;
     if (frame && frame->seq == s.seq) kf->bgr = frame->bgr;
+    if (threaded_ && s.revision == 0) {
+      auto it = colour_.find(s.seq);
+      if (it != colour_.end()) {
+        kf->bgr = it->second;
+        colour_.erase(colour_.begin(), std::next(it));  // older keyframes went out before
+      }
+    }
     out.emit(kKeyframes, kf);
   }
 
@@ -185,6 +206,8 @@ class DepthSfmNode final : public Node {
   NodeContext* ctx_ = nullptr;
   SfmOptions options_;
   uint64_t seed_ = 0;
+  bool threaded_ = false;              // --realtime: the core's mapping thread
+  std::map<int64_t, cv::Mat> colour_;  // threaded: keyframe frames' colour, by seq
   std::shared_ptr<const CameraModel> camera_;
   std::unique_ptr<SparseSfm> sfm_;
 };

@@ -3,11 +3,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
 #include <limits>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 #include "trailscope/depth_sfm/absolute_pose.h"
@@ -119,6 +124,15 @@ struct SparseSfm::State {
   bool has_anchor = false;
   Eigen::Isometry3d anchor_T_world_cam = Eigen::Isometry3d::Identity();
   double anchor_scale = 1.0;
+
+  // The mapping thread (null inline) and what the tracking side keeps of it.
+  SparseSfm::Mapper* mapper = nullptr;
+  int T_cw_last_seq = -1;  // frame whose pose T_cw_last is
+  MappingCounts counts;
+  std::vector<KeyframeSnapshot> pending;  // taken back by StopMappingThread, not yet returned
+  bool MappingBusy() const;
+  void SubmitMapping(int kf_seq);
+  void TakeMapping(bool wait, std::vector<KeyframeSnapshot>* out, StageTimings* timings);
 
   // ---------------------------------------------------------------------------------------------
   void StartReference(const cv::Mat& image, int seq, int64_t t_ns) {
@@ -458,8 +472,9 @@ struct SparseSfm::State {
     }
     tracks = std::move(keep);
     AddNewTracks(image, kid);
+    if (mapper) SubmitMapping(seq);  // bundle adjustment, culling, snapshots on the thread
     *mapping_ms += MsSince(t0);
-    LocalBundleAdjustment(&res->keyframes, ba_ms, &res->timings.snapshot_ms);
+    if (!mapper) LocalBundleAdjustment(&res->keyframes, ba_ms, &res->timings.snapshot_ms);
     tracked_at_last_kf = 0;
     for (const Track& t : tracks) tracked_at_last_kf += t.point >= 0;
     frames_since_kf = 0;
@@ -570,10 +585,13 @@ struct SparseSfm::State {
     tracks = std::move(keep);
     const auto t0 = Clock::now();
     AddNewTracks(image, cid);
+    if (mapper) SubmitMapping(seq);  // the two keyframes' first bundle adjustment on the thread
     res->timings.mapping_ms += MsSince(t0);
     T_cw_last = T_cw_cur;
+    T_cw_last_seq = seq;
     velocity = Eigen::Isometry3d::Identity();
-    LocalBundleAdjustment(&res->keyframes, &res->timings.ba_ms, &res->timings.snapshot_ms);
+    if (!mapper)
+      LocalBundleAdjustment(&res->keyframes, &res->timings.ba_ms, &res->timings.snapshot_ms);
     tracked_at_last_kf = 0;
     for (const Track& t : tracks) tracked_at_last_kf += t.point >= 0;
     frames_since_kf = 0;
@@ -612,6 +630,7 @@ struct SparseSfm::State {
       const bool nothing_left = static_cast<int>(tracks.size()) < opt.init.min_tracks;
       if (lost_count >= opt.map.reinit_after_lost_frames || nothing_left) {
         why << "; map " << map_id << " closed, re-initialising";
+        TakeMapping(/*wait=*/true, &res->keyframes, &res->timings);  // the map to close
         ResetMap(&res->keyframes);
         StartReference(image, seq, t_ns);
       }
@@ -638,6 +657,7 @@ struct SparseSfm::State {
     const Eigen::Isometry3d T_cw = ap.T_world_cam.inverse();
     velocity = T_cw * T_cw_last.inverse();
     T_cw_last = T_cw;
+    T_cw_last_seq = seq;
     res->state = TrackingState::kOk;
     res->pose_valid = true;
     res->reason = "ok";
@@ -668,12 +688,153 @@ struct SparseSfm::State {
       else if (ko.max_frames_between > 0 && frames_since_kf >= ko.max_frames_between)
         why_kf = "interval";
     }
-    if (why_kf) {
+    if (why_kf && MappingBusy()) {
+      ++counts.deferred;  // asked again at the next frame
+      res->reason = std::string("ok, keyframe (") + why_kf + ") waits for the mapping thread";
+    } else if (why_kf) {
       MakeKeyframe(image, seq, t_ns, T_cw, res, &res->timings.mapping_ms, &res->timings.ba_ms);
       res->reason = std::string("ok, keyframe (") + why_kf + ")";
     }
   }
 };
+
+// -----------------------------------------------------------------------------------------------
+// The mapping thread: a keyframe's local bundle adjustment, culling, revisions and retirement on a
+// copy of the map (State::LocalBundleAdjustment on a State of its own, without tracks), so
+// tracking goes on against the map it has meanwhile. The copy costs far less than the bundle
+// adjustment and the snapshots (docs/notes/2026-12-22-realtime-sfm.md).
+struct SparseSfm::Mapper {
+  struct Job {
+    std::map<int64_t, Keyframe> keyframes;
+    std::map<int64_t, MapPoint> points;
+    int map_id = 0;
+    int kf_seq = 0;  // the frame that made the newest keyframe
+  };
+  struct Result {
+    std::map<int64_t, Keyframe> keyframes;
+    std::map<int64_t, MapPoint> points;
+    std::vector<KeyframeSnapshot> snapshots;
+    double ba_ms = 0, snapshot_ms = 0;
+    int kf_seq = 0;
+    std::exception_ptr error;
+  };
+
+  Mapper(const SfmOptions& o, const PinholeCamera& k, std::function<void()> before)
+      : work(o, k, 0), before_job(std::move(before)) {
+    thread = std::thread([this] { Loop(); });
+  }
+  ~Mapper() {
+    {
+      std::lock_guard<std::mutex> lock(m);
+      stop = true;
+    }
+    cv.notify_all();
+    thread.join();
+  }
+
+  void Loop() {
+    std::unique_lock<std::mutex> lock(m);
+    for (;;) {
+      cv.wait(lock, [&] { return stop || job.has_value(); });
+      if (!job) return;  // stopped with nothing left to do
+      Job j = std::move(*job);
+      job.reset();
+      lock.unlock();
+      Result r = Run(std::move(j));
+      lock.lock();
+      result = std::move(r);
+      cv.notify_all();
+    }
+  }
+
+  Result Run(Job j) {
+    if (before_job) before_job();
+    Result r;
+    r.kf_seq = j.kf_seq;
+    try {
+      work.keyframes = std::move(j.keyframes);
+      work.points = std::move(j.points);
+      work.map_id = j.map_id;
+      work.tracks.clear();  // tracking's; CullPoints only drops points here
+      work.LocalBundleAdjustment(&r.snapshots, &r.ba_ms, &r.snapshot_ms);
+      r.keyframes = std::move(work.keyframes);
+      r.points = std::move(work.points);
+    } catch (...) {
+      r.error = std::current_exception();
+    }
+    return r;
+  }
+
+  State work;  // the thread's: only keyframes, points and map_id are used
+  std::function<void()> before_job;
+  std::mutex m;
+  std::condition_variable cv;
+  bool stop = false;
+  std::optional<Job> job;        // handed over, not started
+  std::optional<Result> result;  // done, not taken back
+  bool in_flight = false;        // from SubmitMapping until TakeMapping (tracking side only)
+  std::thread thread;
+};
+
+bool SparseSfm::State::MappingBusy() const { return mapper && mapper->in_flight; }
+
+void SparseSfm::State::SubmitMapping(int kf_seq) {
+  Mapper::Job j;
+  j.keyframes = keyframes;  // the grey images are shared, never written
+  j.points = points;
+  j.map_id = map_id;
+  j.kf_seq = kf_seq;
+  {
+    std::lock_guard<std::mutex> lock(mapper->m);
+    mapper->job = std::move(j);
+  }
+  mapper->in_flight = true;
+  mapper->cv.notify_all();
+  ++counts.jobs;
+}
+
+// Takes the thread's map back: the adjusted keyframes and points replace tracking's copy; tracks
+// whose point was culled are dropped, as inline. If no frame has been posed since the keyframe,
+// the last pose becomes the adjusted keyframe's, as inline; otherwise tracking keeps its own.
+void SparseSfm::State::TakeMapping(bool wait, std::vector<KeyframeSnapshot>* out,
+                                   StageTimings* timings) {
+  if (!mapper || !mapper->in_flight) return;
+  std::optional<Mapper::Result> r;
+  {
+    std::unique_lock<std::mutex> lock(mapper->m);
+    if (wait) mapper->cv.wait(lock, [&] { return mapper->result.has_value(); });
+    if (!mapper->result) return;
+    r = std::move(mapper->result);
+    mapper->result.reset();
+  }
+  mapper->in_flight = false;
+  if (r->error) std::rethrow_exception(r->error);
+  keyframes = std::move(r->keyframes);
+  points = std::move(r->points);
+  for (auto& [pid, p] : points) p.track = -1;  // relinked from the live tracks
+  std::vector<Track> keep;
+  keep.reserve(tracks.size());
+  int dropped = 0;
+  for (Track& t : tracks) {
+    if (t.point >= 0) {
+      auto it = points.find(t.point);
+      if (it == points.end()) {
+        ++dropped;
+        continue;
+      }
+      it->second.track = t.id;
+    }
+    keep.push_back(std::move(t));
+  }
+  tracks = std::move(keep);
+  counts.culled_tracks += dropped;
+  tracked_at_last_kf = std::max(0, tracked_at_last_kf - dropped);
+  if (T_cw_last_seq == r->kf_seq && !keyframes.empty())
+    T_cw_last = keyframes.rbegin()->second.T_cam_world();
+  for (KeyframeSnapshot& k : r->snapshots) out->push_back(std::move(k));
+  timings->ba_ms += r->ba_ms;
+  timings->snapshot_ms += r->snapshot_ms;
+}
 
 // -----------------------------------------------------------------------------------------------
 SparseSfm::SparseSfm(const SfmOptions& options, const PinholeCamera& intrinsics, uint64_t seed) {
@@ -700,6 +861,8 @@ FrameResult SparseSfm::Process(const cv::Mat& grey, int64_t t_ns, int seq) {
   FrameResult res;
   res.seq = seq;
   res.t_ns = t_ns;
+  if (!s.pending.empty()) res.keyframes = std::move(s.pending), s.pending.clear();
+  s.TakeMapping(/*wait=*/false, &res.keyframes, &res.timings);
   const cv::Mat image = grey.clone();  // keyframes keep it; the caller may reuse its buffer
   auto t0 = Clock::now();
   Pyramid pyr = s.tracker.BuildPyramid(image);
@@ -730,10 +893,35 @@ FrameResult SparseSfm::Process(const cv::Mat& grey, int64_t t_ns, int seq) {
 }
 
 std::vector<KeyframeSnapshot> SparseSfm::Finish() {
-  std::vector<KeyframeSnapshot> out;
+  StopMappingThread();
+  std::vector<KeyframeSnapshot> out = std::move(s_->pending);
+  s_->pending.clear();
   for (auto& [id, kf] : s_->keyframes) s_->MaybeEmit(kf, /*final=*/true, &out);
   return out;
 }
+
+void SparseSfm::StartMappingThread(std::function<void()> before_job) {
+  if (m_) throw std::logic_error("SparseSfm: the mapping thread already runs");
+  m_ = std::make_unique<Mapper>(s_->opt, s_->K, std::move(before_job));
+  s_->mapper = m_.get();
+  s_->counts = MappingCounts();
+}
+
+void SparseSfm::StopMappingThread() {
+  if (!m_) return;
+  StageTimings unused;
+  s_->TakeMapping(/*wait=*/true, &s_->pending, &unused);
+  s_->mapper = nullptr;
+  m_.reset();  // joins
+}
+
+void SparseSfm::WaitUntilMapped() {
+  if (!m_ || !m_->in_flight) return;
+  std::unique_lock<std::mutex> lock(m_->m);
+  m_->cv.wait(lock, [&] { return m_->result.has_value(); });
+}
+
+MappingCounts SparseSfm::mapping_counts() const { return s_->counts; }
 
 int SparseSfm::NumKeyframes() const { return static_cast<int>(s_->keyframes.size()); }
 int SparseSfm::NumMapPoints() const { return static_cast<int>(s_->points.size()); }

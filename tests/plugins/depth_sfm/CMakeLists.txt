@@ -6,6 +6,7 @@ set(SFM_TESTS
     absolute_pose_test
     bundle_adjustment_test
     sparse_sfm_test
+    mapping_thread_test
     sparse_sfm_robustness_test
     edge_test
     sparse_sfm_datasets_test
@@ -26,4 +27,4 @@ target_link_libraries(sfm_real_diag PRIVATE trailscope_sfm_core trailscope_eval 
 target_include_directories(sfm_real_diag PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 target_link_libraries(sfm_real_video_test PRIVATE trailscope_sim trailscope_core)
 target_include_directories(sfm_real_video_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
-trailscope_add_node_test(depth_sfm)
+trailscope_add_node_test(depth_sfm trailscope_sfm_core)  # the corridor flight's camera type

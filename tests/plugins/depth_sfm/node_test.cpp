@@ -5,7 +5,11 @@
 #include <trailscope/packets.h>
 #include <trailscope/testing/node_harness.h>
 
+#include <map>
+#include <opencv2/core.hpp>
 #include <string>
+
+#include "synthetic_flight.h"
 
 namespace trailscope {
 namespace {
@@ -83,6 +87,54 @@ TEST(DepthSfmNode, EveryFrameGetsAPoseStampedWithIt) {
     ASSERT_NE(kf->camera, nullptr);
     EXPECT_EQ(kf->idepth.size(), kf->idepth_var.size());
   }
+}
+
+// --realtime: bundle adjustment on the core's mapping thread. A keyframe's revisions come out in
+// later calls, in order, each keyframe ends final, and a keyframe frame's colour still rides on
+// its first revision (the node keeps it until then).
+TEST(DepthSfmNode, RealtimeKeyframesComeLaterInOrderWithTheirColour) {
+  constexpr int kFrames = 60;
+  const auto grey = depth_sfm::testing::RenderFlightGrey(depth_sfm::testing::CorridorFlight(150));
+  const auto k = depth_sfm::testing::Pinhole();
+  auto cam = std::make_shared<CameraModel>(*Camera(k.width, k.height));
+  cam->fx = k.fx, cam->fy = k.fy, cam->cx = k.cx, cam->cy = k.cy;
+  auto h = NodeHarness::FromPlugin(PLUGIN_FILE);
+  h.SetCamera(cam);
+  h.SetRealtime(true);
+  ASSERT_TRUE(h.Configure().ok());
+  for (int64_t i = 0; i < kFrames; ++i) {
+    auto f = NodeHarness::Make<Frame>(i, i * 20 * kMs);
+    f->grey = grey[i];
+    cv::Mat channels[] = {f->grey, f->grey, f->grey};
+    cv::merge(channels, 3, f->bgr);
+    f->camera = cam;
+    ASSERT_TRUE(h.Push("frames", f).ok()) << "frame " << i;
+  }
+  ASSERT_TRUE(h.Finish().ok());
+  const auto poses = h.EmittedAs<CameraPose>("poses");
+  ASSERT_EQ(poses.size(), static_cast<size_t>(kFrames));
+  std::map<int64_t, int> revision;
+  std::map<int64_t, bool> final;
+  std::map<int64_t, bool> coloured_first;  // by seq
+  for (const auto& kf : h.EmittedAs<Keyframe>("keyframes")) {
+    auto it = revision.find(kf->id);
+    EXPECT_EQ(kf->revision, it == revision.end() ? 0 : it->second + 1) << "keyframe " << kf->id;
+    EXPECT_FALSE(final[kf->id]) << "after final, keyframe " << kf->id;
+    revision[kf->id] = kf->revision, final[kf->id] = kf->final;
+    if (kf->revision == 0) coloured_first[kf->seq] = !kf->bgr.empty();
+  }
+  for (const auto& [id, f] : final) EXPECT_TRUE(f) << "keyframe " << id << " never final";
+  int made = 0;
+  for (const auto& p : poses) {
+    if (!p->keyframe) continue;
+    ++made;
+    ASSERT_TRUE(coloured_first.count(p->seq)) << "no keyframe from frame " << p->seq;
+    EXPECT_TRUE(coloured_first[p->seq]) << "keyframe of frame " << p->seq << " without colour";
+  }
+  EXPECT_GE(made, 3);
+  bool logged = false;
+  for (const auto& l : h.logs()) logged |= l.message.find("mapping thread:") != std::string::npos;
+  EXPECT_TRUE(logged);
 }
 
 }  // namespace

@@ -47,6 +47,13 @@ struct StageTimings {
   double total_ms = 0;
 };
 
+// SparseSfm's mapping thread, counted since StartMappingThread().
+struct MappingCounts {
+  int64_t jobs = 0;           // bundle adjustments (with culling and snapshots) run on the thread
+  int64_t deferred = 0;       // frames that wanted a keyframe while the thread was busy
+  int64_t culled_tracks = 0;  // live tracks dropped when a job's map came back (points culled)
+};
+
 struct FrameResult {
   int seq = 0;
   int64_t t_ns = 0;
