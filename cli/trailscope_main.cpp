@@ -69,6 +69,9 @@ options:
   --bag FILE         also write the results into a ROS bag (the sink_rosbag plugin, built with ROS)
   --realtime         pace the input like a camera; slow nodes on their own threads; drops counted
   --profile          add each node's internal stages (calls, mean and total ms) to summary.json
+  --check-packets    hold every emitted packet against its role's invariants (docs/roles.md); the
+                     first broken one fails the run, naming node, packet and invariant (also on with
+                     TRAILSCOPE_CHECK_PACKETS=1, which ctest sets for every test)
   --threads N        library threads for the nodes' parallel loops (default 1 in replay, the
                      machine's cores with --realtime); replay outputs are the same for every N
   --quiet            no progress line, warnings and errors only
@@ -151,6 +154,7 @@ struct Args {
   bool realtime = false, quiet = false, verbose = false, help = false;
   int threads = 0;  // 0: the default (RunOptions::threads)
   bool profile = false;
+  bool check_packets = false;
   std::string error;
 };
 
@@ -214,6 +218,8 @@ Args parse(int argc, char** argv) {
       a.realtime = true;
     else if (s == "--profile")
       a.profile = true;
+    else if (s == "--check-packets")
+      a.check_packets = true;
     else if (s == "--threads") {
       const std::string v = value("--threads");
       char* end = nullptr;
@@ -358,6 +364,7 @@ int cmd_validate_or_run(Args a, bool run) {
   opt.realtime = a.realtime;
   opt.threads = a.threads;
   opt.profile = a.profile;
+  opt.check_packets = a.check_packets;  // or TRAILSCOPE_CHECK_PACKETS=1 (runner.h)
   opt.progress = !a.quiet;
   opt.stop = &stop_signal();
   const std::string out_dir = graph.variables["output"];

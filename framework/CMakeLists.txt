@@ -16,6 +16,7 @@ add_library(trailscope_core SHARED
   src/runner.cpp
   src/sequence_formats.cpp
   src/stop_signals.cpp
+  src/packet_check.cpp
   src/sync_policy.cpp
   src/builtin/frame_sequence.cpp
   src/builtin/png_decoder.cpp

@@ -6,3 +6,10 @@ add_subdirectory(integration)
 if(TRAILSCOPE_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Every run a test makes, in-process or through `trailscope`, checks the packets its nodes emit
+# (issue 17: --check-packets "on in the tests"; framework/include/trailscope/host/packet_check.h).
+# ctest reads this file before it runs any test, so the variable reaches every test process.
+file(WRITE "${CMAKE_BINARY_DIR}/check_packets_in_tests.cmake" "set(ENV{TRAILSCOPE_CHECK_PACKETS} 1)\n")
+set_property(DIRECTORY "${PROJECT_SOURCE_DIR}" APPEND PROPERTY TEST_INCLUDE_FILES
+             "${CMAKE_BINARY_DIR}/check_packets_in_tests.cmake")

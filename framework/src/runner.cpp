@@ -2,6 +2,7 @@
 #include <trailscope/host/framework_access.h>
 #include <trailscope/host/log.h>
 #include <trailscope/host/output_file.h>
+#include <trailscope/host/packet_check.h>
 #include <trailscope/host/runner.h>
 #include <trailscope/host/sync_policy.h>
 #include <trailscope/packets.h>
@@ -14,6 +15,7 @@
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <mutex>
@@ -131,6 +133,7 @@ struct Runner::Impl {
     bool busy = false;  // in process() (guarded by graph_mutex)
     int64_t busy_seq = -1;
     size_t capacity = 0;
+    PacketChecker checker;    // --check-packets (guarded by graph_mutex, as deliver() is)
     int64_t source_seq = -1;  // sources: the last frame handed to the graph (or dropped)
     bool source_ended = false;
   };
@@ -199,6 +202,15 @@ struct Runner::Impl {
         host::log_error(who(i) + " emitted " + packet->type_key() + " on port '" + port +
                         "', which its contract does not declare with that type; dropped");
         continue;
+      }
+      if (options.check_packets) {
+        // A packet its consumers cannot use stops the run here, named, instead of being ignored
+        // downstream (packet_check.h).
+        if (const std::string broken = nodes[i].checker.Check(*packet); !broken.empty()) {
+          set_fatal(PacketCheckMessage(nodes[i].plan->id, nodes[i].plan->node_class, port, *packet,
+                                       broken));
+          continue;
+        }
       }
       packet->available_seq = avail;
       if (auto kf = dynamic_cast<const Keyframe*>(packet.get()); kf && kf->revision == 0)
@@ -519,6 +531,10 @@ std::map<std::string, double> Context::frame_timings(int64_t seq) const {
 Runner::Runner(ValidatedGraph graph, RunOptions options) : impl_(std::make_unique<Impl>()) {
   impl_->graph = std::move(graph);
   impl_->options = std::move(options);
+  // The environment switch puts every run of a test suite under the check, in-process or through
+  // the command line, without editing each one (the tests' CTestTestfile sets it).
+  const char* check_env = std::getenv("TRAILSCOPE_CHECK_PACKETS");
+  if (check_env && std::string(check_env) == "1") impl_->options.check_packets = true;
 }
 Runner::~Runner() = default;
 

@@ -223,11 +223,15 @@ class GroundRansacNode final : public Node {
     bool keyframe_here = false;
     // Only the newest revision of each keyframe in the queue matters (a newer one replaces an
     // older).
+    // A keyframe it cannot use gets a ground estimate that says why (valid: false), not silence.
     std::map<int64_t, std::shared_ptr<const trailscope::Keyframe>> newest;
-    for (const auto& kf : in.queue(kKeyframes))
-      if (kf->camera && !kf->idepth.empty() &&
-          (!newest.count(kf->id) || newest[kf->id]->revision <= kf->revision))
-        newest[kf->id] = kf;
+    for (const auto& kf : in.queue(kKeyframes)) {
+      if (const std::string why = Unusable(*kf); !why.empty()) {
+        report_unusable(out, *kf, why);
+        continue;
+      }
+      if (!newest.count(kf->id) || newest[kf->id]->revision <= kf->revision) newest[kf->id] = kf;
+    }
     // --realtime: at most one segmentation a call, of the newest keyframe that needs one; the
     // others only refresh their points (a call that segmented every keyframe queued behind a slow
     // depth source took seconds, and its masks came out late; replay segments them all).
@@ -282,6 +286,29 @@ class GroundRansacNode final : public Node {
   }
 
  private:
+  // Why the core cannot take this keyframe (docs/roles.md, "Writing a depth source"), or "".
+  static std::string Unusable(const trailscope::Keyframe& kf) {
+    if (!kf.camera) return "it has no camera (Keyframe::camera is null)";
+    if (kf.idepth.empty()) return "it has no inverse depth (Keyframe::idepth is empty)";
+    KeyframeView view;
+    view.inverse_depth = kf.idepth, view.variance = kf.idepth_var;
+    view.camera = kf.camera->pinhole(), view.T_world_cam = to_core(kf.T_world_cam);
+    std::string why;
+    return view.IsValid(&why) ? "" : why;
+  }
+
+  // The keyframe's ground estimate says valid: false with the reason; the run log says it once,
+  // for the first such keyframe (a depth source that breaks the role usually breaks it on all).
+  void report_unusable(Outputs& out, const trailscope::Keyframe& kf, const std::string& why) {
+    const std::string reason = "keyframe " + std::to_string(kf.id) + " cannot be used: " + why;
+    emit_ground(out, kf, false, reason, GroundPlane{}, CameraAttitude{}, 0);
+    if (ctx_ != nullptr && !warned_unusable_)
+      ctx_->log(LogLevel::kWarning, reason + " (frame " + std::to_string(kf.seq) +
+                                        "; later unusable keyframes are not logged, their ground "
+                                        "estimates say why)");
+    warned_unusable_ = true;
+  }
+
   // A keyframe is segmented when it is new, final, or revised enough since it was last segmented;
   // otherwise only its points in the accumulator are refreshed.
   bool NeedsSegmentation(const trailscope::Keyframe& kf) const {
@@ -354,6 +381,7 @@ class GroundRansacNode final : public Node {
   std::map<int64_t, std::pair<int64_t, int64_t>> kf_times_;  // keyframe id -> (seq, t_ns)
   std::map<int64_t, int> segmented_revision_;  // keyframe id -> revision last segmented
   int segment_every_revisions_ = 5;
+  bool warned_unusable_ = false;
 };
 
 }  // namespace

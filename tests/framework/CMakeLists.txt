@@ -46,7 +46,8 @@ foreach(spec abi_1_0:abi_1_0:RESOLVED abi_1_0_unresolved:abi_1_0:UNRESOLVED abi_
   list(APPEND broken_plugins trailscope_frozen_${name})
 endforeach()
 
-set(framework_tests back_edge_test camera_test graph_validation_test loader_test replay_test realtime_test bad_input_test cli_test option_binder_test reliability_test)
+set(framework_tests back_edge_test camera_test graph_validation_test loader_test replay_test realtime_test bad_input_test cli_test option_binder_test reliability_test
+    packet_check_test)
 foreach(t ${framework_tests})
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE trailscope_core trailscope_records trailscope_test_common opencv_imgcodecs opencv_videoio opencv_imgproc opencv_calib3d)
@@ -90,3 +91,5 @@ add_test(NAME sdk_install_and_template_plugin
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/sdk_test -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk_install_test.cmake)
 set_tests_properties(sdk_install_and_template_plugin PROPERTIES LABELS framework TIMEOUT 600)
+# The packet check's test drives the node harness too.
+target_link_libraries(packet_check_test PRIVATE trailscope::testing)

@@ -33,7 +33,7 @@ TEST(Loader, GoodPluginLoadsWithItsNodeClasses) {
   EXPECT_EQ(p->licence, "MIT");
   EXPECT_EQ(p->abi_major, uint32_t{TRAILSCOPE_ABI_MAJOR});
   EXPECT_EQ(p->fingerprint, host_fingerprint());
-  ASSERT_EQ(p->classes.size(), 8u);
+  ASSERT_EQ(p->classes.size(), 9u);
   EXPECT_TRUE(p->find_class("feedback_source")->contract.is_source());  // inputs, no trigger
   EXPECT_NE(p->find_class("joiner"), nullptr);
   EXPECT_NE(p->find_class("random_estimator"), nullptr);

@@ -1,5 +1,5 @@
-# Installs the SDK into a scratch prefix, builds examples/plugin_template against it out of tree, and
-# loads the result with the installed command line.
+# Installs the SDK into a scratch prefix, builds examples/plugin_template and examples/flat_ground_depth
+# against it out of tree, and loads and runs them with the installed command line.
 file(REMOVE_RECURSE "${WORK_DIR}")
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -78,4 +78,67 @@ string(REGEX REPLACE "[ \n]+" " " flat "${out}${err}")  # CMake wraps its error 
 if(rc EQUAL 0 OR NOT flat MATCHES "CMAKE_CXX_STANDARD is 20, but a trailscope plugin is built as C\\+\\+17")
   message(FATAL_ERROR "CMAKE_CXX_STANDARD=20 was not refused with its reason (${rc}):\n${out}\n${err}")
 endif()
-message(STATUS "template plugin built against the installed SDK and loaded: ok")
+
+# The second example, a minimal depth source (examples/flat_ground_depth), built out of tree the same
+# way, with its harness test, then swapped into configs/paper.yaml by changing the depth node's
+# plugin: line and its params: block only (README, "Writing a depth source").
+run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/flat_ground_depth" -B "${WORK_DIR}/flat"
+    -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release)
+run(${CMAKE_COMMAND} --build "${WORK_DIR}/flat" -j2)
+if(NOT EXISTS "${WORK_DIR}/flat/flat_ground_depth_test")
+  message(FATAL_ERROR "the depth example's harness test was not built (GoogleTest not found?)")
+endif()
+run("${WORK_DIR}/flat/flat_ground_depth_test")
+file(READ "${SOURCE_DIR}/configs/paper.yaml" paper)
+set(swapped "${paper}")
+string(REPLACE "    plugin: depth_lsd\n" "    plugin: flat_ground_depth\n" swapped "${swapped}")
+string(REPLACE "    params: { initialization: two_view }\n"
+               "    params: { camera_height_m: 2.5, pitch_deg: 24 }\n" swapped "${swapped}")
+string(REGEX MATCHALL "\n    (plugin|params): [^\n]*" before "${paper}")
+string(REGEX MATCHALL "\n    (plugin|params): [^\n]*" after "${swapped}")
+list(REMOVE_ITEM after ${before})
+list(LENGTH after changed)
+if(NOT changed EQUAL 2)  # exactly the depth node's plugin: and params: lines
+  message(FATAL_ERROR "configs/paper.yaml's depth node no longer has the lines 'plugin: depth_lsd' "
+          "and 'params: { initialization: two_view }' this test swaps:\n${after}")
+endif()
+file(WRITE "${WORK_DIR}/paper_flat_ground.yaml" "${swapped}")
+# A 30-frame trailsim flight (its camera 2.5 m up, pitched 24 degrees down: trailsim's defaults,
+# which the swapped params state; the node reads no ground truth).
+set(frames 30)
+run("${BUILD_DIR}/bin/trailscope-sim" --scenario straight --frames ${frames} --seed 1 --size 320x240
+    --output "${WORK_DIR}/seq")
+run("${WORK_DIR}/prefix/bin/trailscope" validate "${WORK_DIR}/paper_flat_ground.yaml"
+    --plugin-path "${WORK_DIR}/flat" --input "${WORK_DIR}/seq")
+run("${WORK_DIR}/prefix/bin/trailscope" run "${WORK_DIR}/paper_flat_ground.yaml" --plugin-path
+    "${WORK_DIR}/flat" --input "${WORK_DIR}/seq" --output "${WORK_DIR}/flat_run" --quiet
+    --set out.overlay=false)
+# ground_ransac finds a valid plane, fresh on its frame (age 0), on at least half the frames, and it
+# is the modelled one: pitch within 2 degrees of 24.
+file(STRINGS "${WORK_DIR}/flat_run/frames.jsonl" lines)
+set(valid 0)
+set(pitch_ok 0)
+foreach(line IN LISTS lines)
+  string(JSON ground ERROR_VARIABLE no_ground GET "${line}" ground)
+  if(no_ground OR ground STREQUAL "null" OR ground STREQUAL "")
+    continue()
+  endif()
+  string(JSON ok GET "${ground}" valid)
+  string(JSON age GET "${ground}" age_frames)
+  if(ok AND age EQUAL 0)
+    math(EXPR valid "${valid} + 1")
+    string(JSON pitch GET "${ground}" pitch_rad)
+    if(pitch GREATER 0.3840 AND pitch LESS 0.4538)  # 22 and 26 degrees
+      math(EXPR pitch_ok "${pitch_ok} + 1")
+    endif()
+  endif()
+endforeach()
+list(LENGTH lines total)
+math(EXPR half "${frames} / 2")
+message(STATUS "flat_ground_depth in paper.yaml: ${valid} of ${total} frames with a valid fresh "
+        "ground plane, ${pitch_ok} of them with pitch 22-26 degrees")
+if(NOT total EQUAL frames OR valid LESS half OR NOT pitch_ok EQUAL valid)
+  message(FATAL_ERROR "flat_ground_depth swapped into paper.yaml: ${valid} valid ground planes "
+          "(${pitch_ok} at the modelled pitch) in ${total} frames; expected at least ${half} of ${frames}")
+endif()
+message(STATUS "template plugin and depth example built against the installed SDK and run: ok")

@@ -1,5 +1,11 @@
 // The packet types of the trailscope graph (architecture.md, "Data on the wire"). Images use OpenCV
 // axes: u column, v row, (0, 0) the centre of the top-left pixel. Poses are T_world_cam.
+//
+// Role contracts (docs/roles.md: "Writing a depth source / a detector / a ground stage"): beside
+// each field, who reads it and what is mandatory. `trailscope run --check-packets`, the node
+// harness and every test run hold each emitted packet to the mandatory rules (host/packet_check.h).
+// Every packet: seq >= 0, the frame it describes (emit from process() stamps the trigger's when
+// unset).
 #pragma once
 
 #include <trailscope/camera.h>
@@ -31,54 +37,84 @@ struct Frame : Packet {
 // (trailscope/types/). to_string() is the SDK's spelling of their ToString().
 const char* to_string(TrackingState s);
 
+// A depth source's `poses`: mandatory on EVERY frame, tracked or not (ground_ransac takes them with
+// sync: exact; a frame without its pose gets no re-projected ground or obstacles).
 struct CameraPose : Packet {
   TRAILSCOPE_PACKET_TYPE("trailscope.CameraPose/1")
   ~CameraPose() override;
+  // World <- this frame's camera. When tracking is ok: finite, unit q, s > 0 (ground_ransac
+  // re-projects with it; sink_run writes trajectory.txt).
   Sim3 T_world_cam;
+  // ok only when T_world_cam is an estimate (ground_ransac, sink_run, eval's tracking loss).
   TrackingState tracking = TrackingState::kInitializing;
-  bool keyframe = false;  // the depth source made a new keyframe at this frame
-  std::string reason;     // why lost / initializing, empty when ok
+  bool keyframe = false;  // a new keyframe at this frame (detector_swarm with trigger: keyframes)
+  std::string reason;     // why lost / initializing (should be set then), empty when ok
 };
 
 const char* to_string(DepthDensity d);
 
+// A depth source's `keyframes`: each keyframe when made (revision 0) and again as its depth
+// improves (same id, revision + 1), the last with final. Read by ground_ransac and sink_run.
 struct Keyframe : Packet {
   TRAILSCOPE_PACKET_TYPE("trailscope.Keyframe/1")
   ~Keyframe() override;
-  int64_t id = -1;  // keyframe id, unique within a run of one depth source
-  int revision =
-      0;  // grows as the keyframe's depth keeps improving; ground_ransac keeps the latest
+  int64_t id = -1;  // >= 0, unique within the run, increasing with time
+  // >= 0; never goes down for one id, none after the final one. ground_ransac keeps the newest and
+  // segments new, final and every segment_every_revisions-th revision.
+  int revision = 0;
   bool final = false;  // no further revisions will come
+  // World <- keyframe camera, the same world and scale as the poses; finite, unit q, s > 0.
+  // ground_ransac accumulates the last keyframes_in_union keyframes in the world with it.
   Sim3 T_world_cam;
+  // dense only when missing depth means nothing in range (ground_ransac may then clear obstacle
+  // footprints there); semi_dense gets ground_ransac's neighbour-support test.
   DepthDensity density = DepthDensity::kSemiDense;
-  cv::Mat bgr;  // the keyframe's image (may be empty for grey-only sources)
-  cv::Mat grey;
-  cv::Mat idepth;      // CV_32F, inverse depth in map units; NaN = no estimate
-  cv::Mat idepth_var;  // CV_32F, variance of idepth; NaN = no estimate
+  cv::Mat bgr;   // optional: CV_8UC3 of idepth's size, the keyframe's image
+  cv::Mat grey;  // optional: CV_8UC1 of idepth's size
+  // Mandatory: CV_32FC1 at exactly the camera's width x height; 1/z along the optical axis in
+  // 1/map units (any scale for a monocular map); NaN (or <= 0, or inf) = no estimate.
+  cv::Mat idepth;
+  // Optional: empty (unknown, every estimate accepted) or CV_32FC1 of idepth's size, the variance
+  // of idepth in (1/map units)^2; NaN or < 0 rejects that pixel (ground_ransac's variance test).
+  cv::Mat idepth_var;
+  // Mandatory and valid: the intrinsics of idepth's image (scale the frame's camera when working
+  // at another size). A keyframe without one gets ground_ransac's valid: false with the reason.
   std::shared_ptr<const CameraModel> camera;
   int points() const;       // number of pixels with an estimate
   double coverage() const;  // points / pixels
 };
 
+// A ground stage's `ground`: at least one for every keyframe it processes (valid or not), and
+// on the frames it carries a plane to. Read by detector_swarm, validator, controller_trail and
+// sink_run; when valid is false only `reason` means anything.
 struct GroundEstimate : Packet {
   TRAILSCOPE_PACKET_TYPE("trailscope.GroundEstimate/1")
   ~GroundEstimate() override;
-  int64_t keyframe_id = -1;
+  int64_t keyframe_id = -1;  // the keyframe whose data made it
   bool valid = false;
-  std::string reason;  // why not valid
-  GroundPlane plane;   // n·X + d = 0 in the camera coordinates of this frame, n up, unit
-  double pitch_rad = 0, roll_rad = 0;  // conventions.md: β = asin(−n_z), ρ = atan2(n_x, −n_y)
-  double horizon_row = 0;              // may lie outside the image
+  std::string reason;  // mandatory when not valid: why (sink_run writes it to frames.jsonl)
+  // n·X + d = 0 in the camera coordinates of this frame, n up and unit, d in map units; finite
+  // when valid (controller_trail's pitch, eval's normal error).
+  GroundPlane plane;
+  // conventions.md: β = asin(−n_z), ρ = atan2(n_x, −n_y); finite when valid (detector_swarm's
+  // h_max from the pitch).
+  double pitch_rad = 0, roll_rad = 0;
+  // A row of this frame (may lie outside the image; NaN: undefined): detector_swarm and validator
+  // search below it.
+  double horizon_row = 0;
   int inliers = 0;
 };
 
+// A ground stage's `obstacles`.
 struct ObstacleMask : Packet {
   TRAILSCOPE_PACKET_TYPE("trailscope.ObstacleMask/1")
   ~ObstacleMask() override;
-  cv::Mat full;           // CV_8U at frame size, 255 = obstacle
-  cv::Mat graded;         // CV_8U at frame size, brighter = nearer (may be empty)
-  cv::Mat detector;       // CV_8U 80x60 (area-reduced), 255 = obstacle
-  int64_t data_seq = -1;  // seq of the keyframe whose 3-D data made it; age = seq - data_seq frames
+  cv::Mat full;    // empty or CV_8UC1 at frame size, 255 = obstacle (sink_run's masks, eval's IoU)
+  cv::Mat graded;  // empty or CV_8UC1 of full's size, brighter = nearer
+  cv::Mat detector;  // empty or CV_8UC1 80x60 (area-reduced), 255 = obstacle: what detector_swarm
+                     // and validator read
+  // seq of the keyframe whose 3-D data made it, <= seq; age = seq - data_seq frames (validator)
+  int64_t data_seq = -1;
   int64_t data_t_ns = 0;
   bool reprojected = false;  // carried to this frame with the tracked pose (not a keyframe mask)
 };
@@ -93,16 +129,20 @@ struct PointCloud : Packet {
   std::vector<cv::Vec3b> colours;       // BGR, same size as points (or empty)
 };
 
+// A detector's `trail`, on every frame it runs on (valid: false when it has no hypothesis). Read by
+// validator, controller_trail, sink_run and eval.
 struct TrailEstimate : Packet {
   TRAILSCOPE_PACKET_TYPE("trailscope.TrailEstimate/1")
   ~TrailEstimate() override;
-  bool valid = false;        // a hypothesis exists and its peak is above the node's min_peak
-  cv::Mat field;             // CV_32F 80x60, the neural field
-  cv::Mat region;            // CV_8U, 255 inside the hypothesis region: detector_swarm 80x60,
-                             // detector_brightband image size (region_at_image_size() for masks)
-  cv::Size image_size;       // frame size that the image-space fields below refer to
-  cv::Point2d centroid;      // image pixels
-  cv::Rect2d bbox;           // image pixels, [x, y, w, h]
+  bool valid = false;    // a hypothesis exists and its peak is above the node's min_peak
+  cv::Mat field;         // empty or CV_32F 80x60, the neural field (validator: empty = nothing to
+                         // validate)
+  cv::Mat region;        // CV_8U, 255 inside the hypothesis region, non-empty when valid:
+                         // detector_swarm 80x60, detector_brightband image size
+                         // (region_at_image_size() for masks and eval's trail success)
+  cv::Size image_size;   // frame size that the image-space fields below refer to; > 0 when valid
+  cv::Point2d centroid;  // image pixels; finite when valid (controller_trail steers to it)
+  cv::Rect2d bbox;       // image pixels, [x, y, w, h]; finite when valid
   double direction_rad = 0;  // principal axis from image-up (−v) towards +u, in (−π/2, π/2]
   double peak = 0;           // field value at the hypothesis maximum
   double area_px = 0;        // region area in image pixels

@@ -1,5 +1,6 @@
 #include <trailscope/host/framework_access.h>
 #include <trailscope/host/graph.h>
+#include <trailscope/host/packet_check.h>
 #include <trailscope/host/registry.h>
 #include <trailscope/host/runner.h>
 #include <trailscope/host/sync_policy.h>
@@ -62,6 +63,8 @@ struct NodeHarness::Impl {
   int64_t last_seq = -1, calls = 0, dropped = 0, expected_frames = 0;
   Inputs last_inputs;
   std::vector<EmittedPacket> emitted;
+  host::PacketChecker checker;
+  bool check_packets = true;
   std::vector<LogLine> logs;
   std::map<int64_t, double> timings;  // seq -> ms spent in the node
   std::mutex outbox_mutex;
@@ -90,6 +93,11 @@ struct NodeHarness::Impl {
                              port + "', which its contract does not declare with that type");
         continue;
       }
+      // The runner's --check-packets, always on here: a node test fails on a packet its
+      // consumers could not use (the packet is still collected, for the test to look at).
+      if (check_packets)
+        if (const std::string broken = checker.Check(*packet); !broken.empty() && st.ok())
+          st = Status::Error(host::PacketCheckMessage(id, contract.name, port, *packet, broken));
       packet->available_seq = seq;
       emitted.push_back({port, packet, seq});
     }
@@ -335,6 +343,7 @@ std::vector<PacketPtr> NodeHarness::Emitted(const std::string& port) const {
   return out;
 }
 void NodeHarness::ClearEmitted() { impl_->emitted.clear(); }
+void NodeHarness::CheckPackets(bool on) { impl_->check_packets = on; }
 const Inputs& NodeHarness::last_inputs() const { return impl_->last_inputs; }
 const std::vector<LogLine>& NodeHarness::logs() const { return impl_->logs; }
 int64_t NodeHarness::dropped() const { return impl_->dropped; }

@@ -257,6 +257,43 @@ class FeedbackSource : public Node {
   bool realtime_ = false, expect_ = true;
 };
 
+// A depth source that breaks its role from frame `break_at` on: its keyframes come without a
+// camera, which --check-packets must name (issue 17 item 2).
+class CameralessKeyframes : public Node {
+ public:
+  static NodeContract contract() {
+    NodeContract c;
+    c.name = "cameraless_keyframes";
+    c.doc = "keyframes that lose their camera at break_at";
+    c.input<Frame>("frames", "frames", SyncPolicy::kTrigger);
+    c.output<Keyframe>("keyframes", "a keyframe a frame");
+    c.param_int("break_at", 3, 0, {}, "first frame whose keyframe has no camera");
+    return c;
+  }
+  Status configure(const Params& p, NodeContext&) override {
+    break_at_ = p.get_int("break_at");
+    return Status::Ok();
+  }
+  Status process(Inputs& in, Outputs& out) override {
+    auto f = in.get<Frame>("frames");
+    auto k = std::make_shared<Keyframe>();
+    k->id = f->seq, k->final = true;
+    k->idepth = cv::Mat(f->grey.size(), CV_32F, cv::Scalar(0.5));
+    if (f->seq < break_at_) {
+      auto camera = std::make_shared<CameraModel>();
+      camera->width = f->grey.cols, camera->height = f->grey.rows;
+      camera->fx = camera->fy = f->grey.cols, camera->cx = f->grey.cols / 2.0,
+      camera->cy = f->grey.rows / 2.0;
+      k->camera = camera;
+    }
+    out.emit("keyframes", k);
+    return Status::Ok();
+  }
+
+ private:
+  int64_t break_at_ = 3;
+};
+
 }  // namespace
 
 TRAILSCOPE_PLUGIN_WITH_INFO("test_nodes", "1.2.3", "nodes for the framework tests", "MIT",
@@ -266,4 +303,5 @@ TRAILSCOPE_PLUGIN_WITH_INFO("test_nodes", "1.2.3", "nodes for the framework test
                             TRAILSCOPE_NODE_CLASS(Sleeper<false>),
                             TRAILSCOPE_NODE_CLASS(Joiner<false>),
                             TRAILSCOPE_NODE_CLASS(Joiner<true>), TRAILSCOPE_NODE_CLASS(Thrower),
-                            TRAILSCOPE_NODE_CLASS(FeedbackSource))
+                            TRAILSCOPE_NODE_CLASS(FeedbackSource),
+                            TRAILSCOPE_NODE_CLASS(CameralessKeyframes))

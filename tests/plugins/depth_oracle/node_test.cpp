@@ -18,6 +18,12 @@ std::shared_ptr<Frame> MakeFrame(int64_t seq) {
   auto f = NodeHarness::Make<Frame>(seq, seq * 40 * kMs);
   f->bgr = cv::Mat(24, 32, CV_8UC3, cv::Scalar(60, 90, 70));
   f->grey = cv::Mat(24, 32, CV_8U, cv::Scalar(80));
+  // The frame's camera, as every source gives it: the keyframe carries it (a keyframe without one
+  // is refused by --check-packets, which the harness applies).
+  auto camera = std::make_shared<CameraModel>();
+  camera->width = 32, camera->height = 24, camera->fx = camera->fy = 30, camera->cx = 15.5,
+  camera->cy = 11.5;
+  f->camera = camera;
   return f;
 }
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <string>
 
 namespace trailscope {
@@ -119,6 +120,45 @@ TEST(GroundRansacNode, AFrameIsReprojectedOnlyWithItsOwnTrackedPose) {
   ASSERT_EQ(m.size(), 1u);
   EXPECT_TRUE(m[0]->reprojected);
   EXPECT_EQ(m[0]->data_seq, 0);
+}
+
+// Issue 17 item 2: a keyframe the node cannot use (here: no camera, then an inverse depth of
+// another size than its camera) gets a ground estimate with valid: false and the reason, and the
+// log says so once, for the first.
+TEST(GroundRansacNode, AnUnusableKeyframeIsReportedInvalidWithTheReasonAndLoggedOnce) {
+  auto h = Ground();
+  auto no_camera = FlatGround(0, 0, 0);
+  no_camera->camera.reset();
+  ASSERT_TRUE(h.Push("keyframes", no_camera).ok());
+  ASSERT_TRUE(h.Push("poses", Pose(0)).ok());
+  ASSERT_TRUE(h.Push("frames", MakeFrame(0)).ok());
+  auto wrong_size = FlatGround(1, 0, 1);
+  cv::resize(wrong_size->idepth, wrong_size->idepth, cv::Size(kW / 2, kH / 2), 0, 0,
+             cv::INTER_NEAREST);
+  wrong_size->idepth_var.release();
+  ASSERT_TRUE(h.Push("keyframes", wrong_size).ok());
+  ASSERT_TRUE(h.Push("poses", Pose(1)).ok());
+  ASSERT_TRUE(h.Push("frames", MakeFrame(1)).ok());
+
+  auto g = h.EmittedAs<GroundEstimate>("ground");
+  ASSERT_EQ(g.size(), 2u);
+  EXPECT_FALSE(g[0]->valid);
+  EXPECT_EQ(g[0]->keyframe_id, 0);
+  EXPECT_EQ(g[0]->seq, 0);
+  EXPECT_EQ(g[0]->reason, "keyframe 0 cannot be used: it has no camera (Keyframe::camera is null)");
+  EXPECT_FALSE(g[1]->valid);
+  EXPECT_EQ(g[1]->reason,
+            "keyframe 1 cannot be used: KeyframeView: camera size differs from the inverse-depth "
+            "size");
+  EXPECT_TRUE(h.EmittedAs<PointCloud>("clouds").empty());
+  int warnings = 0;
+  for (const auto& line : h.logs())
+    if (line.level == LogLevel::kWarning) {
+      ++warnings;
+      EXPECT_NE(line.message.find("keyframe 0 cannot be used: it has no camera"), std::string::npos)
+          << line.message;
+    }
+  EXPECT_EQ(warnings, 1);
 }
 
 }  // namespace

@@ -42,6 +42,10 @@ struct RunOptions {
   // their outputs stay bit-identical for every N.
   int threads = 0;
   bool profile = false;  // --profile: nodes' internal stages (NodeContext::record_stage) in summary
+  // --check-packets: every emitted packet is held against its type's invariants (packet_check.h);
+  // the first one broken stops the run, naming the node, the port, the packet and the invariant.
+  // The Runner turns it on also when the environment has TRAILSCOPE_CHECK_PACKETS=1.
+  bool check_packets = false;
   bool progress = false;     // a progress line (frames, fps, ETA) on stderr
   std::string summary_path;  // where summary.json goes; empty = none
   // Non-zero (a signal number, stop_signals.h): stop after the current frame, finish every node

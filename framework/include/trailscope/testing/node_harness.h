@@ -131,6 +131,11 @@ class NodeHarness {
     return EmittedAs<T>(port.name);
   }
   void ClearEmitted();
+  // Every emitted packet is held against its type's invariants, as `trailscope run
+  // --check-packets` does (docs/roles.md): a broken one makes Push/Step/Finish return an error
+  // naming node, port, packet and invariant (the packet is still collected). On by default; off
+  // for a test that looks at such a packet on purpose.
+  void CheckPackets(bool on);
   // What the node saw in its last call of process(): ages, staleness and queues per input.
   const Inputs& last_inputs() const;
   const std::vector<LogLine>& logs() const;
