@@ -57,6 +57,43 @@ TEST(Cli, ValidatePrintsEveryProblemWithPositions) {
   EXPECT_NE(o.text.find("2 problems found"), std::string::npos) << o.text;
 }
 
+// --check-packets on the command line: a depth node whose keyframes lose their camera at frame 2
+// fails the run (exit 1) naming it; without the flag (and without the tests' environment switch)
+// the same run succeeds.
+TEST(Cli, CheckPacketsFailsARunOnAPacketItsConsumersCannotUse) {
+  TempDir dir;
+  const std::string g = dir.file("g.yaml", R"(trailscope: 1
+plugin_paths: [ )" + std::string(TEST_PLUGIN_DIR) +
+                                               R"( ]
+nodes:
+  - { id: src, plugin: test_nodes, node: synthetic_source, params: { frames: 5 } }
+  - { id: depth, plugin: test_nodes, node: cameraless_keyframes, params: { break_at: 2 },
+      inputs: { frames: src/frames } }
+  - { id: out, plugin: sink_run, inputs: { frames: src/frames, keyframes: depth/keyframes } }
+)");
+  const std::string out = (dir.path() / "o").string();
+  const std::string unset = "env -u TRAILSCOPE_CHECK_PACKETS " + std::string(TRAILSCOPE_EXE);
+  auto run = [&](const std::string& flags) {
+    const std::string cmd =
+        unset + " run " + g + " --output " + out + " --quiet " + flags + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string text;
+    std::array<char, 4096> buf;
+    while (size_t n = fread(buf.data(), 1, buf.size(), p)) text.append(buf.data(), n);
+    const int status = pclose(p);
+    return Out{WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+  };
+  Out o = run("--check-packets");
+  EXPECT_EQ(o.code, 1) << o.text;
+  EXPECT_NE(o.text.find("--check-packets: node 'depth' (cameraless_keyframes) emitted on "
+                        "'keyframes' a trailscope.Keyframe/1 for frame 2 that its consumers "
+                        "cannot use: camera is null"),
+            std::string::npos)
+      << o.text;
+  o = run("");
+  EXPECT_EQ(o.code, 0) << o.text;
+}
+
 TEST(Cli, RunWritesOutputsAndSaysWhere) {
   TempDir dir;
   const std::string g = dir.file("g.yaml", R"(trailscope: 1
