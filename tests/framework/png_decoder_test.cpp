@@ -70,13 +70,15 @@ void chunk(std::vector<uint8_t>* out, const char* type, const std::vector<uint8_
   out->insert(out->end(), typed.begin(), typed.end());
   put32(out, libdeflate_crc32(0, typed.data(), typed.size()));
 }
-std::vector<uint8_t> png_with_every_filter(const cv::Mat& rgb) {
-  const int w = rgb.cols, h = rgb.rows, bpp = 3, n = w * bpp;
+// `filter_of(y)` gives row y's filter type; rgb is CV_8UC3 (RGB) or CV_8UC4 (RGBA).
+template <class FilterOf>
+std::vector<uint8_t> png_with_filters(const cv::Mat& rgb, FilterOf filter_of) {
+  const int w = rgb.cols, h = rgb.rows, bpp = rgb.channels(), n = w * bpp;
   std::vector<uint8_t> raw;
   for (int y = 0; y < h; ++y) {
     const uint8_t* row = rgb.ptr<uint8_t>(y);
     const uint8_t* prev = y > 0 ? rgb.ptr<uint8_t>(y - 1) : nullptr;
-    const int type = y % 5;
+    const int type = filter_of(y);
     raw.push_back(static_cast<uint8_t>(type));
     for (int i = 0; i < n; ++i) {
       const int a = i >= bpp ? row[i - bpp] : 0, b = prev ? prev[i] : 0,
@@ -97,7 +99,8 @@ std::vector<uint8_t> png_with_every_filter(const cv::Mat& rgb) {
   libdeflate_free_compressor(z);
   std::vector<uint8_t> file = {137, 80, 78, 71, 13, 10, 26, 10}, ihdr;
   put32(&ihdr, w), put32(&ihdr, h);
-  for (uint8_t v : {8, 2, 0, 0, 0}) ihdr.push_back(v);  // 8-bit RGB, not interlaced
+  // 8-bit RGB or RGBA, not interlaced.
+  for (int v : {8, bpp == 4 ? 6 : 2, 0, 0, 0}) ihdr.push_back(static_cast<uint8_t>(v));
   chunk(&file, "IHDR", ihdr);
   // Two IDAT chunks: the decoder must join them.
   const size_t half = packed.size() / 2;
@@ -105,6 +108,33 @@ std::vector<uint8_t> png_with_every_filter(const cv::Mat& rgb) {
   chunk(&file, "IDAT", std::vector<uint8_t>(packed.begin() + half, packed.end()));
   chunk(&file, "IEND", {});
   return file;
+}
+
+std::vector<uint8_t> png_with_every_filter(const cv::Mat& rgb) {
+  return png_with_filters(rgb, [](int y) { return y % 5; });
+}
+
+// Runs of Paeth rows, which the decoder unfilters two at a time: even and odd runs, a run at the
+// top (the first row has no row above), runs broken by other filters, and narrow images.
+TEST(PngDecoder, RunsOfPaethRowsDecodeAsLibpngDoes) {
+  std::vector<uint8_t> scratch;
+  for (int type : {CV_8UC3, CV_8UC4})
+    for (cv::Size size : {cv::Size(101, 31), cv::Size(1, 9), cv::Size(2, 8), cv::Size(5, 2)})
+      for (int pattern = 0; pattern < 3; ++pattern) {
+        const cv::Mat rgb = test_image(size.width, size.height, type, 17 + pattern);
+        const std::vector<uint8_t> file = png_with_filters(rgb, [&](int y) {
+          if (pattern == 0) return 4;                   // every row
+          if (pattern == 1) return y % 4 == 3 ? 1 : 4;  // runs of 3 (the first 2 from the top)
+          return y % 5 == 0 ? 2 : 4;                    // runs of 4 after an Up row
+        });
+        const cv::Mat want = cv::imdecode(file, cv::IMREAD_UNCHANGED);
+        ASSERT_FALSE(want.empty());
+        cv::Mat got;
+        ASSERT_EQ(DecodePng(file, &got, &scratch), PngDecode::kDecoded);
+        ASSERT_EQ(got.type(), want.type());
+        EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0)
+            << "type " << type << " " << size << " pattern " << pattern;
+      }
 }
 
 TEST(PngDecoder, EveryRowFilterTypeDecodesAsLibpngDoes) {

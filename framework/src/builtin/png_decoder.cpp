@@ -99,6 +99,56 @@ void unpaeth_sse2(uint8_t* row, const uint8_t* prev, size_t n) {
     c = b;
   }
 }
+
+// Two Paeth rows at once, the lower one a pixel behind: its pixel k-1 needs the upper row's pixels
+// k-1 (above) and k-2 (above left), which the previous step made. The upper row's pixel in the low
+// four 16-bit lanes, the lower row's in the high four; one dependency chain does both rows, so a
+// pair costs about what one row costs in unpaeth_sse2 (the chain through `a` is what limits that
+// loop, not the work in it). Same predictor, same 4-byte loads and stores and slack as there.
+template <int kBpp>
+void unpaeth_pair_sse2(uint8_t* up, uint8_t* lo, const uint8_t* prev, size_t n) {
+  static_assert(kBpp == 3 || kBpp == 4);
+  const __m128i zero = _mm_setzero_si128();
+  auto load = [&](const uint8_t* p) {
+    int32_t v;
+    std::memcpy(&v, p, 4);
+    return _mm_unpacklo_epi8(_mm_cvtsi32_si128(v), zero);
+  };
+  auto abs16 = [&](__m128i v) { return _mm_max_epi16(v, _mm_sub_epi16(zero, v)); };
+  auto select = [](__m128i mask, __m128i if_set, __m128i if_clear) {
+    return _mm_or_si128(_mm_and_si128(mask, if_set), _mm_andnot_si128(mask, if_clear));
+  };
+  const __m128i lanes =
+      kBpp == 4 ? _mm_set1_epi16(-1) : _mm_set_epi16(0, -1, -1, -1, 0, -1, -1, -1);
+  const __m128i low_half = _mm_set_epi16(0, 0, 0, 0, -1, -1, -1, -1);
+  const size_t w = n / kBpp;
+  // a: (upper k-1, lower k-2); b: (prev k, upper k-1); c: (prev k-1, upper k-2). Left of and above
+  // the left edge are 0, so the lower row starts with a = c = 0.
+  __m128i a = zero, c = zero, b = load(prev);
+  for (size_t k = 0; k <= w; ++k) {
+    const __m128i pa = abs16(_mm_sub_epi16(b, c)), pb = abs16(_mm_sub_epi16(a, c));
+    const __m128i pc = abs16(_mm_sub_epi16(_mm_add_epi16(a, b), _mm_add_epi16(c, c)));
+    const __m128i nearer_bc = select(_mm_cmpgt_epi16(pb, pc), c, b);
+    const __m128i pred =
+        _mm_and_si128(select(_mm_cmpgt_epi16(pa, _mm_min_epi16(pb, pc)), nearer_bc, a), lanes);
+    // Past the right edge the upper lanes compute garbage that is not stored; before the left
+    // edge the lower lanes likewise (k = 0).
+    const __m128i x = _mm_unpacklo_epi64(load(up + k * kBpp), load(lo + (k ? k - 1 : 0) * kBpp));
+    const __m128i sum = _mm_add_epi8(_mm_packus_epi16(x, zero), _mm_packus_epi16(pred, zero));
+    if (k < w) {
+      const int32_t out = _mm_cvtsi128_si32(sum);
+      std::memcpy(up + k * kBpp, &out, 4);
+    }
+    if (k > 0) {
+      const int32_t out = _mm_cvtsi128_si32(_mm_srli_si128(sum, 4));
+      std::memcpy(lo + (k - 1) * kBpp, &out, 4);
+    }
+    const __m128i sum16 = _mm_unpacklo_epi8(sum, zero);
+    c = k == 0 ? _mm_and_si128(b, low_half) : b;
+    a = k == 0 ? _mm_and_si128(sum16, low_half) : sum16;
+    b = _mm_unpacklo_epi64(k + 1 < w ? load(prev + (k + 1) * kBpp) : zero, sum16);
+  }
+}
 #endif
 
 template <int kBpp>
@@ -109,7 +159,12 @@ bool unfilter(uint8_t* data, int width, int height) {
 #if defined(__SSE2__)
     if constexpr (kBpp >= 3) {
       if (row[0] == 4 && y > 0) {
-        unpaeth_sse2<kBpp>(row + 1, row + 1 - stride, n);
+        if (y + 1 < height && row[stride] == 4) {
+          unpaeth_pair_sse2<kBpp>(row + 1, row + stride + 1, row + 1 - stride, n);
+          ++y;
+        } else {
+          unpaeth_sse2<kBpp>(row + 1, row + 1 - stride, n);
+        }
         continue;
       }
     }
