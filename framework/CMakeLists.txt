@@ -74,6 +74,9 @@ install(TARGETS trailscope_core trailscope_testing EXPORT trailscopeTargets
 # Only the SDK's headers: host/ is the host's own API (runner, registry, the global log level), not
 # the plugins'.
 install(DIRECTORY include/trailscope DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN host EXCLUDE)
+# The docs the SDK headers cite (docs/architecture.md, docs/conventions.md) and the pages they link,
+# in <prefix>/share/doc/trailscope.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(EXPORT trailscopeTargets NAMESPACE trailscope:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/trailscope)
 configure_package_config_file("${PROJECT_SOURCE_DIR}/cmake/trailscopeConfig.cmake.in"
   "${CMAKE_CURRENT_BINARY_DIR}/trailscopeConfig.cmake"

@@ -13,3 +13,10 @@ endif()
 file(WRITE "${CMAKE_BINARY_DIR}/check_packets_in_tests.cmake" "set(ENV{TRAILSCOPE_CHECK_PACKETS} 1)\n")
 set_property(DIRECTORY "${PROJECT_SOURCE_DIR}" APPEND PROPERTY TEST_INCLUDE_FILES
              "${CMAKE_BINARY_DIR}/check_packets_in_tests.cmake")
+
+# The walls between the layers (docs/architecture.md, "Walls"): the #include lines of the tree, and
+# the core library holding nothing of tools/eval (it writes run files through libs/records).
+add_test(NAME walls COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_walls.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME walls_core_links_no_eval
+         COMMAND sh -c "! nm -C \"$1\" | grep 'trailscope::eval::'" sh $<TARGET_FILE:trailscope_core>)
+set_tests_properties(walls walls_core_links_no_eval PROPERTIES LABELS framework)

@@ -1,6 +1,6 @@
 // Pinhole camera with radial-tangential distortion, plumb_bob (k1 k2 p1 p2 k3) or OpenCV's rational
-// model (ROS rational_polynomial: k1 k2 p1 p2 k3 k4 k5 k6), read from OpenCV FileStorage YAML or
-// ROS camera_info YAML, and undistortion / rectification to a target size.
+// model (k1 k2 p1 p2 k3 k4 k5 k6), read from OpenCV FileStorage or ROS camera_info YAML, and
+// undistortion / rectification to a target size (docs/conventions.md, "Files read", "Axes").
 #pragma once
 
 #include <trailscope/types/pinhole_camera.h>

@@ -1,5 +1,5 @@
-// A node class's contract: its ports with type keys, which input triggers it, each input's sync
-// policy, and every parameter. It drives graph validation, `trailscope inspect` and generated docs.
+// A node class's contract (docs/architecture.md, "Nodes"): its ports with type keys, the trigger,
+// each input's sync policy, every parameter. It drives graph validation and `trailscope inspect`.
 #pragma once
 
 #include <trailscope/params.h>

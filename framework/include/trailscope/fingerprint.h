@@ -1,6 +1,6 @@
-// The build fingerprint a plugin must share with the host: compiler and version, libstdc++ ABI, C++
-// standard, Eigen version and alignment, OpenCV version. Expanded in the plugin's own translation
-// unit, so it records how the plugin was built.
+// The build fingerprint a plugin must share with the host (docs/architecture.md, "Plugins"):
+// compiler and version, libstdc++ ABI, C++ standard, Eigen version and alignment, OpenCV version.
+// Expanded in the plugin's own translation unit, so it records how the plugin was built.
 #pragma once
 
 #include <Eigen/Core>

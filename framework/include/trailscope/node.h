@@ -1,4 +1,4 @@
-// The node contract every stage implements (architecture.md, "Nodes"). The framework never calls
+// The node contract of every stage (docs/architecture.md, "Nodes"). The framework never calls
 // one node from two threads at once. A node may own worker threads, started in configure and joined
 // in finish, and emit from them with NodeContext::emit_async; in replay it must give the same
 // outputs as if it waited for them at every frame.

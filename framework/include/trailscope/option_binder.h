@@ -1,7 +1,7 @@
-// OptionBinder: declares an algorithm core's Options fields as node parameters and fills an Options
-// from the resolved Params. The defaults come from a default-constructed Options, so the core's
-// struct stays the one place where a default lives; the node adapter only names, bounds and
-// documents each field.
+// OptionBinder (docs/architecture.md, "Nodes"): declares an algorithm core's Options fields as node
+// parameters and fills an Options from the resolved Params. The defaults come from a default-
+// constructed Options, so the core's struct stays the one place where a default lives; the node
+// adapter only names, bounds and documents each field.
 //
 //   static const OptionBinder<SwarmOptions>& binder() {
 //     static const OptionBinder<SwarmOptions> b = [] {

@@ -1,7 +1,7 @@
-// Packet: the base of everything that travels between nodes. Packets are immutable once emitted and
-// travel as std::shared_ptr<const T>. Every type is defined once, in libtrailscope_core.so, with an
-// out-of-line virtual destructor, and answers a stable type key that graph validation compares
-// (never typeid, which breaks across shared libraries).
+// Packet: the base of everything that travels between nodes (docs/architecture.md, "Data on the
+// wire"). Packets are immutable once emitted and travel as std::shared_ptr<const T>. Every type is
+// defined once, in libtrailscope_core.so, with an out-of-line virtual destructor, and answers a
+// stable type key that graph validation compares (never typeid: it breaks across libraries).
 #pragma once
 
 #include <cstdint>

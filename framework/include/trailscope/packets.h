@@ -1,4 +1,4 @@
-// The packet types of the trailscope graph (architecture.md, "Data on the wire"). Images use OpenCV
+// The packet types of the graph (docs/architecture.md, "Data on the wire"). Images use OpenCV
 // axes: u column, v row, (0, 0) the centre of the top-left pixel. Poses are T_world_cam.
 //
 // Role contracts (docs/roles.md: "Writing a depth source / a detector / a ground stage"): beside
@@ -96,8 +96,8 @@ struct GroundEstimate : Packet {
   // n·X + d = 0 in the camera coordinates of this frame, n up and unit, d in map units; finite
   // when valid (controller_trail's pitch, eval's normal error).
   GroundPlane plane;
-  // conventions.md: β = asin(−n_z), ρ = atan2(n_x, −n_y); finite when valid (detector_swarm's
-  // h_max from the pitch).
+  // docs/conventions.md: β = asin(−n_z), ρ = atan2(n_x, −n_y); finite when valid
+  // (detector_swarm's h_max from the pitch).
   double pitch_rad = 0, roll_rad = 0;
   // A row of this frame (may lie outside the image; NaN: undefined): detector_swarm and validator
   // search below it.

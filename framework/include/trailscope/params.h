@@ -1,6 +1,6 @@
-// Node parameters: each declared in the node's contract with type, default, range and one line of
-// doc. The framework validates graph values against the declaration before configure() is called,
-// so a node reads fully resolved, type-checked values.
+// Node parameters (docs/architecture.md, "Nodes"): each declared in the node's contract with type,
+// default, range and one line of doc. The framework validates graph values against the declaration
+// before configure() is called, so a node reads fully resolved, type-checked values.
 #pragma once
 
 #include <cstdint>

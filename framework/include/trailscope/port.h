@@ -1,7 +1,7 @@
-// Typed ports (MediaPipe api2's style): a port is declared once, as a constant that carries its
-// name and its packet type, and the contract and process() both use that constant. A misspelt port
-// is then an unknown identifier and a packet of the wrong type on a port a type error, both found
-// by the compiler instead of at run time.
+// Typed ports (docs/architecture.md, "Nodes"; MediaPipe api2's style): a port is declared once, as
+// a constant that carries its name and its packet type; the contract and process() both use it.
+// A misspelt port is then an unknown identifier and a packet of the wrong type on a port a type
+// error, both found by the compiler instead of at run time.
 //
 //   class MyDetector : public trailscope::Node {
 //     static constexpr trailscope::InputPort<trailscope::Frame> kFrames{"frames"};

@@ -1,5 +1,5 @@
-// Status: the result of a framework or node call. Algorithm outcomes (no plane, tracking lost) are
-// data in packets, not errors; a Status error means the call itself failed.
+// Status: the result of a framework or node call (docs/architecture.md, "Errors"). Algorithm
+// outcomes (no plane, tracking lost) are data in packets; a Status error means the call failed.
 #pragma once
 
 #include <string>

@@ -27,7 +27,11 @@ std::string ReadText(const fs::path& p) {
 class SlurmScriptTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(TRAILSCOPE_BINARY_DIR) / "test_tmp" / "slurm_script_test";
+    // One folder per test: ctest -j runs this fixture's tests at once, and a shared folder was
+    // removed under a running one (SerialJobRunsEveryTaskAndFailsWhenOneDid failed so once).
+    dir_ = fs::path(TRAILSCOPE_BINARY_DIR) / "test_tmp" /
+           ("slurm_script_test_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "status");
   }

@@ -1,6 +1,6 @@
-// Graph files (conventions.md, "Graph files"): parsing with positions, whole-file validation that
-// reports every problem at once with file:line:column, and the validated plan that the schedulers
-// run.
+// Graph files (docs/conventions.md, "Graph files"): parsing with positions, whole-file validation
+// that reports every problem at once with file:line:column, and the validated plan that the
+// schedulers run.
 #pragma once
 
 #include <trailscope/contract.h>

@@ -33,9 +33,9 @@ const char* host_fingerprint();
 
 class PluginRegistry {
  public:
-  // Search paths in order (architecture.md): --plugin-path, $TRAILSCOPE_PLUGIN_PATH, the graph's
-  // plugin_paths, the build tree (only for a process running the build tree's core library), the
-  // install prefix's lib/trailscope/plugins. See search_paths().
+  // Search paths in order (docs/architecture.md, "Plugins"): --plugin-path,
+  // $TRAILSCOPE_PLUGIN_PATH, the graph's plugin_paths, the build tree (only for a process running
+  // the build tree's core), the install prefix's lib/trailscope/plugins. See search_paths().
   explicit PluginRegistry(std::vector<std::string> search_paths);
 
   // The plugin called `name`: a built-in, or libtrailscope_<name>.so in the first search path that

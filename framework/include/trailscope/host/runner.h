@@ -1,4 +1,4 @@
-// The schedulers (architecture.md, "Multi-rate streams"). Replay (default): every node inline in
+// The schedulers (docs/architecture.md, "Threading model"). Replay (default): every node inline in
 // frame order; the same input, config and seed give the same results. Realtime: the source is paced
 // to its timestamps and every other node runs on its own thread, so branches that do not depend on
 // each other run concurrently; a node waits only for its `exact` inputs; slow nodes run on the
@@ -38,7 +38,7 @@ struct RunOptions {
   // sources, which block until a frame arrives and keep only the newest themselves.
   bool pace_sources = true;
   // Library threads (OpenCV's parallel_for_, which the nodes' parallel loops use): 0 = the default,
-  // 1 in replay (conventions.md) and the machine's cores in realtime. Nodes parallelise only where
+  // 1 in replay (docs/conventions.md) and the machine's cores in realtime. Nodes parallelise where
   // their outputs stay bit-identical for every N.
   int threads = 0;
   bool profile = false;  // --profile: nodes' internal stages (NodeContext::record_stage) in summary
@@ -92,10 +92,10 @@ class Runner {
   std::unique_ptr<Impl> impl_;
 };
 
-// summary.json (conventions.md, "Run outputs").
+// summary.json (docs/conventions.md, "Run outputs").
 bool write_summary(const std::string& path, const RunResult& result, std::string* error);
 
-// The seed a node gets (NodeContext::seed) from the graph seed and its id (conventions.md,
+// The seed a node gets (NodeContext::seed) from the graph seed and its id (docs/conventions.md,
 // "Seeds"): splitmix64 over the graph seed and the FNV-1a hash of the id. Tools that run an
 // algorithm core outside a graph call this to reproduce a graph run exactly.
 uint64_t node_seed(uint64_t graph_seed, const std::string& node_id);

@@ -1,4 +1,4 @@
-// The sync policies of a node's inputs (architecture.md, "Multi-rate streams"): what an input keeps
+// The sync policies of inputs (docs/architecture.md, "Multi-rate streams"): what an input keeps
 // when a packet arrives, and which packet one call of process() sees. This is the only copy: the
 // runner's schedulers and the node harness (trailscope/testing/node_harness.h) both call it, so a
 // node's own test exercises exactly what a graph run does.
@@ -32,7 +32,7 @@ int64_t BufferPacket(const InputSpec& spec, bool back_edge, size_t trigger_capac
 void SelectPacket(const InputSpec& spec, int64_t seq, int64_t t_ns, const PacketPtr& trigger,
                   std::deque<PacketPtr>* buffer, Inputs::Slot* slot);
 
-// What a back edge delivers (conventions.md, "Graph files"): in replay the packet its producer
+// What a back edge delivers (docs/conventions.md, "Graph files"): in replay the packet its producer
 // emitted for frame `previous` (none on frame 0, or when it emitted none for that frame), so the
 // loop is as deterministic as the rest of replay; in realtime the producer's latest packet,
 // whatever frame it is of, as a controller's latest command reaches a drone.

@@ -1,4 +1,4 @@
-// NodeHarness: one node under test, outside a graph (architecture.md, "Tests"; after MediaPipe's
+// NodeHarness: a node under test, out of a graph (docs/architecture.md, "Tests"; after MediaPipe's
 // CalculatorRunner and GStreamer's GstHarness). It builds the node from a class linked into the
 // test or from a plugin .so (loaded and checked as the host loads it), gives it parameters from a
 // YAML snippet over its contract's defaults (checked by the graph loader's own code, so a bad value

@@ -1,4 +1,4 @@
-// frames.jsonl: one JSON object a line (conventions.md "Run outputs"), read and written.
+// frames.jsonl: one JSON object a line (docs/conventions.md, "Run outputs"), read and written.
 //
 // Reading is strict: each line must be valid JSON (CheckJsonSyntax) holding an object with the
 // required keys of the right types; blank lines are skipped; unknown keys are ignored (newer
@@ -19,8 +19,8 @@ std::vector<FrameRecord> ReadFramesJsonl(const std::string& path);
 // `name` stands in for the file name in error messages.
 std::vector<FrameRecord> ParseFramesJsonl(std::istream& in, const std::string& name);
 
-// Writes one record as one compact line (with the trailing '\n'), members in conventions.md order,
-// absent optionals as null; doubles shortest round-trip. Timings are written with
+// Writes one record as one compact line (with the trailing '\n'), members in docs/conventions.md
+// order, absent optionals as null; doubles shortest round-trip. Timings are written with
 // `timing_decimals` digits (−1 = shortest).
 void WriteFrameRecord(std::ostream& out, const FrameRecord& record, int timing_decimals = 3);
 

@@ -13,7 +13,8 @@
 //   back into NaN). Finite doubles use the shortest text that reads back exactly
 //   (FormatShortest), or fixed notation with `decimals` digits after the point, per writer
 //   (Options::float_decimals) or per value (Double(v, decimals)). Locale-independent, and -0 is
-//   written as 0, so equal outputs compare byte-equal (conventions.md determinism).
+//   written as 0, so equal outputs compare byte-equal (docs/conventions.md, "Seeds and
+//   determinism").
 // - Strings and keys are escaped: \" \\ \b \f \n \r \t, other bytes below 0x20 as \u00XX; all
 //   other bytes (UTF-8) pass through unchanged.
 // - Misuse (a value where a key is due, EndArray closing an object, a second top-level value, a

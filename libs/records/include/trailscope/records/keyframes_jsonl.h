@@ -1,4 +1,4 @@
-// keyframes.jsonl: one JSON object per keyframe revision (conventions.md "Run outputs").
+// keyframes.jsonl: one JSON object per keyframe revision (docs/conventions.md, "Run outputs").
 // Same strictness and errors as frames_jsonl.h.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The records of a run's outputs, as conventions.md ("Run outputs") defines them. Numbers that
+// The records of a run's outputs, as docs/conventions.md ("Run outputs") defines them. Numbers that
 // the file holds as null (NaN when written) read back as NaN; objects that are null or missing
 // are std::nullopt.
 #pragma once

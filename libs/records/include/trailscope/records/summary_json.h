@@ -1,6 +1,6 @@
-// summary.json (conventions.md "Run outputs"): frames, keyframes, dropped, wall_s and per-node
-// timings {calls, mean_ms, p50_ms, p95_ms, max_ms}. The whole file is one JSON object (it may span
-// lines); errors name the file and the line.
+// summary.json (docs/conventions.md, "Run outputs"): frames, keyframes, dropped, wall_s and
+// per-node timings {calls, mean_ms, p50_ms, p95_ms, max_ms}. The whole file is one JSON object (it
+// may span lines); errors name the file and the line.
 #pragma once
 
 #include <iosfwd>

@@ -1,7 +1,7 @@
-// TUM trajectory files (conventions.md): one pose a line, `t tx ty tz qx qy qz qw`, t in seconds,
-// the camera-to-world pose T_world_cam. Lines that are empty or start with '#' are skipped. Times
-// are integer nanoseconds in memory and exact decimal text in the file (time_text.h): a Unix-epoch
-// stamp survives the round trip to the nanosecond.
+// TUM trajectory files (docs/conventions.md): one pose a line, `t tx ty tz qx qy qz qw`, t in
+// seconds, the camera-to-world pose T_world_cam. Lines that are empty or start with '#' are
+// skipped. Times are integer nanoseconds in memory and exact decimal text in the file
+// (time_text.h): a Unix-epoch stamp survives the round trip to the nanosecond.
 #pragma once
 
 #include <Eigen/Core>

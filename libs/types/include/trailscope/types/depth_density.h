@@ -1,6 +1,6 @@
 // How dense a depth source's inverse-depth map is: dense (every pixel), semi-dense (the pixels with
 // image gradient) or sparse (feature points). Consumers adapt their filters to it (ground_ransac's
-// neighbour support, normals); keyframes.jsonl writes its name ("density").
+// neighbour support, normals); keyframes.jsonl writes its name ("density", docs/conventions.md).
 #pragma once
 
 #include <optional>

@@ -1,4 +1,4 @@
-// The ground plane in a camera's coordinates (conventions.md: x right, y down, z forward):
+// The ground plane in camera coordinates (docs/conventions.md: x right, y down, z forward):
 // n·X + d = 0 with n unit and pointing up, so d > 0 is the camera's height above it (in the map's
 // units). ground_ransac estimates it, trailsim gives the true one, the GroundEstimate packet
 // carries it and frames.jsonl records it.

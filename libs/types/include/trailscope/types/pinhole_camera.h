@@ -2,7 +2,7 @@
 // core works in (the frame source undistorts; the SDK's CameraModel adds the distortion and gives
 // its pinhole()). OpenCV axes: u column, v row, (0, 0) the centre of the top-left pixel; camera x
 // right, y down, z forward. There is no default camera: a value-initialised one is all zeros and
-// not valid (trailsim::camera_for_size() gives the simulator's).
+// not valid (trailsim::camera_for_size() gives the simulator's). Axes: docs/conventions.md.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,6 +1,6 @@
 // The label of a 3-D point of a ground stage's cloud. The numbering is part of the plugin ABI (the
 // SDK's PointCloud carries one byte a point, and the ROS bridge publishes that byte): never
-// renumber, only append.
+// renumber, only append (docs/conventions.md, "Frames, time, packets").
 #pragma once
 
 #include <cstdint>

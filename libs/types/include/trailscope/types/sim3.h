@@ -1,7 +1,7 @@
 // Sim3: a similarity transform T_a_b (maps b-coordinates to a): x_a = s·R·x_b + t.
 // Monocular maps have an unknown scale, so poses carry one; rigid sources leave s = 1.
 // The SDK's packets carry it (trailscope/pose.h includes this header), so its member names are the
-// SDK's (lower case); the cores and eval use the same type for their poses.
+// SDK's (lower case); the cores and eval use the same type for poses (docs/conventions.md).
 #pragma once
 
 #include <Eigen/Core>

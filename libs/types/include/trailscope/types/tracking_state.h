@@ -1,5 +1,5 @@
 // Whether a depth source knows the camera's pose at a frame. The SDK's CameraPose carries it, the
-// depth sources' cores return it, frames.jsonl writes its name ("tracking").
+// depth sources' cores return it, frames.jsonl writes its name ("tracking", docs/conventions.md).
 #pragma once
 
 #include <optional>

@@ -1,5 +1,5 @@
 // The validator's verdict on a frame's trail hypothesis against the obstacles seen in 3-D.
-// frames.jsonl writes its name ("validation": {"status"}).
+// frames.jsonl writes its name ("validation": {"status"}; docs/conventions.md).
 #pragma once
 
 #include <optional>
