@@ -1,6 +1,5 @@
-# depth_sfm: sparse SfM depth source (OpenGV minimal solvers + Ceres bundle adjustment).
-# This folder holds the framework-free algorithm core; the node adapter (node.cpp) and the plugin
-# .so come later, against the SDK.
+# depth_sfm: sparse SfM depth source (OpenGV minimal solvers + Ceres bundle adjustment): the
+# framework-free algorithm core, and below it the node adapter (node.cpp), libtrailscope_depth_sfm.so.
 find_package(opengv REQUIRED)
 find_package(Ceres 2.0 REQUIRED)
 

@@ -1,4 +1,4 @@
-# validator: algorithm core (framework-free). The node adapter and plugin .so come later.
+# validator: the framework-free algorithm core, and below it the node adapter (node.cpp).
 add_library(trailscope_validator_core STATIC src/validator.cpp src/appearance_check.cpp)
 target_include_directories(trailscope_validator_core PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
