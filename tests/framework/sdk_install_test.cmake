@@ -17,6 +17,33 @@ foreach(f include/trailscope/plugin.h include/trailscope/packets.h
     message(FATAL_ERROR "the install lacks ${f}")
   endif()
 endforeach()
+# Every doc an installed header cites (docs/architecture.md, docs/conventions.md, docs/roles.md, ...)
+# is installed beside the headers, in <prefix>/share/doc/trailscope (a citation names the
+# repository's path; docs/ is that folder's root there).
+file(GLOB_RECURSE installed_headers "${WORK_DIR}/prefix/include/trailscope/*.h")
+set(cited_docs "")
+foreach(h IN LISTS installed_headers)
+  file(STRINGS "${h}" cites REGEX "[A-Za-z0-9_./-]+\\.md")
+  foreach(line IN LISTS cites)
+    string(REGEX MATCHALL "[A-Za-z0-9_./-]+\\.md" docs "${line}")
+    foreach(d IN LISTS docs)
+      string(REGEX REPLACE "^(\\.\\./)*docs/" "" d "${d}")
+      list(APPEND cited_docs "${d}")
+    endforeach()
+  endforeach()
+endforeach()
+list(REMOVE_DUPLICATES cited_docs)
+list(LENGTH cited_docs n_cited)
+if(n_cited LESS 3)  # architecture.md, conventions.md and roles.md at least: the scan itself works
+  message(FATAL_ERROR "the installed headers cite only ${n_cited} docs (${cited_docs})")
+endif()
+foreach(d IN LISTS cited_docs)
+  if(NOT EXISTS "${WORK_DIR}/prefix/share/doc/trailscope/${d}")
+    message(FATAL_ERROR "an installed header cites ${d}, which the install lacks "
+            "(expected ${WORK_DIR}/prefix/share/doc/trailscope/${d})")
+  endif()
+endforeach()
+message(STATUS "the ${n_cited} docs the installed headers cite are installed: ${cited_docs}")
 # Plugin authors get the SDK's headers only, not the host's (runner, registry, log level).
 if(EXISTS "${WORK_DIR}/prefix/include/trailscope/host")
   message(FATAL_ERROR "the install ships the host's headers (include/trailscope/host)")
