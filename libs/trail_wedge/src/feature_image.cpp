@@ -49,7 +49,12 @@ void FeatureImage::Compute(const cv::Mat& bgr, const cv::Mat& obstacles,
   width_ = options.work_width, height_ = options.work_height, image_size_ = bgr.size();
   const cv::Size work(width_, height_);
 
-  cv::resize(bgr, small_, work, 0, 0, cv::INTER_AREA);
+  // The texture's size first, then the working size from it: both are integer reductions here
+  // (640x480 -> 320x240 -> 160x120), which OpenCV's area resize does on its fast path, while a
+  // 4x reduction straight from the frame takes it four times as long.
+  const cv::Size texture_size(width_ * options.texture_scale, height_ * options.texture_scale);
+  cv::resize(bgr, texture_bgr_, texture_size, 0, 0, cv::INTER_AREA);
+  cv::resize(texture_bgr_, small_, work, 0, 0, cv::INTER_AREA);
   small_.convertTo(lab_, CV_32FC3, 1.0 / 255.0);
   cv::cvtColor(lab_, lab_, cv::COLOR_BGR2Lab);  // L 0..100, a and b about -100..100
   cv::Mat lab_planes[3];
@@ -59,9 +64,7 @@ void FeatureImage::Compute(const cv::Mat& bgr, const cv::Mat& obstacles,
   channels_[kColourB] = lab_planes[2];
   cv::magnitude(lab_planes[1], lab_planes[2], channels_[kChroma]);
 
-  const cv::Size texture_size(width_ * options.texture_scale, height_ * options.texture_scale);
-  cv::resize(bgr, grey_, texture_size, 0, 0, cv::INTER_AREA);
-  cv::cvtColor(grey_, grey_, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(texture_bgr_, grey_, cv::COLOR_BGR2GRAY);
   grey_.convertTo(grey_f_, CV_32F);
   const cv::Size window(options.texture_window, options.texture_window);
   cv::boxFilter(grey_f_, mean_, CV_32F, window);
@@ -89,10 +92,12 @@ void FeatureImage::Compute(const cv::Mat& bgr, const cv::Mat& obstacles,
     obstacles_ /= 255;
   }
 
-  prefix_.assign(static_cast<size_t>(height_) * (width_ + 1) * kStride, 0.0);
+  // Every entry is written below but the first column of each row, which is zeroed there.
+  prefix_.resize(static_cast<size_t>(height_) * (width_ + 1) * kStride);
   const bool exclude = options.exclude_obstacles && has_obstacles_;
   for (int v = 0; v < height_; ++v) {
     double* row = &prefix_[static_cast<size_t>(v) * (width_ + 1) * kStride];
+    std::fill_n(row, kStride, 0.0);
     const uint8_t* obstacle = obstacles_.ptr<uint8_t>(v);
     const float* ch[kNumChannels];
     for (int c = 0; c < kNumChannels; ++c) ch[c] = channels_[c].ptr<float>(v);

@@ -97,7 +97,7 @@ class FeatureImage {
   std::vector<uint16_t> row_counts_;  // height x histogram_bins_
   // Per step: rows_below[v * bins + b] = Σ row_counts_ over rows v, v + step, ... (lazy).
   mutable std::vector<std::vector<uint32_t>> rows_below_;
-  cv::Mat small_, lab_, grey_, grey_f_, mean_, mean_sq_;  // scratch
+  cv::Mat texture_bgr_, small_, lab_, grey_, grey_f_, mean_, mean_sq_;  // scratch
 };
 
 }  // namespace trailscope::trail_wedge
