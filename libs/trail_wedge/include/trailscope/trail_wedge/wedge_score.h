@@ -52,9 +52,11 @@ struct ScoreOptions {
   double smoothness_weight = 1.0;
   // A side counts only when its in-image, non-obstacle flank has at least this fraction of the
   // interior's pixels; with both sides the score is the smaller side's, with one side it is
-  // one_sided_weight times that side's (a trail at the image border shows one verge).
+  // one_sided_weight times that side's (a trail at the image border shows one verge). One verge
+  // is half the evidence: a strip of grass between a trail and the image border has the trail's
+  // whole contrast on its one side.
   double min_flank_fraction = 0.05;
-  double one_sided_weight = 0.7;
+  double one_sided_weight = 0.5;
   // Weight of the verges' likeness: both sides of a trail are the same kind of vegetation, while a
   // strip of grass beside the trail has the trail on one side and something else on the other.
   // The contrast score is multiplied by 1 + weight · (mean over the bands of
