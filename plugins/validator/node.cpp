@@ -5,6 +5,7 @@
 #include <trailscope/packets.h>
 #include <trailscope/plugin.h>
 
+#include <algorithm>
 #include <memory>
 #include <opencv2/imgproc.hpp>
 
@@ -73,6 +74,13 @@ class ValidatorNode final : public Node {
                    "the hypothesis agrees when this fraction of it lies inside that wedge");
     c.param_double("appearance_margin", AppearanceCheckOptions().margin, 0, 2,
                    "that wedge is widened by this fraction of its width on each side");
+    c.param_bool("appearance_consider_hypothesis", AppearanceCheckOptions().consider_hypothesis,
+                 "the hypothesis, fitted with a wedge, is offered to that tracker each frame and "
+                 "taken when it scores higher than the tracker's own pick");
+    c.param_bool("appearance_relative_obstacles", true,
+                 "with the appearance check agreeing, the obstacle test counts only the conflict "
+                 "beyond the obstacle fraction of the check's own trail region (false: the "
+                 "paper's fraction alone)");
     c.output(kValidation, "status, confidence, conflict fraction and rectangles");
     binder().declare(&c);
     return c;
@@ -87,8 +95,10 @@ class ValidatorNode final : public Node {
       AppearanceCheckOptions a;
       a.min_agreement = p.get_double("appearance_min_agreement");
       a.margin = p.get_double("appearance_margin");
+      a.consider_hypothesis = p.get_bool("appearance_consider_hypothesis");
       if (!a.IsValid(&err)) return trailscope::Status::Error(err);
       appearance_ = std::make_unique<AppearanceCheck>(a, ctx.seed());
+      relative_obstacles_ = p.get_bool("appearance_relative_obstacles");
     }
     return trailscope::Status::Ok();
   }
@@ -131,6 +141,16 @@ class ValidatorNode final : public Node {
           } else if (v->status == ValidationStatus::kNo3d) {
             v->status = ValidationStatus::kOk;
             v->confidence = a.agreement;
+          } else if (relative_obstacles_ && v->status == ValidationStatus::kCompromised) {
+            // Obstacles that the check's own trail region shows as well are noise of the mask on
+            // the trail (a correct wedge over a trail the mask speckles), not a hypothesis on a
+            // trunk: only the conflict beyond them counts.
+            const double excess =
+                std::max(0.0, r.conflict_fraction - Validator::ObstacleFraction(r, a.region));
+            if (excess <= core_->options().compromised_fraction) {
+              v->status = ValidationStatus::kOk;
+              v->confidence = core_->Confidence(excess, m->age_ms, m->age_frames);
+            }
           }
         }
       }
@@ -142,6 +162,7 @@ class ValidatorNode final : public Node {
  private:
   std::unique_ptr<Validator> core_;
   std::unique_ptr<AppearanceCheck> appearance_;
+  bool relative_obstacles_ = false;
 };
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <string>
+#include <vector>
 
 namespace trailscope::trail_wedge {
 
@@ -65,6 +66,63 @@ cv::Mat RasteriseRegion(const Wedge& wedge, cv::Size work_size, const RegionOpti
   const cv::Point corners[4] = {p(tl, top), p(tr, top), p(br, h - 0.5), p(bl, h - 0.5)};
   cv::fillConvexPoly(mask, corners, 4, cv::Scalar(255), cv::LINE_8, kShift);
   return mask;
+}
+
+bool FitWedgeToRegion(const cv::Mat& region, cv::Size work_size, const RegionOptions& options,
+                      Wedge* wedge) {
+  if (region.empty() || region.type() != CV_8UC1) return false;
+  // Per row: the centre and width of the region's run of columns l..r (pixel centres; the run is
+  // r − l + 1 pixels wide). Rows whose run touches the image border are cut by it and are left
+  // out of the fit while any other row is left.
+  struct Row {
+    double v, centre, width;
+    bool cut;
+  };
+  std::vector<Row> rows;
+  for (int v = 0; v < region.rows; ++v) {
+    const uint8_t* row = region.ptr<uint8_t>(v);
+    int l = -1, r = -1;
+    for (int u = 0; u < region.cols; ++u)
+      if (row[u]) r = u, l = l < 0 ? u : l;
+    if (l >= 0)
+      rows.push_back({double(v), 0.5 * (l + r), r - l + 1.0, l == 0 || r == region.cols - 1});
+  }
+  if (rows.empty()) return false;
+  const bool any_whole = std::any_of(rows.begin(), rows.end(), [](const Row& r) { return !r.cut; });
+  // Least squares of centre and width against the row: x = a + b·v.
+  double n = 0, sv = 0, svv = 0, sc = 0, svc = 0, sw = 0, svw = 0;
+  for (const Row& r : rows) {
+    if (any_whole && r.cut) continue;
+    n += 1, sv += r.v, svv += r.v * r.v, sc += r.centre, svc += r.v * r.centre;
+    sw += r.width, svw += r.v * r.width;
+  }
+  const double det = n * svv - sv * sv;
+  const double h = region.rows;
+  Wedge w;
+  const double width_slope = det > 1e-9 ? (n * svw - sv * sw) / det : 0.0;
+  if (width_slope > 0) {
+    const double width0 = (sw - width_slope * sv) / n;
+    const double centre_slope = (n * svc - sv * sc) / det, centre0 = (sc - centre_slope * sv) / n;
+    // The wedge is the region's width / options.width wide, falling linearly to 0 at the apex.
+    w.apex_v = -width0 / width_slope;
+    w.apex_u = centre0 + centre_slope * w.apex_v;
+    const double centre = centre0 + centre_slope * h,
+                 width = (width0 + width_slope * h) / options.width;
+    w.bottom_left = centre - 0.5 * width, w.bottom_right = centre + 0.5 * width;
+  } else {
+    // A region that does not widen downwards (a blob): the apex at its top row's centre, the
+    // bottom edge its lowest row's run widened as the region option says.
+    const Row& top = rows.front();
+    const Row& bottom = rows.back();
+    w.apex_u = top.centre, w.apex_v = top.v;
+    const double t = (h - top.v) / std::max(1.0, bottom.v - top.v);
+    const double centre = top.centre + t * (bottom.centre - top.centre);
+    const double width = t * bottom.width / options.width;
+    w.bottom_left = centre - 0.5 * width, w.bottom_right = centre + 0.5 * width;
+  }
+  *wedge = w.Scaled(static_cast<double>(work_size.width) / region.cols,
+                    static_cast<double>(work_size.height) / region.rows);
+  return true;
 }
 
 RegionGeometry MeasureRegion(const cv::Mat& mask) {

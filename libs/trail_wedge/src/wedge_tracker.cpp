@@ -146,7 +146,7 @@ WedgeTracker::Candidate WedgeTracker::GlobalSearch(const FeatureImage& f, int sa
   return best;
 }
 
-WedgeResult WedgeTracker::Track(const FeatureImage& f, double horizon_row) {
+WedgeResult WedgeTracker::Track(const FeatureImage& f, double horizon_row, const Wedge* candidate) {
   const TrackerOptions& o = options_.tracker;
   apex_limit_ = o.max_apex * f.height();
   if (o.apex_below_horizon > 0 && std::isfinite(horizon_row) && f.image_size().height > 0) {
@@ -187,6 +187,11 @@ WedgeResult WedgeTracker::Track(const FeatureImage& f, double horizon_row) {
         result.searched_globally = true;
       }
     }
+  }
+  if (candidate) {
+    const Wedge c = Clamp(*candidate, f.width(), f.height());
+    const Candidate offered = Refine(f, {c, Score(f, c)});
+    if (offered.score > best.score) best = offered;
   }
   result.wedge = best.wedge;
   Score(f, best.wedge, &result.score);

@@ -31,7 +31,13 @@ AppearanceVerdict AppearanceCheck::Judge(const cv::Mat& bgr, const cv::Mat& hypo
                                          const cv::Mat& obstacles, double horizon_row) {
   AppearanceVerdict v;
   features_.Compute(bgr, obstacles, options_.wedge.features);
-  const trail_wedge::WedgeResult r = tracker_.Track(features_, horizon_row);
+  trail_wedge::Wedge offered;
+  const bool offer =
+      options_.consider_hypothesis && !hypothesis.empty() &&
+      trail_wedge::FitWedgeToRegion(hypothesis != 0, {features_.width(), features_.height()},
+                                    options_.wedge.region, &offered);
+  const trail_wedge::WedgeResult r =
+      tracker_.Track(features_, horizon_row, offer ? &offered : nullptr);
   v.wedge = r.wedge;
   const int pixels = hypothesis.empty() ? 0 : cv::countNonZero(hypothesis);
   if (!r.valid || pixels == 0) return v;
@@ -41,6 +47,8 @@ AppearanceVerdict AppearanceCheck::Judge(const cv::Mat& bgr, const cv::Mat& hypo
   const cv::Mat inside =
       trail_wedge::RasteriseRegion(wide, {features_.width(), features_.height()},
                                    trail_wedge::RegionOptions{1.0, 0.0}, hypothesis.size());
+  v.region = trail_wedge::RasteriseRegion(r.wedge, {features_.width(), features_.height()},
+                                          options_.wedge.region, hypothesis.size());
   v.judged = true;
   v.agreement = cv::countNonZero(inside & (hypothesis != 0)) / static_cast<double>(pixels);
   v.disagrees = v.agreement < options_.min_agreement;

@@ -110,4 +110,13 @@ ValidationResult Validator::Validate(const cv::Mat& field,
   return r;
 }
 
+double Validator::ObstacleFraction(const ValidationResult& result, const cv::Mat& region) {
+  if (result.obstacles.empty() || region.empty()) return 0.0;
+  if (region.type() != CV_8UC1 || region.size() != result.obstacles.size())
+    throw std::invalid_argument("Validator: a region must be CV_8UC1 of the field's size");
+  const int inside = cv::countNonZero(region);
+  if (inside == 0) return 0.0;
+  return cv::countNonZero(region & result.obstacles) / static_cast<double>(inside);
+}
+
 }  // namespace trailscope::validator

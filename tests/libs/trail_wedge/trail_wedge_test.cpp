@@ -356,5 +356,56 @@ TEST(Region, LiesInsideTheWedgeAndMeasuresItsAxis) {
   EXPECT_EQ(MeasureRegion(cv::Mat::zeros(10, 10, CV_8U)).area_px, 0);
 }
 
+TEST(Region, AWedgeFittedToItsRegionIsTheWedge) {
+  // Drawn at the validator's 80x60 grid with the default region, fitted back in working pixels:
+  // the bottom edge within a cell or two (2 working px a cell); the apex, extrapolated from a
+  // region that begins 30% of the way down, within 15 px (the fit seeds a refinement).
+  const RegionOptions o;
+  for (const Wedge& w :
+       {MakeWedge(80, 20, 40, 120), MakeWedge(120, 10, 60, 170), MakeWedge(30, 40, -20, 50)}) {
+    const cv::Mat r = RasteriseRegion(w, {160, 120}, o, {80, 60});
+    Wedge fit;
+    ASSERT_TRUE(FitWedgeToRegion(r, {160, 120}, o, &fit));
+    EXPECT_NEAR(fit.apex_u, w.apex_u, 15) << w.apex_u;
+    EXPECT_NEAR(fit.apex_v, w.apex_v, 15) << w.apex_u;
+    EXPECT_NEAR(fit.BottomCentre(), w.BottomCentre(), 3) << w.apex_u;
+    EXPECT_NEAR(fit.BottomWidth(), w.BottomWidth(), 0.1 * w.BottomWidth()) << w.apex_u;
+  }
+  // A blob that does not widen downwards: its top row's centre is the apex.
+  cv::Mat blob = cv::Mat::zeros(60, 80, CV_8U);
+  blob(cv::Rect(30, 20, 10, 10)).setTo(255);
+  Wedge fit;
+  ASSERT_TRUE(FitWedgeToRegion(blob, {160, 120}, o, &fit));
+  EXPECT_NEAR(fit.apex_u, 2 * (34.5 + 0.5) - 0.5, 1e-9);
+  EXPECT_NEAR(fit.apex_v, 2 * (20 + 0.5) - 0.5, 1e-9);
+  EXPECT_FALSE(FitWedgeToRegion(cv::Mat::zeros(60, 80, CV_8U), {160, 120}, o, &fit));
+}
+
+TEST(WedgeTracker, AnOfferedCandidateThatScoresHigherIsTaken) {
+  // A search too small to find the trail (one random wedge, no refinement, no global sample)
+  // lands off it; offered the true wedge, nudged, the tracker takes it and refines it.
+  const Wedge truth = MakeWedge(80, 30, 50, 110);
+  const cv::Mat img = Scene(truth, 4);
+  WedgeDetectorOptions o;
+  o.tracker.initial_samples = 1, o.tracker.initial_refined = 1, o.tracker.refine_levels = 0;
+  FeatureImage f;
+  f.Compute(img, {}, o.features);
+  WedgeTracker blind(o, 13), offered(o, 13);
+  const WedgeResult a = blind.Track(f);
+  const Wedge nudged = MakeWedge(84, 33, 46, 112);
+  const WedgeResult b = offered.Track(f, WedgeTracker::kNoHorizon, &nudged);
+  const cv::Mat region_a = RasteriseRegion(a.wedge, {160, 120}, o.region, img.size());
+  const cv::Mat region_b = RasteriseRegion(b.wedge, {160, 120}, o.region, img.size());
+  EXPECT_LT(InsideFraction(region_a, truth), 0.5);
+  EXPECT_GE(InsideFraction(region_b, truth), 0.95);
+  EXPECT_GT(b.score.total, a.score.total);
+  // A candidate that scores lower than the tracker's own pick is not taken.
+  WedgeTracker own(WedgeDetectorOptions{}, 13);
+  const Wedge off = MakeWedge(20, 80, 0, 30);
+  const WedgeResult c = own.Track(f, WedgeTracker::kNoHorizon, &off);
+  EXPECT_GE(InsideFraction(RasteriseRegion(c.wedge, {160, 120}, o.region, img.size()), truth),
+            0.95);
+}
+
 }  // namespace
 }  // namespace trailscope::trail_wedge

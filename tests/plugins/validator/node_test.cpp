@@ -5,7 +5,10 @@
 #include <trailscope/testing/node_harness.h>
 
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <string>
+
+#include "../detector_swarm/test_scenes.h"
 
 namespace trailscope {
 namespace {
@@ -112,6 +115,88 @@ TEST(ValidatorNode, FramesAndGroundFollowTheirPolicies) {
   ASSERT_TRUE(h.Push("trail", Trail(4, 4 * kMs)).ok());
   EXPECT_EQ(h.last_inputs().get("frames"), frame);
   EXPECT_EQ(h.EmittedAs<Validation>("validation").size(), 2u);
+}
+
+// A 640x480 frame of detector_swarm's synthetic trail and the trail's cells on the 80x60 grid.
+struct TrailFrame {
+  std::shared_ptr<Frame> frame;
+  cv::Mat cells;  // CV_8U 0/255, 80x60
+};
+TrailFrame SceneFrame(int64_t seq) {
+  TrailFrame s;
+  s.frame = NodeHarness::Make<Frame>(seq, seq * kMs);
+  cv::Mat ribbon;
+  s.frame->bgr = detector_swarm::testing::TrailScene(cv::Size(640, 480), 5, &ribbon, 0.0);
+  cv::resize(ribbon, s.cells, cv::Size(80, 60), 0, 0, cv::INTER_AREA);
+  s.cells = s.cells > 127;
+  return s;
+}
+
+std::shared_ptr<TrailEstimate> FieldOf(const cv::Mat& cells, int64_t seq) {
+  auto t = NodeHarness::Make<TrailEstimate>(seq, seq * kMs);
+  cells.convertTo(t->field, CV_32F, 1.0 / 255.0);
+  t->valid = true;
+  return t;
+}
+
+std::shared_ptr<ObstacleMask> MaskOf(const cv::Mat& cells, int64_t seq) {
+  auto m = NodeHarness::Make<ObstacleMask>(seq, seq * kMs);
+  m->detector = cells.clone();
+  m->data_seq = seq, m->data_t_ns = seq * kMs;
+  return m;
+}
+
+// Six rows in fifteen of the trail marked as obstacles: more than a fifth of any region on it
+// after the median, as a semi-dense map speckles the ground.
+cv::Mat StripesOn(const cv::Mat& cells) {
+  cv::Mat stripes = cv::Mat::zeros(cells.size(), CV_8U);
+  for (int v = 0; v < cells.rows; ++v)
+    if (v % 15 < 6) stripes.row(v).setTo(255);
+  return stripes & cells;
+}
+
+Status PushFrame(NodeHarness& h, const TrailFrame& s, const std::shared_ptr<TrailEstimate>& trail,
+                 const cv::Mat& obstacles) {
+  Status st = h.Push("frames", s.frame);
+  if (st.ok()) st = h.Push("obstacles", MaskOf(obstacles, s.frame->seq));
+  if (st.ok()) st = h.Push("trail", trail);
+  return st;
+}
+
+TEST(ValidatorNode, ObstaclesTheTrailItselfShowsDoNotCompromiseAHypothesisOnIt) {
+  // The hypothesis is the trail; over a quarter of it is on obstacles, as much as of the appearance
+  // check's own trail region. The paper's test alone says compromised; the relative one ok.
+  const TrailFrame s = SceneFrame(0);
+  const cv::Mat stripes = StripesOn(s.cells);
+  auto paper = Validator("max_mask_age_ms: 0\nappearance_relative_obstacles: false");
+  auto relative = Validator("max_mask_age_ms: 0");
+  ASSERT_TRUE(PushFrame(paper, s, FieldOf(s.cells, 0), stripes).ok());
+  ASSERT_TRUE(PushFrame(relative, s, FieldOf(s.cells, 0), stripes).ok());
+  const auto p = paper.EmittedAs<Validation>("validation");
+  const auto r = relative.EmittedAs<Validation>("validation");
+  ASSERT_EQ(p.size(), 1u);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_GT(p[0]->conflict_fraction, 0.25);
+  EXPECT_EQ(p[0]->status, ValidationStatus::kCompromised);
+  EXPECT_DOUBLE_EQ(r[0]->conflict_fraction, p[0]->conflict_fraction);  // reported as measured
+  EXPECT_EQ(r[0]->status, ValidationStatus::kOk);
+}
+
+TEST(ValidatorNode, AHypothesisOnAnObstacleOnTheTrailStaysCompromised) {
+  // A blob on the trail's near part that an obstacle covers whole, the rest of the trail clear:
+  // the check agrees (the blob lies inside its wedge) and its own region is mostly clear, so the
+  // conflict beyond it is far above the limit.
+  const TrailFrame s = SceneFrame(0);
+  cv::Mat blob = cv::Mat::zeros(s.cells.size(), CV_8U);
+  blob(cv::Rect(36, 44, 8, 10)).setTo(255);
+  blob &= s.cells;
+  ASSERT_GT(cv::countNonZero(blob), 60);
+  auto h = Validator("max_mask_age_ms: 0");
+  ASSERT_TRUE(PushFrame(h, s, FieldOf(blob, 0), blob).ok());
+  const auto v = h.EmittedAs<Validation>("validation");
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_DOUBLE_EQ(v[0]->conflict_fraction, 1.0);
+  EXPECT_EQ(v[0]->status, ValidationStatus::kCompromised);
 }
 
 }  // namespace

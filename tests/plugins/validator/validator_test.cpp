@@ -4,6 +4,11 @@
 
 #include <cmath>
 #include <limits>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "../detector_swarm/test_scenes.h"
+#include "trailscope/validator/appearance_check.h"
 
 namespace trailscope::validator {
 namespace {
@@ -177,6 +182,45 @@ TEST(ValidatorTest, RejectsMalformedInput) {
   std::string error;
   EXPECT_FALSE(bad.IsValid(&error));
   EXPECT_THROW(Validator{bad}, std::invalid_argument);
+}
+
+TEST(ValidatorTest, ObstacleFractionOfARegionIsExact) {
+  const Validator v(NoMedian());
+  const ValidationResult r = v.Validate(Field({30, 0, 20, 60}), Mask({{40, 0, 20, 60}}));
+  cv::Mat region = cv::Mat::zeros(60, 80, CV_8U);
+  region.colRange(30, 50).setTo(255);
+  EXPECT_DOUBLE_EQ(Validator::ObstacleFraction(r, region), 0.5);  // columns 40-49 of 30-49
+  region.colRange(0, 40).setTo(255);
+  EXPECT_DOUBLE_EQ(Validator::ObstacleFraction(r, region), 0.2);  // 10 of 50 columns
+  EXPECT_DOUBLE_EQ(Validator::ObstacleFraction(r, cv::Mat::zeros(60, 80, CV_8U)), 0.0);
+  EXPECT_DOUBLE_EQ(Validator::ObstacleFraction(ValidationResult{}, region), 0.0);  // no mask
+  EXPECT_THROW(Validator::ObstacleFraction(r, cv::Mat::zeros(30, 40, CV_8U)),
+               std::invalid_argument);
+}
+
+TEST(AppearanceCheck, AHypothesisScoringAboveTheChecksOwnPickIsNoDisagreement) {
+  // The check's search is made too small to find the trail (one random wedge, no refinement),
+  // and any wedge it finds counts as a trail; the hypothesis is the trail. Without the hypothesis
+  // offered the check's wedge lies elsewhere and it disagrees; offered, the trail's wedge scores
+  // higher and it agrees.
+  cv::Mat ribbon, cells;
+  const cv::Mat frame = detector_swarm::testing::TrailScene(cv::Size(640, 480), 5, &ribbon, 0.0);
+  cv::resize(ribbon, cells, cv::Size(80, 60), 0, 0, cv::INTER_AREA);
+  cells = cells > 127;
+  AppearanceCheckOptions o;
+  o.wedge.tracker.initial_samples = 1, o.wedge.tracker.initial_refined = 1;
+  o.wedge.tracker.refine_levels = 0, o.wedge.tracker.min_score = 0;  // any wedge is a trail
+  AppearanceCheckOptions alone = o;
+  alone.consider_hypothesis = false;
+  constexpr uint64_t kSeed = 1;
+  AppearanceCheck with(o, kSeed), without(alone, kSeed);
+  const AppearanceVerdict a = without.Judge(frame, cells, cv::Mat());
+  const AppearanceVerdict b = with.Judge(frame, cells, cv::Mat());
+  ASSERT_TRUE(a.judged);
+  ASSERT_TRUE(b.judged);
+  EXPECT_TRUE(a.disagrees) << a.agreement;
+  EXPECT_FALSE(b.disagrees) << b.agreement;
+  EXPECT_GE(b.agreement, 0.9);
 }
 
 }  // namespace

@@ -37,6 +37,14 @@ struct RegionOptions {
 cv::Mat RasteriseRegion(const Wedge& wedge, cv::Size work_size, const RegionOptions& options,
                         cv::Size size);
 
+// The wedge whose region (as RasteriseRegion draws it with `options`) best matches `region`
+// (CV_8U, nonzero = inside, any size), in working pixels of `work_size`: the region's centre and
+// width on its top and bottom rows, extended linearly to the wedge's apex (zero width) and to the
+// bottom row, the width divided by options.width. A region that does not widen downwards (a
+// blob) gets its top row's centre as the apex. Returns false for an empty region.
+bool FitWedgeToRegion(const cv::Mat& region, cv::Size work_size, const RegionOptions& options,
+                      Wedge* wedge);
+
 // Geometry of a 0/255 mask, as TrailEstimate reports it: centroid, bounding box, area, and the
 // principal axis from image-up (−v) towards +u in (−π/2, π/2]. Empty mask: area 0.
 struct RegionGeometry {

@@ -72,7 +72,11 @@ class WedgeTracker {
 
   // `features` computed with options.features for this frame. `horizon_row`: the ground plane's
   // horizon in the input frame's rows (may lie outside it; NaN: no ground plane this frame).
-  WedgeResult Track(const FeatureImage& features, double horizon_row = kNoHorizon);
+  // `candidate` (may be null): a wedge from elsewhere, in working pixels (the validator offers
+  // the detector's hypothesis); it is refined and replaces this frame's pick when it scores
+  // higher, so a search that missed a better wedge does not keep the worse one.
+  WedgeResult Track(const FeatureImage& features, double horizon_row = kNoHorizon,
+                    const Wedge* candidate = nullptr);
   static constexpr double kNoHorizon = std::numeric_limits<double>::quiet_NaN();
   void Reset(uint64_t seed);
 

@@ -19,6 +19,11 @@ struct AppearanceCheckOptions {
   // The wedge is widened by this fraction of its width on each side before the comparison: the
   // two need not agree on the verges.
   double margin = 0.15;
+  // The hypothesis, fitted with a wedge (trail_wedge::FitWedgeToRegion), is offered to the
+  // check's tracker as a candidate each frame: when it scores higher than the tracker's own pick,
+  // the tracker takes it, so a search that missed a better wedge is not read as the detector's
+  // miss. false: the check's own search alone.
+  bool consider_hypothesis = true;
   bool IsValid(std::string* why) const;
 };
 
@@ -27,6 +32,9 @@ struct AppearanceVerdict {
   double agreement = 0;      // hypothesis pixels inside the widened wedge / hypothesis pixels
   bool disagrees = false;    // judged and agreement < min_agreement
   trail_wedge::Wedge wedge;  // the check's wedge, working pixels
+  // The check's own trail region, drawn as the detector draws its region (the wedge options'
+  // RegionOptions) at the hypothesis's size; empty when not judged.
+  cv::Mat region;
 };
 
 class AppearanceCheck {

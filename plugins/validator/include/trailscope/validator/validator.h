@@ -76,6 +76,15 @@ class Validator {
   // The confidence formula alone (see ValidatorOptions).
   double Confidence(double conflict_fraction, double age_ms, int age_frames) const;
 
+  // The fraction of `region`'s pixels (CV_8U of the field's size, nonzero = inside) that lie on
+  // `result`'s obstacles (after the median): 0 for an empty region or a result without
+  // obstacles. With a second estimate of the trail's region, the part of a hypothesis's conflict
+  // that the trail itself shows too is obstacle-mask noise on the ground, not a hypothesis on an
+  // obstacle. Throws std::invalid_argument on a region of another type or size.
+  static double ObstacleFraction(const ValidationResult& result, const cv::Mat& region);
+
+  const ValidatorOptions& options() const { return options_; }
+
  private:
   ValidatorOptions options_;
 };
