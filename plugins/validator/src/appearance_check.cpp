@@ -31,15 +31,16 @@ AppearanceVerdict AppearanceCheck::Judge(const cv::Mat& bgr, const cv::Mat& hypo
                                          const cv::Mat& obstacles, double horizon_row) {
   AppearanceVerdict v;
   features_.Compute(bgr, obstacles, options_.wedge.features);
+  const cv::Mat inside_hypothesis = hypothesis.empty() ? cv::Mat() : (hypothesis != 0);
   trail_wedge::Wedge offered;
   const bool offer =
-      options_.consider_hypothesis && !hypothesis.empty() &&
-      trail_wedge::FitWedgeToRegion(hypothesis != 0, {features_.width(), features_.height()},
+      options_.consider_hypothesis && !inside_hypothesis.empty() &&
+      trail_wedge::FitWedgeToRegion(inside_hypothesis, {features_.width(), features_.height()},
                                     options_.wedge.region, &offered);
   const trail_wedge::WedgeResult r =
       tracker_.Track(features_, horizon_row, offer ? &offered : nullptr);
   v.wedge = r.wedge;
-  const int pixels = hypothesis.empty() ? 0 : cv::countNonZero(hypothesis);
+  const int pixels = inside_hypothesis.empty() ? 0 : cv::countNonZero(inside_hypothesis);
   if (!r.valid || pixels == 0) return v;
   trail_wedge::Wedge wide = r.wedge;
   const double m = options_.margin * r.wedge.BottomWidth();
@@ -50,7 +51,7 @@ AppearanceVerdict AppearanceCheck::Judge(const cv::Mat& bgr, const cv::Mat& hypo
   v.region = trail_wedge::RasteriseRegion(r.wedge, {features_.width(), features_.height()},
                                           options_.wedge.region, hypothesis.size());
   v.judged = true;
-  v.agreement = cv::countNonZero(inside & (hypothesis != 0)) / static_cast<double>(pixels);
+  v.agreement = cv::countNonZero(inside & inside_hypothesis) / static_cast<double>(pixels);
   v.disagrees = v.agreement < options_.min_agreement;
   return v;
 }
