@@ -332,8 +332,8 @@ int cmd_validate_or_run(Args a, bool run) {
     return kExitUsage;
   }
   if (run && !a.ov.output) a.ov.output = (fs::path("out") / fs::path(a.target).stem()).string();
-  // No probe here: it would double the plugins' load time of every run (measured: validate
-  // configs/paper.yaml 1.1 -> 2.1 s); a crash while loading is named by the crash report instead.
+  // No probe here: it would double the plugins' load time of every run
+  // (docs/notes/2026-12-21-reliability.md); a crash while loading is named by the crash report.
   PluginRegistry reg({});
   register_builtins(&reg);
   ValidatedGraph graph;

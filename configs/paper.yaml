@@ -11,10 +11,10 @@ nodes:
     # own parameters) and nothing else: depth_sfm with no params (configs/sfm.yaml), depth_oracle
     # with { ground_truth: "${input}", density: dense, keyframe_every: 10 } (configs/oracle.yaml).
     plugin: depth_lsd
-    # two_view rather than LSD-SLAM's random-depth start (the node's default): in this forward flight
-    # the random start does poorly in this forward flight (trailsim curved 320x240: 9.4% ATE, 59% depth error);
-    # two_view (essential-matrix and homography motions, chosen by stereo match ratio) gives 0.23% ATE,
-    # 0.7% depth error and a ground plane on 588/600 frames on curved 640x480 (tests/integration/README.md).
+    # two_view rather than LSD-SLAM's random-depth start (the node's default): the random start does
+    # poorly in this forward flight; two_view (essential-matrix and homography motions, chosen by
+    # stereo match ratio) tracks it with a ground plane on nearly every frame
+    # (docs/notes/2026-12-14-integration-measurements.md).
     # Compare with --set depth.initialization=random.
     params: { initialization: two_view }
     # --realtime: at most 25 frames (0.5 s at 50 fps) wait for the depth source; the oldest gives

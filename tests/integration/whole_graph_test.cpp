@@ -1,6 +1,7 @@
 // Whole-graph integration tests: the shipped configs run in-process on short trailsim sequences,
 // scored against the ground truth with tools/eval. Margins come from the measured numbers in
-// tests/integration/README.md (the long flights are measurements: scripts/measure_integration.sh).
+// docs/notes/2026-12-14-integration-measurements.md (the long flights are measurements:
+// scripts/measure_integration.sh).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -112,8 +113,8 @@ TEST_P(OriginalDetector, HitsTheTrailAfterLearning) {
 // ten, to keep CI short). The N(·) exponent was chosen on seeds 6-15 and then checked on fresh
 // seeds 16-25 (all three scenarios, p = 2 / 4 / 6 / 8: 0.93 / 0.94 / 0.97 / 1.00). Measured at p =
 // 8 on seeds 16-20: 1.00 / 1.00 / 1.00, baseline 0.88 / 0.90 / 0.88. The other seed sets are in
-// tests/integration/README.md: seeds 6-15 and 21-25 1.00 everywhere, seeds 1-5 (300 frames)
-// 0.93 / 0.80 / 0.78, below the target.
+// docs/notes/2026-12-14-integration-measurements.md: seeds 6-15 and 21-25 1.00 everywhere, seeds
+// 1-5 (300 frames) 0.93 / 0.80 / 0.78, below the target.
 TEST_P(OriginalDetector, HitsOnNinetyPercentAfterLearning) {
   const DetectorRuns d = RunOriginalDetector(GetParam(), 300, 16, 5);
   EXPECT_GE(d.mean_hit, 0.9);

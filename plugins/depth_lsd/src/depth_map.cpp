@@ -649,8 +649,8 @@ DepthMap DepthMap::Propagate(const DepthMap& old_map, const cv::Mat& old_image,
       }
       // A hypothesis that lands on a pixel too flat for stereo in the new keyframe could never be
       // observed (hence never corrected or dropped) again: it would be carried through every later
-      // keyframe, and such stale depths piled up (trailsim slope 640x480: pixels > 30% off grew
-      // from 6% to 42% over 600 frames). Hole filling re-creates flat pixels from their neighbours.
+      // keyframe, and such stale depths piled up (docs/notes/2026-12-14-depth-lsd-options.md,
+      // propagation_min_grad). Hole filling re-creates flat pixels from their neighbours.
       if (out.max_grad2_[v * W + u] < min_grad2) {
         ++st.flat;
         continue;

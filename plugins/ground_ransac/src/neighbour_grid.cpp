@@ -17,8 +17,9 @@ constexpr uint64_t kMask = (uint64_t{1} << kBits) - 1;
 constexpr int kMaxRing = 8;
 // The wider searches: rings up to kLevelRings on one grid, then the same on a grid of cells
 // kCoarsen times as wide (a block of few rows again), and so on until one block holds the whole
-// cloud. (Measured on depth_lsd clouds, where a third of the voxels are too sparse for their own
-// block: 4 and 4 halve the time of rings up to 8 and one 8x coarser grid.)
+// cloud. On depth_lsd clouds, where many voxels are too sparse for their own block, 4 and 4 were
+// faster than rings up to 8 and one 8x coarser grid
+// (docs/notes/2026-12-14-ground-ransac-options.md).
 constexpr int kLevelRings = 4;
 constexpr int kCoarsen = 4;
 
@@ -37,8 +38,9 @@ void Unpack(uint64_t key, int64_t* x, int64_t* y, int64_t* z) {
 // n). Bucket b(d) = min(B − 1, ⌊d·B/bound⌋) is monotonic in d, so the k smallest are every entry
 // of the buckets below the "pivot" bucket, where the running count reaches k, plus the few
 // smallest of the pivot bucket, which alone is ordered (the 41 smallest of ~64 in four linear
-// passes; 3-4x faster than nth_element over all of them). The passes avoid data-dependent
-// branches except the rare pivot-bucket test, and the sum runs in four independent chains.
+// passes; faster than nth_element over all of them,
+// docs/notes/2026-12-14-ground-ransac-options.md). The passes avoid data-dependent branches except
+// the rare pivot-bucket test, and the sum runs in four independent chains.
 double SumSqrtOfKSmallest(const float* d, int n, int k, float bound, SelectScratch* scratch) {
   if (k == n) {
     double sum = 0.0;

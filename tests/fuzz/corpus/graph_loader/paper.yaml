@@ -8,10 +8,10 @@ nodes:
     plugin: source_video
   - id: depth
     plugin: depth_lsd             # swap for depth_sfm (configs/sfm.yaml); nothing else changes
-    # two_view rather than LSD-SLAM's random-depth start (the node's default): in this forward flight
-    # the random start does poorly in this forward flight (trailsim curved 320x240: 9.4% ATE, 59% depth error);
-    # two_view (essential-matrix and homography motions, chosen by stereo match ratio) gives 0.23% ATE,
-    # 0.7% depth error and a ground plane on 588/600 frames on curved 640x480 (tests/integration/README.md).
+    # two_view rather than LSD-SLAM's random-depth start (the node's default): the random start does
+    # poorly in this forward flight; two_view (essential-matrix and homography motions, chosen by
+    # stereo match ratio) tracks it with a ground plane on nearly every frame
+    # (docs/notes/2026-12-14-integration-measurements.md).
     # Compare with --set depth.initialization=random.
     params: { initialization: two_view }
     # --realtime: at most 4 frames wait for the depth source (the oldest gives way, counted in its

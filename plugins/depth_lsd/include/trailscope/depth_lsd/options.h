@@ -53,9 +53,8 @@ struct TrackerOptions {
 struct StereoOptions {
   double min_use_grad = 10.0;  // paper: 10 (LSD: 5). Level-0 gradient magnitude to get depth.
   // The gradient test uses the maximum over a (2r+1)² window around the pixel (LSD-SLAM tests the
-  // 3x3 maximum, r = 1; 0 = the pixel's own gradient, the default before 14 Dec 2026). Trailsim
-  // seed 1 two-view, 640x480/600f: coverage 10% -> 16% (curved) and 6% -> 16% (slope) at equal
-  // or better depth error and the same depth-update time (`depth_lsd_diag slam`).
+  // 3x3 maximum, r = 1; 0 = the pixel's own gradient). r = 1 measured more coverage on trailsim at
+  // no worse depth error and the same time (docs/notes/2026-12-14-depth-lsd-options.md).
   int candidate_grad_radius = 1;
   double camera_pixel_noise = 5.0;  // paper: 5 (LSD: 4). σ_I, intensity noise (grey levels).
   double search_sigmas = 2.0;       // search idepth ± 2σ (algorithms.md)
@@ -112,29 +111,27 @@ struct RegularizationOptions {
   double outlier_sigmas = 2.0;       // neighbours further than this (in σ) are not averaged
   int min_valid_neighbours = 2;      // isolated hypotheses (fewer neighbours) are dropped
   // Implementation switch, same results: below this fraction of valid pixels the 5x5 pass visits
-  // only valid pixels (cost ∝ hypotheses), above it the branch-free whole-image pass is faster.
-  // 0.2 from BM_Regularize640-style timings (dense pass ~8 ms at 640x480 whatever the density).
+  // only valid pixels (cost ∝ hypotheses), above it the branch-free whole-image pass is faster
+  // (the dense pass costs the same whatever the density; 0.2 from timings,
+  // docs/notes/2026-12-14-depth-lsd-options.md).
   double sparse_below_fraction = 0.2;
   // Hole filling: an empty pixel (window-maximum gradient ≥ hole_fill_min_grad) whose window's
   // hypotheses have validity counters summing to more than this gets their inverse-variance
   // weighted mean, with random_init_var and validity 0 (LSD-SLAM's VAL_SUM_MIN_FOR_CREATE, 30:
   // e.g. seven fresh stereo hypotheses at validity 5, or two confirmed ones). Filled pixels add 0,
-  // so the map grows only around what stereo has confirmed. (Before 14 Dec 2026: at least 6 valid
-  // neighbours, filled ones included, only on a new keyframe; counting filled pixels lets the map
-  // grow a ring per update once filling runs after every update.)
+  // so the map grows only around what stereo has confirmed (counting filled pixels would let the
+  // map grow a ring per update once filling runs after every update;
+  // docs/notes/2026-12-14-depth-lsd-options.md).
   int hole_fill_min_validity_sum = 30;
   double hole_fill_min_grad = 5.0;  // gradient needed for a hole to be filled (LSD min grad)
   // (Both gradient tests here and keyframe.propagation_min_grad use the window maximum of the
-  // stereo candidate test, as LSD-SLAM tests its "max gradient" image; before 14 Dec 2026 they used
-  // the pixel's own gradient.)
+  // stereo candidate test, as LSD-SLAM tests its "max gradient" image.)
   // Fill holes (then regularise) after every depth update, not only on a new keyframe: LSD-SLAM
   // fills holes and regularises after each stereo update of its keyframe, so a surface seen by
   // stereo on a few pixels grows into its textured neighbourhood and the filled pixels that are
   // stereo candidates are confirmed or dropped by the next observations. (algorithms.md lists hole
-  // filling under "on a new keyframe" only; that is kept too. Trailsim seed 1 two-view 600f
-  // 640x480, with hole_fill_min_validity_sum and propagation_min_validity: coverage 15.6/15.9% ->
-  // 34/35% (curved/slope), median depth error 0.70/3.6% -> 0.77/4.8%, ATE 0.23/0.96% ->
-  // 0.16/1.14%; plugins/depth_lsd/README.md.)
+  // filling under "on a new keyframe" only; that is kept too. On trailsim it about doubles the
+  // coverage at a slightly larger depth error: docs/notes/2026-12-14-depth-lsd-options.md.)
   bool fill_holes_every_update = true;
 };
 
@@ -147,11 +144,10 @@ struct KeyframeOptions {
   // Propagation to the new keyframe.
   double propagation_max_intensity_diff = 40.0;  // reject a carried depth whose pixel changed more
   // Drop a carried depth that lands on a new-keyframe pixel whose level-0 gradient (maximum over
-  // the stereo candidate window, as LSD-SLAM tests it; the pixel's own gradient before the second
-  // session of 14 Dec 2026) is below this (LSD's own minimum gradient 5, = hole_fill_min_grad). 0
-  // keeps them all (the behaviour before: depths on flat pixels are never observed again and stale
-  // ones accumulated). Measured on trailsim seed 1 two-view, 320x240/300f: 10 (= min_use_grad) gave
-  // curved 13% error at 4% coverage, 5 gives 8.7% at 8%, 0 gave 15% at 15%.
+  // the stereo candidate window, as LSD-SLAM tests it) is below this (LSD's own minimum gradient
+  // 5, = hole_fill_min_grad): depths on flat pixels are never observed again, and stale ones
+  // accumulate. 0 keeps them all. 5 measured the lowest depth error on trailsim, between 10 and 0
+  // (docs/notes/2026-12-14-depth-lsd-options.md).
   double propagation_min_grad = 5.0;
   // Propagate only hypotheses whose validity counter is at least this: a hole-filled depth that
   // stereo never confirmed (validity 0) is not carried to the next keyframe, where it would sit on
@@ -199,10 +195,8 @@ struct TwoViewOptions {
   // Median displacement left once the best pure rotation is taken out (what depth comes from,
   // RotationFreeParallax): below it the start waits, however far the corners moved, so a still or
   // rotating camera does not start on made-up depth (issue 22; a synthetic pure rotation leaves
-  // < 0.05 px, real lenses ~1 px of calibration error). 2 px: TUM fr1_rpy (little translation)
-  // starts at frame 28 and holds 73% of the frames after it, 2.3 cm ATE (12 px: never starts;
-  // none: frame 12, 61%, 2.5 cm); 3 px started the synthetic corridor later and its 25-frame jump
-  // came out 8 cm off instead of 2 cm (robustness_test). docs/notes/2026-12-21-real-video.md.
+  // almost none, real lenses about a pixel of calibration error). 2 px was chosen on TUM fr1_rpy
+  // and the synthetic corridor of robustness_test (docs/notes/2026-12-14-depth-lsd-options.md).
   double min_translation_parallax_px = 2.0;
   // When fewer than this fraction of the first frame's corners are still tracked, the wait starts
   // again from the current frame (the view has moved on; issue 22, TUM fr1_rpy).
@@ -224,8 +218,8 @@ struct TwoViewOptions {
   double ambiguity_margin = 0.005;
   double ambiguity_angle_deg = 25.0;
   // After this many frames without a start, the newest frame becomes the first frame and the wait
-  // starts over (before issue 22: fall back to the random-depth start, which then reported `ok` on
-  // a still or rotating camera).
+  // starts over (not the random-depth start, which would report `ok` on a still or rotating
+  // camera).
   int max_wait_frames = 60;
 };
 

@@ -7,13 +7,10 @@
 namespace trailscope::depth_sfm {
 
 // FAST corners, tracked frame to frame by pyramidal Lucas-Kanade (KLT), detected in a grid of
-// buckets so they spread over the image. Chosen over ORB on measurement
-// (benchmarks/depth_sfm/feature_benchmark.cpp, consecutive 640x480 corridor frames, one core, CPU
-// time): FAST+KLT 8.4 ms per frame with the forward-backward check (4.7 ms without), median
-// end-point error 0.03 px, 100% of tracks within 1 px of the truth; ORB (1000 features, 8 levels)
-// + Hamming matching 47-49 ms, median error 0.87 px, only 58-61% within 1 px. KLT gives
-// sub-pixel correspondences at a fifth of the cost; ORB's advantage (re-detection after loss,
-// relocalisation) is not used by this core, which re-initialises instead.
+// buckets so they spread over the image. Chosen over ORB on measurement: KLT gives sub-pixel
+// correspondences at a fraction of ORB's cost (docs/notes/2026-12-13-depth-sfm-features.md);
+// ORB's advantage (re-detection after loss, relocalisation) is not used by this core, which
+// re-initialises instead.
 struct FeatureOptions {
   int max_features = 300;         // target number of live tracks after replenishing at a keyframe
   int grid_cols = 8;              // bucketing grid: each cell holds at most

@@ -45,8 +45,8 @@ struct AgentOptions {
   int launch_window = 9;
   // The launch test's pheromone term: the mean over the window and launch rows (false, default,
   // algorithms.md "averaged"), or the maximum there (true; the authors' createPheroVect takes the
-  // max of the walk map over the 9-wide window and 5 rows). Measured neutral on trailsim (issue 4,
-  // 15 flights: mean hit 0.64 vs 0.67), so the default stays with algorithms.md.
+  // max of the walk map over the 9-wide window and 5 rows). Measured neutral on trailsim, so the
+  // default stays with algorithms.md (docs/notes/2026-12-14-detector-swarm-options.md).
   bool launch_pheromone_max = false;
   // Launch test U(0,255) < φ·pheromone + (1−φ)·conspicuity; φ starts at phi_initial every frame and
   // grows by phi_step per colour agent up to phi_max (algorithms.md: 0.3, 0.05, 1).
@@ -110,8 +110,9 @@ struct AgentOptions {
   // as in the authors' code (AntSystem keeps pheromoneMapI/C apart from the nf_phMap the p-ants
   // walk on: "neural field activity is used to guide p-ants but should not directly propagate to
   // the saliency map, which will in turn feed the neural field"). kWalkMaps: P from the walk maps
-  // themselves (an earlier reading of algorithms.md): F then feeds its own input directly, a
-  // positive loop that keeps the field wherever the learning phase put it (issue 4 diagnostics).
+  // themselves (another reading of algorithms.md): F then feeds its own input directly, a
+  // positive loop that keeps the field wherever the learning phase put it
+  // (docs/notes/2026-12-14-detector-swarm-options.md).
   enum class FramePheromone { kDeposits, kWalkMaps };
   FramePheromone frame_pheromone = FramePheromone::kDeposits;
   // Gaussian blur of the frame pheromone P = blur(stretch(mean of both maps)) (algorithms.md: 7x7).

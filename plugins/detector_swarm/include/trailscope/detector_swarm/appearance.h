@@ -36,10 +36,9 @@ struct AppearanceOptions {
   int topdown_median_ksize = 3;
   // Learn during the learning phase too (true, default), or only from its end on (false). The
   // authors' code runs its trail analyser and top-down scores only once the learning phase is over
-  // (AntSystem::run calls TrailAnalyzer::run only when !learningMode). Measured on trailsim
-  // (issue 4, 15 flights, scripts in tests/integration/README.md): false is worse (mean hit 0.60
-  // vs 0.67) — whatever the bottom-up field holds at frame 50 is then learnt wholesale — so the
-  // default keeps learning from frame 0.
+  // (AntSystem::run calls TrailAnalyzer::run only when !learningMode). false measured worse on
+  // trailsim — whatever the bottom-up field holds at frame 50 is then learnt wholesale — so the
+  // default keeps learning from frame 0 (docs/notes/2026-12-14-detector-swarm-options.md).
   bool learn_in_learning_phase = true;
   // The first sample sets the model instead of being blended in (authors' code: the first
   // TrailAnalyzer histogram is taken as is, and the first top-down score update uses weight 0,
@@ -49,10 +48,10 @@ struct AppearanceOptions {
   // stretch(½·TD_intensity + ½·TD_colour) once there is one (true; authors' code:
   // TrailAnalyzer::run gets Saliency::getTDSalMap() after the first post-learning frame), or always
   // the bottom-up mean of the two conspicuity maps (false, default). On the bottom-up map the ±20
-  // fill leaks over the whole smooth grass/trail surround (samples of 25% of the map seen in issue
-  // 4's diagnostics), so the model learns the surround with the trail. Measured (issue 4, 15
-  // flights): true does not help (mean hit 0.59 vs 0.67): the outcome is fixed by where the field
-  // is at the end of the learning phase, so the default stays with algorithms.md's bottom-up map.
+  // fill leaks over the whole smooth grass/trail surround, so the model learns the surround with
+  // the trail. true measured worse: the outcome is fixed by where the field is at the end of
+  // the learning phase, so the default stays with algorithms.md's bottom-up map
+  // (docs/notes/2026-12-14-detector-swarm-options.md).
   bool sample_on_topdown = false;
   // Minimum number of pixels inside and outside the sample mask for a score/histogram update.
   int min_sample_pixels = 1;

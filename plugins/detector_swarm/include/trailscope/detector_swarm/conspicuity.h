@@ -38,10 +38,8 @@ struct ConspicuityOptions {
   // with p = 2 the two polarities of a feature (on/off, RG/GR, BY/YB) get nearly equal weights, so
   // the intensity and colour conspicuity of a wide trail barely differ from the grass beside it
   // (trail/other 0.84-1.13), the field forms on the trail's edges and the learned appearance locks
-  // onto grass. A larger p favours the sparser polarity, the trail's. Measured (issue 4, trailsim
-  // 300 frames 320x240, original detector, mean hit rate after learning): seeds 6-15 of
-  // straight/curved/fork p = 2 / 4 / 6 / 8: 0.800 / 0.966 / 0.998 / 1.000; seeds 16-25:
-  // 0.930 / 0.935 / 0.970 / 1.000; seeds 1-5: 0.67 / 0.77 / 0.83 / 0.84; p = 12 is worse (0.77).
+  // onto grass. A larger p favours the sparser polarity, the trail's; 8 measured best on trailsim
+  // (docs/notes/2026-12-14-detector-swarm-options.md).
   double normaliser_exponent = 8.0;
   // Median filter applied to the final 0..255 conspicuity maps (algorithms.md: 3x3).
   int median_ksize = 3;

@@ -10,15 +10,14 @@ namespace trailscope::detector_swarm {
 // (algorithms.md and both papers: p = 2; see ConspicuityOptions::normaliser_exponent).
 enum class Normaliser {
   // Trail-biased (Santana et al. 2013, authors' code): stretch to 0..255, take the mean m weighted
-  // by
-  // sqrt(row/height) (rows near the bottom count more), multiply by ((255 - m)/255)^p.
+  // by sqrt(row/height) (rows near the bottom count more), multiply by ((255 - m)/255)^p.
   kTrailBiased,
   // Itti et al. 1998: stretch to 0..255, multiply by ((M - mean of the other local maxima)/M)^p.
   kItti,
   // The trail-biased mean with the weights reversed, sqrt(1 − row/height): a map active only near
   // the bottom is then not penalised. Not the authors' code (their Normalizer weights
-  // sqrt(row/height), as algorithms.md says). Measured worse on trailsim (issue 4, 15 flights:
-  // bottom-up only 0.62 vs 0.79 mean hit; with learning 0.50 vs 0.67); kept for experiments.
+  // sqrt(row/height), as algorithms.md says). Measured worse on trailsim; kept for experiments
+  // (docs/notes/2026-12-14-detector-swarm-options.md).
   kTrailBiasedTop,
 };
 

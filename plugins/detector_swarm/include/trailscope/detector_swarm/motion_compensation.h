@@ -19,9 +19,10 @@ struct MotionOptions {
   double min_distance = 5.0;
   int block_size = 3;
   // cornerSubPix refinement (algorithms.md: on). Half window (7x7 search) and termination are not
-  // in algorithms.md: chosen small for speed — the refinement was 30% of the motion step with
-  // OpenCV's sample values (half window 5, 20 iterations) — and enough for corners found with a
-  // 3x3 block at 160x120.
+  // in algorithms.md: chosen small for speed (OpenCV's sample values, half window 5 and 20
+  // iterations, cost a large share of the motion step;
+  // docs/notes/2026-12-14-detector-swarm-options.md) and enough for corners found with a 3x3 block
+  // at 160x120.
   bool subpixel = true;
   int subpixel_half_window = 3;
   int subpixel_max_iterations = 10;

@@ -36,7 +36,8 @@ enum class DistanceUnits {
 const char* ToString(DistanceUnits units);
 
 // How the outlier filter and the normal estimation find neighbours. Both give the same
-// neighbourhoods (pinned by ground_segmenter_test); the grid is 3–4x faster on voxel-grid output.
+// neighbourhoods (pinned by ground_segmenter_test); the grid is faster on voxel-grid output
+// (docs/notes/2026-12-14-ground-ransac-options.md).
 enum class NeighbourSearch {
   kGrid,    // NeighbourGrid (exact; k-nearest answers it cannot certify go to the kd-tree)
   kKdTree,  // PCL: pcl::StatisticalOutlierRemoval and pcl::KdTreeFLANN radius searches
@@ -185,8 +186,8 @@ class GroundSegmenter {
  private:
   SegmenterOptions options_;
   // Working memory of the per-keyframe passes over the ~10⁵–10⁶ raw points. Fresh buffers of
-  // this size cost more in page faults than the passes themselves (measured: the voxel stage
-  // took 2-3x as long when its buffers were new each keyframe).
+  // this size cost more in page faults than the passes themselves
+  // (docs/notes/2026-12-14-ground-ransac-options.md).
   struct Buffers {
     std::vector<Eigen::Vector3f> points;  // finite, in units
     std::vector<float> z;                 // for the median depth

@@ -27,11 +27,10 @@ struct BackProjectionOptions {
   // along its ray, which is all the obstacle mask needs (a depth error does not move the pixel),
   // and (b) for its height above the ground, whose error is the depth error times |n·r̂|. Bounding
   // the depth error instead rejects every far point however well it is known: with a floor of
-  // σ = 1e-3 1/m (depth_oracle's exact depth) the paper's rule keeps nothing beyond ~12 m on
-  // trailsim, where half of the ground-truth obstacle pixels lie (tree trunks and crowns out to
-  // 60 m; measured in tests/integration/ground_diagnose.cpp). Looking straight down (n·r̂ = 1) the
-  // two rules are the same, so kHeight never rejects a point the paper keeps. Without a ground
-  // normal (no plane yet) kHeight falls back to kDepth.
+  // σ = 1e-3 1/m (depth_oracle's exact depth) the paper's rule drops the far half of trailsim's
+  // obstacle pixels (docs/notes/2026-12-14-ground-ransac-options.md). Looking straight down
+  // (n·r̂ = 1) the two rules are the same, so kHeight never rejects a point the paper keeps.
+  // Without a ground normal (no plane yet) kHeight falls back to kDepth.
   enum class ConfidenceRule { kDepth, kHeight };
   ConfidenceRule confidence_rule = ConfidenceRule::kHeight;
 

@@ -32,15 +32,15 @@ struct MaskOptions {
   // seen inverse depth + 2σ (its standard deviation, when a variance is given; the 2σ of the
   // paper's neighbour test) below 1/(z + seen_through_leaves·footprint). Two leaves: a voxel
   // centroid lies within half a leaf of its points and a tilted surface's depth changes by up to a
-  // leaf across one footprint. (Measured with exact depth at 640x480: 99% of the false-positive
-  // pixels of the keyframe masks were such overhangs over a farther surface.)
+  // leaf across one footprint. With exact depth nearly every false-positive pixel of the keyframe
+  // masks was such an overhang (docs/notes/2026-12-14-ground-ransac-options.md).
   bool clear_seen_through = true;
   double seen_through_leaves = 2.0;
   // For a dense depth map (every pixel with a surface in range has a depth) a pixel without depth
   // saw nothing in range (sky): with this set, it clears footprint pixels too. Semi-dense and
-  // sparse maps leave most pixels without depth for want of texture, which says nothing.
-  // (Measured with exact dense depth at 640x480: after the seen-through test, nearly all of the
-  // remaining false-positive pixels of the keyframe masks were footprints overhanging the sky.)
+  // sparse maps leave most pixels without depth for want of texture, which says nothing. With
+  // exact dense depth, the false positives left after the seen-through test were footprints
+  // overhanging the sky (docs/notes/2026-12-14-ground-ransac-options.md).
   bool dense_missing_depth_is_free = true;
 
   bool IsValid(std::string* error) const;
