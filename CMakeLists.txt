@@ -82,6 +82,8 @@ foreach(dir ${plugin_dirs})
 endforeach()
 if(TRAILSCOPE_BUILD_TESTS AND EXISTS "${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt")
   add_subdirectory(tests)
+  # Developer diagnostics (not tests): built with the tests, whose helpers several of them share.
+  add_subdirectory(tools/diagnostics)
   # In a sanitizer tree: the `sanitize` / `tsan` tests and their build targets.
   include(SanitizerTests)
 endif()

@@ -4,7 +4,8 @@
 #   1. An algorithm core (plugins/<p>/src, plugins/<p>/include) includes no SDK header: the
 #      vocabulary (trailscope/types/) yes, trailscope/packets.h, node.h, ... or host/ never.
 #   2. libs/ and tools/ include no SDK header either (types, records, trail_wedge, trailsim and
-#      eval are framework-free).
+#      eval are framework-free). tools/diagnostics is exempt, as tests/ is: developer programs that
+#      may run a graph; nothing links them.
 #   3. The framework (framework/) includes nothing of tools/ (trailscope/eval/, trailscope/trailsim/):
 #      it writes run files through libs/records.
 #   4. libs/ includes nothing of tools/ or of a plugin; trailsim includes nothing of eval.
@@ -33,7 +34,7 @@ for p in $plugins; do
   for d in plugins/$p/src plugins/$p/include; do [ -d "$d" ] && cores+=("$d"); done
 done
 [ ${#cores[@]} -gt 0 ] && breach "1 (a core includes the SDK)" "$(inc "$sdk" "${cores[@]}")"
-breach "2 (libs/ or tools/ include the SDK)" "$(inc "$sdk" libs tools)"
+breach "2 (libs/ or tools/ include the SDK)" "$(inc "$sdk" libs tools | grep -v '^tools/diagnostics/')"
 breach "3 (the framework includes tools/)" "$(inc 'trailscope/(eval|trailsim)/' framework)"
 plugin_dirs=""
 for p in $plugins; do

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 F=${1:-600}; W=${2:-640}; H=${3:-480}; S=${4:-5}
-M=build/tests/integration/trailscope_integration_measure
+M=build/tools/diagnostics/trailscope_integration_measure
 cmake --build build -j2 --target trailscope_integration_measure >/dev/null
 for sc in straight curved fork; do $M detector $sc "$F" "$S" "$W" "$H"; done
 $M oracle curved "$F" "$W" "$H"

@@ -1,6 +1,7 @@
-# Whole-graph integration tests (the shipped configs on trailsim, scored with tools/eval) and the
-# long measurements of issues 4-7 (built, not registered: scripts/measure_integration.sh runs them).
+# Whole-graph integration tests (the shipped configs on trailsim, scored with tools/eval). The
+# helpers of integration_util.h are shared with the long measurements in tools/diagnostics/.
 add_library(trailscope_integration_util STATIC integration_util.cpp)
+target_include_directories(trailscope_integration_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(trailscope_integration_util PUBLIC trailscope_core trailscope_eval trailscope_sim
                       trailscope_test_common opencv_imgcodecs)
 
@@ -22,21 +23,3 @@ target_compile_definitions(trailscope_closed_loop_test PRIVATE TRAILSCOPE_EXE="$
 add_dependencies(trailscope_closed_loop_test trailscope ${integration_plugins} trailscope_plugin_controller_trail
                  trailscope_plugin_source_trailsim_live trailscope_plugin_flight_scorer)
 gtest_discover_tests(trailscope_closed_loop_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
-
-add_executable(trailscope_integration_measure measure_integration.cpp)
-target_link_libraries(trailscope_integration_measure PRIVATE trailscope_integration_util)
-add_dependencies(trailscope_integration_measure ${integration_plugins})
-
-# Developer diagnostics of the detector core on cached sequences (issue 4; not a test).
-add_executable(trailscope_swarm_diag swarm_diag.cpp)
-target_link_libraries(trailscope_swarm_diag PRIVATE trailscope_integration_util trailscope_detector_swarm_core)
-
-# Diagnosis of ground_ransac's obstacle masks on a trailsim sequence (issue 5; built, not registered).
-add_executable(trailscope_ground_diagnose ground_diagnose.cpp)
-target_link_libraries(trailscope_ground_diagnose PRIVATE trailscope_ground_ransac_core
-                      trailscope_depth_oracle_core trailscope_sim trailscope_eval)
-
-# Developer diagnostics of the trail_wedge core on sequences (issue 14; not a test).
-add_executable(trailscope_wedge_diag wedge_diag.cpp)
-target_link_libraries(trailscope_wedge_diag PRIVATE trailscope_trail_wedge trailscope_eval
-                      trailscope_sim opencv_imgcodecs)

@@ -14,13 +14,4 @@ target_link_libraries(depth_lsd_real_video_test PRIVATE trailscope_sim trailscop
 target_include_directories(depth_lsd_real_video_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 add_custom_target(depth_lsd_tests DEPENDS ${depth_lsd_tests})
 
-# Diagnostics on trailsim sequences (not a test): depth_lsd_diag gtpose|slam ... (see its header).
-add_executable(depth_lsd_diag depth_diag.cpp)
-target_link_libraries(depth_lsd_diag PRIVATE trailscope_depth_lsd_core trailscope_eval trailscope_sim)
-
-# Diagnostics on TUM-layout recordings (not a test): depth_lsd_real_diag DIR [FRAMES] [STEP] ...
-add_executable(depth_lsd_real_diag real_video_diag.cpp)
-target_link_libraries(depth_lsd_real_diag PRIVATE trailscope_depth_lsd_core trailscope_eval
-                      trailscope_core)
-target_include_directories(depth_lsd_real_diag PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 trailscope_add_node_test(depth_lsd)

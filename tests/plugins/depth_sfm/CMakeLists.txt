@@ -20,11 +20,6 @@ foreach(name ${SFM_TESTS})
   endif()
 endforeach()
 
-# Diagnostics on TUM-layout recordings (not a test): sfm_real_diag DIR [FRAMES] [STEP]
-add_executable(sfm_real_diag real_video_diag.cpp)
-target_link_libraries(sfm_real_diag PRIVATE trailscope_sfm_core trailscope_eval trailscope_core
-                      opencv_imgcodecs)
-target_include_directories(sfm_real_diag PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 target_link_libraries(sfm_real_video_test PRIVATE trailscope_sim trailscope_core)
 target_include_directories(sfm_real_video_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 trailscope_add_node_test(depth_sfm trailscope_sfm_core)  # the corridor flight's camera type

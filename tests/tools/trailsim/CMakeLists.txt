@@ -6,13 +6,6 @@ foreach(unit scenario_params renderer ground_truth sequence_io photo_sequence im
   gtest_discover_tests(trailsim_${unit}_test DISCOVERY_TIMEOUT 60)
 endforeach()
 
-# How hard a scenario is (fixed-region hit rate by eval's rule, negatives, litter's luma rule):
-# a developer tool, built, not registered (README.md, "Scenarios").
-add_executable(trailscope_scenario_stats scenario_stats.cpp)
-target_link_libraries(trailscope_scenario_stats PRIVATE trailscope_sim trailscope_eval
-                      trailscope_detector_brightband_core
-                      opencv_imgcodecs)
-
 # Issue 14's benchmark scenarios against the measures they were frozen for (uses eval's rule).
 add_executable(trailsim_benchmark_scenarios_test benchmark_scenarios_test.cpp)
 target_link_libraries(trailsim_benchmark_scenarios_test PRIVATE trailscope_sim trailscope_eval

@@ -337,6 +337,6 @@ int main(int argc, char** argv) {
     for (size_t i = 4; i < a.size(); ++i) detail.push_back(std::stoi(a[i]));
     return Slam(a[1], std::stoi(a[2]), a.size() > 3 ? a[3] : "random", detail);
   }
-  std::fprintf(stderr, "usage: see the header of depth_diag.cpp\n");
+  std::fprintf(stderr, "usage: see the header of depth_lsd_diag.cpp\n");
   return 2;
 }

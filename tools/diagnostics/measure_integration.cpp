@@ -206,7 +206,7 @@ int main(int argc, char** argv) {
     throw std::invalid_argument("unknown mode " + a[0]);
   } catch (const std::exception& e) {
     std::cerr << "trailscope_integration_measure: " << e.what()
-              << "\nsee the header of tests/integration/measure_integration.cpp for usage\n";
+              << "\nsee the header of tools/diagnostics/measure_integration.cpp for usage\n";
     return 2;
   }
 }
