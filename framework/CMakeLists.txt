@@ -21,7 +21,8 @@ add_library(trailscope_core SHARED
   src/builtin/frame_sequence.cpp
   src/builtin/png_decoder.cpp
   src/builtin/sink_run.cpp
-  src/builtin/source_video.cpp)
+  src/builtin/source_video.cpp
+  src/builtin/write_queue.cpp)
 add_library(trailscope::core ALIAS trailscope_core)
 # libdeflate: whole-buffer inflate for the PNG decoder of image-folder sequences (png_decoder.h).
 find_path(LIBDEFLATE_INCLUDE_DIR libdeflate.h REQUIRED)

@@ -61,6 +61,13 @@ foreach(t ${framework_tests})
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS framework)
 endforeach()
 
+# sink_run's writer thread and queue (issue 16).
+add_executable(sink_run_test sink_run_test.cpp)
+target_link_libraries(sink_run_test PRIVATE trailscope_core trailscope::testing trailscope_test_common opencv_imgcodecs
+                      opencv_imgproc opencv_videoio)
+target_compile_definitions(sink_run_test PRIVATE TEST_PLUGIN_DIR="${TEST_PLUGIN_DIR}")
+gtest_discover_tests(sink_run_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS framework)
+
 # The node harness, as plugin authors link it (trailscope::testing).
 add_executable(node_harness_test node_harness_test.cpp)
 target_link_libraries(node_harness_test PRIVATE trailscope::testing trailscope_test_common)

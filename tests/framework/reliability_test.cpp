@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <thread>
 
@@ -241,6 +242,48 @@ void interrupt_once(int sig, int expected_code, const char* name, bool realtime 
   cv::VideoCapture video((out / "overlay.mp4").string(), cv::CAP_FFMPEG);
   ASSERT_TRUE(video.isOpened());
   EXPECT_EQ(static_cast<int64_t>(video.get(cv::CAP_PROP_FRAME_COUNT)), s.frames);
+}
+
+// sink_run writes masks and the overlay on a writer thread behind a queue (issue 16): a run that
+// fails mid-way still has, for every frame in frames.jsonl, both masks (whole PNGs of the frame's
+// size) and its overlay frame. 640x480, so that a mask or video frame is not free to make.
+void expect_every_frame_written_before_the_failure(bool realtime) {
+  TempDir dir;
+  std::vector<std::string> extra{"--save-masks"};
+  if (realtime) extra.push_back("--realtime");
+  CliRun r =
+      run(dir, graph(dir, 80, 0, "process_status, from: 40", true, "width: 640, height: 480"),
+          RLIM_INFINITY, extra);
+  EXPECT_EQ(r.code, 1) << r.log;
+  EXPECT_NE(r.log.find("deliberate process error status"), std::string::npos) << r.log;
+  expect_whole_outputs(r.out);
+  const std::vector<records::FrameRecord> frames =
+      records::ReadFramesJsonl((r.out / "frames.jsonl").string());
+  if (!realtime) {
+    EXPECT_EQ(frames.size(), 40u);  // frames 0-39 passed the failing node
+  } else {
+    EXPECT_GT(frames.size(), 0u);
+    EXPECT_LE(frames.size(), 40u);
+  }
+  for (const records::FrameRecord& f : frames)
+    for (const char* kind : {"_trail.png", "_obstacles.png"}) {
+      char name[32];
+      std::snprintf(name, sizeof name, "%06lld%s", static_cast<long long>(f.seq), kind);
+      const cv::Mat mask = cv::imread((r.out / "masks" / name).string(), cv::IMREAD_UNCHANGED);
+      EXPECT_EQ(mask.size(), cv::Size(640, 480)) << name;
+    }
+  cv::VideoCapture video((r.out / "overlay.mp4").string(), cv::CAP_FFMPEG);
+  ASSERT_TRUE(video.isOpened());
+  EXPECT_EQ(static_cast<size_t>(video.get(cv::CAP_PROP_FRAME_COUNT)), frames.size());
+  EXPECT_FALSE(summary(r.out).ok);
+}
+
+TEST(FailedRun, EveryFrameBeforeTheFailureHasItsMasksAndOverlayFrame) {
+  expect_every_frame_written_before_the_failure(false);
+}
+
+TEST(FailedRun, EveryFrameBeforeTheFailureHasItsMasksAndOverlayFrameInRealtime) {
+  expect_every_frame_written_before_the_failure(true);
 }
 
 TEST(Signals, SigintEndsTheRunCleanlyWith130) { interrupt_once(SIGINT, 130, "SIGINT"); }

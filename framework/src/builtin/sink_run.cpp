@@ -3,7 +3,10 @@
 // clouds. Every line is written whole as it is made, so a run that fails later leaves what it wrote
 // intact; every write is checked, and a failed one (full disk, read-only folder) fails the run with
 // the file's name (host/output_file.h). Images and clouds go in through a temporary and a rename,
-// so none is ever cut.
+// so none is ever cut. The lines of the three text files are written in process(); the images,
+// clouds and the overlay video are made on a writer thread behind a bounded queue (write_queue.h),
+// which finish() and the destructor drain, so a run that ends or fails keeps every frame's files.
+// A write the writer could not do fails the run at the next frame or in finish(), naming the file.
 #include <trailscope/host/output_file.h>
 #include <trailscope/packets.h>
 #include <trailscope/plugin.h>
@@ -21,6 +24,7 @@
 #include <sstream>
 
 #include "builtins.h"
+#include "write_queue.h"
 
 namespace fs = std::filesystem;
 
@@ -93,7 +97,12 @@ class SinkRun final : public Node {
     return Status::Ok();
   }
 
+  ~SinkRun() override { writes_.Finish(); }
+
   Status process(Inputs& in, Outputs&) override {
+    // A write of an earlier frame that failed fails the run now (it names the file).
+    std::string err = writes_.Error();
+    if (!err.empty()) return Status::Error(err);
     auto frame = in.get<Frame>("frames");
     auto trail = in.get<TrailEstimate>("trail");
     auto validation = in.get<Validation>("validation");
@@ -101,13 +110,13 @@ class SinkRun final : public Node {
     auto ground = in.get<GroundEstimate>("ground");
     auto obstacles = in.get<ObstacleMask>("obstacles");
     bool new_keyframe = pose && pose->keyframe;
-    std::string err;
     for (const auto& kf : in.queue<Keyframe>("keyframes")) {
       if (kf->revision == 0 && kf->seq == frame->seq) new_keyframe = true;
-      if (!write_keyframe(*kf, &err)) return Status::Error(err);
+      if (!write_keyframe(kf, &err)) return Status::Error(err);
     }
-    for (const auto& cloud : in.queue<PointCloud>("clouds"))
-      if (save_keyframes_ && !write_ply(*cloud, &err)) return Status::Error(err);
+    if (save_keyframes_)
+      for (const auto& cloud : in.queue<PointCloud>("clouds"))
+        writes_.Submit([cloud, this](std::string* e) { return write_ply(*cloud, e); });
 
     records::FrameRecord record =
         frame_record(*frame, new_keyframe, pose.get(), ground.get(), trail.get(), validation.get());
@@ -126,30 +135,27 @@ class SinkRun final : public Node {
       records::WriteTumPose(tum, stamped);
       if (!trajectory_.append(tum.str(), &err)) return Status::Error(err);
     }
-    if (save_masks_) {
-      const std::string base = (fs::path(dir_) / "masks" / seq6(frame->seq)).string();
-      cv::Mat region = trail ? trail->region_at_image_size() : cv::Mat();
-      if (region.empty()) region = cv::Mat::zeros(frame->bgr.size(), CV_8U);
-      cv::Mat obst = cv::Mat::zeros(frame->bgr.size(), CV_8U);
-      if (trail && !trail->used_obstacles.empty())
-        cv::resize(trail->used_obstacles, obst, frame->bgr.size(), 0, 0, cv::INTER_NEAREST);
-      else if (!trail && obstacles && !obstacles->full.empty())
-        obst = obstacles->full;
-      if (!write_image(base + "_trail.png", region, &err) ||
-          !write_image(base + "_obstacles.png", obst, &err))
-        return Status::Error(err);
-    }
-    if (overlay_)
-      draw_overlay(*frame, trail.get(), validation.get(), pose.get(), ground.get(),
-                   obstacles.get());
+    // The packets are immutable and shared: the writer reads them as they are.
+    if (save_masks_ || overlay_)
+      writes_.Submit([=](std::string* e) {
+        if (save_masks_ && !write_masks(*frame, trail.get(), obstacles.get(), e)) return false;
+        if (overlay_)
+          draw_overlay(*frame, trail.get(), validation.get(), pose.get(), ground.get(),
+                       obstacles.get());
+        return true;
+      });
     return Status::Ok();
   }
 
   Status finish(Outputs&) override {
-    std::string err;
+    std::string err = writes_.Finish();
+    if (!overlay_warning_.empty()) ctx_->log(LogLevel::kWarning, overlay_warning_);
     const Status overlay = finish_overlay();
-    for (AppendFile* f : {&frames_, &trajectory_, &keyframes_})
-      if (!f->close(&err)) return Status::Error(err);
+    for (AppendFile* f : {&frames_, &trajectory_, &keyframes_}) {
+      std::string close_error;
+      if (!f->close(&close_error) && err.empty()) err = close_error;
+    }
+    if (!err.empty()) return Status::Error(err);
     return overlay;
   }
 
@@ -171,6 +177,21 @@ class SinkRun final : public Node {
     return host::write_file_atomically(path, std::string(bytes.begin(), bytes.end()), false, error);
   }
 
+  // Obstacle pixels 60 % themselves, 40 % red (0, 0, 255), rounded: in place and only where the
+  // mask is set (a whole-image blend and a red image a frame cost more than the video encoder).
+  static void TintRed(const cv::Mat& mask, cv::Mat* bgr) {
+    for (int v = 0; v < bgr->rows; ++v) {
+      const uchar* m = mask.ptr<uchar>(v);
+      uchar* p = bgr->ptr<uchar>(v);
+      for (int u = 0; u < bgr->cols; ++u, p += 3) {
+        if (!m[u]) continue;
+        p[0] = static_cast<uchar>((3 * p[0] + 2) / 5);
+        p[1] = static_cast<uchar>((3 * p[1] + 2) / 5);
+        p[2] = static_cast<uchar>((3 * p[2] + 2 * 255 + 2) / 5);
+      }
+    }
+  }
+
   // The video writer reports no write errors, so the finished file is opened again and its frames
   // counted: a cut overlay.mp4 (full disk) is an error, not a success.
   Status finish_overlay() {
@@ -186,7 +207,24 @@ class SinkRun final : public Node {
     return Status::Ok();
   }
 
-  bool write_keyframe(const Keyframe& kf, std::string* error) {
+  // On the writer: masks/<seq>_trail.png and _obstacles.png at the frame's size.
+  bool write_masks(const Frame& frame, const TrailEstimate* trail, const ObstacleMask* obstacles,
+                   std::string* error) const {
+    const std::string base = (fs::path(dir_) / "masks" / seq6(frame.seq)).string();
+    cv::Mat region = trail ? trail->region_at_image_size() : cv::Mat();
+    if (region.empty()) region = cv::Mat::zeros(frame.bgr.size(), CV_8U);
+    cv::Mat obst = cv::Mat::zeros(frame.bgr.size(), CV_8U);
+    if (trail && !trail->used_obstacles.empty())
+      cv::resize(trail->used_obstacles, obst, frame.bgr.size(), 0, 0, cv::INTER_NEAREST);
+    else if (!trail && obstacles && !obstacles->full.empty())
+      obst = obstacles->full;
+    return write_image(base + "_trail.png", region, error) &&
+           write_image(base + "_obstacles.png", obst, error);
+  }
+
+  // The keyframes.jsonl line now; its images and cloud (--save-keyframes) on the writer.
+  bool write_keyframe(const std::shared_ptr<const Keyframe>& keyframe, std::string* error) {
+    const Keyframe& kf = *keyframe;
     records::KeyframeRecord record;
     record.id = kf.id, record.revision = kf.revision, record.final = kf.final;
     record.seq = kf.seq, record.t_ns = kf.t_ns, record.pose = kf.T_world_cam;
@@ -196,6 +234,11 @@ class SinkRun final : public Node {
     records::WriteKeyframeRecord(line, record);
     if (!keyframes_.append(line.str(), error)) return false;
     if (!save_keyframes_ || kf.idepth.empty()) return true;
+    writes_.Submit([keyframe, this](std::string* e) { return write_keyframe_files(*keyframe, e); });
+    return true;
+  }
+
+  bool write_keyframe_files(const Keyframe& kf, std::string* error) const {
     const std::string base =
         (fs::path(dir_) / "keyframes" / (std::to_string(kf.id) + "_" + std::to_string(kf.revision)))
             .string();
@@ -220,7 +263,7 @@ class SinkRun final : public Node {
     return true;
   }
 
-  bool write_ply(const PointCloud& cloud, std::string* error) {
+  bool write_ply(const PointCloud& cloud, std::string* error) const {
     const std::string path =
         (fs::path(dir_) / "keyframes" /
          (std::to_string(cloud.keyframe_id) + "_" + std::to_string(cloud.revision) + "_cloud.ply"))
@@ -249,17 +292,16 @@ class SinkRun final : public Node {
   void draw_overlay(const Frame& frame, const TrailEstimate* trail, const Validation* val,
                     const CameraPose* pose, const GroundEstimate* ground,
                     const ObstacleMask* obstacles) {
-    cv::Mat img = frame.bgr.clone();
+    frame.bgr.copyTo(overlay_image_);  // the writer's own buffer, reused frame after frame
+    cv::Mat& img = overlay_image_;
     cv::Mat obst;
-    if (trail && !trail->used_obstacles.empty())
-      cv::resize(trail->used_obstacles, obst, img.size(), 0, 0, cv::INTER_NEAREST);
-    else if (obstacles && !obstacles->full.empty() && obstacles->full.size() == img.size())
+    if (trail && !trail->used_obstacles.empty()) {
+      cv::resize(trail->used_obstacles, overlay_mask_, img.size(), 0, 0, cv::INTER_NEAREST);
+      obst = overlay_mask_;
+    } else if (obstacles && !obstacles->full.empty() && obstacles->full.size() == img.size()) {
       obst = obstacles->full;
-    if (!obst.empty()) {
-      cv::Mat red(img.size(), CV_8UC3, cv::Scalar(0, 0, 255)), blend;
-      cv::addWeighted(img, 0.6, red, 0.4, 0, blend);
-      blend.copyTo(img, obst);
     }
+    if (!obst.empty()) TintRed(obst, &img);
     if (ground && ground->valid && std::isfinite(ground->horizon_row)) {
       const int row = static_cast<int>(std::lround(ground->horizon_row));
       if (row >= 0 && row < img.rows)
@@ -303,8 +345,8 @@ class SinkRun final : public Node {
                    std::min(120.0, std::max(1.0, fps)), img.size());
       if (!writer_.isOpened()) {
         overlay_failed_ = true;
-        ctx_->log(LogLevel::kWarning,
-                  "cannot open " + path + " for writing (no mp4 encoder?); no overlay video");
+        overlay_warning_ =
+            "cannot open " + path + " for writing (no mp4 encoder?); no overlay video";
         return;
       }
     }
@@ -320,7 +362,12 @@ class SinkRun final : public Node {
   bool save_masks_ = false, save_keyframes_ = false, overlay_ = true, overlay_failed_ = false;
   AppendFile frames_, trajectory_, keyframes_;
   cv::VideoWriter writer_;
-  int64_t last_t_ns_ = 0, overlay_frames_ = 0;
+  int64_t last_t_ns_ = 0, overlay_frames_ = 0;  // the overlay's state: the writer's alone
+  std::string overlay_warning_;                 // the writer's; logged by finish()
+  cv::Mat overlay_image_, overlay_mask_;        // the writer's drawing buffers
+  // Last, so that it is drained and ended before any member its jobs use goes. 16 jobs: about a
+  // third of a second of frames at 50 fps, each holding its frame's packets (shared, not copied).
+  WriteQueue writes_{16};
 
  public:
   static NodeContract contract() {

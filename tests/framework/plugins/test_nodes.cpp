@@ -172,17 +172,18 @@ class Thrower : public Node {
                   "process_segv", "process_abort", "process_hang"},
                  "where to fail (the _segv, _abort and _hang kinds crash or hang the process)");
     c.param_int("every", 2, 1, {}, "in process: fail on frames with seq % every == 1");
+    c.param_int("from", 0, 0, {}, "in process: fail on frame `from` and after (when > 0)");
     return c;
   }
   Status configure(const Params& p, NodeContext&) override {
-    when_ = p.get_string("when"), every_ = p.get_int("every");
+    when_ = p.get_string("when"), every_ = p.get_int("every"), from_ = p.get_int("from");
     if (when_ == "configure") throw std::runtime_error("deliberate configure failure");
     if (when_ == "configure_segv") crash();
     return Status::Ok();
   }
   Status process(Inputs& in, Outputs& out) override {
     auto f = in.get<Frame>("frames");
-    if (f->seq % every_ == 1 % every_) {
+    if (from_ > 0 ? f->seq >= from_ : f->seq % every_ == 1 % every_) {
       if (when_ == "process") throw std::runtime_error("deliberate process failure");
       if (when_ == "process_status") return Status::Error("deliberate process error status");
       if (when_ == "process_segv") crash();
@@ -200,7 +201,7 @@ class Thrower : public Node {
     *null = 1;
   }
   std::string when_;
-  int64_t every_ = 2;
+  int64_t every_ = 2, from_ = 0;
 };
 
 // A source fed back by a back edge (issue 21): checks in process() what the back edge delivers
