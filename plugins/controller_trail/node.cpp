@@ -50,6 +50,11 @@ const OptionBinder<O>& binder() {
     b.real(
         "default_pitch_rad", [](O& o) -> double& { return o.default_pitch_rad; }, -1.5, 1.5,
         "camera pitch below the horizon when no ground plane is connected or valid");
+    b.real(
+        "max_plane_deviation_rad", [](O& o) -> double& { return o.max_plane_deviation_rad; }, 0,
+        3.1416,
+        "a ground plane whose up is farther than this from default_pitch_rad's is not used (the "
+        "pitch is)");
     return b;
   }();
   return b;

@@ -23,6 +23,7 @@ bool ControllerOptions::IsValid(std::string* error) const {
         lateral_gain >= 0))
     return Fail(error, "gains must be >= 0 and max_yaw_rate_rps > 0");
   if (!(height_m > 0)) return Fail(error, "height_m must be > 0");
+  if (!(max_plane_deviation_rad >= 0)) return Fail(error, "max_plane_deviation_rad must be >= 0");
   return true;
 }
 
@@ -42,11 +43,20 @@ Command TrailController::Step(const TrailObservation& trail, const GroundObserva
   }
   // The level frame of the camera: the plane's normal when there is one, else the configured
   // pitch (camera y down, z forward; pitched nose down by b, up is (0, -cos b, -sin b), so that
-  // pitch = asin(-n_z) as conventions.md has it).
-  Eigen::Vector3d up =
-      ground.valid && ground.n.allFinite() && ground.n.norm() > 0.5
-          ? Eigen::Vector3d(ground.n.normalized())
-          : Eigen::Vector3d(0, -std::cos(o_.default_pitch_rad), -std::sin(o_.default_pitch_rad));
+  // pitch = asin(-n_z) as conventions.md has it). A plane far from the mount's up is not used:
+  // in closed loop at 320x240 the depth branch gives planes rolled by 20-35 deg or level while the
+  // camera looks 24 deg down (docs/notes/2026-12-22-closed-loop-2.md), and through such a plane a
+  // point 0.4 rad to the left has a bearing of 0.07 rad: the drone stops turning towards the trail.
+  const Eigen::Vector3d mount_up(0, -std::cos(o_.default_pitch_rad),
+                                 -std::sin(o_.default_pitch_rad));
+  Eigen::Vector3d up = mount_up;
+  if (ground.valid && ground.n.allFinite() && ground.n.norm() > 0.5) {
+    const Eigen::Vector3d n = ground.n.normalized();
+    if (std::acos(std::clamp(n.dot(mount_up), -1.0, 1.0)) <= o_.max_plane_deviation_rad) {
+      up = n;
+      c.plane_used = true;
+    }
+  }
   const Eigen::Vector3d z(0, 0, 1);
   Eigen::Vector3d fwd = z - z.dot(up) * up;
   if (fwd.norm() < 1e-6) fwd = Eigen::Vector3d(0, -1, 0) - Eigen::Vector3d(0, -1, 0).dot(up) * up;

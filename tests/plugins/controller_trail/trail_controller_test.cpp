@@ -61,10 +61,11 @@ TEST(TrailController, BearingIsTheGroundPointsThroughThePlaneOrThePitch) {
       ctl::GroundObservation g;
       g.valid = true;
       g.n = Eigen::Vector3d(0, -std::cos(o.default_pitch_rad), -std::sin(o.default_pitch_rad));
-      ctl::ControllerOptions flat = o;
-      flat.default_pitch_rad = 0;  // must not be used
+      ctl::ControllerOptions other = o;
+      other.default_pitch_rad = o.default_pitch_rad + 0.1;  // must not be used: the plane is
       const auto with_plane =
-          ctl::TrailController(flat).Step(At(px.x(), px.y()), g, kCam, ctl::Verdict::kOk);
+          ctl::TrailController(other).Step(At(px.x(), px.y()), g, kCam, ctl::Verdict::kOk);
+      EXPECT_TRUE(with_plane.plane_used);
       EXPECT_NEAR(with_plane.bearing_rad, b, 1e-6);
     }
   // Without the pitch a point low in the image would look much farther to the side.
@@ -107,4 +108,42 @@ TEST(TrailController, LimitsAndSpeedsNeverZero) {
   std::string err;
   EXPECT_FALSE(bad.IsValid(&err));
   EXPECT_NE(err.find("stall"), std::string::npos);
+}
+
+// A plane far from the mount's pitch is a failed estimate (closed loop at 320x240 gave planes
+// rolled by 35 deg and level while the camera looked 24 deg down): the controller steers through
+// the mount's pitch instead, and a point 0.3 rad to the left keeps its bearing.
+TEST(TrailController, APlaneFarFromTheMountIsNotUsed) {
+  ctl::ControllerOptions o;
+  o.default_pitch_rad = 24 * kPi / 180;
+  const ctl::TrailController c(o);
+  const Eigen::Vector2d px = Pixel(-0.3, 4.0, 2.5, o.default_pitch_rad);
+  const auto without = c.Step(At(px.x(), px.y()), {}, kCam, ctl::Verdict::kOk);
+  EXPECT_FALSE(without.plane_used);
+  // The plane of frame 409 of paper.yaml's flight on distractors seed 1 (pitch -0.30, roll 0.62).
+  ctl::GroundObservation rolled;
+  rolled.valid = true;
+  rolled.n = Eigen::Vector3d(0.559, -0.776, 0.295).normalized();
+  const auto with_rolled = c.Step(At(px.x(), px.y()), rolled, kCam, ctl::Verdict::kOk);
+  EXPECT_FALSE(with_rolled.plane_used);
+  EXPECT_DOUBLE_EQ(with_rolled.bearing_rad, without.bearing_rad);
+  EXPECT_NEAR(with_rolled.bearing_rad, -0.3, 1e-6);
+  EXPECT_GT(with_rolled.yaw_rate_rps, 0);  // turn left, towards it
+  // Through the rolled plane the same point would have looked less than half as far left.
+  ctl::ControllerOptions trusting = o;
+  trusting.max_plane_deviation_rad = kPi;
+  const auto trusted =
+      ctl::TrailController(trusting).Step(At(px.x(), px.y()), rolled, kCam, ctl::Verdict::kOk);
+  EXPECT_TRUE(trusted.plane_used);
+  EXPECT_GT(trusted.bearing_rad, -0.15);
+  // A plane 10 deg off the mount (slope, wobble) is still used.
+  ctl::GroundObservation tilted;
+  tilted.valid = true;
+  tilted.n = Eigen::AngleAxisd(o.default_pitch_rad + 10 * kPi / 180, Eigen::Vector3d::UnitX()) *
+             Eigen::Vector3d(0, -1, 0);
+  EXPECT_TRUE(c.Step(At(px.x(), px.y()), tilted, kCam, ctl::Verdict::kOk).plane_used);
+  ctl::ControllerOptions bad;
+  bad.max_plane_deviation_rad = -0.1;
+  std::string err;
+  EXPECT_FALSE(bad.IsValid(&err));
 }

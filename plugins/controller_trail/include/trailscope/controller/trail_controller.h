@@ -34,6 +34,10 @@ struct ControllerOptions {
   double height_m = 2.5;            // the drone's height above the ground (its altimeter)
   double default_pitch_rad =
       0.419;  // camera pitch below the horizon without a ground plane (24 deg)
+  // A valid ground plane is used only when its up is within this angle of the up of
+  // default_pitch_rad (the camera mount, which the drone's attitude control holds up to its
+  // wobble); a plane farther off is a failed estimate, not the ground, and the pitch is used.
+  double max_plane_deviation_rad = 0.26;  // 15 deg
   bool IsValid(std::string* error) const;
 };
 
@@ -56,7 +60,8 @@ struct Command {
   double forward_mps = 0;   // > 0
   double bearing_rad = 0;   // what it steered on (diagnostics)
   double lateral_m = 0;
-  std::string mode;  // "trail", "compromised", "no_trail", "straight"
+  bool plane_used = false;  // the ground plane gave the level frame (else default_pitch_rad)
+  std::string mode;         // "trail", "compromised", "no_trail", "straight"
 };
 
 class TrailController {
