@@ -13,6 +13,7 @@ add_library(trailscope_records STATIC
   src/frames_jsonl.cpp
   src/keyframes_jsonl.cpp
   src/summary_json.cpp
+  src/flight_json.cpp
   src/tum_trajectory.cpp
   src/sequence_layout.cpp)
 add_library(trailscope::records ALIAS trailscope_records)

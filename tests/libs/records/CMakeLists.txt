@@ -8,6 +8,7 @@ add_executable(records_test
   frames_jsonl_test.cpp
   keyframes_jsonl_test.cpp
   summary_json_test.cpp
+  flight_json_test.cpp
   sequence_layout_test.cpp)
 target_link_libraries(records_test PRIVATE trailscope_records trailscope_test_common yaml-cpp)
 # json_writer_test reads back through the library's internal JSON document helper.

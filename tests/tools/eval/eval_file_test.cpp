@@ -253,5 +253,69 @@ TEST_F(EvalFileTest, OptionalPhotoMayBeAbsent) {
   EXPECT_TRUE(Has(errors, ":3:14: error: photo not found")) << Join(errors);
 }
 
+// Closed-loop entries (issue 21 item 7): `flights:` of `fly: { scenario, seed, length_m }`; an
+// evaluation of flights only needs no sequences.
+TEST_F(EvalFileTest, FlightsAreReadAndNeedNoSequences) {
+  const std::string p = Write("flights.yaml",
+                              "trailscope_eval: 1\n"
+                              "flights:\n"
+                              "  - fly: { scenario: curved, seed: 3, length_m: 100 }\n"
+                              "  - { fly: { scenario: wander, seed: 1, length_m: 20.5, size: "
+                              "160x120 }, name: short, configs: [other] }\n"
+                              "configs:\n"
+                              "  - { name: two_d, path: graph.yaml }\n"
+                              "baselines:\n"
+                              "  - { name: other, path: graph.yaml }\n");
+  EvalSpec spec;
+  std::vector<std::string> errors;
+  ASSERT_TRUE(LoadEvalFile(p, &spec, &errors)) << Join(errors);
+  EXPECT_TRUE(spec.sequences.empty());
+  ASSERT_EQ(spec.flights.size(), 2u);
+  EXPECT_EQ(spec.flights[0].name, "curved-3");
+  EXPECT_EQ(spec.flights[0].scenario, "curved");
+  EXPECT_EQ(spec.flights[0].seed, 3);
+  EXPECT_DOUBLE_EQ(spec.flights[0].length_m, 100);
+  EXPECT_EQ(spec.flights[0].width, 320);
+  EXPECT_EQ(spec.flights[0].height, 240);
+  EXPECT_TRUE(spec.flights[0].configs.empty());
+  EXPECT_EQ(spec.flights[1].name, "short");
+  EXPECT_DOUBLE_EQ(spec.flights[1].length_m, 20.5);
+  EXPECT_EQ(spec.flights[1].width, 160);
+  EXPECT_EQ(spec.flights[1].configs, std::vector<std::string>{"other"});
+}
+
+TEST_F(EvalFileTest, FlightProblemsAreReportedWithTheirPosition) {
+  const std::string p = Write("bad_flights.yaml",
+                              "trailscope_eval: 1\n"
+                              "flights:\n"
+                              "  - fly: { scenario: marsh, seed: 1, length_m: 100 }\n"
+                              "  - fly: { scenario: curved, seed: 1 }\n"
+                              "  - fly: { scenario: curved, seed: 2, length_m: -5, speed: 3 }\n"
+                              "  - { fly: { scenario: curved, seed: 1, length_m: 9 }, configs: "
+                              "[nope] }\n"
+                              "  - { scenario: curved }\n"
+                              "configs:\n"
+                              "  - { name: two_d, path: graph.yaml }\n");
+  EvalSpec spec;
+  std::vector<std::string> errors;
+  EXPECT_FALSE(LoadEvalFile(p, &spec, &errors));
+  EXPECT_TRUE(Has(errors, ":3:22: error: unknown trailsim scenario 'marsh'")) << Join(errors);
+  EXPECT_TRUE(Has(errors, ":4:10: error: 'fly:' needs scenario, seed and length_m"))
+      << Join(errors);
+  EXPECT_TRUE(Has(errors, "'length_m' must be a number of metres")) << Join(errors);
+  EXPECT_TRUE(Has(errors, "unknown key 'speed' in fly:")) << Join(errors);
+  EXPECT_TRUE(Has(errors, "unknown config 'nope'")) << Join(errors);
+  EXPECT_TRUE(Has(errors, "duplicate flight name 'curved-1'")) << Join(errors);
+  EXPECT_TRUE(Has(errors, ":7:5: error: a flight is a map with 'fly:")) << Join(errors);
+  // Without flights, sequences are still needed.
+  const std::string none = Write("none.yaml",
+                                 "trailscope_eval: 1\n"
+                                 "configs:\n"
+                                 "  - { name: two_d, path: graph.yaml }\n");
+  errors.clear();
+  EXPECT_FALSE(LoadEvalFile(none, &spec, &errors));
+  EXPECT_TRUE(Has(errors, "'sequences' must be a non-empty list")) << Join(errors);
+}
+
 }  // namespace
 }  // namespace trailscope::eval

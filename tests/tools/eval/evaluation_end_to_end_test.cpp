@@ -393,5 +393,103 @@ TEST(EvaluationSkipTest, AbsentOptionalSequenceIsSkippedWithAMessage) {
   EXPECT_NE(md.find("skipped sequence `gone`"), std::string::npos) << md;
 }
 
+// Closed-loop entries (issue 21 item 7): a flights-only eval of 20 m worlds at 160x120 (≈ 10 s):
+// every config and baseline flies each entry, a failing flight is recorded and reported, and the
+// closed-loop table holds the mean ± std and the reached count of the flights' own flight.json.
+TEST(EvaluationFlightsTest, ClosedLoopTableHoldsTheFlightsOwnDistances) {
+  const fs::path dir = fs::path(TRAILSCOPE_BINARY_DIR) / "test_tmp" / "eval_flights";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path configs = fs::path(TRAILSCOPE_SOURCE_DIR) / "configs";
+  std::ofstream(dir / "flights.yaml")
+      << "trailscope_eval: 1\n"
+         "flights:\n"
+         "  - { fly: { scenario: curved, seed: 1, length_m: 20, size: 160x120 },"
+         " configs: [two_d, straight] }\n"
+         "  - { fly: { scenario: curved, seed: 2, length_m: 20, size: 160x120 },"
+         " configs: [two_d, straight] }\n"
+         "  - { fly: { scenario: curved, seed: 1, length_m: 20, size: 160x120 }, name: broken-1,"
+         " configs: [broken] }\n"
+         "configs:\n"
+         "  - { name: two_d, path: "
+      << (configs / "detector_2d.yaml").string()
+      << " }\n"
+         "  - { name: broken, path: "
+      << (configs / "detector_2d.yaml").string()
+      << ", set: { control.cruise_speed_mps: -1 } }\n"
+         "baselines:\n"
+         "  - { name: straight, path: "
+      << (configs / "fly_straight.yaml").string() << " }\n";
+  EvalSpec spec;
+  std::vector<std::string> errors;
+  ASSERT_TRUE(LoadEvalFile((dir / "flights.yaml").string(), &spec, &errors));
+  EvaluationOptions options;
+  options.output = (dir / "out").string();
+  options.trailscope_exe = (fs::path(TRAILSCOPE_BINARY_DIR) / "bin" / "trailscope").string();
+  options.jobs = 2;
+  std::ostringstream log;
+  const EvaluationResult result = RunEvaluation(spec, options, &log);
+  // Two entries x (two_d, straight) + broken-1 x broken; the broken one is refused by fly.
+  ASSERT_EQ(result.flights.size(), 5u);
+  EXPECT_EQ(result.failed_runs(), 1);
+  std::map<std::string, std::vector<double>> distance;  // config → distances, entry order
+  std::map<std::string, int> reached;
+  for (const auto& f : result.flights) {
+    const std::string cfg = spec.configs[f.config].name;
+    const fs::path out = f.dir;
+    EXPECT_EQ(out.parent_path().parent_path().filename(), spec.flights[f.flight].name);
+    // Every log starts with the command that flew it.
+    EXPECT_EQ(ReadText(out / "log.txt").rfind("$ " + options.trailscope_exe + " fly ", 0), 0u)
+        << ReadText(out / "log.txt");
+    if (cfg == "broken") {
+      EXPECT_FALSE(f.ok);
+      EXPECT_NE(f.error.find("cruise_speed_mps"), std::string::npos) << f.error;
+      continue;
+    }
+    ASSERT_TRUE(f.ok) << f.dir << ": " << f.error;
+    const YAML::Node j = YAML::LoadFile((out / "flight.json").string());
+    EXPECT_DOUBLE_EQ(f.record.distance_m, j["distance_m"].as<double>());
+    EXPECT_EQ(f.record.end_reason, j["end_reason"].as<std::string>());
+    EXPECT_NE(ReadText(out / "flight_graph.yaml")
+                  .find("world_seed: " + std::to_string(spec.flights[f.flight].seed)),
+              std::string::npos);
+    distance[cfg].push_back(j["distance_m"].as<double>());
+    reached[cfg] += j["end_reason"].as<std::string>() == "end_of_world" ? 1 : 0;
+  }
+  ASSERT_EQ(distance["two_d"].size(), 2u);
+  ASSERT_EQ(distance["straight"].size(), 2u);
+  EXPECT_NE(log.str().find("flight broken-1/broken/seed 7 failed"), std::string::npos) << log.str();
+
+  WriteReport(result, options.output);
+  const auto rows = ReadCsv(dir / "out" / "closed_loop.csv");
+  ASSERT_EQ(rows.size(), 1u);  // one scenario
+  const auto& row = rows[0];
+  EXPECT_EQ(row.at("scenario"), "curved");
+  EXPECT_EQ(row.at("entries"), "3");  // flights: entries of the scenario
+  for (const auto& [cfg, column] : std::vector<std::pair<std::string, std::string>>{
+           {"two_d", "two_d m"}, {"straight", "baseline straight m"}}) {
+    const std::vector<double>& d = distance[cfg];
+    const double mean = (d[0] + d[1]) / 2;
+    const double sd = std::abs(d[0] - d[1]) / std::sqrt(2.0);  // sample std of two values
+    EXPECT_NEAR(std::stod(row.at(column + "_mean")), mean, 0.05 + 1e-9) << cfg;
+    EXPECT_NEAR(std::stod(row.at(column + "_std")), sd, 0.05 + 1e-9) << cfg;
+    EXPECT_EQ(row.at(cfg + " reached"), std::to_string(reached[cfg]) + "/2") << cfg;
+  }
+  EXPECT_EQ(row.at("broken reached"), "0/1");
+  EXPECT_EQ(ReadCsv(dir / "out" / "flights.csv").size(), 5u);
+  const std::string md = ReadText(dir / "out" / "report.md");
+  EXPECT_NE(md.find("## Closed loop: distance flown"), std::string::npos) << md;
+  EXPECT_NE(md.find("- flights: 5 (1 failed)"), std::string::npos) << md;
+  EXPECT_EQ(md.find("## Table 2"), std::string::npos) << md;  // no sequences, no Table 2
+  EXPECT_NE(md.find("- flight broken-1 / broken / seed 7: "), std::string::npos) << md;
+
+  // --resume keeps the flights that have a flight.json and flies the broken one again.
+  options.resume = true;
+  std::ostringstream again;
+  const EvaluationResult resumed = RunEvaluation(spec, options, &again);
+  EXPECT_EQ(resumed.kept_runs(), 4);
+  EXPECT_EQ(resumed.failed_runs(), 1);
+}
+
 }  // namespace
 }  // namespace trailscope::eval

@@ -277,10 +277,17 @@ int RunEvalCommand(int argc, char** argv) {
       std::cout << "sequence " << q.name << ": " << configs << " configs"
                 << (present ? "" : " (input absent: will be skipped)") << "\n";
     }
+    size_t flights = 0;
+    for (const auto& f : spec.flights) {
+      const size_t configs = f.configs.empty() ? spec.configs.size() : f.configs.size();
+      flights += configs * spec.seeds.size();
+      std::cout << "flight " << f.name << ": " << configs << " configs\n";
+    }
     for (const auto& c : spec.configs)
       std::cout << (c.baseline ? "baseline " : "config ") << c.name << ": " << c.path << "\n";
-    std::cout << runs << " runs (" << spec.seeds.size() << " seeds) + " << contenders
-              << " speed runs\n";
+    if (!spec.flights.empty()) std::cout << flights << " flights\n";
+    std::cout << runs << " runs (" << spec.seeds.size() << " seeds) + "
+              << (spec.sequences.empty() ? 0 : contenders) << " speed runs\n";
     return kExitOk;
   }
   EvaluationOptions options;

@@ -142,10 +142,11 @@ bool LoadEvalFile(const std::string& path, EvalSpec* spec, std::vector<std::stri
     c.Error(root, "an eval file is a map with trailscope_eval, sequences, configs, seeds");
     return false;
   }
-  c.Keys(root,
-         {"trailscope_eval", "sequences", "configs", "baselines", "seeds", "keyframe_mode",
-          "keyframe_every", "first_scored_frame", "cache", "plugin_paths", "slurm"},
-         "the eval file");
+  c.Keys(
+      root,
+      {"trailscope_eval", "sequences", "flights", "configs", "baselines", "seeds", "keyframe_mode",
+       "keyframe_every", "first_scored_frame", "cache", "plugin_paths", "slurm"},
+      "the eval file");
   int version = 0;
   if (!root["trailscope_eval"]) {
     c.Error(root, "missing 'trailscope_eval: 1' (schema version)");
@@ -219,8 +220,12 @@ bool LoadEvalFile(const std::string& path, EvalSpec* spec, std::vector<std::stri
   const std::vector<std::string> scenarios = trailsim::scenario_names();
   std::set<std::string> sequence_names;
   const YAML::Node sequences = root["sequences"];
-  if (!sequences || !sequences.IsSequence() || sequences.size() == 0) {
-    c.Error(sequences ? sequences : root, "'sequences' must be a non-empty list");
+  const YAML::Node flights = root["flights"];
+  if (!sequences && flights) {
+    // An evaluation of flights only.
+  } else if (!sequences || !sequences.IsSequence() || sequences.size() == 0) {
+    c.Error(sequences ? sequences : root,
+            "'sequences' must be a non-empty list (or left out when 'flights' is given)");
   } else {
     for (const auto& n : sequences) {
       if (!n.IsMap()) {
@@ -306,6 +311,74 @@ bool LoadEvalFile(const std::string& path, EvalSpec* spec, std::vector<std::stri
           c.Error(n["mask"], "mask not found: " + s.mask);
       }
       spec->sequences.push_back(s);
+    }
+  }
+
+  if (flights) {
+    std::set<std::string> flight_names;
+    if (!flights.IsSequence() || flights.size() == 0) {
+      c.Error(flights,
+              "'flights' must be a non-empty list of '- fly: { scenario, seed, length_m }'");
+    } else {
+      for (const auto& n : flights) {
+        if (!n.IsMap() || !n["fly"] || !n["fly"].IsMap()) {
+          c.Error(n,
+                  "a flight is a map with 'fly: { scenario, seed, length_m }' (and optional "
+                  "name, configs)");
+          continue;
+        }
+        c.Keys(n, {"fly", "name", "configs"}, "a flight");
+        const YAML::Node f = n["fly"];
+        c.Keys(f, {"scenario", "seed", "length_m", "size"}, "fly:");
+        EvalFlight fl;
+        fl.line = n.Mark().line + 1;
+        if (!f["scenario"] || !f["seed"] || !f["length_m"])
+          c.Error(f, "'fly:' needs scenario, seed and length_m");
+        if (f["scenario"] && c.String(f["scenario"], "scenario", &fl.scenario) &&
+            std::find(scenarios.begin(), scenarios.end(), fl.scenario) == scenarios.end()) {
+          std::string list;
+          for (const auto& a : scenarios) list += (list.empty() ? "" : ", ") + a;
+          c.Error(f["scenario"],
+                  "unknown trailsim scenario '" + fl.scenario + "' (known: " + list + ")");
+        }
+        if (f["seed"]) c.Int(f["seed"], "seed", 0, 2000000000, &fl.seed);
+        if (f["length_m"]) {
+          bool ok = f["length_m"].IsScalar();
+          if (ok) {
+            try {
+              size_t used = 0;
+              fl.length_m = std::stod(f["length_m"].Scalar(), &used);
+              ok = used == f["length_m"].Scalar().size() && fl.length_m >= 1 &&
+                   fl.length_m <= 100000;
+            } catch (const std::exception&) {
+              ok = false;
+            }
+          }
+          if (!ok) c.Error(f["length_m"], "'length_m' must be a number of metres in [1, 100000]");
+        }
+        if (f["size"]) {
+          std::string text;
+          if (c.String(f["size"], "size", &text) && !ParseSize(text, &fl.width, &fl.height))
+            c.Error(f["size"], "'size' must be WxH, e.g. 320x240");
+        }
+        if (n["configs"]) {
+          c.StringList(n["configs"], "configs", &fl.configs);
+          for (size_t i = 0; i < fl.configs.size(); ++i)
+            if (!config_names.count(fl.configs[i]))
+              c.Error(n["configs"][i], "unknown config '" + fl.configs[i] + "'");
+        }
+        if (n["name"])
+          c.String(n["name"], "name", &fl.name);
+        else
+          fl.name = fl.scenario + "-" + std::to_string(fl.seed);
+        if (!SafeName(fl.name))
+          c.Error(n["name"] ? n["name"] : n,
+                  "flight name '" + fl.name + "' must be letters, digits, _ - .");
+        else if (!flight_names.insert(fl.name).second)
+          c.Error(n["name"] ? n["name"] : n,
+                  "duplicate flight name '" + fl.name + "' (give the flights names)");
+        spec->flights.push_back(fl);
+      }
     }
   }
 

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -119,6 +120,51 @@ std::vector<std::string> RunArguments(const std::string& exe, const EvalSpec& sp
   return args;
 }
 
+// argv of one `trailscope fly` of the evaluation (a closed-loop flight, issue 21).
+std::vector<std::string> FlyArguments(const std::string& exe, const EvalSpec& spec,
+                                      const EvalConfig& cfg, const EvalFlight& f,
+                                      const std::string& output, int seed) {
+  char length[32];
+  std::snprintf(length, sizeof length, "%.17g", f.length_m);
+  std::vector<std::string> args = {exe,
+                                   "fly",
+                                   cfg.path,
+                                   "--scenario",
+                                   f.scenario,
+                                   "--seed",
+                                   std::to_string(f.seed),
+                                   "--length",
+                                   length,
+                                   "--size",
+                                   std::to_string(f.width) + "x" + std::to_string(f.height),
+                                   "--seed-graph",
+                                   std::to_string(seed),
+                                   "--output",
+                                   output,
+                                   "--quiet"};
+  for (const auto& s : cfg.set) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  for (const auto& dir : spec.plugin_paths) {
+    args.push_back("--plugin-path");
+    args.push_back(dir);
+  }
+  return args;
+}
+
+// Reads a flight's end from its folder; false with the reason when it cannot.
+bool ReadFlight(FlightResult* f) {
+  try {
+    f->record = records::ReadFlightJson((fs::path(f->dir) / "flight.json").string());
+    f->ok = true;
+  } catch (const std::exception& e) {
+    f->ok = false;
+    f->error = std::string("reading flight.json failed: ") + e.what();
+  }
+  return f->ok;
+}
+
 double MeanOf(const std::vector<double>& v) { return ComputeMeanStd(v).mean; }
 
 }  // namespace
@@ -134,6 +180,7 @@ int EvaluationResult::failed_runs() const {
   int n = 0;
   for (const auto& r : runs) n += r.ok ? 0 : 1;
   for (const auto& r : speed) n += r.ok ? 0 : 1;
+  for (const auto& f : flights) n += f.ok ? 0 : 1;
   return n;
 }
 
@@ -141,6 +188,7 @@ int EvaluationResult::kept_runs() const {
   int n = 0;
   for (const auto& r : runs) n += r.kept ? 1 : 0;
   for (const auto& r : speed) n += r.kept ? 1 : 0;
+  for (const auto& f : flights) n += f.kept ? 1 : 0;
   return n;
 }
 
@@ -401,6 +449,42 @@ EvaluationResult RunEvaluation(const EvalSpec& spec, const EvaluationOptions& op
       }
   }
 
+  // 2b. Closed-loop flights: every (flight, config, seed), baselines included (a config without a
+  //     detector flies straight ahead); they need no sequence.
+  std::vector<int> flight_of_task(run_of_task.size(), -1);  // plan.runs index → flight result
+  for (size_t f = 0; f < spec.flights.size(); ++f) {
+    const EvalFlight& fl = spec.flights[f];
+    for (size_t c = 0; c < spec.configs.size(); ++c) {
+      if (!fl.configs.empty() &&
+          std::find(fl.configs.begin(), fl.configs.end(), spec.configs[c].name) == fl.configs.end())
+        continue;
+      for (int seed : spec.seeds) {
+        FlightResult r;
+        r.flight = static_cast<int>(f);
+        r.config = static_cast<int>(c);
+        r.seed = seed;
+        r.dir = (fs::path(options.output) / "flights" / fl.name / spec.configs[c].name /
+                 ("seed_" + std::to_string(seed)))
+                    .string();
+        if (options.resume && fs::exists(fs::path(r.dir) / "flight.json") && ReadFlight(&r)) {
+          r.kept = r.finished = true;
+        } else {
+          r.ok = r.kept = false;  // a flight.json that cannot be read is flown again
+          r.error.clear();
+          EvalTask t;
+          t.args = FlyArguments(options.trailscope_exe, spec, spec.configs[c], fl, r.dir, seed);
+          t.log = (fs::path(r.dir) / "log.txt").string();
+          t.fresh_dir = r.dir;
+          t.label = "fly " + fl.name + "/" + spec.configs[c].name + "/seed " + std::to_string(seed);
+          run_of_task.push_back(-1);
+          flight_of_task.push_back(static_cast<int>(result.flights.size()));
+          plan.runs.push_back(t);
+        }
+        result.flights.push_back(r);
+      }
+    }
+  }
+
   // 3. The serial speed pass: one run per config on the first sequence it runs on, nothing else
   //    running, no masks written (writing PNGs is not the pipeline's time). Baselines are
   //    references for trail success only: no speed pass.
@@ -491,6 +575,19 @@ EvaluationResult RunEvaluation(const EvalSpec& spec, const EvaluationOptions& op
       return;
     }
     const bool is_run = group == TaskGroup::kRun;
+    if (is_run && flight_of_task[index] >= 0) {
+      FlightResult& f = result.flights[flight_of_task[index]];
+      f.finished = o.ran && (o.ok || !StopRequested());
+      f.wall_s = o.wall_s;
+      if (!o.ok)
+        f.error = o.error;
+      else
+        ReadFlight(&f);
+      if (!f.ok)
+        message("eval: flight " + spec.flights[f.flight].name + "/" + spec.configs[f.config].name +
+                "/seed " + std::to_string(f.seed) + " failed: " + f.error);
+      return;
+    }
     RunResult& r = is_run ? result.runs[run_of_task[index]] : result.speed[speed_of_task[index]];
     r.finished = o.ran && (o.ok || !StopRequested());  // one a stop ended did not finish
     r.wall_s = o.wall_s;

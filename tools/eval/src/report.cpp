@@ -258,9 +258,15 @@ cv::Mat ExampleStrip(const EvaluationResult& r) {
 }  // namespace
 
 std::vector<std::pair<std::string, const Table*>> ReportTables::All() const {
-  return {{"table2", &table2}, {"trail_success", &trail_success}, {"trajectory", &trajectory},
-          {"ground", &ground}, {"validator", &validator},         {"speed", &speed},
-          {"runs", &runs}};
+  return {{"table2", &table2},
+          {"closed_loop", &closed_loop},
+          {"trail_success", &trail_success},
+          {"trajectory", &trajectory},
+          {"ground", &ground},
+          {"validator", &validator},
+          {"speed", &speed},
+          {"runs", &runs},
+          {"flights", &flights}};
 }
 
 ReportTables BuildReportTables(const EvaluationResult& r) {
@@ -474,6 +480,76 @@ ReportTables BuildReportTables(const EvaluationResult& r) {
                     TableCell::Number(sm.wall_s > 0 ? sm.frames / sm.wall_s : NAN, 1)});
   }
 
+  // Closed loop: one row per scenario flown (flights of several world seeds pooled), then overall.
+  {
+    const auto& flights = r.spec.flights;
+    std::vector<int> flown;  // configs that flew something: contenders first, then baselines
+    for (const std::vector<int>* group : {&contenders, &baselines})
+      for (int c : *group)
+        for (const auto& f : r.flights)
+          if (f.config == c) {
+            flown.push_back(c);
+            break;
+          }
+    std::vector<std::string> scenarios;
+    for (const auto& f : flights)
+      if (std::find(scenarios.begin(), scenarios.end(), f.scenario) == scenarios.end())
+        scenarios.push_back(f.scenario);
+    t.closed_loop.title =
+        "Closed loop: distance flown, m (mean ± std over the flights) and flights that reached "
+        "the end";
+    t.closed_loop.columns = {"scenario", "entries"};
+    for (int c : flown) {
+      const std::string name =
+          configs[c].baseline ? BaselineColumn(configs[c].name, "m") : configs[c].name + " m";
+      t.closed_loop.columns.push_back(name);
+      t.closed_loop.columns.push_back(configs[c].name + " reached");
+    }
+    auto row_of = [&](const std::string& label, const std::function<bool(const EvalFlight&)>& in) {
+      std::vector<TableCell> row = {TableCell::Text(label), TableCell()};
+      std::set<int> entries;
+      for (size_t i = 0; i < flights.size(); ++i)
+        if (in(flights[i])) entries.insert(static_cast<int>(i));
+      row[1] = TableCell::Integer(static_cast<int64_t>(entries.size()));
+      for (int c : flown) {
+        std::vector<double> distance;
+        int reached = 0, total = 0;
+        for (const auto& f : r.flights) {
+          if (f.config != c || !entries.count(f.flight)) continue;
+          ++total;
+          if (!f.ok) continue;
+          distance.push_back(f.record.distance_m);
+          reached += f.record.reached_end ? 1 : 0;
+        }
+        const MeanStd m = ComputeMeanStd(distance);
+        row.push_back(m.count == 0   ? TableCell()
+                      : m.count == 1 ? TableCell::Number(m.mean, 1)
+                                     : TableCell::MeanStd(m.mean, m.std, 1));
+        row.push_back(total ? TableCell::Text(std::to_string(reached) + "/" + std::to_string(total))
+                            : TableCell());
+      }
+      t.closed_loop.AddRow(row);
+    };
+    for (const auto& sc : scenarios)
+      row_of(sc, [&](const EvalFlight& f) { return f.scenario == sc; });
+    if (scenarios.size() > 1) row_of("overall", [](const EvalFlight&) { return true; });
+  }
+  t.flights.title = "Flights";
+  t.flights.columns = {"flight", "scenario", "world seed", "length m", "config",
+                       "seed",   "status",   "distance m", "end",      "mean offset m",
+                       "wall s", "folder",   "error"};
+  for (const auto& f : r.flights) {
+    const EvalFlight& fl = r.spec.flights[f.flight];
+    t.flights.AddRow(
+        {TableCell::Text(fl.name), TableCell::Text(fl.scenario), TableCell::Integer(fl.seed),
+         TableCell::Number(fl.length_m, 1), TableCell::Text(configs[f.config].name),
+         TableCell::Integer(f.seed), TableCell::Text(f.ok ? "ok" : "failed"),
+         f.ok ? TableCell::Number(f.record.distance_m, 1) : TableCell(),
+         f.ok ? TableCell::Text(f.record.end_reason) : TableCell(),
+         f.ok ? TableCell::Number(f.record.mean_offset_m, 3) : TableCell(),
+         TableCell::Number(f.wall_s, 1), TableCell::Text(f.dir), TableCell::Text(f.error)});
+  }
+
   t.runs.title = "Runs";
   t.runs.columns = {"sequence", "config", "seed", "status", "wall s", "frames", "folder", "error"};
   for (const auto& run : r.runs)
@@ -652,8 +728,12 @@ std::vector<std::string> WriteReport(const EvaluationResult& r, const std::strin
              : "every " + std::to_string(r.spec.keyframe_every) +
                    "th frame (the same for every config)")
      << "\n";
-  md << "- runs: " << r.runs.size() << " (" << r.failed_runs() << " failed), wall time "
-     << static_cast<int>(std::lround(r.wall_s)) << " s\n";
+  int failed_flights = 0;
+  for (const auto& f : r.flights) failed_flights += f.ok ? 0 : 1;
+  if (!r.flights.empty())
+    md << "- flights: " << r.flights.size() << " (" << failed_flights << " failed)\n";
+  md << "- runs: " << r.runs.size() << " (" << r.failed_runs() - failed_flights
+     << " failed), wall time " << static_cast<int>(std::lround(r.wall_s)) << " s\n";
   md << "- overall rows pool the sequences each config ran on (sum of hits / sum of positive "
         "frames, "
         "per seed)\n";
@@ -667,8 +747,16 @@ std::vector<std::string> WriteReport(const EvaluationResult& r, const std::strin
   md << "\n";
   for (const auto& s : r.sequences)
     if (!s.available) md << "- skipped sequence `" << s.spec.name << "`: " << s.skip_reason << "\n";
-  md << "\n## Table 2: trail success on keyframes\n\n";
-  WriteMarkdownTable(md, tables.table2);
+  if (!r.spec.sequences.empty()) {
+    md << "\n## Table 2: trail success on keyframes\n\n";
+    WriteMarkdownTable(md, tables.table2);
+  }
+  if (!r.spec.flights.empty()) {
+    md << "\n## Closed loop: distance flown\n\n";
+    md << "`trailscope fly` of every config on each `flights:` entry (100 m = the whole trail of a "
+          "100 m world; reached = end_of_world; one row a flight in `flights.csv`).\n\n";
+    WriteMarkdownTable(md, tables.closed_loop);
+  }
   const std::vector<std::pair<std::string, const Table*>> sections = {
       {"Trail success", &tables.trail_success},
       {"Depth sources", &tables.trajectory},
@@ -694,6 +782,10 @@ std::vector<std::string> WriteReport(const EvaluationResult& r, const std::strin
           md << "- " << r.sequences[run.sequence].spec.name << " / "
              << r.spec.configs[run.config].name << " / seed " << run.seed << ": " << run.error
              << "\n";
+    for (const auto& f : r.flights)
+      if (!f.ok)
+        md << "- flight " << r.spec.flights[f.flight].name << " / " << r.spec.configs[f.config].name
+           << " / seed " << f.seed << ": " << f.error << "\n";
   }
   if (!md) throw std::runtime_error("cannot write " + p);
   written.push_back(p);

@@ -33,6 +33,21 @@ struct EvalSequence {
   int line = 0;                      // position in the eval file, for messages
 };
 
+// One closed-loop flight (`flights:` entry `- fly: { scenario, seed, length_m }`, issue 21): each
+// config (or the entry's `configs:`), baselines included, flies it with `trailscope fly` once per
+// eval seed (the graph seed, --seed-graph); `seed` is the world's. The report gives the distance
+// flown (mean ± std over the flights of a scenario) and how many reached the end.
+struct EvalFlight {
+  std::string name;  // unique among flights; default "<scenario>-<seed>"
+  std::string scenario;
+  int seed = 1;  // world seed
+  double length_m = 100;
+  int width = 320;  // fly's default size
+  int height = 240;
+  std::vector<std::string> configs;  // config names to fly; empty = all, baselines included
+  int line = 0;
+};
+
 // One graph config: a graph file plus `--set` overrides. A baseline (the eval file's `baselines:`)
 // is run like a config, on every sequence with trail ground truth and every seed, but reported
 // beside the fixed region as a reference to beat, not as a contender: its hit rates are columns of
@@ -52,8 +67,9 @@ struct EvalConfig {
 enum class KeyframeMode { kEveryN, kRun };
 
 struct EvalSpec {
-  std::string file;  // the eval file (absolute)
-  std::vector<EvalSequence> sequences;
+  std::string file;                     // the eval file (absolute)
+  std::vector<EvalSequence> sequences;  // may be empty when `flights:` is not
+  std::vector<EvalFlight> flights;
   // `configs:` first, then `baselines:` (EvalConfig::baseline), so an index names either.
   std::vector<EvalConfig> configs;
   std::vector<int> seeds;

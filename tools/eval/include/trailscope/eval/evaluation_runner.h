@@ -17,6 +17,7 @@
 #include "trailscope/eval/trail_success_evaluator.h"
 #include "trailscope/eval/trail_success_summary.h"
 #include "trailscope/eval/validator_metrics.h"
+#include "trailscope/records/flight_json.h"
 #include "trailscope/records/run_records.h"
 
 namespace trailscope::eval {
@@ -84,11 +85,24 @@ struct RunResult {
   RunMetrics metrics;
 };
 
+// One closed-loop flight of the evaluation (`trailscope fly`), read back from its flight.json.
+struct FlightResult {
+  int flight = 0, config = 0, seed = 0;  // indices into spec.flights / spec.configs; graph seed
+  std::string dir;                       // the flight's output folder
+  bool ok = false;                       // flew to one of its four ends and flight.json was read
+  std::string error;
+  double wall_s = 0;
+  bool finished = false;
+  bool kept = false;  // --resume: flight.json of an earlier evaluation
+  records::FlightRecord record;
+};
+
 struct EvaluationResult {
   EvalSpec spec;
   std::vector<PreparedSequence> sequences;
-  std::vector<RunResult> runs;   // every (available sequence, config, seed), in that order
-  std::vector<RunResult> speed;  // the serial pass: one run per config (on its first sequence)
+  std::vector<RunResult> runs;        // every (available sequence, config, seed), in that order
+  std::vector<RunResult> speed;       // the serial pass: one run per config (on its first sequence)
+  std::vector<FlightResult> flights;  // every (flight, config, seed), in that order
   double wall_s = 0;
   std::string executor;  // "local" or "slurm"
   bool stopped = false;  // a stop request (Ctrl-C) ended it early: runs may be missing

@@ -19,6 +19,11 @@ struct ReportTables {
   Table validator;    // precision / recall of `compromised` against wrong hypotheses
   Table speed;        // serial pass: per node mean / p95 ms, fps
   Table runs;         // every run: status, wall time, error
+  // Closed loop (`flights:`): per scenario × config the distance flown (mean ± std over its
+  // flights, world and graph seeds together) and the flights that reached the end; one row a
+  // flight.
+  Table closed_loop;
+  Table flights;
   // The tables in report order, with the CSV file stem of each.
   std::vector<std::pair<std::string, const Table*>> All() const;
 };
