@@ -1,5 +1,5 @@
-# detector_swarm: the saliency swarm trail detector core (framework-free; the node adapter comes
-# later against the SDK).
+# detector_swarm: the saliency swarm trail detector core (framework-free, src/ and include/) and its
+# node adapter (node.cpp, the plugin .so).
 add_library(trailscope_detector_swarm_core STATIC
   src/map_ops.cpp
   src/conspicuity.cpp

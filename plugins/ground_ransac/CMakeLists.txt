@@ -1,5 +1,5 @@
-# ground_ransac: algorithm core (framework-free). The node adapter (node.cpp) and the plugin .so come
-# later, against the SDK.
+# ground_ransac: the algorithm core (framework-free, src/ and include/) and its node adapter
+# (node.cpp, the plugin .so).
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search filters sample_consensus segmentation)
 
 add_library(trailscope_ground_ransac_core STATIC
@@ -11,7 +11,8 @@ add_library(trailscope_ground_ransac_core STATIC
     src/obstacle_mask.cpp
     src/local_ground.cpp
     src/ground_segmenter.cpp   # the only PCL translation unit
-    src/ground_ransac.cpp)
+    src/ground_ransac.cpp
+    src/revision_schedule.cpp)
 target_include_directories(trailscope_ground_ransac_core PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(trailscope_ground_ransac_core

@@ -11,8 +11,11 @@
 #include <map>
 #include <memory>
 #include <opencv2/imgproc.hpp>
+#include <optional>
+#include <vector>
 
 #include "trailscope/ground_ransac/ground_ransac.h"
+#include "trailscope/ground_ransac/revision_schedule.h"
 
 namespace trailscope::ground_ransac {
 namespace {
@@ -214,7 +217,9 @@ class GroundRansacNode final : public Node {
     core_ = std::make_unique<GroundRansac>(o, ctx.seed());
     ctx_ = &ctx;
     reproject_ = p.get_bool("reproject_every_frame");
-    segment_every_revisions_ = static_cast<int>(p.get_int("segment_every_revisions"));
+    RevisionScheduleOptions so;
+    so.segment_every_revisions = static_cast<int>(p.get_int("segment_every_revisions"));
+    schedule_ = std::make_unique<RevisionSchedule>(so);
     return Status::Ok();
   }
 
@@ -232,23 +237,24 @@ class GroundRansacNode final : public Node {
       }
       if (!newest.count(kf->id) || newest[kf->id]->revision <= kf->revision) newest[kf->id] = kf;
     }
-    // --realtime: at most one segmentation a call, of the newest keyframe that needs one; the
-    // others only refresh their points (a call that segmented every keyframe queued behind a slow
-    // depth source took seconds, and its masks came out late; replay segments them all).
-    int64_t only_id = -1;
-    if (ctx_ != nullptr && ctx_->realtime())
-      for (const auto& [id, kf] : newest)
-        if (NeedsSegmentation(*kf)) only_id = id;
+    // --realtime: at most one segmentation a call (revision_schedule.h); replay segments every
+    // keyframe that needs it.
+    std::optional<int64_t> only_id;
+    if (ctx_ != nullptr && ctx_->realtime()) {
+      std::vector<KeyframeRevision> revisions;
+      for (const auto& [id, kf] : newest) revisions.push_back(Revision(*kf));
+      only_id = schedule_->NewestNeedingSegmentation(revisions);
+    }
     for (const auto& [id, kf] : newest) {
       KeyframeView view;
       view.id = kf->id, view.revision = kf->revision, view.density = kf->density;
       view.inverse_depth = kf->idepth, view.variance = kf->idepth_var;
       view.camera = kf->camera->pinhole(), view.T_world_cam = to_core(kf->T_world_cam);
-      if (!NeedsSegmentation(*kf) || (only_id >= 0 && id != only_id)) {
+      if (!schedule_->NeedsSegmentation(Revision(*kf)) || (only_id && id != *only_id)) {
         core_->AddKeyframe(view);
         continue;
       }
-      segmented_revision_[id] = kf->revision;
+      schedule_->MarkSegmented(Revision(*kf), kf->seq, kf->t_ns);
       const GroundResult g = core_->ProcessKeyframe(view);
       log_timings(*kf, g);
       emit_ground(out, *kf, g.valid, g.reason, g.plane, g.attitude,
@@ -264,7 +270,6 @@ class GroundRansacNode final : public Node {
       }
       out.emit(kClouds, cloud);
       keyframe_here |= kf->seq == frame->seq;
-      kf_times_[kf->id] = {kf->seq, kf->t_ns};
     }
     auto pose = in.get(kPoses);
     if (!reproject_ || keyframe_here || !pose || pose->tracking != TrackingState::kOk ||
@@ -273,9 +278,8 @@ class GroundRansacNode final : public Node {
     const FrameMaskResult f =
         core_->ReprojectForFrame(to_core(pose->T_world_cam), frame->camera->pinhole());
     if (!f.valid) return Status::Ok();
-    const auto src = kf_times_.count(f.source_keyframe_id)
-                         ? kf_times_[f.source_keyframe_id]
-                         : std::make_pair(frame->seq, frame->t_ns);
+    const auto src = schedule_->KeyframeFrame(f.source_keyframe_id)
+                         .value_or(std::make_pair(frame->seq, frame->t_ns));
     auto g = std::make_shared<GroundEstimate>();
     g->seq = frame->seq, g->t_ns = frame->t_ns, g->keyframe_id = f.source_keyframe_id,
     g->valid = true;
@@ -309,12 +313,8 @@ class GroundRansacNode final : public Node {
     warned_unusable_ = true;
   }
 
-  // A keyframe is segmented when it is new, final, or revised enough since it was last segmented;
-  // otherwise only its points in the accumulator are refreshed.
-  bool NeedsSegmentation(const trailscope::Keyframe& kf) const {
-    auto last = segmented_revision_.find(kf.id);
-    return last == segmented_revision_.end() || kf.final ||
-           kf.revision - last->second >= segment_every_revisions_;
+  static KeyframeRevision Revision(const trailscope::Keyframe& kf) {
+    return KeyframeRevision{kf.id, kf.revision, kf.final};
   }
 
   // One debug line per segmented keyframe (`trailscope run --verbose`): points and thread CPU ms
@@ -377,10 +377,8 @@ class GroundRansacNode final : public Node {
   }
 
   std::unique_ptr<GroundRansac> core_;
+  std::unique_ptr<RevisionSchedule> schedule_;
   bool reproject_ = true;
-  std::map<int64_t, std::pair<int64_t, int64_t>> kf_times_;  // keyframe id -> (seq, t_ns)
-  std::map<int64_t, int> segmented_revision_;  // keyframe id -> revision last segmented
-  int segment_every_revisions_ = 5;
   bool warned_unusable_ = false;
 };
 

@@ -9,6 +9,7 @@ set(ground_ransac_tests
     local_ground_test
     obstacle_mask_test
     ground_ransac_test
+    revision_schedule_test
     edge_test)
 foreach(t ${ground_ransac_tests})
   add_executable(ground_ransac_${t} ${t}.cpp)
