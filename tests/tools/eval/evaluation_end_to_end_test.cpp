@@ -393,9 +393,10 @@ TEST(EvaluationSkipTest, AbsentOptionalSequenceIsSkippedWithAMessage) {
   EXPECT_NE(md.find("skipped sequence `gone`"), std::string::npos) << md;
 }
 
-// Closed-loop entries (issue 21 item 7): a flights-only eval of 20 m worlds at 160x120 (≈ 10 s):
-// every config and baseline flies each entry, a failing flight is recorded and reported, and the
-// closed-loop table holds the mean ± std and the reached count of the flights' own flight.json.
+// Closed-loop entries (issue 21 item 7): a flights-only eval of 12 m worlds at 160x120 (≈ 10 s
+// alone): every config and baseline flies each entry, a failing flight is recorded and reported,
+// and the closed-loop table holds the mean ± std and the reached count of the flights' own
+// flight.json.
 TEST(EvaluationFlightsTest, ClosedLoopTableHoldsTheFlightsOwnDistances) {
   const fs::path dir = fs::path(TRAILSCOPE_BINARY_DIR) / "test_tmp" / "eval_flights";
   fs::remove_all(dir);
@@ -404,11 +405,11 @@ TEST(EvaluationFlightsTest, ClosedLoopTableHoldsTheFlightsOwnDistances) {
   std::ofstream(dir / "flights.yaml")
       << "trailscope_eval: 1\n"
          "flights:\n"
-         "  - { fly: { scenario: curved, seed: 1, length_m: 20, size: 160x120 },"
+         "  - { fly: { scenario: curved, seed: 1, length_m: 12, size: 160x120 },"
          " configs: [two_d, straight] }\n"
-         "  - { fly: { scenario: curved, seed: 2, length_m: 20, size: 160x120 },"
+         "  - { fly: { scenario: curved, seed: 2, length_m: 12, size: 160x120 },"
          " configs: [two_d, straight] }\n"
-         "  - { fly: { scenario: curved, seed: 1, length_m: 20, size: 160x120 }, name: broken-1,"
+         "  - { fly: { scenario: curved, seed: 1, length_m: 12, size: 160x120 }, name: broken-1,"
          " configs: [broken] }\n"
          "configs:\n"
          "  - { name: two_d, path: "
