@@ -11,6 +11,7 @@
 
 #include "trailscope/validator/appearance_check.h"
 #include "trailscope/validator/validator.h"
+#include "trailscope/validator/verdict.h"
 
 namespace trailscope::validator {
 namespace {
@@ -77,7 +78,19 @@ class ValidatorNode final : public Node {
     c.param_bool("appearance_consider_hypothesis", AppearanceCheckOptions().consider_hypothesis,
                  "the hypothesis, fitted with a wedge, is offered to that tracker each frame and "
                  "taken when it scores higher than the tracker's own pick");
-    c.param_bool("appearance_relative_obstacles", true,
+    c.param_bool("appearance_offer_without_memory", AppearanceCheckOptions().offer_without_memory,
+                 "the offered hypothesis is also taken when it scores higher than the tracker's "
+                 "pick without the memory term (the check's own history cannot out-vote it)");
+    c.param_double("appearance_min_memory_similarity",
+                   AppearanceCheckOptions().min_memory_similarity, 0, 1,
+                   "the check judges only while its wedge resembles the trail it remembers at "
+                   "least this much; 0: always");
+    c.param_bool("appearance_memory_learns_when_lost",
+                 AppearanceCheckOptions().memory_learns_when_lost,
+                 "false: the check's memory learns only from wedges above "
+                 "appearance_min_memory_similarity (a check whose first pick was wrong then never "
+                 "takes the trail)");
+    c.param_bool("appearance_relative_obstacles", VerdictOptions().relative_obstacles,
                  "with the appearance check agreeing, the obstacle test counts only the conflict "
                  "beyond the obstacle fraction of the check's own trail region (false: the "
                  "paper's fraction alone)");
@@ -96,9 +109,12 @@ class ValidatorNode final : public Node {
       a.min_agreement = p.get_double("appearance_min_agreement");
       a.margin = p.get_double("appearance_margin");
       a.consider_hypothesis = p.get_bool("appearance_consider_hypothesis");
+      a.offer_without_memory = p.get_bool("appearance_offer_without_memory");
+      a.min_memory_similarity = p.get_double("appearance_min_memory_similarity");
+      a.memory_learns_when_lost = p.get_bool("appearance_memory_learns_when_lost");
       if (!a.IsValid(&err)) return trailscope::Status::Error(err);
       appearance_ = std::make_unique<AppearanceCheck>(a, ctx.seed());
-      relative_obstacles_ = p.get_bool("appearance_relative_obstacles");
+      verdict_options_.relative_obstacles = p.get_bool("appearance_relative_obstacles");
     }
     return trailscope::Status::Ok();
   }
@@ -122,38 +138,19 @@ class ValidatorNode final : public Node {
       v->status = ValidationStatus::kNo3d;
     } else {
       const ValidationResult r = core_->Validate(trail->field, m);
-      v->status = r.status;
-      v->confidence = r.confidence, v->conflict_fraction = r.conflict_fraction,
-      v->conflicts = r.conflict_rects;
+      v->conflict_fraction = r.conflict_fraction, v->conflicts = r.conflict_rects;
       v->grid_size = trail->field.size();
+      std::optional<AppearanceVerdict> a;
       auto frame = in.get(kFrames);
       if (appearance_ && frame) {
         double horizon = trail_wedge::WedgeTracker::kNoHorizon;
         if (auto g = in.get(kGround); g && g->valid) horizon = g->horizon_row;
-        const AppearanceVerdict a = appearance_->Judge(frame->bgr, core_->TrailRegion(trail->field),
-                                                       m ? m->mask : cv::Mat(), horizon);
-        if (a.judged) {
-          // Off the trail is compromised whatever the obstacle test says; on it, the obstacle
-          // test (when it ran) decides.
-          if (a.disagrees) {
-            v->status = ValidationStatus::kCompromised;
-            v->confidence = std::min(v->confidence > 0 ? v->confidence : 1.0, a.agreement);
-          } else if (v->status == ValidationStatus::kNo3d) {
-            v->status = ValidationStatus::kOk;
-            v->confidence = a.agreement;
-          } else if (relative_obstacles_ && v->status == ValidationStatus::kCompromised) {
-            // Obstacles that the check's own trail region shows as well are noise of the mask on
-            // the trail (a correct wedge over a trail the mask speckles), not a hypothesis on a
-            // trunk: only the conflict beyond them counts.
-            const double excess =
-                std::max(0.0, r.conflict_fraction - Validator::ObstacleFraction(r, a.region));
-            if (excess <= core_->options().compromised_fraction) {
-              v->status = ValidationStatus::kOk;
-              v->confidence = core_->Confidence(excess, m->age_ms, m->age_frames);
-            }
-          }
-        }
+        a = appearance_->Judge(frame->bgr, core_->TrailRegion(trail->field),
+                               m ? m->mask : cv::Mat(), horizon);
       }
+      const Verdict verdict =
+          CombineVerdicts(*core_, r, m ? &*m : nullptr, a ? &*a : nullptr, verdict_options_);
+      v->status = verdict.status, v->confidence = verdict.confidence;
     }
     out.emit(kValidation, v);
     return trailscope::Status::Ok();
@@ -162,7 +159,7 @@ class ValidatorNode final : public Node {
  private:
   std::unique_ptr<Validator> core_;
   std::unique_ptr<AppearanceCheck> appearance_;
-  bool relative_obstacles_ = false;
+  VerdictOptions verdict_options_;
 };
 
 }  // namespace

@@ -27,6 +27,12 @@ add_executable(trailscope_wedge_diag wedge_diag.cpp)
 target_link_libraries(trailscope_wedge_diag PRIVATE trailscope_trail_wedge trailscope_eval
                       trailscope_sim opencv_imgcodecs)
 
+# The validator's appearance check replayed on saved runs (`trailscope run --save-masks`), scored
+# against the hit rule (issue 14).
+add_executable(trailscope_validator_replay validator_replay.cpp)
+target_link_libraries(trailscope_validator_replay PRIVATE trailscope_validator_core trailscope_eval
+                      trailscope_sim trailscope_records trailscope_core opencv_imgcodecs)
+
 # depth_lsd's depth maps on trailsim sequences: depth_lsd_diag gtpose|slam ...
 add_executable(depth_lsd_diag depth_lsd_diag.cpp)
 target_link_libraries(depth_lsd_diag PRIVATE trailscope_depth_lsd_core trailscope_eval trailscope_sim)

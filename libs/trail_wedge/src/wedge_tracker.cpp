@@ -24,6 +24,8 @@ bool TrackerOptions::IsValid(std::string* why) const {
   if (local_spread_u <= 0 || local_spread_v <= 0) return fail("local spreads must be > 0");
   if (refine_levels < 0 || refine_levels > 10) return fail("refine_levels must be in 0..10");
   if (memory_rate < 0 || memory_rate > 1) return fail("memory_rate must be in [0, 1]");
+  if (memory_min_similarity < 0 || memory_min_similarity > 1)
+    return fail("memory_min_similarity must be in [0, 1]");
   if (min_score < 0) return fail("min_score must be >= 0");
   if (centre_outside < 0 || centre_outside > 2) return fail("centre_outside must be in [0, 2]");
   if (max_apex < 0 || max_apex > 0.9) return fail("max_apex must be in [0, 0.9]");
@@ -58,6 +60,11 @@ double WedgeTracker::Score(const FeatureImage& f, const Wedge& w, WedgeScore* ou
 // The search space: apex anywhere across the image and from a third of the height above it to
 // 80% down; the bottom edge's centre up to half a width outside the image, its width from a tenth
 // to twice the image width (a near trail fills the bottom row and more).
+double WedgeTracker::Evidence(const FeatureImage& f, const Wedge& w) {
+  ++evaluations_;
+  return ScoreWedge(f, w, options_.score, nullptr).total;
+}
+
 Wedge WedgeTracker::Clamp(const Wedge& w, int width, int height) const {
   Wedge c = w;
   c.apex_u = std::clamp(c.apex_u, -0.25 * width, 1.25 * width);
@@ -191,10 +198,17 @@ WedgeResult WedgeTracker::Track(const FeatureImage& f, double horizon_row, const
   if (candidate) {
     const Wedge c = Clamp(*candidate, f.width(), f.height());
     const Candidate offered = Refine(f, {c, Score(f, c)});
-    if (offered.score > best.score) best = offered;
+    const double offered_evidence = Evidence(f, offered.wedge);
+    result.candidate_offered = true;
+    result.candidate_score = offered.score, result.candidate_evidence = offered_evidence;
+    result.candidate_taken =
+        offered.score > best.score ||
+        (o.candidate_without_memory && offered_evidence > Evidence(f, best.wedge));
+    if (result.candidate_taken) best = offered;
   }
   result.wedge = best.wedge;
   Score(f, best.wedge, &result.score);
+  if (candidate) result.evidence = Evidence(f, best.wedge);
   result.evaluations = evaluations_;
   result.valid = result.score.total >= o.min_score;
   if (!result.valid) {
@@ -204,7 +218,8 @@ WedgeResult WedgeTracker::Track(const FeatureImage& f, double horizon_row, const
   }
   tracking_ = true;
   last_ = best.wedge;
-  memory_.Blend(result.score.interior, o.memory_rate);
+  if (!memory_.valid || result.score.memory_similarity >= o.memory_min_similarity)
+    memory_.Blend(result.score.interior, o.memory_rate);
   return result;
 }
 

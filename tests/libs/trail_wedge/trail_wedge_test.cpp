@@ -19,7 +19,7 @@ namespace {
 
 // A 640x480 scene: textured green ground, a smooth brown trail as the wedge `w` (given in
 // 160x120 working pixels), optional dark trunks.
-cv::Mat Scene(const Wedge& w, uint64_t seed) {
+cv::Mat Scene(const Wedge& w, uint64_t seed, const cv::Vec3d& trail_bgr = {90, 120, 150}) {
   cv::Mat img(480, 640, CV_8UC3);
   std::mt19937 rng(seed);
   std::normal_distribution<double> n(0, 1);
@@ -27,7 +27,7 @@ cv::Mat Scene(const Wedge& w, uint64_t seed) {
     for (int u = 0; u < img.cols; ++u) {
       const double wv = (v + 0.5) / 4 - 0.5, wu = (u + 0.5) / 4 - 0.5;
       const bool trail = wv >= w.apex_v && wu >= w.LeftAt(wv, 120) && wu <= w.RightAt(wv, 120);
-      cv::Vec3d c = trail ? cv::Vec3d(90, 120, 150) + cv::Vec3d(1, 1, 1) * 4 * n(rng)
+      cv::Vec3d c = trail ? trail_bgr + cv::Vec3d(1, 1, 1) * 4 * n(rng)
                           : cv::Vec3d(40, 140, 70) + cv::Vec3d(1, 1.5, 1) * 25 * n(rng);
       if (v < 100) c = cv::Vec3d(200, 190, 180);  // sky
       img.at<cv::Vec3b>(v, u) =
@@ -405,6 +405,71 @@ TEST(WedgeTracker, AnOfferedCandidateThatScoresHigherIsTaken) {
   const WedgeResult c = own.Track(f, WedgeTracker::kNoHorizon, &off);
   EXPECT_GE(InsideFraction(RasteriseRegion(c.wedge, {160, 120}, o.region, img.size()), truth),
             0.95);
+}
+
+TEST(WedgeTracker, AMemoryThatLearnsOnlyFromLikePicksKeepsTheTrailsLook) {
+  // Four frames of a sandy trail, then six of a blue-grey one in the same place: a memory that
+  // learns from every pick drifts towards the new look; with memory_min_similarity it keeps the
+  // sandy look, since the new pick resembles it too little.
+  const Wedge truth = MakeWedge(80, 30, 40, 120);
+  WedgeDetectorOptions every, like;
+  like.tracker.memory_min_similarity = 0.5;
+  WedgeTracker a(every, 5), b(like, 5);
+  FeatureImage f;
+  for (int k = 0; k < 4; ++k) {
+    f.Compute(Scene(truth, 30 + k), {}, every.features);
+    a.Track(f), b.Track(f);
+  }
+  const AppearanceMemory before = b.memory();
+  double last_similarity = 1;
+  for (int k = 0; k < 6; ++k) {
+    f.Compute(Scene(truth, 40 + k, {160, 110, 60}), {}, every.features);
+    a.Track(f);
+    last_similarity = b.Track(f).score.memory_similarity;
+  }
+  EXPECT_LT(last_similarity, 0.5);
+  for (int c = 0; c < kNumChannels; ++c) EXPECT_DOUBLE_EQ(b.memory().mean[c], before.mean[c]);
+  double moved = 0;
+  for (int c = 0; c < kNumChannels; ++c) moved += std::abs(a.memory().mean[c] - before.mean[c]);
+  EXPECT_GT(moved, 0.1);
+  WedgeDetectorOptions bad;
+  bad.tracker.memory_min_similarity = 1.2;
+  EXPECT_THROW(WedgeTracker(bad, 1), std::invalid_argument);
+}
+
+TEST(WedgeTracker, WithoutTheMemoryTermACandidateWithMoreEvidenceIsTaken) {
+  // A tracker that remembers a sandy trail sees a frame with two trails: the sandy one, narrow,
+  // and a wide blue-grey one with more contrast evidence. With a heavy memory term it keeps the
+  // sandy one; offered the blue-grey one, it takes it only when candidates are also compared
+  // without the memory term.
+  WedgeDetectorOptions o;
+  o.score.memory_weight = 5;
+  FeatureImage f;
+  const Wedge sandy = MakeWedge(40, 30, 20, 60);
+  auto run = [&](bool without_memory, const Wedge* offer) {
+    WedgeDetectorOptions oo = o;
+    oo.tracker.candidate_without_memory = without_memory;
+    oo.tracker.global_samples = 0;  // only the local search and the offer
+    WedgeTracker t(oo, 9);
+    for (int k = 0; k < 3; ++k) {
+      f.Compute(Scene(sandy, 50 + k), {}, oo.features);
+      t.Track(f);
+    }
+    cv::Mat img = Scene(sandy, 60);
+    const cv::Mat other = Scene(MakeWedge(120, 30, 85, 160), 61, {160, 110, 60});
+    img.colRange(320, 640).setTo(0);
+    other.colRange(320, 640).copyTo(img.colRange(320, 640));
+    f.Compute(img, {}, oo.features);
+    return t.Track(f, WedgeTracker::kNoHorizon, offer);
+  };
+  const Wedge blue = MakeWedge(120, 32, 88, 158);
+  const WedgeResult with_memory = run(false, &blue), without = run(true, &blue);
+  ASSERT_TRUE(with_memory.candidate_offered && without.candidate_offered);
+  EXPECT_FALSE(with_memory.candidate_taken);
+  EXPECT_LT(with_memory.wedge.BottomCentre(), 80);
+  EXPECT_GT(without.candidate_evidence, with_memory.evidence);
+  EXPECT_TRUE(without.candidate_taken);
+  EXPECT_GT(without.wedge.BottomCentre(), 100);
 }
 
 }  // namespace

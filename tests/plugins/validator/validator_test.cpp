@@ -5,10 +5,12 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
+#include <random>
 #include <stdexcept>
 
 #include "../detector_swarm/test_scenes.h"
 #include "trailscope/validator/appearance_check.h"
+#include "trailscope/validator/verdict.h"
 
 namespace trailscope::validator {
 namespace {
@@ -221,6 +223,125 @@ TEST(AppearanceCheck, AHypothesisScoringAboveTheChecksOwnPickIsNoDisagreement) {
   EXPECT_TRUE(a.disagrees) << a.agreement;
   EXPECT_FALSE(b.disagrees) << b.agreement;
   EXPECT_GE(b.agreement, 0.9);
+}
+
+// A 640x480 frame: textured grass, a smooth sandy trail as the wedge from (apex_u, apex_v) to the
+// bottom columns [left, right] (640x480 pixels; may reach outside), and with `trunk` a smooth
+// dark-brown vertical band (a trunk without depth) at columns 400-460 from row 80 down.
+cv::Mat GroundScene(double apex_u, double apex_v, double left, double right, bool trunk,
+                    uint64_t seed) {
+  cv::Mat img(480, 640, CV_8UC3);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0, 1);
+  for (int v = 0; v < img.rows; ++v)
+    for (int u = 0; u < img.cols; ++u) {
+      const double t = (v - apex_v) / (479.0 - apex_v);
+      const bool on_trail =
+          t >= 0 && u >= apex_u + t * (left - apex_u) && u <= apex_u + t * (right - apex_u);
+      cv::Vec3d c = on_trail ? cv::Vec3d(90, 120, 150) + cv::Vec3d(1, 1, 1) * 4 * n(rng)
+                             : cv::Vec3d(40, 140, 70) + cv::Vec3d(1, 1.5, 1) * 25 * n(rng);
+      if (trunk && u >= 400 && u < 460 && v >= 80)
+        c = cv::Vec3d(35, 45, 60) + cv::Vec3d(1, 1, 1) * 3 * n(rng);
+      if (v < 60) c = cv::Vec3d(200, 190, 180);  // sky
+      img.at<cv::Vec3b>(v, u) =
+          cv::Vec3b(cv::saturate_cast<uchar>(c[0]), cv::saturate_cast<uchar>(c[1]),
+                    cv::saturate_cast<uchar>(c[2]));
+    }
+  return img;
+}
+
+// The same wedge as GroundScene's trail, at the detector grid (80x60), 255 inside.
+cv::Mat TrailCells(double apex_u, double apex_v, double left, double right) {
+  cv::Mat cells = cv::Mat::zeros(60, 80, CV_8U);
+  for (int y = 0; y < 60; ++y)
+    for (int x = 0; x < 80; ++x) {
+      const double u = 8 * x + 4, v = 8 * y + 4, t = (v - apex_v) / (479.0 - apex_v);
+      if (t >= 0 && u >= apex_u + t * (left - apex_u) && u <= apex_u + t * (right - apex_u))
+        cells.at<uchar>(y, x) = 255;
+    }
+  return cells;
+}
+
+TEST(AppearanceCheck, ACheckThatLostTheTrailDoesNotJudge) {
+  // The check follows a trail in the middle of the image; then the trail leaves the image at the
+  // left (a sliver at the border, which the hypothesis covers) and a trunk without depth stands on
+  // the right. A check that jumps to the trunk has a wedge unlike the trail it remembers: with
+  // min_memory_similarity it has lost the trail and does not judge; without, it disagrees with a
+  // correct hypothesis.
+  AppearanceCheckOptions gated, ungated;
+  ungated.min_memory_similarity = 0;
+  AppearanceCheck a(gated, 3), b(ungated, 3);
+  for (int k = 0; k < 8; ++k) {
+    const cv::Mat frame = GroundScene(320, 120, 120, 520, false, 20 + k);
+    const cv::Mat cells = TrailCells(320, 120, 120, 520);
+    const AppearanceVerdict va = a.Judge(frame, cells, cv::Mat());
+    const AppearanceVerdict vb = b.Judge(frame, cells, cv::Mat());
+    ASSERT_TRUE(va.judged && vb.judged) << "frame " << k;
+    EXPECT_FALSE(va.disagrees || vb.disagrees) << "frame " << k;
+  }
+  int ungated_disagreements = 0, gated_disagreements = 0, gated_lost = 0;
+  for (int k = 0; k < 6; ++k) {
+    const cv::Mat frame = GroundScene(-40, 120, -700, 40, true, 40 + k);
+    const cv::Mat cells = TrailCells(-40, 120, -700, 40);
+    const AppearanceVerdict va = a.Judge(frame, cells, cv::Mat());
+    const AppearanceVerdict vb = b.Judge(frame, cells, cv::Mat());
+    gated_disagreements += va.disagrees, gated_lost += va.lost;
+    ungated_disagreements += vb.disagrees;
+    if (va.lost) {
+      EXPECT_FALSE(va.judged) << "frame " << k;
+    }
+  }
+  EXPECT_EQ(gated_disagreements, 0);
+  EXPECT_GE(gated_lost, 1);
+  EXPECT_GE(ungated_disagreements, 3);  // the scene does make the ungated check cry wolf
+}
+
+TEST(AppearanceCheck, RefusesAMemorySimilarityOutsideZeroToOne) {
+  AppearanceCheckOptions o;
+  o.min_memory_similarity = 1.5;
+  EXPECT_THROW(AppearanceCheck(o, 1), std::invalid_argument);
+  o.min_memory_similarity = -0.1;
+  EXPECT_THROW(AppearanceCheck(o, 1), std::invalid_argument);
+}
+
+// CombineVerdicts: exact outcomes of each rule.
+TEST(CombineVerdicts, EachRuleGivesItsDocumentedStatusAndConfidence) {
+  const Validator core{ValidatorOptions{}};
+  ValidationResult obstacle;
+  obstacle.status = ValidationStatus::kOk, obstacle.confidence = 0.8;
+  AppearanceVerdict agree, disagree, unjudged;
+  agree.judged = true, agree.agreement = 0.9;
+  disagree.judged = true, disagree.disagrees = true, disagree.agreement = 0.3;
+  const VerdictOptions relative, absolute{false};
+  // No check, or a check that did not judge: the obstacle test's verdict.
+  Verdict v = CombineVerdicts(core, obstacle, nullptr, nullptr, relative);
+  EXPECT_EQ(v.status, ValidationStatus::kOk);
+  EXPECT_DOUBLE_EQ(v.confidence, 0.8);
+  v = CombineVerdicts(core, obstacle, nullptr, &unjudged, relative);
+  EXPECT_EQ(v.status, ValidationStatus::kOk);
+  // Off the trail: compromised, confidence the smaller of the two.
+  v = CombineVerdicts(core, obstacle, nullptr, &disagree, relative);
+  EXPECT_EQ(v.status, ValidationStatus::kCompromised);
+  EXPECT_DOUBLE_EQ(v.confidence, 0.3);
+  // No mask, the check agrees: ok with the agreement as confidence.
+  ValidationResult no3d;
+  v = CombineVerdicts(core, no3d, nullptr, &agree, relative);
+  EXPECT_EQ(v.status, ValidationStatus::kOk);
+  EXPECT_DOUBLE_EQ(v.confidence, 0.9);
+  // On the trail with conflict 0.3 where the check's own region has 0.25 on obstacles: the excess
+  // 0.05 is under the 0.2 limit with relative obstacles, and the paper's rule keeps compromised.
+  const ObstacleMaskInput mask = Mask({cv::Rect(0, 0, 20, 60)});
+  ValidationResult conflict = core.Validate(Field(cv::Rect(0, 0, 80, 60)), mask);
+  ASSERT_NEAR(conflict.conflict_fraction, 0.25, 0.02);
+  conflict.status = ValidationStatus::kCompromised, conflict.conflict_fraction = 0.3;
+  agree.region = cv::Mat(60, 80, CV_8U, cv::Scalar(255));  // obstacle fraction 0.25
+  v = CombineVerdicts(core, conflict, &mask, &agree, relative);
+  EXPECT_EQ(v.status, ValidationStatus::kOk);
+  EXPECT_DOUBLE_EQ(
+      v.confidence,
+      core.Confidence(0.3 - Validator::ObstacleFraction(conflict, agree.region), 0, 0));
+  v = CombineVerdicts(core, conflict, &mask, &agree, absolute);
+  EXPECT_EQ(v.status, ValidationStatus::kCompromised);
 }
 
 }  // namespace

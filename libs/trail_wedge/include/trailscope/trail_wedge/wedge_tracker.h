@@ -37,6 +37,10 @@ struct TrackerOptions {
   // mostly outside shows one flank only and can pass a verge off as a trail.
   double centre_outside = 0.1;  // coordinate ascent: step halvings
   double memory_rate = 0.05;    // AppearanceMemory blend per frame
+  // Once the memory exists, it learns only from a pick whose similarity to it is at least this: a
+  // pick unlike the remembered trail is the trail lost, and learning it would make the wrong
+  // surface the trail. 0: every pick.
+  double memory_min_similarity = 0;
   // With a ground plane (3-D), the apex lies at most this fraction of the ground's image height
   // (horizon to bottom row) below the horizon, instead of max_apex: the trail on the ground reaches
   // far ahead, so its wedge rises towards the horizon, and a short wedge low in the image is a
@@ -45,6 +49,10 @@ struct TrackerOptions {
   // A wedge scoring below this is no trail (TrackResult::valid false); the search starts afresh
   // on the next frame.
   double min_score = 0.15;
+  // A candidate offered to Track is also taken when it scores higher than this frame's pick
+  // without the memory term: the memory is this tracker's own history, and a pick that wins only
+  // by resembling it is one history against another, not better evidence.
+  bool candidate_without_memory = false;
   bool IsValid(std::string* why) const;
 };
 
@@ -63,6 +71,11 @@ struct WedgeResult {
   WedgeScore score;
   bool searched_globally = false;  // a full search was run (first frame, after a loss, a switch)
   int evaluations = 0;             // wedges scored this frame
+  // When a candidate was offered, without the memory term: this frame's pick and the refined
+  // candidate (candidate_taken: it became the pick). 0 otherwise.
+  double evidence = 0;
+  bool candidate_offered = false, candidate_taken = false;
+  double candidate_score = 0, candidate_evidence = 0;
 };
 
 class WedgeTracker {
@@ -74,7 +87,8 @@ class WedgeTracker {
   // horizon in the input frame's rows (may lie outside it; NaN: no ground plane this frame).
   // `candidate` (may be null): a wedge from elsewhere, in working pixels (the validator offers
   // the detector's hypothesis); it is refined and replaces this frame's pick when it scores
-  // higher, so a search that missed a better wedge does not keep the worse one.
+  // higher (with or without the memory term: TrackerOptions::candidate_without_memory), so a
+  // search that missed a better wedge does not keep the worse one.
   WedgeResult Track(const FeatureImage& features, double horizon_row = kNoHorizon,
                     const Wedge* candidate = nullptr);
   static constexpr double kNoHorizon = std::numeric_limits<double>::quiet_NaN();
@@ -89,6 +103,7 @@ class WedgeTracker {
     double score = -1;
   };
   double Score(const FeatureImage& f, const Wedge& w, WedgeScore* out = nullptr);
+  double Evidence(const FeatureImage& f, const Wedge& w);  // the score without the memory term
   Wedge Clamp(const Wedge& w, int width, int height) const;
   Wedge RandomWedge(int width, int height);
   Candidate Refine(const FeatureImage& f, Candidate c);

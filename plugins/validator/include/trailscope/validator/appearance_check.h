@@ -24,14 +24,36 @@ struct AppearanceCheckOptions {
   // the tracker takes it, so a search that missed a better wedge is not read as the detector's
   // miss. false: the check's own search alone.
   bool consider_hypothesis = true;
+  // The offered hypothesis is also taken when it scores higher than the check's pick without the
+  // memory term (trail_wedge::TrackerOptions::candidate_without_memory): a check whose own
+  // history locked onto a wrong surface then cannot out-vote a hypothesis with more evidence.
+  // false: with the memory term only.
+  bool offer_without_memory = true;
+  // The check's verdict counts only when its wedge resembles the trail it has followed (the
+  // tracker's memory similarity, wedge_score.h) at least this much: a check whose wedge looks
+  // unlike the remembered trail has lost the trail (when it leaves the image, the search lands on
+  // a trunk), and its disagreement says nothing about the hypothesis. 0: off.
+  double min_memory_similarity = 0.5;
+  // false: the check's memory learns only from wedges above min_memory_similarity
+  // (trail_wedge::TrackerOptions::memory_min_similarity), so that a lost check does not learn the
+  // wrong surface; but a check whose first pick was wrong can then never take the trail.
+  bool memory_learns_when_lost = true;
   bool IsValid(std::string* why) const;
 };
 
 struct AppearanceVerdict {
-  bool judged = false;       // the check found a trail of its own and the hypothesis is not empty
+  // The check found a trail of its own, has not lost it (AppearanceCheckOptions::
+  // min_memory_similarity), and the hypothesis is not empty.
+  bool judged = false;
+  bool lost = false;         // the check's wedge is unlike the trail it remembers
   double agreement = 0;      // hypothesis pixels inside the widened wedge / hypothesis pixels
   bool disagrees = false;    // judged and agreement < min_agreement
   trail_wedge::Wedge wedge;  // the check's wedge, working pixels
+  // Scores without the memory term (trail_wedge::WedgeResult::evidence): the check's wedge and,
+  // when offered, the hypothesis's refined wedge (hypothesis_taken: it became the check's wedge).
+  trail_wedge::WedgeScore score;  // the check's wedge's
+  double evidence = 0, hypothesis_evidence = 0;
+  bool hypothesis_offered = false, hypothesis_taken = false;
   // The check's own trail region, drawn as the detector draws its region (the wedge options'
   // RegionOptions) at the hypothesis's size; empty when not judged.
   cv::Mat region;
