@@ -132,6 +132,10 @@ std::string CheckCloud(const PointCloud& c) {
 std::string CheckTrail(const TrailEstimate& t) {
   if (auto p = ImageProblem("field", t.field, CV_32FC1, true); !p.empty()) return p;
   if (auto p = ImageProblem("region", t.region, CV_8UC1, true); !p.empty()) return p;
+  if (t.obstacles_data_seq < -1 || t.obstacles_data_seq > t.seq)
+    return "obstacles_data_seq is " + std::to_string(t.obstacles_data_seq) +
+           ", not -1 (no mask) or a seq in [0, " + std::to_string(t.seq) +
+           "] (a mask from the future)";
   if (!t.valid) return "";
   if (t.image_size.width <= 0 || t.image_size.height <= 0)
     return "image_size is " + SizeText(t.image_size) +

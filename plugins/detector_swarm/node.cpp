@@ -527,9 +527,10 @@ class DetectorSwarmNode final : public Node {
     if (wedge_) return ProcessWedge(*frame, in, out);
     Obstacles3D aid;
     bool have_aid = false;
+    int64_t mask_seq = -1;  // which obstacle mask the model was given (frames.jsonl records it)
     if (use_3d_) {
       if (auto m = in.get(kObstacles); m && !m->detector.empty())
-        aid.mask = m->detector, have_aid = true;
+        aid.mask = m->detector, have_aid = true, mask_seq = m->data_seq;
       if (auto g = in.get(kGround); g && g->valid) {
         aid.pitch_rad = g->pitch_rad, aid.horizon_row = g->horizon_row, have_aid = true;
       }
@@ -542,6 +543,7 @@ class DetectorSwarmNode final : public Node {
     t->peak = r.peak;
     t->area_px = r.area_px, t->used_3d = r.used_3d, t->learning = r.learning;
     if (!r.obstacle_mask.empty()) t->used_obstacles = r.obstacle_mask * 255;
+    t->obstacles_data_seq = mask_seq;
     out.emit(kTrail, t);
     return Status::Ok();
   }
@@ -549,9 +551,11 @@ class DetectorSwarmNode final : public Node {
  private:
   Status ProcessWedge(const Frame& frame, Inputs& in, Outputs& out) {
     cv::Mat mask;
+    int64_t mask_seq = -1;  // which obstacle mask the wedge was given (frames.jsonl records it)
     double horizon = trail_wedge::WedgeTracker::kNoHorizon;
     if (use_3d_) {
-      if (auto m = in.get(kObstacles); m && !m->detector.empty()) mask = m->detector;
+      if (auto m = in.get(kObstacles); m && !m->detector.empty())
+        mask = m->detector, mask_seq = m->data_seq;
       if (auto g = in.get(kGround); g && g->valid) horizon = g->horizon_row;
     }
     const W& o = wedge_->options();
@@ -576,6 +580,7 @@ class DetectorSwarmNode final : public Node {
     if (t->used_3d)
       cv::resize(features_.obstacles() * 255, t->used_obstacles, kFieldSize, 0, 0,
                  cv::INTER_NEAREST);
+    t->obstacles_data_seq = mask_seq;
     out.emit(kTrail, t);
     return Status::Ok();
   }

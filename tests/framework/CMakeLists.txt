@@ -31,7 +31,8 @@ target_link_libraries(trailscope_broken_crash_init PRIVATE trailscope_core)
 list(APPEND broken_plugins trailscope_broken_crash_init)
 # Plugins built against frozen copies of earlier SDKs' plugin.h (frozen_sdk/README.md): the copy's
 # folder comes before the framework's headers on the include path.
-foreach(spec abi_1_0:abi_1_0:RESOLVED abi_1_0_unresolved:abi_1_0:UNRESOLVED abi_2_0:abi_2_0:RESOLVED)
+foreach(spec abi_1_0:abi_1_0:RESOLVED abi_1_0_unresolved:abi_1_0:UNRESOLVED abi_2_0:abi_2_0:RESOLVED
+         abi_3_0:abi_3_0:RESOLVED)
   string(REPLACE ":" ";" parts "${spec}")
   list(GET parts 0 name)
   list(GET parts 1 headers)

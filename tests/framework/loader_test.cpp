@@ -93,17 +93,32 @@ TEST(Loader, APluginOfAbiMajor1WhoseSymbolsDoNotResolveIsRefusedForItsMajor) {
   EXPECT_NE(err.find("(trailscope::NotInTheHost("), std::string::npos) << err;
 }
 
-TEST(Loader, APluginOfAbi2_0LoadsWithItsDescriptionAndLicence) {
-  // Built against tests/framework/frozen_sdk/abi_2_0: every later minor of major 2 must load it.
+TEST(Loader, APluginOfAbiMajor2IsRefusedWithTheFix) {
+  // Built against tests/framework/frozen_sdk/abi_2_0: the descriptor reads as 3.0's, but the
+  // packets it was built with are older (TrailEstimate::obstacles_data_seq came with major 3).
   PluginRegistry reg({});
   std::string err;
-  const PluginInfo* p = reg.load_file(frozen("abi_2_0"), &err);
+  EXPECT_EQ(reg.load_file(frozen("abi_2_0"), &err), nullptr);
+  EXPECT_EQ(err, "plugin " + frozen("abi_2_0") + " refused: ABI major 2 differs from the host's " +
+                     std::to_string(TRAILSCOPE_ABI_MAJOR) +
+                     " (the plugin was built against an older SDK): rebuild the plugin against "
+                     "this SDK, trailscope ABI " +
+                     std::to_string(TRAILSCOPE_ABI_MAJOR) + "." +
+                     std::to_string(TRAILSCOPE_ABI_MINOR))
+      << err;
+}
+
+TEST(Loader, APluginOfAbi3_0LoadsWithItsDescriptionAndLicence) {
+  // Built against tests/framework/frozen_sdk/abi_3_0: every later minor of major 3 must load it.
+  PluginRegistry reg({});
+  std::string err;
+  const PluginInfo* p = reg.load_file(frozen("abi_3_0"), &err);
   ASSERT_NE(p, nullptr) << err;
-  EXPECT_EQ(p->name, "abi_2_0");
+  EXPECT_EQ(p->name, "abi_3_0");
   EXPECT_EQ(p->version, "0.2.0");
   EXPECT_EQ(p->description, "built from a frozen SDK header");
   EXPECT_EQ(p->licence, "MIT");
-  EXPECT_EQ(p->abi_major, 2u);
+  EXPECT_EQ(p->abi_major, 3u);
   EXPECT_EQ(p->abi_minor, 0u);
   ASSERT_EQ(p->classes.size(), 1u);
   EXPECT_EQ(p->classes[0].contract.name, "versioned");

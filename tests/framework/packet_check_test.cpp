@@ -106,6 +106,13 @@ TEST(PacketCheck, GroundObstaclesTrailAndFrameInvariants) {
             "image_size is 0x0 in a valid estimate (centroid and bbox are in its pixels)");
   t.image_size = {320, 240};
   EXPECT_EQ(c.Check(t), "");
+  t.obstacles_data_seq = 1;  // the frame's own keyframe
+  EXPECT_EQ(c.Check(t), "");
+  t.obstacles_data_seq = 2;
+  EXPECT_EQ(
+      c.Check(t),
+      "obstacles_data_seq is 2, not -1 (no mask) or a seq in [0, 1] (a mask from the future)");
+  t.obstacles_data_seq = -1;
   t.centroid.x = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(c.Check(t), "centroid or bbox is not finite in a valid estimate");
 

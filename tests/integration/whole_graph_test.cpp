@@ -10,12 +10,15 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 #include <sstream>
 
 #include "integration_util.h"
 #include "shared_data.h"
 #include "trailscope/detector_brightband/bright_band.h"
 #include "trailscope/eval/run_masks.h"
+#include "trailscope/records/frames_jsonl.h"
+#include "trailscope/records/keyframes_jsonl.h"
 
 namespace trailscope::integration {
 namespace {
@@ -295,6 +298,28 @@ TEST(RealtimePipeline, PaperConfigTracksEveryFrameItTakesAndMapsBehindIt) {
   ASSERT_TRUE(ground->stages.count("outliers"));
   EXPECT_GE(ground->stages.at("outliers").calls, 1);
   EXPECT_GT(ground->stages.at("outliers").total_ms, 0.0);
+
+  // frames.jsonl names the obstacle mask the detector used: always a keyframe's seq (the masks
+  // come from keyframes), never a later frame's. Its age in keyframes is printed, not asserted
+  // (it depends on the machine's load; measured in docs/notes/2026-12-22-realtime-sink.md).
+  std::set<int64_t> keyframe_seqs;
+  for (const auto& k :
+       records::ReadKeyframesJsonl((fs::path(s.output) / "keyframes.jsonl").string()))
+    if (k.revision == 0) keyframe_seqs.insert(k.seq);
+  int with_mask = 0, max_age = 0;
+  for (const auto& f : records::ReadFramesJsonl((fs::path(s.output) / "frames.jsonl").string())) {
+    ASSERT_TRUE(f.trail.has_value());
+    if (f.trail->obstacles_seq < 0) continue;
+    ++with_mask;
+    EXPECT_LE(f.trail->obstacles_seq, f.seq);
+    EXPECT_TRUE(keyframe_seqs.count(f.trail->obstacles_seq)) << "frame " << f.seq;
+    const auto newer = std::distance(keyframe_seqs.upper_bound(f.trail->obstacles_seq),
+                                     keyframe_seqs.upper_bound(f.seq));
+    max_age = std::max(max_age, static_cast<int>(newer));
+  }
+  std::cout << "[integration] paper curved --realtime: " << with_mask
+            << " frames with an obstacle mask, oldest " << max_age << " keyframes behind\n";
+  // No count is asserted: on a loaded machine the first mask can come after these 120 frames.
 }
 
 // --- 6. Replay determinism of configs/paper.yaml -----------------------------------------------

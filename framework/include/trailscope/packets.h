@@ -149,6 +149,10 @@ struct TrailEstimate : Packet {
   bool used_3d = false;      // an obstacle mask modulated this estimate
   bool learning = false;     // still in the learning phase
   cv::Mat used_obstacles;    // CV_8U 80x60 mask the detector used (empty when none)
+  // data_seq of the ObstacleMask the detector was given for this estimate (the seq of the keyframe
+  // whose 3-D data made it), -1 when it had none. In --realtime the sink's own `obstacles` input
+  // may hold a newer mask than the detector's, so frames.jsonl records this one (ABI 3.0).
+  int64_t obstacles_data_seq = -1;
   cv::Mat region_at_image_size() const;  // region upsampled (nearest) to image_size
 };
 

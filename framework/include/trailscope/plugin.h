@@ -21,7 +21,8 @@
 // TrailscopeNodeClass, a new packet type, a new non-virtual function. A plugin built against an
 // older minor of the same major loads (tests/framework/frozen_sdk holds the previous minor's
 // header, and loader_test builds a plugin from it); one built against a newer minor is refused.
-// Major 1 had no struct_size, description or licence (tests/framework/frozen_sdk/abi_1_0).
+// Major 1 had no struct_size, description or licence (tests/framework/frozen_sdk/abi_1_0). Major 3
+// has major 2's descriptor; TrailEstimate gained obstacles_data_seq (a packet layout).
 #pragma once
 
 #include <trailscope/contract.h>
@@ -33,7 +34,7 @@
 #include <cstdio>
 #include <exception>
 
-#define TRAILSCOPE_ABI_MAJOR 2
+#define TRAILSCOPE_ABI_MAJOR 3
 #define TRAILSCOPE_ABI_MINOR 0
 #define TRAILSCOPE_PLUGIN_SYMBOL_NAME "trailscope_plugin_descriptor"
 
@@ -71,7 +72,8 @@ typedef struct TrailscopePluginDescriptor {
   const char* licence;      // an SPDX identifier such as "MIT", or null or empty when not stated
   const char* fingerprint;
   const TrailscopeNodeClass* node_classes;
-  // ABI 2.0 ends here; fields of later minors go below, each with the minor that added it.
+  // ABI 3.0 (the descriptor of 2.0) ends here; fields of later minors go below, each with the
+  // minor that added it.
 } TrailscopePluginDescriptor;
 
 typedef const TrailscopePluginDescriptor* (*TrailscopePluginEntry)(void);

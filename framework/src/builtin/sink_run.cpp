@@ -62,6 +62,7 @@ records::FrameRecord frame_record(const Frame& frame, bool new_keyframe, const C
     t.bbox = {static_cast<double>(trail->bbox.x), static_cast<double>(trail->bbox.y),
               static_cast<double>(trail->bbox.width), static_cast<double>(trail->bbox.height)};
     t.direction_rad = trail->direction_rad, t.peak = trail->peak, t.area_px = trail->area_px;
+    t.obstacles_seq = trail->obstacles_data_seq;  // the detector's mask, not the sink's latest
     f.trail = t;
   }
   if (validation) {

@@ -56,6 +56,7 @@ FrameRecord ParseFrame(const JsonObject& o) {
     r.direction_rad = t->Number("direction_rad");
     r.peak = t->Number("peak");
     r.area_px = t->Number("area_px");
+    if (t->HasValue("obstacles_seq")) r.obstacles_seq = t->Int("obstacles_seq");
     f.trail = r;
   }
   if (const auto v = o.OptionalObject("validation")) {
@@ -153,6 +154,11 @@ void WriteFrameRecord(std::ostream& out, const FrameRecord& f, int timing_decima
     w.Key("direction_rad").Double(t.direction_rad);
     w.Key("peak").Double(t.peak);
     w.Key("area_px").Double(t.area_px);
+    w.Key("obstacles_seq");
+    if (t.obstacles_seq >= 0)
+      w.Int(t.obstacles_seq);
+    else
+      w.Null();
     w.EndObject();
   } else {
     w.Null();

@@ -11,14 +11,15 @@
 namespace trailscope::records {
 namespace {
 
-// A full line with every member, and a line with the optional members null.
+// A full line with every member, and a line with the optional members null (and trail's
+// obstacles_seq missing, as in files written before it).
 const char kFull[] =
     R"({"seq":42,"t_ns":1305031453359684000,"keyframe":true,"tracking":"ok",)"
     R"("pose":{"t":[1.5,-2,3e-2],"q":[0,0,0.7071067811865476,0.7071067811865476],"s":2.5E+0},)"
     R"("ground":{"valid":true,"n":[0.01,-0.99,-0.1],"d":1.25,"pitch_rad":0.1,"roll_rad":-0.01,)"
     R"("horizon_row":-12.5,"age_frames":3},)"
     R"("trail":{"valid":true,"centroid":[320.5,400],"bbox":[300,350,40,100],)"
-    R"("direction_rad":-0.25,"peak":0.93,"area_px":4000},)"
+    R"("direction_rad":-0.25,"peak":0.93,"area_px":4000,"obstacles_seq":40},)"
     R"("validation":{"status":"compromised","confidence":0.5,"conflict_fraction":0.125},)"
     R"("timings_ms":{"source":1.25,"detector":12.5,"depth_lsd":null}})";
 const char kNulls[] =
@@ -62,6 +63,7 @@ TEST(FramesJsonlTest, ParsesNestedObjectsArraysAndNumbers) {
   EXPECT_EQ(f.trail->bbox[3], 100);
   EXPECT_EQ(f.trail->centroid[0], 320.5);
   EXPECT_EQ(f.trail->direction_rad, -0.25);
+  EXPECT_EQ(f.trail->obstacles_seq, 40);
   EXPECT_EQ(f.validation->status, ValidationStatus::kCompromised);
   EXPECT_EQ(f.validation->conflict_fraction, 0.125);
   ASSERT_EQ(f.timings_ms.size(), 3u);
@@ -78,6 +80,7 @@ TEST(FramesJsonlTest, ParsesNestedObjectsArraysAndNumbers) {
   EXPECT_FALSE(g.trail->valid);
   EXPECT_TRUE(std::isnan(g.trail->centroid[1]));
   EXPECT_TRUE(std::isnan(g.trail->direction_rad));
+  EXPECT_EQ(g.trail->obstacles_seq, -1);
   EXPECT_TRUE(g.timings_ms.empty());
 }
 
@@ -149,6 +152,7 @@ TEST(FramesJsonlTest, WriterRoundTripsEveryMember) {
   EXPECT_EQ(f.ground->age_frames, in.ground->age_frames);
   EXPECT_EQ(f.trail->bbox, in.trail->bbox);
   EXPECT_EQ(f.trail->peak, in.trail->peak);
+  EXPECT_EQ(f.trail->obstacles_seq, 40);
   EXPECT_EQ(f.validation->status, in.validation->status);
   EXPECT_EQ(f.timings_ms.at("source"), 1.25);
   EXPECT_TRUE(std::isnan(f.timings_ms.at("depth_lsd")));  // NaN → null → NaN
@@ -160,7 +164,7 @@ TEST(FramesJsonlTest, WriterRoundTripsEveryMember) {
       out2.str(),
       R"({"seq":43,"t_ns":-5,"keyframe":false,"tracking":null,"pose":null,"ground":null,)"
       R"("trail":{"valid":false,"centroid":[null,null],"bbox":[0,0,0,0],"direction_rad":null,)"
-      R"("peak":0,"area_px":0},"validation":null,"timings_ms":{}})"
+      R"("peak":0,"area_px":0,"obstacles_seq":null},"validation":null,"timings_ms":{}})"
       "\n");
   EXPECT_FALSE(Parse(out2.str())[0].pose.has_value());
 }

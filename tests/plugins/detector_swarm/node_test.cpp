@@ -84,6 +84,51 @@ TEST(DetectorSwarmNode, ObstaclesAreUsedUntilTheirMaxAgeAndOnlyWith3d) {
   EXPECT_FALSE(flat.EmittedAs<TrailEstimate>("trail")[0]->used_3d);
 }
 
+// Obstacles on the right half: told apart from Mask() in what the detector used.
+std::shared_ptr<ObstacleMask> RightMask(int64_t seq, int64_t t_ns, int64_t data_seq) {
+  auto m = Mask(seq, t_ns);
+  m->detector = cv::Mat::zeros(60, 80, CV_8U);
+  m->detector.colRange(40, 80).setTo(255);
+  m->full = cv::Mat::zeros(120, 160, CV_8U);
+  m->full.colRange(80, 160).setTo(255);
+  m->data_seq = data_seq;
+  return m;
+}
+
+// frames.jsonl's trail.obstacles_seq comes from TrailEstimate::obstacles_data_seq: the data_seq of
+// the mask this estimate was made with (the newest before the frame, here a reprojected one whose
+// keyframe is older than its own seq), -1 with none, stale or unused; for both models.
+TEST(DetectorSwarmNode, TheEstimateNamesTheObstacleMaskItUsed) {
+  for (const char* model : {"model: wedge", "model: paper"}) {
+    SCOPED_TRACE(model);
+    auto h = Detector(model);
+    ASSERT_TRUE(h.Push("frames", Grey(0, 0)).ok());  // no mask yet
+    ASSERT_TRUE(h.Push("obstacles", Mask(2, 40 * kMs)).ok());
+    ASSERT_TRUE(h.Push("frames", Grey(3, 60 * kMs)).ok());
+    ASSERT_TRUE(h.Push("obstacles", RightMask(5, 100 * kMs, 2)).ok());  // keyframe 2, carried
+    ASSERT_TRUE(h.Push("obstacles", RightMask(8, 160 * kMs, 7)).ok());
+    ASSERT_TRUE(h.Push("frames", Grey(8, 160 * kMs)).ok());
+    ASSERT_TRUE(h.Push("frames", Grey(200, 4000 * kMs)).ok());  // 3.8 s on: stale
+    const auto t = h.EmittedAs<TrailEstimate>("trail");
+    ASSERT_EQ(t.size(), 4u);
+    EXPECT_EQ(t[0]->obstacles_data_seq, -1);
+    EXPECT_EQ(t[1]->obstacles_data_seq, 2);
+    EXPECT_EQ(t[2]->obstacles_data_seq, 7);
+    EXPECT_EQ(t[3]->obstacles_data_seq, -1);
+    // The mask named is the one whose obstacles the estimate shows.
+    ASSERT_EQ(t[1]->used_obstacles.size(), cv::Size(80, 60));
+    ASSERT_EQ(t[2]->used_obstacles.size(), cv::Size(80, 60));
+    EXPECT_EQ(t[1]->used_obstacles.at<uint8_t>(30, 10), 255);
+    EXPECT_EQ(t[1]->used_obstacles.at<uint8_t>(30, 70), 0);
+    EXPECT_EQ(t[2]->used_obstacles.at<uint8_t>(30, 10), 0);
+    EXPECT_EQ(t[2]->used_obstacles.at<uint8_t>(30, 70), 255);
+  }
+  auto flat = Detector("use_3d: false");
+  ASSERT_TRUE(flat.Push("obstacles", Mask(0, 0)).ok());
+  ASSERT_TRUE(flat.Push("frames", Grey(1, 20 * kMs)).ok());
+  EXPECT_EQ(flat.EmittedAs<TrailEstimate>("trail")[0]->obstacles_data_seq, -1);
+}
+
 TEST(DetectorSwarmNode, KeyframeTriggeringNeedsThePosesOfTheSameFrame) {
   auto h = Detector("trigger: keyframes");
   EXPECT_EQ(h.Push("frames", Grey(0, 0)).message(),

@@ -30,7 +30,8 @@ struct GroundRecord {
   std::string reason;  // why there is no valid plane; written only when not valid and not empty
 };
 
-// `trail` {valid, centroid [u, v], bbox [x, y, w, h], direction_rad, peak, area_px}.
+// `trail` {valid, centroid [u, v], bbox [x, y, w, h], direction_rad, peak, area_px,
+// obstacles_seq}.
 struct TrailRecord {
   bool valid = false;
   std::array<double, 2> centroid{};
@@ -38,6 +39,9 @@ struct TrailRecord {
   double direction_rad = 0.0;
   double peak = 0.0;
   double area_px = 0.0;
+  // data_seq of the obstacle mask the detector used (the seq of the keyframe that made it); -1
+  // (null in the file; missing in files written before it) when it used none.
+  int64_t obstacles_seq = -1;
 };
 
 // `validation` {status, confidence, conflict_fraction}.
