@@ -57,14 +57,14 @@ double WedgeTracker::Score(const FeatureImage& f, const Wedge& w, WedgeScore* ou
   return s.total;
 }
 
-// The search space: apex anywhere across the image and from a third of the height above it to
-// 80% down; the bottom edge's centre up to half a width outside the image, its width from a tenth
-// to twice the image width (a near trail fills the bottom row and more).
 double WedgeTracker::Evidence(const FeatureImage& f, const Wedge& w) {
   ++evaluations_;
   return ScoreWedge(f, w, options_.score, nullptr).total;
 }
 
+// The search space: apex anywhere across the image and from a third of the height above it to
+// 80% down; the bottom edge's centre up to half a width outside the image, its width from a tenth
+// to twice the image width (a near trail fills the bottom row and more).
 Wedge WedgeTracker::Clamp(const Wedge& w, int width, int height) const {
   Wedge c = w;
   c.apex_u = std::clamp(c.apex_u, -0.25 * width, 1.25 * width);
@@ -199,16 +199,16 @@ WedgeResult WedgeTracker::Track(const FeatureImage& f, double horizon_row, const
     const Wedge c = Clamp(*candidate, f.width(), f.height());
     const Candidate offered = Refine(f, {c, Score(f, c)});
     const double offered_evidence = Evidence(f, offered.wedge);
+    const double pick_evidence = Evidence(f, best.wedge);
     result.candidate_offered = true;
     result.candidate_score = offered.score, result.candidate_evidence = offered_evidence;
-    result.candidate_taken =
-        offered.score > best.score ||
-        (o.candidate_without_memory && offered_evidence > Evidence(f, best.wedge));
+    result.candidate_taken = offered.score > best.score ||
+                             (o.candidate_without_memory && offered_evidence > pick_evidence);
     if (result.candidate_taken) best = offered;
+    result.evidence = result.candidate_taken ? offered_evidence : pick_evidence;
   }
   result.wedge = best.wedge;
   Score(f, best.wedge, &result.score);
-  if (candidate) result.evidence = Evidence(f, best.wedge);
   result.evaluations = evaluations_;
   result.valid = result.score.total >= o.min_score;
   if (!result.valid) {

@@ -27,7 +27,9 @@ const AppearanceCheckOptions& Checked(const AppearanceCheckOptions& o) {
   return o;
 }
 
-trail_wedge::WedgeDetectorOptions TrackerOptions(const AppearanceCheckOptions& o) {
+// The check's tracker: trail_wedge's options with the check's rules for offered candidates and
+// the memory.
+trail_wedge::WedgeDetectorOptions CheckTrackerOptions(const AppearanceCheckOptions& o) {
   trail_wedge::WedgeDetectorOptions w = o.wedge;
   w.tracker.candidate_without_memory = o.offer_without_memory;
   w.tracker.memory_min_similarity = o.memory_learns_when_lost ? 0.0 : o.min_memory_similarity;
@@ -36,7 +38,7 @@ trail_wedge::WedgeDetectorOptions TrackerOptions(const AppearanceCheckOptions& o
 }  // namespace
 
 AppearanceCheck::AppearanceCheck(const AppearanceCheckOptions& options, uint64_t seed)
-    : options_(Checked(options)), tracker_(TrackerOptions(options), seed) {}
+    : options_(Checked(options)), tracker_(CheckTrackerOptions(options), seed) {}
 
 AppearanceVerdict AppearanceCheck::Judge(const cv::Mat& bgr, const cv::Mat& hypothesis,
                                          const cv::Mat& obstacles, double horizon_row) {
